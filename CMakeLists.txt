@@ -1,0 +1,156 @@
+cmake_minimum_required(VERSION 3.25)
+project(proxycook VERSION 0.1.0 LANGUAGES CXX)
+
+# ---------------------------------------------------------------------------------------------------------------
+# Options
+option(PROXYCOOK_WERROR "Treat warnings in proxycook's own code as errors" ON)
+option(PROXYCOOK_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(PROXYCOOK_TESTS "Build the test suite" ON)
+option(PROXYCOOK_BENCH "Build the benchmark (needs qhull and Bullet)" OFF)
+set(PROXYCOOK_CORPUS_DIR "${CMAKE_SOURCE_DIR}/../shared/corpus" CACHE PATH
+    "Folder of third-party glTF models for corpus tests (env PROXYCOOK_CORPUS overrides it at run time)")
+set(PROXYCOOK_NODE_MODULES "${CMAKE_SOURCE_DIR}/node_modules" CACHE PATH
+    "node_modules holding gltf-validator and ajv (installed by tools/setup)")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)  # CGAL is very slow without optimisation
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Determinism: no fused multiply-add contraction, no fast-math anywhere.
+add_compile_options(-ffp-contract=off -fno-fast-math)
+if(PROXYCOOK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
+# ---------------------------------------------------------------------------------------------------------------
+# Dependencies (Debian 12 packages; see README). OpenMesh must be found before CGAL, in CONFIG mode, because CGAL
+# puts a broken FindOpenMesh.cmake on the module path.
+find_package(OpenMesh CONFIG REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(draco CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+find_package(Eigen3 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb REQUIRED)
+
+set(PROXYCOOK_WARNINGS -Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wpedantic)
+if(PROXYCOOK_WERROR)
+  list(APPEND PROXYCOOK_WARNINGS -Werror)
+endif()
+
+# proxycook_stage(NAME DIR [DEPS...]): a static library of every .cpp in src/DIR.
+function(proxycook_stage name dir)
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/${dir}/*.cpp")
+  list(FILTER sources EXCLUDE REGEX "/tinygltf_impl\\.cpp$")
+  if(NOT sources)  # a stage still being written: headers only, so the other stages still configure
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE "${CMAKE_SOURCE_DIR}/src")
+    return()
+  endif()
+  add_library(${name} STATIC ${sources})
+  target_include_directories(${name} PUBLIC "${CMAKE_SOURCE_DIR}/src")
+  target_compile_options(${name} PRIVATE ${PROXYCOOK_WARNINGS})
+  target_link_libraries(${name} PUBLIC ${ARGN})
+endfunction()
+
+# tinygltf's implementation, compiled by us with Draco (Debian's libtinygltf has none) and kept static. It is
+# third-party code: built without our warning flags.
+add_library(proxycook_tinygltf STATIC src/io/tinygltf_impl.cpp)
+target_include_directories(proxycook_tinygltf SYSTEM PUBLIC "${TINYGLTF_INCLUDE_DIR}" "${STB_INCLUDE_DIR}")
+target_compile_definitions(proxycook_tinygltf PUBLIC TINYGLTF_ENABLE_DRACO TINYGLTF_NO_STB_IMAGE
+                                                     TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE)
+target_link_libraries(proxycook_tinygltf PUBLIC draco::draco nlohmann_json::nlohmann_json)
+
+proxycook_stage(proxycook_common common)
+proxycook_stage(proxycook_io io proxycook_common PRIVATE proxycook_tinygltf draco::draco OpenMeshCore
+                nlohmann_json::nlohmann_json)
+proxycook_stage(proxycook_skin skin proxycook_common proxycook_io)
+proxycook_stage(proxycook_hull hull proxycook_common PRIVATE CGAL::CGAL)
+proxycook_stage(proxycook_mass mass proxycook_common proxycook_hull PRIVATE Eigen3::Eigen)
+proxycook_stage(proxycook_export export proxycook_common proxycook_hull proxycook_mass
+                PRIVATE nlohmann_json::nlohmann_json)
+proxycook_stage(proxycook_cook cook proxycook_io proxycook_skin proxycook_hull proxycook_mass proxycook_export
+                Threads::Threads)
+if(TARGET proxycook_cook AND NOT CMAKE_VERSION VERSION_LESS 3.25)
+  get_target_property(cook_type proxycook_cook TYPE)
+  if(NOT cook_type STREQUAL "INTERFACE_LIBRARY")
+    target_compile_definitions(proxycook_cook PRIVATE PROXYCOOK_VERSION="${PROJECT_VERSION}")
+  endif()
+endif()
+
+file(GLOB cli_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/cli/*.cpp")
+if(cli_sources)
+  add_executable(proxycook ${cli_sources})
+  target_compile_options(proxycook PRIVATE ${PROXYCOOK_WARNINGS})
+  target_link_libraries(proxycook PRIVATE proxycook_cook CLI11::CLI11 nlohmann_json::nlohmann_json)
+  set(proxycook_binary "$<TARGET_FILE:proxycook>")
+else()
+  set(proxycook_binary "${CMAKE_BINARY_DIR}/proxycook")
+endif()
+
+# Test-data generator (writes testdata/; see tools/gen-testdata).
+file(GLOB gen_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tools/gen_testdata/*.cpp")
+if(gen_sources)
+  add_executable(proxycook_gen_testdata ${gen_sources})
+  target_compile_options(proxycook_gen_testdata PRIVATE ${PROXYCOOK_WARNINGS})
+  target_link_libraries(proxycook_gen_testdata PRIVATE proxycook_common nlohmann_json::nlohmann_json)
+endif()
+
+# ---------------------------------------------------------------------------------------------------------------
+if(PROXYCOOK_TESTS)
+  find_package(GTest CONFIG REQUIRED)
+  enable_testing()
+  include(GoogleTest)
+  # One test executable per folder of tests/: test_<folder>, linking the stage of the same name.
+  set(test_support "${CMAKE_SOURCE_DIR}/tests/support")
+  file(GLOB support_sources CONFIGURE_DEPENDS "${test_support}/*.cpp")
+  add_library(proxycook_test_support STATIC ${support_sources})
+  target_include_directories(proxycook_test_support PUBLIC "${CMAKE_SOURCE_DIR}/tests" "${CMAKE_SOURCE_DIR}/src")
+  target_compile_options(proxycook_test_support PRIVATE ${PROXYCOOK_WARNINGS})
+  target_link_libraries(proxycook_test_support PUBLIC proxycook_common GTest::gtest)
+  target_compile_definitions(proxycook_test_support PUBLIC
+      PROXYCOOK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      PROXYCOOK_DEFAULT_CORPUS_DIR="${PROXYCOOK_CORPUS_DIR}"
+      PROXYCOOK_NODE_MODULES="${PROXYCOOK_NODE_MODULES}"
+      PROXYCOOK_BINARY="${proxycook_binary}"
+      PROXYCOOK_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
+  foreach(stage common io skin hull mass export cook cli)
+    file(GLOB test_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tests/${stage}/*.cpp")
+    if(NOT test_sources)
+      continue()
+    endif()
+    add_executable(test_${stage} ${test_sources})
+    target_compile_options(test_${stage} PRIVATE ${PROXYCOOK_WARNINGS})
+    target_link_libraries(test_${stage} PRIVATE proxycook_test_support GTest::gtest_main
+                          nlohmann_json::nlohmann_json)
+    if(NOT stage STREQUAL "cli")
+      target_link_libraries(test_${stage} PRIVATE proxycook_${stage})
+    else()
+      target_link_libraries(test_${stage} PRIVATE proxycook_cook)
+      if(TARGET proxycook)
+        add_dependencies(test_${stage} proxycook)
+      endif()
+      if(TARGET proxycook_gen_testdata)
+        add_dependencies(test_${stage} proxycook_gen_testdata)
+      endif()
+    endif()
+    gtest_discover_tests(test_${stage} DISCOVERY_MODE PRE_TEST
+                         PROPERTIES ENVIRONMENT "PROXYCOOK_BINARY_DIR=${CMAKE_BINARY_DIR}")
+  endforeach()
+  if(TARGET test_io)
+    target_link_libraries(test_io PRIVATE proxycook_tinygltf draco::draco)
+  endif()
+endif()
+
+if(PROXYCOOK_BENCH AND EXISTS "${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt")
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,33 @@
+// cook: the only place the stages meet. load -> partition -> hull -> mass -> export, per body in parallel.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/result.h"
+#include "export/proxy.h"
+#include "hull/hull.h"
+#include "io/scene.h"
+#include "skin/bones.h"
+
+namespace proxycook {
+
+struct CookSettings {
+    PartitionSettings partition;
+    HullSettings hull;
+    double density = 1000;   // kg per model unit^3
+    double total_mass = 0;   // > 0: distribute this mass over the bodies by volume (overrides density)
+    int jobs = 0;            // worker threads over bodies; 0 = hardware concurrency. Never changes the output.
+    LoadOptions load;
+};
+
+// Cooks one input into a proxy document (not yet rendered). Errors carry the input file name.
+Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings);
+
+// The settings as written under "settings" in the proxy file.
+SettingsList describeSettings(const CookSettings& settings);
+
+// "proxycook X.Y.Z"
+std::string generatorName();
+
+}  // namespace proxycook

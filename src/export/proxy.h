@@ -1,0 +1,66 @@
+// export: bodies -> the collision-proxy JSON of CONTRACTS.md (schemas/collision-proxy.schema.json).
+//
+// Deterministic to the byte: keys in a fixed order, numbers in shortest round-trip form, bodies in the order
+// given, two-space indentation, one trailing newline. NaN/Inf never reach the output (they are a bug upstream and
+// fail the write with a Processing error).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "common/geometry.h"
+#include "common/result.h"
+#include "hull/hull.h"
+#include "mass/mass.h"
+
+namespace proxycook {
+
+// One effective setting, written under "settings" in the order given.
+using SettingValue = std::variant<std::nullptr_t, bool, int64_t, double, std::string>;
+using SettingsList = std::vector<std::pair<std::string, SettingValue>>;
+
+struct BodyQuality {
+    int64_t points = 0;               // points the body's hull was built from (before welding)
+    double hull_volume = 0;           // volume of the written shape
+    double full_hull_volume = 0;      // volume of the exact full hull of the same points
+    int64_t points_outside = 0;       // points above some plane of the written shape (beyond tolerance)
+    double max_outside_distance = 0;  // largest such distance, model units
+    int64_t hull_vertices = 0;
+    int64_t hull_faces = 0;
+};
+
+struct ProxyBody {
+    std::string name;
+    int node = -1;
+    int skin = -1;
+    int joint = -1;
+    int parent = -1;  // index into bodies, or -1 (written as null)
+    std::vector<int> merged_nodes;
+    std::vector<ConvexHull> shapes;  // convex shapes in the joint frame
+    MassProperties mass;
+    BodyQuality quality;
+};
+
+struct ProxyDocument {
+    std::string generator;    // "proxycook X.Y.Z"
+    std::string source_file;  // file name as given (no directories are added)
+    std::string source_sha256;
+    SettingsList settings;
+    std::vector<ProxyBody> bodies;
+    std::vector<std::pair<int, int>> disabled_collisions;  // body index pairs, first < second, ascending
+    std::vector<Warning> warnings;
+};
+
+inline constexpr const char* kProxySchemaId =
+    "https://proxycook.dev/schemas/collision-proxy.schema.json";  // written as "$schema"
+inline constexpr const char* kProxyFormat = "proxycook.collision-proxy";
+inline constexpr int kProxyFormatVersion = 1;
+
+// The proxy JSON text. Error (Processing, code "non-finite") if any number is NaN/Inf.
+Result<std::string> renderProxyJson(const ProxyDocument& document);
+
+}  // namespace proxycook

@@ -1,0 +1,46 @@
+// Paths and process helpers shared by the tests.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace proxycook::test {
+
+// ../shared/corpus beside the checkout, or $PROXYCOOK_CORPUS. Empty path when the folder does not exist.
+std::filesystem::path corpusDir();
+// The checkout's testdata/ folder.
+std::filesystem::path testdataDir();
+std::filesystem::path sourceDir();
+std::filesystem::path binaryDir();
+// The built proxycook executable.
+std::filesystem::path proxycookBinary();
+// node_modules with gltf-validator and ajv; empty when absent.
+std::filesystem::path nodeModulesDir();
+
+// A fresh empty directory under the build tree, unique per call; removed by nobody (the build tree is scratch).
+std::filesystem::path makeTempDir(const std::string& label);
+
+struct ProcessResult {
+    int exit_code = -1;      // the process's exit status, or 128 + signal number if it was killed
+    std::string out;         // stdout
+    std::string err;         // stderr
+};
+
+// Runs argv[0] with the arguments (no shell), optional stdin text, and collects both streams.
+ProcessResult runProcess(const std::vector<std::string>& argv, const std::string& stdin_text = {});
+// Runs the proxycook binary with these arguments.
+ProcessResult runProxycook(const std::vector<std::string>& args);
+
+std::string readFile(const std::filesystem::path& path);
+void writeFile(const std::filesystem::path& path, const std::string& bytes);
+
+}  // namespace proxycook::test
+
+// Skips the current test with a clear message when the corpus is absent.
+#define PROXYCOOK_REQUIRE_CORPUS()                                                                   \
+    do {                                                                                             \
+        if (::proxycook::test::corpusDir().empty())                                                  \
+            GTEST_SKIP() << "corpus folder not found (set PROXYCOOK_CORPUS or the CMake cache entry " \
+                            "PROXYCOOK_CORPUS_DIR); skipping corpus test";                            \
+    } while (0)
