@@ -41,7 +41,9 @@ find_package(Threads REQUIRED)
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb REQUIRED)
 
-set(PROXYCOOK_WARNINGS -Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wpedantic)
+set(PROXYCOOK_WARNINGS -Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wpedantic
+    # GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string at -O3 (GCC bug 105329).
+    -Wno-restrict)
 if(PROXYCOOK_WERROR)
   list(APPEND PROXYCOOK_WARNINGS -Werror)
 endif()

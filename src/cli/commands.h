@@ -1,0 +1,41 @@
+// cli: the subcommands and the one place where errors become messages and exit codes.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/result.h"
+
+namespace CLI {
+class App;
+}
+
+namespace proxycook::cli {
+
+struct Reporter {
+    bool quiet = false;    // no warnings, no progress
+    bool verbose = false;  // effective settings and per-body details
+
+    // "proxycook: warning: MESSAGE" on stderr unless quiet.
+    void warning(const std::string& message) const;
+    // "proxycook: error: FILE: WHERE: WHAT" on stderr; returns the error's exit code.
+    int fail(const Error& error) const;
+};
+
+// Each command registers its subcommand and options on `app`; run() is called when it was chosen.
+class Command {
+public:
+    virtual ~Command() = default;
+    virtual void registerOn(CLI::App& app) = 0;
+    virtual bool chosen() const = 0;
+    virtual int run() = 0;  // exit code
+};
+
+std::vector<std::unique_ptr<Command>> makeCommands();
+
+// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a failure or a kill
+// leaves the old file or none, never a partial one. Error kind Io.
+Status writeFileAtomically(const std::string& path, const std::string& bytes);
+
+}  // namespace proxycook::cli

@@ -1,0 +1,203 @@
+// proxycook cook INPUT... -o OUTPUT [options]
+#include <CLI/CLI.hpp>
+#include <cinttypes>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "cli/commands.h"
+#include "cook/cook.h"
+#include "export/proxy.h"
+#include "io/scene.h"
+
+namespace proxycook::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::map<std::string, HullMode> kHullModes{
+    {"full", HullMode::Full}, {"simplified", HullMode::Simplified}, {"planes", HullMode::Planes}};
+const std::map<std::string, Engine> kEngines{{"none", Engine::None},         {"physx", Engine::PhysX},
+                                             {"physx-gpu", Engine::PhysXGpu}, {"jolt", Engine::Jolt},
+                                             {"bullet", Engine::Bullet},      {"unity", Engine::Unity}};
+const std::map<std::string, AssignMode> kAssignModes{{"dominant", AssignMode::Dominant},
+                                                     {"threshold", AssignMode::Threshold}};
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+void printSummary(const ProxyDocument& document) {
+    std::printf("%s: %zu bodies\n", document.source_file.c_str(), document.bodies.size());
+    std::printf("%4s  %-32s %6s %6s %5s %5s %12s %10s  %s\n", "body", "joint", "parent", "points", "verts", "faces",
+                "volume", "mass", "merged");
+    for (size_t i = 0; i < document.bodies.size(); ++i) {
+        const ProxyBody& b = document.bodies[i];
+        std::string merged;
+        for (int node : b.merged_nodes) {
+            if (!merged.empty()) merged += ',';
+            merged += std::to_string(node);
+        }
+        const std::string parent = b.parent >= 0 ? std::to_string(b.parent) : "-";
+        std::printf("%4zu  %-32s %6s %6" PRId64 " %5" PRId64 " %5" PRId64 " %12.6g %10.6g  %s\n", i,
+                    b.name.substr(0, 32).c_str(), parent.c_str(), b.quality.points, b.quality.hull_vertices,
+                    b.quality.hull_faces, b.mass.volume, b.mass.mass, merged.c_str());
+    }
+}
+
+class CookCommand final : public Command {
+public:
+    void registerOn(CLI::App& app) override {
+        sub_ = app.add_subcommand("cook", "Cook skinned glTF/GLB into one convex collision body per bone, written as "
+                                          "collision-proxy JSON.");
+        sub_->add_option("inputs", inputs_, "Input .gltf or .glb files")->required();
+        sub_->add_option("-o,--output", output_,
+                         "Output .json file; with several inputs, a directory (INPUT_STEM.proxy.json each)")
+            ->required();
+        sub_->add_option("--hull", hull_mode_,
+                         "full: exact convex hull; simplified: greedy volume-maximising hull with at most "
+                         "--max-vertices vertices (may leave points outside, reported); planes: at most "
+                         "--max-planes planes containing every point (at most 2N-4 vertices)")
+            ->check(CLI::IsMember({"full", "simplified", "planes"}))
+            ->default_str("full");
+        sub_->add_option("--max-vertices", settings_.hull.max_vertices, "Vertex budget of --hull simplified")
+            ->check(CLI::Range(4, 100000))
+            ->default_val(settings_.hull.max_vertices);
+        sub_->add_option("--max-planes", settings_.hull.max_planes, "Plane budget of --hull planes")
+            ->check(CLI::Range(4, 100000))
+            ->default_val(settings_.hull.max_planes);
+        sub_->add_option("--tolerance", settings_.hull.tolerance,
+                         "Stop adding vertices/planes once the next changes the hull by less than T times the "
+                         "bone's size")
+            ->check(CLI::Range(0.0, 1.0))
+            ->default_val(settings_.hull.tolerance);
+        sub_->add_option("--quantize-planes", settings_.hull.quantize_planes,
+                         "Snap plane coefficients so that |s*p| <= K are integers (0: off)")
+            ->check(CLI::Range(0, 1 << 20))
+            ->default_val(0);
+        sub_->add_option("--engine", engine_,
+                         "Apply a physics engine's convex-hull limits: physx (255 vertices/polygons), physx-gpu "
+                         "(64 vertices), jolt, bullet, unity (255 triangles)")
+            ->check(CLI::IsMember({"none", "physx", "physx-gpu", "jolt", "bullet", "unity"}))
+            ->default_str("none");
+        sub_->add_option("--assign", assign_,
+                         "Vertex to bone assignment: dominant (largest weight) or threshold (every joint with "
+                         "weight >= --weight-threshold)")
+            ->check(CLI::IsMember({"dominant", "threshold"}))
+            ->default_str("dominant");
+        sub_->add_option("--weight-threshold", settings_.partition.weight_threshold,
+                         "Minimum weight for --assign threshold, in (0, 1]")
+            ->check(CLI::Range(1e-9, 1.0))
+            ->default_val(settings_.partition.weight_threshold);
+        sub_->add_option("--min-points", settings_.partition.min_points,
+                         "Bones with fewer distinct points merge into their nearest ancestor body")
+            ->check(CLI::Range(0, 1 << 30))
+            ->default_val(settings_.partition.min_points);
+        sub_->add_option("--min-size", settings_.partition.min_size,
+                         "Bones whose points' bounding-box diagonal is below S (model units) merge likewise")
+            ->check(CLI::NonNegativeNumber)
+            ->default_val(settings_.partition.min_size);
+        sub_->add_option("--include", settings_.partition.include_regex,
+                         "Only joints whose names match this ECMAScript regex get bodies (others merge upward)");
+        sub_->add_option("--exclude", settings_.partition.exclude_regex,
+                         "Joints whose names match this regex get no body of their own (they merge upward)");
+        auto* density = sub_->add_option("--density", settings_.density, "Density in kg per model unit^3")
+                            ->check(CLI::PositiveNumber)
+                            ->default_val(settings_.density);
+        sub_->add_option("--total-mass", settings_.total_mass, "Distribute this total mass (kg) by volume")
+            ->check(CLI::PositiveNumber)
+            ->excludes(density);
+        sub_->add_option("--jobs", settings_.jobs, "Worker threads (0: one per core); never changes the output")
+            ->check(CLI::Range(0, 1024))
+            ->default_val(0);
+        sub_->add_option("--allow-path", settings_.load.allowed_dirs,
+                         "Also let external buffer URIs resolve into this folder (repeatable)");
+        sub_->add_flag("--summary", summary_, "Print a per-body table to stdout");
+        sub_->add_flag("-q,--quiet", reporter_.quiet, "No warnings on stderr");
+        sub_->add_flag("-v,--verbose", reporter_.verbose, "Print the effective settings");
+    }
+
+    bool chosen() const override { return sub_->parsed(); }
+
+    int run() override {
+        settings_.hull.mode = kHullModes.at(hull_mode_);
+        settings_.hull.engine = kEngines.at(engine_);
+        settings_.partition.assign = kAssignModes.at(assign_);
+        if (settings_.total_mass > 0) settings_.density = 1;  // the mass comes from the total; density is scale
+
+        const bool to_directory = inputs_.size() > 1 || fs::is_directory(output_);
+        if (!to_directory && !endsWith(output_, ".json")) {
+            return reporter_.fail(makeError(ErrorKind::Usage, output_, "",
+                                            "the output must be a .json file (or a directory for several inputs)"));
+        }
+        if (to_directory) {
+            std::error_code ec;
+            fs::create_directories(output_, ec);
+            if (ec) {
+                return reporter_.fail(makeError(ErrorKind::Io, output_, "", "cannot create directory: " +
+                                                                                ec.message()));
+            }
+        }
+        if (reporter_.verbose) {
+            std::cerr << "proxycook: settings:";
+            for (const auto& [key, value] : describeSettings(settings_)) {
+                std::cerr << " " << key << "=";
+                std::visit(
+                    [](const auto& v) {
+                        using T = std::decay_t<decltype(v)>;
+                        if constexpr (std::is_same_v<T, std::nullptr_t>) std::cerr << "null";
+                        else if constexpr (std::is_same_v<T, std::string>) std::cerr << "'" << v << "'";
+                        else std::cerr << v;
+                    },
+                    value);
+            }
+            std::cerr << "\n";
+        }
+        int worst = 0;
+        for (const std::string& input : inputs_) {
+            const std::string output =
+                to_directory ? (fs::path(output_) / (fs::path(input).stem().string() + ".proxy.json")).string()
+                             : output_;
+            const int code = cookOne(input, output);
+            if (code > worst) worst = code;
+        }
+        return worst;
+    }
+
+private:
+    int cookOne(const std::string& input, const std::string& output) {
+        auto scene = loadScene(input, settings_.load);
+        if (!scene) return reporter_.fail(scene.error());
+        auto document = cookScene(*scene, settings_);
+        if (!document) return reporter_.fail(document.error());
+        auto text = renderProxyJson(*document);
+        if (!text) {
+            Error error = text.error();
+            error.file = input;
+            return reporter_.fail(error);
+        }
+        auto written = writeFileAtomically(output, *text);
+        if (!written) return reporter_.fail(written.error());
+        for (const Warning& w : document->warnings) reporter_.warning(input + ": " + w.message);
+        if (summary_) printSummary(*document);
+        return 0;
+    }
+
+    CLI::App* sub_ = nullptr;
+    std::vector<std::string> inputs_;
+    std::string output_;
+    std::string hull_mode_ = "full";
+    std::string engine_ = "none";
+    std::string assign_ = "dominant";
+    bool summary_ = false;
+    CookSettings settings_;
+    Reporter reporter_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> makeCookCommand() { return std::make_unique<CookCommand>(); }
+
+}  // namespace proxycook::cli

@@ -1,0 +1,192 @@
+// proxycook inspect INPUT [--json]: skeleton tree, skins, meshes, per-joint vertex counts and the problems found.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.h"
+#include "io/scene.h"
+#include "skin/bones.h"
+
+namespace proxycook::cli {
+
+std::unique_ptr<Command> makeCookCommand();
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+struct JointUse {
+    int skin = 0;
+    int joint = 0;
+};
+
+struct Inventory {
+    std::map<int, std::vector<JointUse>> joint_uses;  // node -> the skins that list it
+    std::map<int, size_t> points_per_node;            // joint node -> dominant-assigned points
+    std::vector<Warning> problems;
+};
+
+Inventory takeInventory(const Scene& scene) {
+    Inventory inventory;
+    for (size_t s = 0; s < scene.skins.size(); ++s) {
+        for (size_t j = 0; j < scene.skins[s].joints.size(); ++j) {
+            inventory.joint_uses[scene.skins[s].joints[j]].push_back({static_cast<int>(s), static_cast<int>(j)});
+        }
+    }
+    inventory.problems = scene.warnings;
+    // Per-joint counts as a cook with no merging would see them.
+    PartitionSettings raw;
+    raw.min_points = 0;
+    auto partition = partitionBones(scene, raw);
+    if (partition) {
+        for (const BonePoints& body : partition->bodies) inventory.points_per_node[body.node] = body.points.size();
+        inventory.problems.insert(inventory.problems.end(), partition->warnings.begin(), partition->warnings.end());
+    } else {
+        inventory.problems.push_back({"partition-failed", partition.error().message()});
+    }
+    return inventory;
+}
+
+size_t vertexCount(const SceneMesh& mesh) {
+    size_t n = 0;
+    for (const ScenePrimitive& p : mesh.primitives) n += p.positions.size();
+    return n;
+}
+
+size_t triangleCount(const SceneMesh& mesh) {
+    size_t n = 0;
+    for (const ScenePrimitive& p : mesh.primitives) n += p.indices.size() / 3;
+    return n;
+}
+
+std::string quoted(const std::string& name) { return "'" + name + "'"; }
+
+// Depth-first, with an explicit stack: a hostile file may chain a million nodes.
+void printTree(const Scene& scene, const Inventory& inventory, int root) {
+    std::vector<std::pair<int, int>> stack{{root, 0}};
+    while (!stack.empty()) {
+        const auto [node, depth] = stack.back();
+        stack.pop_back();
+        const SceneNode& n = scene.nodes[static_cast<size_t>(node)];
+        std::cout << std::string(static_cast<size_t>(2 * depth + 2), ' ') << "node " << node << " " << quoted(n.name);
+        if (auto it = inventory.joint_uses.find(node); it != inventory.joint_uses.end()) {
+            for (const JointUse& use : it->second) std::cout << " [skin " << use.skin << " joint " << use.joint << "]";
+            auto count = inventory.points_per_node.find(node);
+            std::cout << " " << (count == inventory.points_per_node.end() ? 0 : count->second) << " points";
+        }
+        if (n.mesh >= 0) std::cout << " mesh " << n.mesh;
+        if (n.skin >= 0) std::cout << " skin " << n.skin;
+        std::cout << "\n";
+        for (auto child = n.children.rbegin(); child != n.children.rend(); ++child) stack.emplace_back(*child, depth + 1);
+    }
+}
+
+Json inventoryJson(const Scene& scene, const Inventory& inventory) {
+    Json out;
+    out["file"] = scene.file;
+    out["sha256"] = scene.sha256;
+    Json nodes = Json::array();
+    for (size_t i = 0; i < scene.nodes.size(); ++i) {
+        const SceneNode& n = scene.nodes[i];
+        Json node;
+        node["index"] = i;
+        node["name"] = n.name;
+        node["parent"] = n.parent >= 0 ? Json(n.parent) : Json(nullptr);
+        node["children"] = n.children;
+        node["mesh"] = n.mesh >= 0 ? Json(n.mesh) : Json(nullptr);
+        node["skin"] = n.skin >= 0 ? Json(n.skin) : Json(nullptr);
+        Json joints = Json::array();
+        if (auto it = inventory.joint_uses.find(static_cast<int>(i)); it != inventory.joint_uses.end()) {
+            for (const JointUse& use : it->second) joints.push_back({{"skin", use.skin}, {"joint", use.joint}});
+        }
+        node["joints"] = joints;
+        auto count = inventory.points_per_node.find(static_cast<int>(i));
+        node["points"] = count == inventory.points_per_node.end() ? 0 : count->second;
+        nodes.push_back(node);
+    }
+    out["nodes"] = nodes;
+    Json skins = Json::array();
+    for (const SceneSkin& s : scene.skins) {
+        skins.push_back({{"name", s.name},
+                         {"joints", s.joints},
+                         {"skeleton", s.skeleton >= 0 ? Json(s.skeleton) : Json(nullptr)}});
+    }
+    out["skins"] = skins;
+    Json meshes = Json::array();
+    for (const SceneMesh& m : scene.meshes) {
+        meshes.push_back({{"name", m.name},
+                          {"primitives", m.primitives.size()},
+                          {"vertices", vertexCount(m)},
+                          {"triangles", triangleCount(m)}});
+    }
+    out["meshes"] = meshes;
+    Json problems = Json::array();
+    for (const Warning& w : inventory.problems) problems.push_back({{"code", w.code}, {"message", w.message}});
+    out["problems"] = problems;
+    return out;
+}
+
+class InspectCommand final : public Command {
+public:
+    void registerOn(CLI::App& app) override {
+        sub_ = app.add_subcommand("inspect",
+                                  "Print the skeleton tree, skins, meshes, per-joint vertex counts and problems found.");
+        sub_->add_option("input", input_, "Input .gltf or .glb file")->required();
+        sub_->add_flag("--json", json_, "Print the same as JSON");
+        sub_->add_option("--allow-path", load_.allowed_dirs,
+                         "Also let external buffer URIs resolve into this folder (repeatable)");
+    }
+
+    bool chosen() const override { return sub_->parsed(); }
+
+    int run() override {
+        auto scene = loadScene(input_, load_);
+        if (!scene) return reporter_.fail(scene.error());
+        const Inventory inventory = takeInventory(*scene);
+        if (json_) {
+            std::cout << inventoryJson(*scene, inventory).dump(2, ' ', false, Json::error_handler_t::replace)
+                      << "\n";
+            return 0;
+        }
+        std::cout << scene->file << " (sha256 " << scene->sha256 << ")\n";
+        std::cout << scene->nodes.size() << " nodes, " << scene->meshes.size() << " meshes, " << scene->skins.size()
+                  << " skins\n";
+        for (size_t s = 0; s < scene->skins.size(); ++s) {
+            std::cout << "skin " << s << " " << quoted(scene->skins[s].name) << ": " << scene->skins[s].joints.size()
+                      << " joints\n";
+        }
+        for (size_t m = 0; m < scene->meshes.size(); ++m) {
+            const SceneMesh& mesh = scene->meshes[m];
+            std::cout << "mesh " << m << " " << quoted(mesh.name) << ": " << mesh.primitives.size()
+                      << " primitives, " << vertexCount(mesh) << " vertices, " << triangleCount(mesh)
+                      << " triangles\n";
+        }
+        std::cout << "tree:\n";
+        for (size_t i = 0; i < scene->nodes.size(); ++i) {
+            if (scene->nodes[i].parent < 0) printTree(*scene, inventory, static_cast<int>(i));
+        }
+        std::cout << "problems: " << (inventory.problems.empty() ? "none" : std::to_string(inventory.problems.size()))
+                  << "\n";
+        for (const Warning& w : inventory.problems) std::cout << "  " << w.code << ": " << w.message << "\n";
+        return 0;
+    }
+
+private:
+    CLI::App* sub_ = nullptr;
+    std::string input_;
+    bool json_ = false;
+    LoadOptions load_;
+    Reporter reporter_;
+};
+
+}  // namespace
+
+std::vector<std::unique_ptr<Command>> makeCommands() {
+    std::vector<std::unique_ptr<Command>> commands;
+    commands.push_back(makeCookCommand());
+    commands.push_back(std::make_unique<InspectCommand>());
+    return commands;
+}
+
+}  // namespace proxycook::cli

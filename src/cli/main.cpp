@@ -1,0 +1,58 @@
+// proxycook entry point: parse, dispatch, and turn anything unexpected into a message and exit code 4.
+#include <CLI/CLI.hpp>
+#include <clocale>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.h"
+#include "cook/cook.h"
+
+namespace {
+
+constexpr const char* kExitCodes =
+    "Exit codes:\n"
+    "  0  success (warnings may have been printed)\n"
+    "  1  usage error (unknown option, bad value, missing argument)\n"
+    "  2  I/O error (cannot read an input, cannot write the output)\n"
+    "  3  invalid input (malformed glTF/GLB/JSON, out-of-range indices, NaN/Inf data, broken skin, unsafe path)\n"
+    "  4  processing failed (no body could be built, a hull or mass computation failed its own checks)\n"
+    "  5  unsupported feature (an extension or primitive mode the tool does not handle)\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::setlocale(LC_ALL, "C");  // numbers are printed and parsed the same everywhere
+    CLI::App app{"proxycook: cooks skinned glTF 2.0 characters into per-bone convex collision proxies with mass "
+                 "properties.",
+                 "proxycook"};
+    app.footer(kExitCodes);
+    app.set_version_flag("--version", proxycook::generatorName());
+    app.require_subcommand(1);
+    auto commands = proxycook::cli::makeCommands();
+    for (auto& command : commands) command->registerOn(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::cerr << "proxycook: error: " << e.what() << "\n(run 'proxycook --help' for usage)\n";
+        return 1;
+    }
+    try {
+        for (auto& command : commands) {
+            if (command->chosen()) return command->run();
+        }
+    } catch (const std::bad_alloc&) {
+        std::cerr << "proxycook: error: out of memory\n";
+        return 4;
+    } catch (const std::exception& e) {
+        std::cerr << "proxycook: error: internal error: " << e.what() << "\n";
+        return 4;
+    }
+    return 1;
+}

@@ -1,0 +1,276 @@
+#include "cook/cook.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <thread>
+
+#include "mass/mass.h"
+
+#ifndef PROXYCOOK_VERSION
+#define PROXYCOOK_VERSION "0.0.0"
+#endif
+
+namespace proxycook {
+
+namespace {
+
+// Relative tolerance for "a point is outside a hull": far below float32 resolution of the input, far above the
+// double roundoff of a plane evaluated near the body.
+constexpr double kContainmentTolerance = 1e-9;
+
+struct BodyResult {
+    std::optional<ConvexHull> hull;
+    std::optional<Error> error;  // set when the hull failed
+    std::vector<Warning> warnings;
+    double full_hull_volume = 0;
+    MassProperties mass;
+    HullContainment containment;
+};
+
+bool isDegenerateFailure(const Error& error) {
+    return error.code == "too-few-points" || error.code == "degenerate" || error.code == "degenerate-mass";
+}
+
+std::string describeBody(const BonePoints& body) {
+    return "skin " + std::to_string(body.skin) + " joint " + std::to_string(body.joint) + " node " +
+           std::to_string(body.node) + " '" + body.name + "'";
+}
+
+double pointsDiagonal(const std::vector<Vec3>& points) {
+    Aabb box;
+    for (const Vec3& p : points) box.add(p);
+    return box.diagonal();
+}
+
+// Hull, full-hull volume and mass of one body. Never throws; failures land in result.error.
+BodyResult cookBody(const BonePoints& body, const CookSettings& settings) {
+    BodyResult result;
+    auto hull = buildHull(body.points, settings.hull, result.warnings);
+    if (!hull) {
+        result.error = hull.error();
+        return result;
+    }
+    auto mass = computeHullMass(*hull, settings.density);
+    if (!mass) {
+        result.error = mass.error();
+        return result;
+    }
+    result.mass = *mass;
+    if (settings.hull.mode == HullMode::Full) {
+        result.full_hull_volume = mass->volume;
+    } else {
+        auto full = buildFullHull(body.points);
+        if (!full) {
+            result.error = full.error();
+            return result;
+        }
+        auto full_mass = computeHullMass(*full, 1.0);
+        if (!full_mass) {
+            result.error = full_mass.error();
+            return result;
+        }
+        result.full_hull_volume = full_mass->volume;
+    }
+    result.containment =
+        measureContainment(*hull, body.points, kContainmentTolerance * std::max(pointsDiagonal(body.points), 1e-300));
+    result.hull = std::move(hull).value();
+    return result;
+}
+
+// Runs cookBody over `indices` on `jobs` threads; each result goes to its own slot, so the order of completion
+// never reaches the output.
+void cookBodies(const Partition& partition, const std::vector<int>& indices, const CookSettings& settings,
+                std::map<int, BodyResult>& results_by_node) {
+    std::vector<BodyResult> slots(indices.size());
+    std::atomic<size_t> next{0};
+    auto worker = [&] {
+        for (size_t i = next++; i < indices.size(); i = next++) {
+            try {
+                slots[i] = cookBody(partition.bodies[static_cast<size_t>(indices[i])], settings);
+            } catch (const std::exception& e) {
+                slots[i].error = makeError(ErrorKind::Processing, "", "", std::string("internal error: ") + e.what());
+            }
+        }
+    };
+    unsigned jobs = settings.jobs > 0 ? static_cast<unsigned>(settings.jobs) : std::thread::hardware_concurrency();
+    jobs = std::clamp<unsigned>(jobs, 1, static_cast<unsigned>(std::max<size_t>(indices.size(), 1)));
+    if (jobs == 1) {
+        worker();
+    } else {
+        std::vector<std::thread> threads;
+        for (unsigned t = 0; t < jobs; ++t) threads.emplace_back(worker);
+        for (auto& thread : threads) thread.join();
+    }
+    for (size_t i = 0; i < indices.size(); ++i) {
+        results_by_node[partition.bodies[static_cast<size_t>(indices[i])].node] = std::move(slots[i]);
+    }
+}
+
+const char* hullModeName(HullMode mode) {
+    switch (mode) {
+        case HullMode::Full: return "full";
+        case HullMode::Simplified: return "simplified";
+        case HullMode::Planes: return "planes";
+    }
+    return "full";
+}
+
+const char* engineName(Engine engine) {
+    switch (engine) {
+        case Engine::None: return "none";
+        case Engine::PhysX: return "physx";
+        case Engine::PhysXGpu: return "physx-gpu";
+        case Engine::Jolt: return "jolt";
+        case Engine::Bullet: return "bullet";
+        case Engine::Unity: return "unity";
+    }
+    return "none";
+}
+
+}  // namespace
+
+std::string generatorName() { return std::string("proxycook ") + PROXYCOOK_VERSION; }
+
+SettingsList describeSettings(const CookSettings& settings) {
+    SettingsList list;
+    const HullSettings& hull = settings.hull;
+    const PartitionSettings& partition = settings.partition;
+    list.emplace_back("hull", std::string(hullModeName(hull.mode)));
+    if (hull.mode == HullMode::Simplified) list.emplace_back("maxVertices", int64_t{hull.max_vertices});
+    if (hull.mode == HullMode::Planes) list.emplace_back("maxPlanes", int64_t{hull.max_planes});
+    list.emplace_back("tolerance", hull.tolerance);
+    list.emplace_back("quantizePlanes", int64_t{hull.quantize_planes});
+    list.emplace_back("engine", std::string(engineName(hull.engine)));
+    list.emplace_back("assign", std::string(partition.assign == AssignMode::Dominant ? "dominant" : "threshold"));
+    if (partition.assign == AssignMode::Threshold) list.emplace_back("weightThreshold", partition.weight_threshold);
+    list.emplace_back("minPoints", int64_t{partition.min_points});
+    list.emplace_back("minSize", partition.min_size);
+    list.emplace_back("include", partition.include_regex);
+    list.emplace_back("exclude", partition.exclude_regex);
+    if (settings.total_mass > 0) {
+        list.emplace_back("totalMass", settings.total_mass);
+    } else {
+        list.emplace_back("density", settings.density);
+    }
+    return list;
+}
+
+Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings) {
+    auto partitioned = partitionBones(scene, settings.partition);
+    if (!partitioned) {
+        Error error = partitioned.error();
+        if (error.file.empty()) error.file = scene.file;
+        return error;
+    }
+    Partition partition = std::move(partitioned).value();
+
+    // Hull every body; a body too small or flat for a solid merges into its nearest ancestor body (or is dropped
+    // when it has none), and the ancestor is cooked again. Each round removes at least one body, so this ends.
+    std::map<int, BodyResult> results_by_node;
+    std::vector<int> pending(partition.bodies.size());
+    for (size_t i = 0; i < pending.size(); ++i) pending[i] = static_cast<int>(i);
+    std::vector<Warning> cook_warnings;
+    while (!pending.empty()) {
+        cookBodies(partition, pending, settings, results_by_node);
+        pending.clear();
+        // Deepest failures first: walk bodies from the back, whose order (skin, joint) puts children after
+        // parents in every well-formed skin; a failed body's re-cooked parent is handled in the next round.
+        std::vector<int> failed;
+        for (size_t i = 0; i < partition.bodies.size(); ++i) {
+            const BodyResult& r = results_by_node[partition.bodies[i].node];
+            if (r.error) {
+                if (!isDegenerateFailure(*r.error)) {
+                    Error error = *r.error;
+                    error.file = scene.file;
+                    error.where = describeBody(partition.bodies[i]);
+                    if (error.kind != ErrorKind::Processing) error.kind = ErrorKind::Processing;
+                    return error;
+                }
+                failed.push_back(static_cast<int>(i));
+            }
+        }
+        std::vector<int> reprocess_nodes;
+        for (auto it = failed.rbegin(); it != failed.rend(); ++it) {
+            const BonePoints body = partition.bodies[static_cast<size_t>(*it)];
+            const std::string why = results_by_node[body.node].error->what;
+            const int parent = body.parent_body;
+            const int parent_node = parent >= 0 ? partition.bodies[static_cast<size_t>(parent)].node : -1;
+            results_by_node.erase(body.node);
+            if (mergeBodyIntoParent(scene, partition, *it, why)) {
+                reprocess_nodes.push_back(parent_node);
+            } else {
+                cook_warnings.push_back({"body-dropped", describeBody(body) + ": no solid hull (" + why +
+                                                             ") and no ancestor body to merge into; no body"});
+                partition.bodies.erase(partition.bodies.begin() + *it);
+                for (BonePoints& other : partition.bodies) {
+                    if (other.parent_body == *it) other.parent_body = -1;
+                    else if (other.parent_body > *it) --other.parent_body;
+                }
+            }
+        }
+        for (size_t i = 0; i < partition.bodies.size(); ++i) {
+            if (std::find(reprocess_nodes.begin(), reprocess_nodes.end(), partition.bodies[i].node) !=
+                reprocess_nodes.end()) {
+                pending.push_back(static_cast<int>(i));
+            }
+        }
+    }
+    if (partition.bodies.empty()) {
+        return makeError(ErrorKind::Processing, scene.file, "",
+                         "no body could be built: no joint owns enough points for a solid hull", "no-bodies");
+    }
+
+    // --total-mass: one density for every body, so mass is distributed by volume.
+    double mass_scale = 1;
+    if (settings.total_mass > 0) {
+        double total_volume = 0;
+        for (const BonePoints& body : partition.bodies) total_volume += results_by_node[body.node].mass.volume;
+        mass_scale = settings.total_mass / (total_volume * settings.density);
+    }
+
+    ProxyDocument document;
+    document.generator = generatorName();
+    document.source_file = std::filesystem::path(scene.file).filename().string();
+    document.source_sha256 = scene.sha256;
+    document.settings = describeSettings(settings);
+    document.warnings = scene.warnings;
+    document.warnings.insert(document.warnings.end(), partition.warnings.begin(), partition.warnings.end());
+    document.warnings.insert(document.warnings.end(), cook_warnings.begin(), cook_warnings.end());
+    for (size_t i = 0; i < partition.bodies.size(); ++i) {
+        const BonePoints& bone = partition.bodies[i];
+        BodyResult& r = results_by_node[bone.node];
+        ProxyBody body;
+        body.name = bone.name;
+        body.node = bone.node;
+        body.skin = bone.skin;
+        body.joint = bone.joint;
+        body.parent = bone.parent_body;
+        body.merged_nodes = bone.merged_nodes;
+        body.mass = r.mass;
+        if (mass_scale != 1) scaleMass(body.mass, mass_scale);
+        body.quality.points = static_cast<int64_t>(bone.points.size());
+        body.quality.hull_volume = r.mass.volume;
+        body.quality.full_hull_volume = r.full_hull_volume;
+        body.quality.points_outside = r.containment.points_outside;
+        body.quality.max_outside_distance = r.containment.max_outside_distance;
+        body.quality.hull_vertices = static_cast<int64_t>(r.hull->vertices.size());
+        body.quality.hull_faces = static_cast<int64_t>(r.hull->faces.size());
+        body.shapes.push_back(std::move(*r.hull));
+        for (Warning& w : r.warnings) {
+            w.message = describeBody(bone) + ": " + w.message;
+            document.warnings.push_back(std::move(w));
+        }
+        if (bone.parent_body >= 0) document.disabled_collisions.emplace_back(bone.parent_body, static_cast<int>(i));
+    }
+    for (auto& pair : document.disabled_collisions) {
+        if (pair.first > pair.second) std::swap(pair.first, pair.second);
+    }
+    std::sort(document.disabled_collisions.begin(), document.disabled_collisions.end());
+    return document;
+}
+
+}  // namespace proxycook

@@ -1,0 +1,329 @@
+// The collision-proxy JSON writer (CONTRACTS.md, schemas/collision-proxy.schema.json).
+//
+// Two steps: the document is first built as an nlohmann::ordered_json tree (keys in the contract's order; every
+// double checked for NaN/Inf on the way, naming the first bad field), then written by our own serializer, because
+// the layout we want is not one nlohmann's dump() can produce:
+//   - two-space indentation, one key per line, except that an array holding only scalars (a vertex, a plane, a face
+//     index list, an inertia row, a disabled pair, mergedNodes) goes on one line, elements separated by ", ";
+//   - empty arrays and objects as [] and {};
+//   - doubles in the shortest digit string that round-trips (std::to_chars, which is exact), laid out the way
+//     nlohmann lays out its own numbers: fixed notation for decimal exponents -4 < n <= 15 with ".0" appended to
+//     integral values (so 1.0 stays a double when read back), scientific "1e+20" / "2.5e-05" otherwise. nlohmann's
+//     own Grisu2 is not always shortest (about 1 double in 1500 gets a 17th digit), hence to_chars;
+//   - -0.0 is written as 0.0, so outputs never differ by the sign of a zero;
+//   - strings through nlohmann (control characters escaped, invalid UTF-8 replaced by U+FFFD rather than throwing);
+//   - one trailing newline.
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <set>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "export/proxy.h"
+
+namespace proxycook {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// Builds the ordered tree and remembers the first non-finite number (in document order).
+class TreeBuilder {
+public:
+    // `where` is only called on failure, so the common path builds no strings.
+    template <typename WhereFn>
+    Json number(double value, WhereFn&& where) {
+        if (!std::isfinite(value)) {
+            if (failure_where_.empty()) {
+                failure_where_ = where();
+                failure_value_ = value;
+            }
+            return Json(0.0);
+        }
+        return Json(value == 0.0 ? 0.0 : value);  // -0.0 == 0.0: both become +0.0
+    }
+
+    template <typename WhereFn>
+    Json vec3(Vec3 v, WhereFn&& where) {
+        Json a = Json::array();
+        for (int i = 0; i < 3; ++i) a.push_back(number(v[i], where));
+        return a;
+    }
+
+    bool failed() const { return !failure_where_.empty(); }
+    Error failure() const {
+        std::string value = std::isnan(failure_value_) ? "NaN" : (failure_value_ > 0 ? "+Inf" : "-Inf");
+        return makeError(ErrorKind::Processing, {}, failure_where_,
+                         "non-finite number (" + value + ") cannot be written to the proxy JSON", "non-finite");
+    }
+
+private:
+    std::string failure_where_;
+    double failure_value_ = 0;
+};
+
+std::string describeBody(size_t index, const ProxyBody& body) {
+    return "body " + std::to_string(index) + " '" + body.name + "'";
+}
+
+Json buildShape(TreeBuilder& builder, const ConvexHull& hull, const std::string& prefix) {
+    Json shape;
+    shape["type"] = "convex";
+    Json vertices = Json::array();
+    for (size_t i = 0; i < hull.vertices.size(); ++i)
+        vertices.push_back(builder.vec3(hull.vertices[i], [&] { return prefix + ".vertices[" + std::to_string(i) + "]"; }));
+    shape["vertices"] = std::move(vertices);
+    Json faces = Json::array();
+    for (const auto& face : hull.faces) {
+        Json f = Json::array();
+        for (int index : face) f.push_back(index);
+        faces.push_back(std::move(f));
+    }
+    shape["faces"] = std::move(faces);
+    Json planes = Json::array();
+    for (size_t i = 0; i < hull.planes.size(); ++i) {
+        auto where = [&] { return prefix + ".planes[" + std::to_string(i) + "]"; };
+        Json p = builder.vec3(hull.planes[i].normal, where);
+        p.push_back(builder.number(hull.planes[i].d, where));
+        planes.push_back(std::move(p));
+    }
+    shape["planes"] = std::move(planes);
+    return shape;
+}
+
+Json buildBody(TreeBuilder& builder, size_t index, const ProxyBody& body) {
+    const std::string prefix = describeBody(index, body);
+    auto field = [&prefix](const char* name) { return [&prefix, name] { return prefix + " " + name; }; };
+
+    Json b;
+    b["name"] = body.name;
+    b["node"] = body.node;
+    b["skin"] = body.skin;
+    b["joint"] = body.joint;
+    b["parent"] = body.parent < 0 ? Json(nullptr) : Json(body.parent);
+    Json merged = Json::array();
+    for (int node : body.merged_nodes) merged.push_back(node);
+    b["mergedNodes"] = std::move(merged);
+    b["frame"] = "joint";
+    Json shapes = Json::array();
+    for (size_t s = 0; s < body.shapes.size(); ++s)
+        shapes.push_back(buildShape(builder, body.shapes[s], prefix + " shapes[" + std::to_string(s) + "]"));
+    b["shapes"] = std::move(shapes);
+
+    const MassProperties& m = body.mass;
+    Json mass;
+    mass["volume"] = builder.number(m.volume, field("mass.volume"));
+    mass["mass"] = builder.number(m.mass, field("mass.mass"));
+    mass["centerOfMass"] = builder.vec3(m.center_of_mass, field("mass.centerOfMass"));
+    Json inertia = Json::array();
+    for (const auto& row : m.inertia.m) {
+        Json r = Json::array();
+        for (double v : row) r.push_back(builder.number(v, field("mass.inertia")));
+        inertia.push_back(std::move(r));
+    }
+    mass["inertia"] = std::move(inertia);
+    mass["inertiaDiagonal"] = builder.vec3(m.principal_moments, field("mass.inertiaDiagonal"));
+    const Quat& q = m.principal_orientation;
+    Json orientation = Json::array();
+    for (double v : {q.x, q.y, q.z, q.w}) orientation.push_back(builder.number(v, field("mass.inertiaOrientation")));
+    mass["inertiaOrientation"] = std::move(orientation);
+    b["mass"] = std::move(mass);
+
+    const BodyQuality& qu = body.quality;
+    Json quality;
+    quality["points"] = qu.points;
+    quality["hullVolume"] = builder.number(qu.hull_volume, field("quality.hullVolume"));
+    quality["fullHullVolume"] = builder.number(qu.full_hull_volume, field("quality.fullHullVolume"));
+    quality["pointsOutside"] = qu.points_outside;
+    quality["maxOutsideDistance"] = builder.number(qu.max_outside_distance, field("quality.maxOutsideDistance"));
+    quality["hullVertices"] = qu.hull_vertices;
+    quality["hullFaces"] = qu.hull_faces;
+    b["quality"] = std::move(quality);
+    return b;
+}
+
+// Checks the cross-references only this stage sees whole: parents and disabled pairs must name bodies, pairs must
+// be ordered (first < second, ascending) as ProxyDocument promises, setting names unique (a JSON object cannot
+// hold a key twice).
+Status checkReferences(const ProxyDocument& document) {
+    const auto count = static_cast<int64_t>(document.bodies.size());
+    for (size_t i = 0; i < document.bodies.size(); ++i) {
+        const ProxyBody& body = document.bodies[i];
+        if (body.parent < -1 || body.parent >= count)
+            return makeError(ErrorKind::Processing, {}, describeBody(i, body),
+                             "parent index " + std::to_string(body.parent) + " is not -1 or a body index below " +
+                                 std::to_string(count),
+                             "invalid-reference");
+    }
+    for (size_t i = 0; i < document.disabled_collisions.size(); ++i) {
+        auto [a, b] = document.disabled_collisions[i];
+        std::string where = "disabledCollisions[" + std::to_string(i) + "]";
+        if (a < 0 || b >= count || a >= b)
+            return makeError(ErrorKind::Processing, {}, where,
+                             "pair [" + std::to_string(a) + ", " + std::to_string(b) +
+                                 "] is not two body indices with first < second",
+                             "invalid-reference");
+        if (i > 0 && !(document.disabled_collisions[i - 1] < document.disabled_collisions[i]))
+            return makeError(ErrorKind::Processing, {}, where, "pairs are not strictly ascending",
+                             "invalid-reference");
+    }
+    std::set<std::string> names;
+    for (const auto& [name, value] : document.settings)
+        if (!names.insert(name).second)
+            return makeError(ErrorKind::Processing, {}, "settings '" + name + "'", "setting written twice",
+                             "duplicate-setting");
+    return Ok{};
+}
+
+Json buildTree(TreeBuilder& builder, const ProxyDocument& document) {
+    Json root;
+    root["$schema"] = kProxySchemaId;
+    root["format"] = kProxyFormat;
+    root["version"] = kProxyFormatVersion;
+    root["generator"] = document.generator;
+    root["source"] = Json{{"file", document.source_file}, {"sha256", document.source_sha256}};
+
+    Json settings = Json::object();
+    for (const auto& [name, value] : document.settings) {
+        Json v;
+        if (std::holds_alternative<std::nullptr_t>(value)) v = nullptr;
+        else if (const bool* b = std::get_if<bool>(&value)) v = *b;
+        else if (const int64_t* i = std::get_if<int64_t>(&value)) v = *i;
+        else if (const double* d = std::get_if<double>(&value))
+            v = builder.number(*d, [&name] { return "settings '" + name + "'"; });
+        else v = std::get<std::string>(value);
+        settings[name] = std::move(v);
+    }
+    root["settings"] = std::move(settings);
+
+    Json bodies = Json::array();
+    for (size_t i = 0; i < document.bodies.size(); ++i) bodies.push_back(buildBody(builder, i, document.bodies[i]));
+    root["bodies"] = std::move(bodies);
+
+    Json disabled = Json::array();
+    for (auto [a, b] : document.disabled_collisions) disabled.push_back(Json::array({a, b}));
+    root["disabledCollisions"] = std::move(disabled);
+
+    Json warnings = Json::array();
+    for (const Warning& w : document.warnings) warnings.push_back(Json{{"code", w.code}, {"message", w.message}});
+    root["warnings"] = std::move(warnings);
+    return root;
+}
+
+// Shortest round-trip digits (std::to_chars is exact and shortest), laid out like nlohmann's number output; see the
+// file comment. `value` is finite and not -0.0.
+void appendDouble(std::string& out, double value) {
+    char buffer[64];
+    auto result = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::scientific);
+    std::string_view text(buffer, static_cast<size_t>(result.ptr - buffer));  // "-d.ddde+XX" or "de-XX"
+    if (!text.empty() && text.front() == '-') {
+        out += '-';
+        text.remove_prefix(1);
+    }
+    const size_t e = text.find('e');
+    std::string digits;
+    for (char c : text.substr(0, e))
+        if (c != '.') digits += c;
+    const int exponent = std::atoi(std::string(text.substr(e + 1)).c_str());  // of the first digit
+    const int k = static_cast<int>(digits.size());
+    const int n = exponent + 1;  // position of the decimal point relative to the start of digits
+    constexpr int kMinExp = -4, kMaxExp = 15;
+    if (k <= n && n <= kMaxExp) {
+        out += digits;
+        out.append(static_cast<size_t>(n - k), '0');
+        out += ".0";
+    } else if (0 < n && n <= kMaxExp) {
+        out.append(digits, 0, static_cast<size_t>(n));
+        out += '.';
+        out.append(digits, static_cast<size_t>(n));
+    } else if (kMinExp < n && n <= 0) {
+        out += "0.";
+        out.append(static_cast<size_t>(-n), '0');
+        out += digits;
+    } else {
+        out += digits[0];
+        if (k > 1) {
+            out += '.';
+            out.append(digits, 1);
+        }
+        char exp_text[16];
+        std::snprintf(exp_text, sizeof exp_text, "e%c%02d", exponent < 0 ? '-' : '+', std::abs(exponent));
+        out += exp_text;
+    }
+}
+
+void appendScalar(std::string& out, const Json& value) {
+    if (value.is_number_float()) {
+        appendDouble(out, value.get<double>());
+    } else {
+        out += value.dump(-1, ' ', false, Json::error_handler_t::replace);
+    }
+}
+
+void appendIndent(std::string& out, int indent) { out.append(static_cast<size_t>(indent), ' '); }
+
+void appendValue(std::string& out, const Json& value, int indent) {
+    if (value.is_object()) {
+        if (value.empty()) {
+            out += "{}";
+            return;
+        }
+        out += "{\n";
+        size_t i = 0;
+        for (const auto& [key, child] : value.items()) {
+            appendIndent(out, indent + 2);
+            out += Json(key).dump(-1, ' ', false, Json::error_handler_t::replace);
+            out += ": ";
+            appendValue(out, child, indent + 2);
+            out += ++i < value.size() ? ",\n" : "\n";
+        }
+        appendIndent(out, indent);
+        out += '}';
+    } else if (value.is_array()) {
+        if (value.empty()) {
+            out += "[]";
+            return;
+        }
+        bool flat = true;
+        for (const auto& child : value) flat = flat && !child.is_structured();
+        if (flat) {
+            out += '[';
+            for (size_t i = 0; i < value.size(); ++i) {
+                if (i) out += ", ";
+                appendScalar(out, value[i]);
+            }
+            out += ']';
+            return;
+        }
+        out += "[\n";
+        for (size_t i = 0; i < value.size(); ++i) {
+            appendIndent(out, indent + 2);
+            appendValue(out, value[i], indent + 2);
+            out += i + 1 < value.size() ? ",\n" : "\n";
+        }
+        appendIndent(out, indent);
+        out += ']';
+    } else {
+        appendScalar(out, value);
+    }
+}
+
+}  // namespace
+
+Result<std::string> renderProxyJson(const ProxyDocument& document) {
+    if (Status status = checkReferences(document); !status) return status.error();
+    TreeBuilder builder;
+    Json tree = buildTree(builder, document);
+    if (builder.failed()) return builder.failure();
+    std::string out;
+    appendValue(out, tree, 0);
+    out += '\n';
+    return out;
+}
+
+}  // namespace proxycook
