@@ -103,6 +103,11 @@ public:
                          "Only joints whose names match this ECMAScript regex get bodies (others merge upward)");
         sub_->add_option("--exclude", settings_.partition.exclude_regex,
                          "Joints whose names match this regex get no body of their own (they merge upward)");
+        sub_->add_option("--flat-thickness", settings_.flat_thickness,
+                         "A flat or linear body with no ancestor body to merge into gets this thickness, relative "
+                         "to its size (0: drop it)")
+            ->check(CLI::Range(0.0, 1.0))
+            ->default_val(settings_.flat_thickness);
         auto* density = sub_->add_option("--density", settings_.density, "Density in kg per model unit^3")
                             ->check(CLI::PositiveNumber)
                             ->default_val(settings_.density);

@@ -46,6 +46,54 @@ double pointsDiagonal(const std::vector<Vec3>& points) {
     return box.diagonal();
 }
 
+// A flat or linear point set has no solid hull. When it cannot merge into an ancestor, it is given a thickness
+// instead: copies of the points offset by +-thickness/2 along the plane normal (coplanar sets) or along two
+// directions perpendicular to the line (collinear sets). Returns false when the points span less than a line.
+bool thickenFlatPoints(std::vector<Vec3>& points, double relative_thickness) {
+    if (points.size() < 2) return false;
+    // Farthest pair from the first point, then the point farthest from that line: a well-conditioned frame.
+    const Vec3 origin = points[0];
+    Vec3 a = origin, b = origin;
+    double best = 0;
+    for (const Vec3& p : points) {
+        const double d = length(p - origin);
+        if (d > best) best = d, a = p;
+    }
+    best = 0;
+    for (const Vec3& p : points) {
+        const double d = length(p - a);
+        if (d > best) best = d, b = p;
+    }
+    const double size = length(b - a);
+    if (!(size > 0)) return false;
+    const Vec3 axis = (b - a) / size;
+    Vec3 normal;
+    double widest = 0;
+    for (const Vec3& p : points) {
+        const Vec3 c = cross(axis, p - a);
+        const double w = length(c);
+        if (w > widest) widest = w, normal = c / w;
+    }
+    const double h = 0.5 * relative_thickness * size;
+    std::vector<Vec3> offsets;
+    if (widest > 1e-9 * size) {
+        offsets = {normal * h, normal * -h};
+    } else {
+        // A line: any two directions perpendicular to it.
+        const Vec3 helper = std::fabs(axis.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+        const Vec3 u = cross(axis, helper) / length(cross(axis, helper));
+        const Vec3 v = cross(axis, u);
+        offsets = {u * h, u * -h, v * h, v * -h};
+    }
+    std::vector<Vec3> thick;
+    thick.reserve(points.size() * offsets.size());
+    for (const Vec3& offset : offsets) {
+        for (const Vec3& p : points) thick.push_back(p + offset);
+    }
+    points = std::move(thick);
+    return true;
+}
+
 // Hull, full-hull volume and mass of one body. Never throws; failures land in result.error.
 BodyResult cookBody(const BonePoints& body, const CookSettings& settings) {
     BodyResult result;
@@ -151,6 +199,7 @@ SettingsList describeSettings(const CookSettings& settings) {
     list.emplace_back("minSize", partition.min_size);
     list.emplace_back("include", partition.include_regex);
     list.emplace_back("exclude", partition.exclude_regex);
+    list.emplace_back("flatThickness", settings.flat_thickness);
     if (settings.total_mass > 0) {
         list.emplace_back("totalMass", settings.total_mass);
     } else {
@@ -174,6 +223,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
     std::vector<int> pending(partition.bodies.size());
     for (size_t i = 0; i < pending.size(); ++i) pending[i] = static_cast<int>(i);
     std::vector<Warning> cook_warnings;
+    std::vector<int> thickened_nodes;
     while (!pending.empty()) {
         cookBodies(partition, pending, settings, results_by_node);
         pending.clear();
@@ -200,8 +250,20 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
             const int parent = body.parent_body;
             const int parent_node = parent >= 0 ? partition.bodies[static_cast<size_t>(parent)].node : -1;
             results_by_node.erase(body.node);
+            const bool thickened_before =
+                std::find(thickened_nodes.begin(), thickened_nodes.end(), body.node) != thickened_nodes.end();
+            BonePoints& failed_body = partition.bodies[static_cast<size_t>(*it)];
             if (mergeBodyIntoParent(scene, partition, *it, why)) {
                 reprocess_nodes.push_back(parent_node);
+            } else if (!thickened_before && settings.flat_thickness > 0 &&
+                       thickenFlatPoints(failed_body.points, settings.flat_thickness)) {
+                thickened_nodes.push_back(body.node);
+                reprocess_nodes.push_back(body.node);
+                cook_warnings.push_back({"body-thickened", describeBody(body) + ": no solid hull (" + why +
+                                                               ") and no ancestor body to merge into; given a "
+                                                               "thickness of " +
+                                                               std::to_string(settings.flat_thickness) +
+                                                               " times its size"});
             } else {
                 cook_warnings.push_back({"body-dropped", describeBody(body) + ": no solid hull (" + why +
                                                              ") and no ancestor body to merge into; no body"});

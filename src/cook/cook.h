@@ -17,6 +17,9 @@ struct CookSettings {
     HullSettings hull;
     double density = 1000;   // kg per model unit^3
     double total_mass = 0;   // > 0: distribute this mass over the bodies by volume (overrides density)
+    // A flat or linear body with no ancestor to merge into is thickened by this much relative to its size
+    // (0 = drop it instead), with a warning.
+    double flat_thickness = 0.01;
     int jobs = 0;            // worker threads over bodies; 0 = hardware concurrency. Never changes the output.
     LoadOptions load;
 };
