@@ -312,6 +312,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
         body.joint = bone.joint;
         body.parent = bone.parent_body;
         body.merged_nodes = bone.merged_nodes;
+        if (!invertAffine(bone.inverse_bind, body.bind_pose)) body.bind_pose = Mat4{};
         body.mass = r.mass;
         if (mass_scale != 1) scaleMass(body.mass, mass_scale);
         body.quality.points = static_cast<int64_t>(bone.points.size());

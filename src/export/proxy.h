@@ -40,6 +40,7 @@ struct ProxyBody {
     int joint = -1;
     int parent = -1;  // index into bodies, or -1 (written as null)
     std::vector<int> merged_nodes;
+    Mat4 bind_pose;  // joint bind frame -> skinned-mesh (model) space: inverse(inverseBindMatrix); not written
     std::vector<ConvexHull> shapes;  // convex shapes in the joint frame
     MassProperties mass;
     BodyQuality quality;

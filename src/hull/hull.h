@@ -51,6 +51,59 @@ Result<ConvexHull> buildFullHull(std::span<const Vec3> points);
 Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& settings,
                              std::vector<Warning>& warnings);
 
+// What buildHull produced, for the proxy's `quality` record. Distances in model units.
+struct HullReport {
+    HullMode mode_used = HullMode::Full;  // Full may become Simplified when an engine limit forces a budget
+    int vertex_budget = 0;                // the max_vertices / max_planes finally used (0 for a full hull)
+    int vertex_count = 0;
+    int plane_count = 0;
+    HullContainment containment;          // the input points against the returned hull (check tolerance)
+    double quantize_max_outside = 0;      // largest extra distance any input point moved outside by snapping
+    double check_tolerance = 0;           // the tolerance checkHull and `containment` used
+};
+
+// buildHull that also fills `report`.
+Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& settings,
+                             std::vector<Warning>& warnings, HullReport& report);
+
+// The seed talk's greedy hull: the largest tetrahedron, then repeatedly the point farthest above its face (the
+// largest volume gain), until `max_vertices` vertices or until that distance is below tolerance * (bounding-box
+// diagonal). Every vertex is an input point (copied exactly) and the hull lies inside the full hull; points may
+// stick out by up to the last rejected distance. With max_vertices >= the full hull's count and tolerance 0 the
+// result is the full hull. Errors: Usage "bad-budget" (max_vertices < 4, tolerance < 0 or not finite), and the
+// full hull's "too-few-points", "degenerate", "non-finite".
+Result<ConvexHull> buildSimplifiedHull(std::span<const Vec3> points, int max_vertices, double tolerance);
+
+// The seed talk's plane minimisation: at most `max_planes` of the full hull's planes, chosen greedily in the dual
+// (about the centroid of the full hull's vertices), so the result contains every input point. N planes give at
+// most 2N - 4 vertices. Planes that end up redundant are dropped. Errors: Usage "bad-budget" (max_planes < 4 or
+// a bad tolerance); Processing "plane-budget" when the full hull's own planes need more than max_planes to bound
+// a region (a box needs all 6); the full hull's errors.
+Result<ConvexHull> buildPlaneHull(std::span<const Vec3> points, int max_planes, double tolerance);
+
+// "Quantum planes": every plane n·x + d = 0 of `hull` is snapped, in a grid frame about the hull's bounding-box
+// centre with unit g = (largest |coordinate - centre|) / k, to integer coefficients with max |n_i| = k, and its
+// integer d rounded outward so it still contains every vertex of `hull`. The vertices are recomputed exactly
+// (integer arithmetic) as the intersection of the snapped half-spaces, so equal vertices are exactly equal; planes
+// that become redundant are dropped. The result contains `hull`. `max_moved_outside` receives the largest extra
+// distance any of `points` lies outside because of the snapping (0 up to rounding, since d rounds outward).
+// Errors: Usage "bad-quantize" (k < 1 or k > 32768); Processing "invalid-hull" on a degenerate input.
+Result<ConvexHull> quantizePlanes(const ConvexHull& hull, int k, std::span<const Vec3> points,
+                                  double* max_moved_outside = nullptr);
+
+// Hard limits of a physics engine's convex shape; 0 = no limit.
+struct EngineLimits {
+    const char* name = "none";
+    int max_vertices = 0;
+    int max_polygons = 0;
+    int max_vertices_per_polygon = 0;
+    int max_polygons_per_vertex = 0;
+    int max_triangles = 0;  // after fan triangulation: sum over faces of (size - 2) = 2V - 4
+};
+EngineLimits engineLimits(Engine engine);
+// The first limit `hull` breaks, as "N vertices > PhysX GPU limit 64", or empty when it fits.
+std::string describeLimitViolation(const ConvexHull& hull, const EngineLimits& limits);
+
 // Points farther than `tolerance` above any plane count as outside.
 HullContainment measureContainment(const ConvexHull& hull, std::span<const Vec3> points, double tolerance);
 

@@ -19,25 +19,37 @@ bool mulAdd(uint64_t a, uint64_t b, uint64_t c, uint64_t& out) {
 int componentSizeOf(int component_type) {
     switch (component_type) {
         case TINYGLTF_COMPONENT_TYPE_BYTE:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return 1;
         case TINYGLTF_COMPONENT_TYPE_SHORT:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+            return 2;
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-        default: return 0;  // INT and DOUBLE are not glTF 2.0 accessor component types
+        case TINYGLTF_COMPONENT_TYPE_FLOAT:
+            return 4;
+        default:
+            return 0;  // INT and DOUBLE are not glTF 2.0 accessor component types
     }
 }
 
 const char* typeName(int type) {
     switch (type) {
-        case TINYGLTF_TYPE_SCALAR: return "SCALAR";
-        case TINYGLTF_TYPE_VEC2: return "VEC2";
-        case TINYGLTF_TYPE_VEC3: return "VEC3";
-        case TINYGLTF_TYPE_VEC4: return "VEC4";
-        case TINYGLTF_TYPE_MAT2: return "MAT2";
-        case TINYGLTF_TYPE_MAT3: return "MAT3";
-        case TINYGLTF_TYPE_MAT4: return "MAT4";
-        default: return "unknown";
+        case TINYGLTF_TYPE_SCALAR:
+            return "SCALAR";
+        case TINYGLTF_TYPE_VEC2:
+            return "VEC2";
+        case TINYGLTF_TYPE_VEC3:
+            return "VEC3";
+        case TINYGLTF_TYPE_VEC4:
+            return "VEC4";
+        case TINYGLTF_TYPE_MAT2:
+            return "MAT2";
+        case TINYGLTF_TYPE_MAT3:
+            return "MAT3";
+        case TINYGLTF_TYPE_MAT4:
+            return "MAT4";
+        default:
+            return "unknown";
     }
 }
 
@@ -106,9 +118,9 @@ struct ByteRange {
     uint64_t stride = 0;
 };
 
-Result<ByteRange> locateElements(const tinygltf::Model& model, int view_index, uint64_t accessor_offset,
-                                 uint64_t count, uint64_t element_size, bool allow_stride,
-                                 const AccessorContext& ctx, const std::string& what_part) {
+Result<ByteRange> locateElements(const tinygltf::Model& model, int view_index, uint64_t accessor_offset, uint64_t count,
+                                 uint64_t element_size, bool allow_stride, const AccessorContext& ctx,
+                                 const std::string& what_part) {
     auto fail = [&](const std::string& what) {
         return makeError(ErrorKind::InvalidInput, *ctx.file, ctx.where, what_part + what);
     };
@@ -140,9 +152,9 @@ Result<ByteRange> locateElements(const tinygltf::Model& model, int view_index, u
         uint64_t end = 0;
         if (!mulAdd(count - 1, stride, accessor_offset, end) || __builtin_add_overflow(end, element_size, &end) ||
             end > view_length)
-            return fail("count " + std::to_string(count) + " x stride " + std::to_string(stride) +
-                        " from byteOffset " + std::to_string(accessor_offset) + " needs more than the " +
-                        std::to_string(view_length) + " bytes of bufferView " + std::to_string(view_index));
+            return fail("count " + std::to_string(count) + " x stride " + std::to_string(stride) + " from byteOffset " +
+                        std::to_string(accessor_offset) + " needs more than the " + std::to_string(view_length) +
+                        " bytes of bufferView " + std::to_string(view_index));
     }
     return ByteRange{buffer.data.data() + view_offset + accessor_offset, stride};
 }
@@ -151,22 +163,28 @@ Result<ByteRange> locateElements(const tinygltf::Model& model, int view_index, u
 
 int componentCountOf(int type) {
     switch (type) {
-        case TINYGLTF_TYPE_SCALAR: return 1;
-        case TINYGLTF_TYPE_VEC2: return 2;
-        case TINYGLTF_TYPE_VEC3: return 3;
-        case TINYGLTF_TYPE_VEC4: return 4;
-        case TINYGLTF_TYPE_MAT2: return 4;
-        case TINYGLTF_TYPE_MAT3: return 9;
-        case TINYGLTF_TYPE_MAT4: return 16;
-        default: return 0;
+        case TINYGLTF_TYPE_SCALAR:
+            return 1;
+        case TINYGLTF_TYPE_VEC2:
+            return 2;
+        case TINYGLTF_TYPE_VEC3:
+            return 3;
+        case TINYGLTF_TYPE_VEC4:
+            return 4;
+        case TINYGLTF_TYPE_MAT2:
+            return 4;
+        case TINYGLTF_TYPE_MAT3:
+            return 9;
+        case TINYGLTF_TYPE_MAT4:
+            return 16;
+        default:
+            return 0;
     }
 }
 
 Result<std::vector<double>> decodeAccessor(const tinygltf::Model& model, int accessor_index, int expected_type,
                                            const AccessorContext& ctx, DecodeBudget& budget) {
-    auto fail = [&](const std::string& what) {
-        return makeError(ErrorKind::InvalidInput, *ctx.file, ctx.where, what);
-    };
+    auto fail = [&](const std::string& what) { return makeError(ErrorKind::InvalidInput, *ctx.file, ctx.where, what); };
     if (accessor_index < 0 || size_t(accessor_index) >= model.accessors.size())
         return fail("accessor " + std::to_string(accessor_index) + " does not exist (the file has " +
                     std::to_string(model.accessors.size()) + ")");
@@ -183,12 +201,12 @@ Result<std::vector<double>> decodeAccessor(const tinygltf::Model& model, int acc
     // Locate (and bounds-check) the base data before allocating anything from `count`.
     ByteRange base;
     if (accessor.bufferView >= 0) {
-        auto located = locateElements(model, accessor.bufferView, uint64_t(accessor.byteOffset), count,
-                                      layout.size, true, ctx, "");
+        auto located = locateElements(model, accessor.bufferView, uint64_t(accessor.byteOffset), count, layout.size,
+                                      true, ctx, "");
         if (!located) return located.error();
         base = located.value();
     }
-    const tinygltf::Accessor::Sparse& sparse = accessor.sparse;
+    const auto& sparse = accessor.sparse;
     ByteRange sparse_indices, sparse_values;
     int sparse_index_size = 0;
     const uint64_t sparse_count = sparse.isSparse ? uint64_t(std::max(sparse.count, 0)) : 0;
@@ -205,8 +223,8 @@ Result<std::vector<double>> decodeAccessor(const tinygltf::Model& model, int acc
                                       sparse_count, uint64_t(sparse_index_size), false, ctx, "sparse indices: ");
         if (!indices) return indices.error();
         sparse_indices = indices.value();
-        auto values = locateElements(model, sparse.values.bufferView, uint64_t(sparse.values.byteOffset),
-                                     sparse_count, layout.size, false, ctx, "sparse values: ");
+        auto values = locateElements(model, sparse.values.bufferView, uint64_t(sparse.values.byteOffset), sparse_count,
+                                     layout.size, false, ctx, "sparse values: ");
         if (!values) return values.error();
         sparse_values = values.value();
     }
@@ -214,18 +232,17 @@ Result<std::vector<double>> decodeAccessor(const tinygltf::Model& model, int acc
     uint64_t values_count = 0, bytes = 0;
     if (!mulAdd(count, uint64_t(layout.components), 0, values_count) || !mulAdd(values_count, 8, 0, bytes) ||
         bytes > budget.limit - std::min(budget.limit, budget.used))
-        return fail("decoded data would exceed the limit of " + std::to_string(budget.limit) +
-                    " bytes (count " + std::to_string(count) + " of " + typeName(accessor.type) + ", " +
-                    std::to_string(budget.used) + " bytes decoded before)");
+        return fail("decoded data would exceed the limit of " + std::to_string(budget.limit) + " bytes (count " +
+                    std::to_string(count) + " of " + typeName(accessor.type) + ", " + std::to_string(budget.used) +
+                    " bytes decoded before)");
     budget.used += bytes;
 
     const int columns = layout.components / layout.rows;
     auto readElement = [&](const unsigned char* element, double* out) {
         for (int c = 0; c < columns; ++c)
             for (int r = 0; r < layout.rows; ++r)
-                out[c * layout.rows + r] = readComponent(
-                    element + c * layout.column_stride + r * component_size, accessor.componentType,
-                    accessor.normalized);
+                out[c * layout.rows + r] = readComponent(element + c * layout.column_stride + r * component_size,
+                                                         accessor.componentType, accessor.normalized);
     };
     std::vector<double> values(size_t(values_count), 0.0);  // no bufferView: zeros (glTF 2.0 §3.6.2.3)
     if (base.data != nullptr)
@@ -233,8 +250,8 @@ Result<std::vector<double>> decodeAccessor(const tinygltf::Model& model, int acc
             readElement(base.data + i * base.stride, values.data() + i * uint64_t(layout.components));
     int64_t previous = -1;
     for (uint64_t s = 0; s < sparse_count; ++s) {
-        const double index_value = readComponent(sparse_indices.data + s * uint64_t(sparse_index_size),
-                                                 sparse.indices.componentType, false);
+        const double index_value =
+            readComponent(sparse_indices.data + s * uint64_t(sparse_index_size), sparse.indices.componentType, false);
         const auto target = int64_t(index_value);
         if (target <= previous || uint64_t(target) >= count)
             return fail("sparse index " + std::to_string(target) + " at position " + std::to_string(s) +

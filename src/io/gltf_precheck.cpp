@@ -58,7 +58,9 @@ std::string uriScheme(const std::string& uri) {
     return {};
 }
 
-bool isUnsignedInteger(const json& v) { return v.is_number_unsigned() || (v.is_number_integer() && v.get<int64_t>() >= 0); }
+bool isUnsignedInteger(const json& v) {
+    return v.is_number_unsigned() || (v.is_number_integer() && v.get<int64_t>() >= 0);
+}
 
 Status checkUri(const std::string& file, const std::string& where, const std::string& uri, const fs::path& base_dir,
                 const std::vector<fs::path>& roots) {
@@ -67,7 +69,8 @@ Status checkUri(const std::string& file, const std::string& where, const std::st
     };
     const std::string scheme = uriScheme(uri);
     if (scheme == "data") return Ok{};
-    if (!scheme.empty()) return fail("uses the scheme '" + scheme + ":'; only data: URIs and relative paths are allowed");
+    if (!scheme.empty())
+        return fail("uses the scheme '" + scheme + ":'; only data: URIs and relative paths are allowed");
     const std::string decoded = percentDecode(uri);
     if (decoded.empty()) return Ok{};
     if (decoded[0] == '/' || decoded[0] == '\\' || fs::path(decoded).is_absolute())
@@ -86,8 +89,8 @@ bool isValidComponentType(const json& v) {
 
 // tinygltf's Draco decoder (ParseDracoExtension) indexes bufferViews, buffers and accessors from these fields
 // without bounds checks and sizes buffers from the accessors' componentType: validate all of them first.
-Status checkDracoPrimitive(const std::string& file, const std::string& where, const json& root,
-                           const json& primitive, const json& draco) {
+Status checkDracoPrimitive(const std::string& file, const std::string& where, const json& root, const json& primitive,
+                           const json& draco) {
     auto fail = [&](const std::string& what) {
         return makeError(ErrorKind::InvalidInput, file, where, "KHR_draco_mesh_compression: " + what);
     };
@@ -106,19 +109,18 @@ Status checkDracoPrimitive(const std::string& file, const std::string& where, co
         view["buffer"].get<uint64_t>() >= buffers.size())
         return fail("bufferView " + std::to_string(view_it->get<size_t>()) + " names no valid buffer");
     const json& buffer = buffers[view["buffer"].get<size_t>()];
-    const uint64_t offset = view.contains("byteOffset") && isUnsignedInteger(view["byteOffset"])
-                                ? view["byteOffset"].get<uint64_t>()
-                                : 0;
+    const uint64_t offset =
+        view.contains("byteOffset") && isUnsignedInteger(view["byteOffset"]) ? view["byteOffset"].get<uint64_t>() : 0;
     const uint64_t length =
         view.contains("byteLength") && isUnsignedInteger(view["byteLength"]) ? view["byteLength"].get<uint64_t>() : 0;
-    const uint64_t buffer_length = buffer.is_object() && buffer.contains("byteLength") &&
-                                           isUnsignedInteger(buffer["byteLength"])
-                                       ? buffer["byteLength"].get<uint64_t>()
-                                       : 0;
+    const uint64_t buffer_length =
+        buffer.is_object() && buffer.contains("byteLength") && isUnsignedInteger(buffer["byteLength"])
+            ? buffer["byteLength"].get<uint64_t>()
+            : 0;
     if (offset > buffer_length || length > buffer_length - offset)
-        return fail("bufferView " + std::to_string(view_it->get<size_t>()) + " (byteOffset " +
-                    std::to_string(offset) + ", byteLength " + std::to_string(length) +
-                    ") runs past the end of its buffer (" + std::to_string(buffer_length) + " bytes)");
+        return fail("bufferView " + std::to_string(view_it->get<size_t>()) + " (byteOffset " + std::to_string(offset) +
+                    ", byteLength " + std::to_string(length) + ") runs past the end of its buffer (" +
+                    std::to_string(buffer_length) + " bytes)");
     auto accessorOk = [&](const json& index) {
         return isUnsignedInteger(index) && index.get<uint64_t>() < accessors.size() &&
                accessors[index.get<size_t>()].is_object() &&
@@ -138,8 +140,8 @@ Status checkDracoPrimitive(const std::string& file, const std::string& where, co
 }
 
 bool isSupportedRequiredExtension(const std::string& name) {
-    return name == "KHR_draco_mesh_compression" || name == "KHR_mesh_quantization" ||
-           name == "KHR_texture_transform" || name.rfind("KHR_materials_", 0) == 0;
+    return name == "KHR_draco_mesh_compression" || name == "KHR_mesh_quantization" || name == "KHR_texture_transform" ||
+           name.rfind("KHR_materials_", 0) == 0;
 }
 
 }  // namespace
@@ -173,8 +175,8 @@ Result<GlbView> splitGlb(const std::string& file, std::string_view bytes) {
     if (rest >= 8) {
         const uint64_t bin_length = readU32(bytes, size_t(20 + json_length));
         if (bin_length > rest - 8)
-            return fail("truncated: the chunk after JSON declares " + std::to_string(bin_length) +
-                        " bytes, only " + std::to_string(rest - 8) + " follow");
+            return fail("truncated: the chunk after JSON declares " + std::to_string(bin_length) + " bytes, only " +
+                        std::to_string(rest - 8) + " follow");
     } else if (rest != 0) {
         return fail("truncated: " + std::to_string(rest) + " stray bytes after the JSON chunk");
     }
@@ -254,7 +256,8 @@ Status precheckGltfJson(const std::string& file, const json& root, const fs::pat
                 const json& extensions = primitive["extensions"];
                 if (!extensions.is_object() || !extensions.contains("KHR_draco_mesh_compression")) continue;
                 const std::string where = describeIndex("mesh", m, mesh) + " primitive " + std::to_string(p);
-                if (auto s = checkDracoPrimitive(file, where, root, primitive, extensions["KHR_draco_mesh_compression"]);
+                if (auto s =
+                        checkDracoPrimitive(file, where, root, primitive, extensions["KHR_draco_mesh_compression"]);
                     !s)
                     return s;
             }

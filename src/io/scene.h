@@ -43,19 +43,19 @@ struct SceneMesh {
 
 struct SceneSkin {
     std::string name;
-    std::vector<int> joints;                 // node indices, each valid
-    std::vector<Mat4> inverse_bind_matrices; // one per joint (identity when the accessor is absent), finite, affine
-    int skeleton = -1;                       // node index or -1
+    std::vector<int> joints;                  // node indices, each valid
+    std::vector<Mat4> inverse_bind_matrices;  // one per joint (identity when the accessor is absent), finite, affine
+    int skeleton = -1;                        // node index or -1
 };
 
 struct Scene {
-    std::string file;                      // the path as given by the user
-    std::string sha256;                    // lowercase hex digest of the file's bytes
-    std::vector<std::string> files_read;   // the input then every external buffer it loaded, in load order
-    std::vector<SceneNode> nodes;          // acyclic, parent/children consistent
+    std::string file;                     // the path as given by the user
+    std::string sha256;                   // lowercase hex digest of the file's bytes
+    std::vector<std::string> files_read;  // the input then every external buffer it loaded, in load order
+    std::vector<SceneNode> nodes;         // acyclic, parent/children consistent
     std::vector<SceneMesh> meshes;
     std::vector<SceneSkin> skins;
-    std::vector<Warning> warnings;         // e.g. weights-renormalized (one per primitive, with a count)
+    std::vector<Warning> warnings;  // e.g. weights-renormalized (one per primitive, with a count)
 };
 
 struct LoadOptions {

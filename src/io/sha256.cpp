@@ -21,8 +21,8 @@ uint32_t rotateRight(uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
 void compressBlock(std::array<uint32_t, 8>& h, const uint8_t* block) {
     std::array<uint32_t, 64> w{};
     for (int t = 0; t < 16; ++t)
-        w[t] = (uint32_t(block[4 * t]) << 24) | (uint32_t(block[4 * t + 1]) << 16) |
-               (uint32_t(block[4 * t + 2]) << 8) | uint32_t(block[4 * t + 3]);
+        w[t] = (uint32_t(block[4 * t]) << 24) | (uint32_t(block[4 * t + 1]) << 16) | (uint32_t(block[4 * t + 2]) << 8) |
+               uint32_t(block[4 * t + 3]);
     for (int t = 16; t < 64; ++t) {
         const uint32_t s0 = rotateRight(w[t - 15], 7) ^ rotateRight(w[t - 15], 18) ^ (w[t - 15] >> 3);
         const uint32_t s1 = rotateRight(w[t - 2], 17) ^ rotateRight(w[t - 2], 19) ^ (w[t - 2] >> 10);
@@ -62,7 +62,8 @@ std::array<uint8_t, 32> computeSha256(const void* data, size_t size) {
                                  0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
     const auto* bytes = static_cast<const uint8_t*>(data);
     size_t full = size / 64;
-    for (size_t i = 0; i < full; ++i) compressBlock(h, bytes + 64 * i);
+    for (size_t i = 0; i < full; ++i)
+        compressBlock(h, bytes + 64 * i);
 
     // Padding: 0x80, zeros, then the message length in bits as a 64-bit big-endian number (one or two blocks).
     std::array<uint8_t, 128> tail{};
@@ -71,12 +72,15 @@ std::array<uint8_t, 32> computeSha256(const void* data, size_t size) {
     tail[rest] = 0x80;
     const size_t tail_size = rest + 1 + 8 <= 64 ? 64 : 128;
     const uint64_t bit_length = uint64_t(size) * 8;
-    for (int i = 0; i < 8; ++i) tail[tail_size - 1 - i] = uint8_t(bit_length >> (8 * i));
-    for (size_t offset = 0; offset < tail_size; offset += 64) compressBlock(h, tail.data() + offset);
+    for (int i = 0; i < 8; ++i)
+        tail[tail_size - 1 - i] = uint8_t(bit_length >> (8 * i));
+    for (size_t offset = 0; offset < tail_size; offset += 64)
+        compressBlock(h, tail.data() + offset);
 
     std::array<uint8_t, 32> digest{};
     for (int i = 0; i < 8; ++i)
-        for (int j = 0; j < 4; ++j) digest[4 * i + j] = uint8_t(h[i] >> (24 - 8 * j));
+        for (int j = 0; j < 4; ++j)
+            digest[4 * i + j] = uint8_t(h[i] >> (24 - 8 * j));
     return digest;
 }
 

@@ -51,7 +51,8 @@ void addTetrahedron(MomentSums& sums, Vec3 u, Vec3 v, Vec3 w) {
     const double det = dot(u, cross(v, w));
     sums.volume.add(det / 6.0);
     const Vec3 s = u + v + w;
-    for (int i = 0; i < 3; ++i) sums.first[static_cast<size_t>(i)].add(det * s[i] / 24.0);
+    for (int i = 0; i < 3; ++i)
+        sums.first[static_cast<size_t>(i)].add(det * s[i] / 24.0);
     // (uuᵀ + vvᵀ + wwᵀ)/60 + (uvᵀ + vuᵀ + vwᵀ + wvᵀ + wuᵀ + uwᵀ)/120 is (ssᵀ + uuᵀ + vvᵀ + wwᵀ)/120 with s = u+v+w,
     // which costs fewer products; the identity is exact algebra (ssᵀ = Σ xxᵀ + Σ cross terms).
     constexpr std::array<std::array<int, 2>, 6> kPairs{{{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}}};
@@ -149,7 +150,8 @@ Result<MassProperties> computeMeshMass(std::span<const Vec3> vertices, std::span
 
     MomentSums sums;
     for (size_t t = 0; t < triangles.size(); t += 3) {
-        addTetrahedron(sums, vertices[triangles[t]] - r, vertices[triangles[t + 1]] - r, vertices[triangles[t + 2]] - r);
+        addTetrahedron(sums, vertices[triangles[t]] - r, vertices[triangles[t + 1]] - r,
+                       vertices[triangles[t + 2]] - r);
     }
     const double volume = sums.volume.value();
     if (!std::isfinite(volume) || !(volume > 0)) {
@@ -209,7 +211,8 @@ Result<MassProperties> computeHullMass(const ConvexHull& hull, double density) {
 void scaleMass(MassProperties& mass, double factor) {
     mass.mass *= factor;
     for (auto& row : mass.inertia.m) {
-        for (double& value : row) value *= factor;
+        for (double& value : row)
+            value *= factor;
     }
     mass.principal_moments = mass.principal_moments * factor;
 }
@@ -218,11 +221,11 @@ void diagonalizeInertia(const Mat3& inertia, Vec3& principal_moments, Quat& orie
     const auto& t = inertia.m;
     double scale = 0;
     for (const auto& row : t) {
-        for (double value : row) scale = std::fmax(scale, std::fabs(value));
+        for (double value : row)
+            scale = std::fmax(scale, std::fabs(value));
     }
     const double off_diagonal = std::fmax(std::fabs(t[0][1]), std::fmax(std::fabs(t[0][2]), std::fabs(t[1][2])));
-    const double off_diagonal_lower =
-        std::fmax(std::fabs(t[1][0]), std::fmax(std::fabs(t[2][0]), std::fabs(t[2][1])));
+    const double off_diagonal_lower = std::fmax(std::fabs(t[1][0]), std::fmax(std::fabs(t[2][0]), std::fabs(t[2][1])));
 
     Eigen::Matrix3d axes;
     if (std::fmax(off_diagonal, off_diagonal_lower) <= 1e-12 * scale) {
@@ -252,7 +255,8 @@ void diagonalizeInertia(const Mat3& inertia, Vec3& principal_moments, Quat& orie
             return;
         }
         axes = solver.eigenvectors();
-        for (int k = 0; k < 3; ++k) principal_moments[k] = solver.eigenvalues()(k);
+        for (int k = 0; k < 3; ++k)
+            principal_moments[k] = solver.eigenvalues()(k);
     }
     orientation = frameToQuaternion(axes);
 }

@@ -1,9 +1,12 @@
 #include "gltf_builder.h"
 
+#include <algorithm>
+
 namespace proxycook::gen {
 
 int GltfBuilder::addBufferView(const std::vector<std::uint8_t>& bytes, int target, int stride, int alignment) {
-    while (buffer_.size() % static_cast<std::size_t>(alignment) != 0) buffer_.push_back(0);
+    while (buffer_.size() % static_cast<std::size_t>(alignment) != 0)
+        buffer_.push_back(0);
     Json view;
     view["buffer"] = 0;
     view["byteOffset"] = buffer_.size();
@@ -56,9 +59,11 @@ std::string GltfBuilder::toEmbeddedGltfText() const {
 std::string GltfBuilder::toGlb() const {
     // GLB: 12-byte header, JSON chunk padded with spaces, BIN chunk padded with zeros (both to 4 bytes).
     std::string json = document("").dump();
-    while (json.size() % 4 != 0) json.push_back(' ');
+    while (json.size() % 4 != 0)
+        json.push_back(' ');
     std::vector<std::uint8_t> bin = buffer_;
-    while (bin.size() % 4 != 0) bin.push_back(0);
+    while (bin.size() % 4 != 0)
+        bin.push_back(0);
     const std::uint32_t total = static_cast<std::uint32_t>(12 + 8 + json.size() + 8 + bin.size());
     std::vector<std::uint8_t> out;
     appendValue<std::uint32_t>(out, 0x46546C67u);  // "glTF"
