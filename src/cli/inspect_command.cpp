@@ -11,6 +11,8 @@
 namespace proxycook::cli {
 
 std::unique_ptr<Command> makeCookCommand();
+std::unique_ptr<Command> makeHullCommand();
+std::unique_ptr<Command> makeMassCommand();
 
 namespace {
 
@@ -186,6 +188,8 @@ std::vector<std::unique_ptr<Command>> makeCommands() {
     std::vector<std::unique_ptr<Command>> commands;
     commands.push_back(makeCookCommand());
     commands.push_back(std::make_unique<InspectCommand>());
+    commands.push_back(makeHullCommand());
+    commands.push_back(makeMassCommand());
     return commands;
 }
 
