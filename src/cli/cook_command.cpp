@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 const std::map<std::string, HullMode> kHullModes{
     {"full", HullMode::Full}, {"simplified", HullMode::Simplified}, {"planes", HullMode::Planes}};
-const std::map<std::string, Engine> kEngines{{"none", Engine::None},         {"physx", Engine::PhysX},
+const std::map<std::string, Engine> kEngines{{"none", Engine::None},          {"physx", Engine::PhysX},
                                              {"physx-gpu", Engine::PhysXGpu}, {"jolt", Engine::Jolt},
                                              {"bullet", Engine::Bullet},      {"unity", Engine::Unity}};
 const std::map<std::string, AssignMode> kAssignModes{{"dominant", AssignMode::Dominant},
@@ -50,8 +50,9 @@ void printSummary(const ProxyDocument& document) {
 class CookCommand final : public Command {
 public:
     void registerOn(CLI::App& app) override {
-        sub_ = app.add_subcommand("cook", "Cook skinned glTF/GLB into one convex collision body per bone, written as "
-                                          "collision-proxy JSON.");
+        sub_ = app.add_subcommand("cook",
+                                  "Cook skinned glTF/GLB into one convex collision body per bone, written as "
+                                  "collision-proxy JSON.");
         sub_->add_option("inputs", inputs_, "Input .gltf or .glb files")->required();
         sub_->add_option("-o,--output", output_,
                          "Output .json file; with several inputs, a directory (INPUT_STEM.proxy.json each)")
@@ -141,8 +142,8 @@ public:
             std::error_code ec;
             fs::create_directories(output_, ec);
             if (ec) {
-                return reporter_.fail(makeError(ErrorKind::Io, output_, "", "cannot create directory: " +
-                                                                                ec.message()));
+                return reporter_.fail(
+                    makeError(ErrorKind::Io, output_, "", "cannot create directory: " + ec.message()));
             }
         }
         if (reporter_.verbose) {
@@ -152,9 +153,12 @@ public:
                 std::visit(
                     [](const auto& v) {
                         using T = std::decay_t<decltype(v)>;
-                        if constexpr (std::is_same_v<T, std::nullptr_t>) std::cerr << "null";
-                        else if constexpr (std::is_same_v<T, std::string>) std::cerr << "'" << v << "'";
-                        else std::cerr << v;
+                        if constexpr (std::is_same_v<T, std::nullptr_t>)
+                            std::cerr << "null";
+                        else if constexpr (std::is_same_v<T, std::string>)
+                            std::cerr << "'" << v << "'";
+                        else
+                            std::cerr << v;
                     },
                     value);
             }
@@ -185,7 +189,8 @@ private:
         }
         auto written = writeFileAtomically(output, *text);
         if (!written) return reporter_.fail(written.error());
-        for (const Warning& w : document->warnings) reporter_.warning(input + ": " + w.message);
+        for (const Warning& w : document->warnings)
+            reporter_.warning(input + ": " + w.message);
         if (summary_) printSummary(*document);
         return 0;
     }

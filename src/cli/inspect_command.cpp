@@ -13,6 +13,8 @@ namespace proxycook::cli {
 std::unique_ptr<Command> makeCookCommand();
 std::unique_ptr<Command> makeHullCommand();
 std::unique_ptr<Command> makeMassCommand();
+std::unique_ptr<Command> makeValidateCommand();
+std::unique_ptr<Command> makeDiffCommand();
 
 namespace {
 
@@ -42,7 +44,8 @@ Inventory takeInventory(const Scene& scene) {
     raw.min_points = 0;
     auto partition = partitionBones(scene, raw);
     if (partition) {
-        for (const BonePoints& body : partition->bodies) inventory.points_per_node[body.node] = body.points.size();
+        for (const BonePoints& body : partition->bodies)
+            inventory.points_per_node[body.node] = body.points.size();
         inventory.problems.insert(inventory.problems.end(), partition->warnings.begin(), partition->warnings.end());
     } else {
         inventory.problems.push_back({"partition-failed", partition.error().message()});
@@ -52,13 +55,15 @@ Inventory takeInventory(const Scene& scene) {
 
 size_t vertexCount(const SceneMesh& mesh) {
     size_t n = 0;
-    for (const ScenePrimitive& p : mesh.primitives) n += p.positions.size();
+    for (const ScenePrimitive& p : mesh.primitives)
+        n += p.positions.size();
     return n;
 }
 
 size_t triangleCount(const SceneMesh& mesh) {
     size_t n = 0;
-    for (const ScenePrimitive& p : mesh.primitives) n += p.indices.size() / 3;
+    for (const ScenePrimitive& p : mesh.primitives)
+        n += p.indices.size() / 3;
     return n;
 }
 
@@ -73,14 +78,16 @@ void printTree(const Scene& scene, const Inventory& inventory, int root) {
         const SceneNode& n = scene.nodes[static_cast<size_t>(node)];
         std::cout << std::string(static_cast<size_t>(2 * depth + 2), ' ') << "node " << node << " " << quoted(n.name);
         if (auto it = inventory.joint_uses.find(node); it != inventory.joint_uses.end()) {
-            for (const JointUse& use : it->second) std::cout << " [skin " << use.skin << " joint " << use.joint << "]";
+            for (const JointUse& use : it->second)
+                std::cout << " [skin " << use.skin << " joint " << use.joint << "]";
             auto count = inventory.points_per_node.find(node);
             std::cout << " " << (count == inventory.points_per_node.end() ? 0 : count->second) << " points";
         }
         if (n.mesh >= 0) std::cout << " mesh " << n.mesh;
         if (n.skin >= 0) std::cout << " skin " << n.skin;
         std::cout << "\n";
-        for (auto child = n.children.rbegin(); child != n.children.rend(); ++child) stack.emplace_back(*child, depth + 1);
+        for (auto child = n.children.rbegin(); child != n.children.rend(); ++child)
+            stack.emplace_back(*child, depth + 1);
     }
 }
 
@@ -100,7 +107,8 @@ Json inventoryJson(const Scene& scene, const Inventory& inventory) {
         node["skin"] = n.skin >= 0 ? Json(n.skin) : Json(nullptr);
         Json joints = Json::array();
         if (auto it = inventory.joint_uses.find(static_cast<int>(i)); it != inventory.joint_uses.end()) {
-            for (const JointUse& use : it->second) joints.push_back({{"skin", use.skin}, {"joint", use.joint}});
+            for (const JointUse& use : it->second)
+                joints.push_back({{"skin", use.skin}, {"joint", use.joint}});
         }
         node["joints"] = joints;
         auto count = inventory.points_per_node.find(static_cast<int>(i));
@@ -110,9 +118,8 @@ Json inventoryJson(const Scene& scene, const Inventory& inventory) {
     out["nodes"] = nodes;
     Json skins = Json::array();
     for (const SceneSkin& s : scene.skins) {
-        skins.push_back({{"name", s.name},
-                         {"joints", s.joints},
-                         {"skeleton", s.skeleton >= 0 ? Json(s.skeleton) : Json(nullptr)}});
+        skins.push_back(
+            {{"name", s.name}, {"joints", s.joints}, {"skeleton", s.skeleton >= 0 ? Json(s.skeleton) : Json(nullptr)}});
     }
     out["skins"] = skins;
     Json meshes = Json::array();
@@ -124,7 +131,8 @@ Json inventoryJson(const Scene& scene, const Inventory& inventory) {
     }
     out["meshes"] = meshes;
     Json problems = Json::array();
-    for (const Warning& w : inventory.problems) problems.push_back({{"code", w.code}, {"message", w.message}});
+    for (const Warning& w : inventory.problems)
+        problems.push_back({{"code", w.code}, {"message", w.message}});
     out["problems"] = problems;
     return out;
 }
@@ -132,8 +140,8 @@ Json inventoryJson(const Scene& scene, const Inventory& inventory) {
 class InspectCommand final : public Command {
 public:
     void registerOn(CLI::App& app) override {
-        sub_ = app.add_subcommand("inspect",
-                                  "Print the skeleton tree, skins, meshes, per-joint vertex counts and problems found.");
+        sub_ = app.add_subcommand(
+            "inspect", "Print the skeleton tree, skins, meshes, per-joint vertex counts and problems found.");
         sub_->add_option("input", input_, "Input .gltf or .glb file")->required();
         sub_->add_flag("--json", json_, "Print the same as JSON");
         sub_->add_option("--allow-path", load_.allowed_dirs,
@@ -147,8 +155,7 @@ public:
         if (!scene) return reporter_.fail(scene.error());
         const Inventory inventory = takeInventory(*scene);
         if (json_) {
-            std::cout << inventoryJson(*scene, inventory).dump(2, ' ', false, Json::error_handler_t::replace)
-                      << "\n";
+            std::cout << inventoryJson(*scene, inventory).dump(2, ' ', false, Json::error_handler_t::replace) << "\n";
             return 0;
         }
         std::cout << scene->file << " (sha256 " << scene->sha256 << ")\n";
@@ -160,9 +167,8 @@ public:
         }
         for (size_t m = 0; m < scene->meshes.size(); ++m) {
             const SceneMesh& mesh = scene->meshes[m];
-            std::cout << "mesh " << m << " " << quoted(mesh.name) << ": " << mesh.primitives.size()
-                      << " primitives, " << vertexCount(mesh) << " vertices, " << triangleCount(mesh)
-                      << " triangles\n";
+            std::cout << "mesh " << m << " " << quoted(mesh.name) << ": " << mesh.primitives.size() << " primitives, "
+                      << vertexCount(mesh) << " vertices, " << triangleCount(mesh) << " triangles\n";
         }
         std::cout << "tree:\n";
         for (size_t i = 0; i < scene->nodes.size(); ++i) {
@@ -170,7 +176,8 @@ public:
         }
         std::cout << "problems: " << (inventory.problems.empty() ? "none" : std::to_string(inventory.problems.size()))
                   << "\n";
-        for (const Warning& w : inventory.problems) std::cout << "  " << w.code << ": " << w.message << "\n";
+        for (const Warning& w : inventory.problems)
+            std::cout << "  " << w.code << ": " << w.message << "\n";
         return 0;
     }
 
@@ -190,6 +197,8 @@ std::vector<std::unique_ptr<Command>> makeCommands() {
     commands.push_back(std::make_unique<InspectCommand>());
     commands.push_back(makeHullCommand());
     commands.push_back(makeMassCommand());
+    commands.push_back(makeValidateCommand());
+    commands.push_back(makeDiffCommand());
     return commands;
 }
 

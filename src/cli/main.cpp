@@ -17,20 +17,23 @@ constexpr const char* kExitCodes =
     "  2  I/O error (cannot read an input, cannot write the output)\n"
     "  3  invalid input (malformed glTF/GLB/JSON, out-of-range indices, NaN/Inf data, broken skin, unsafe path)\n"
     "  4  processing failed (no body could be built, a hull or mass computation failed its own checks)\n"
-    "  5  unsupported feature (an extension or primitive mode the tool does not handle)\n";
+    "  5  unsupported feature (an extension or primitive mode the tool does not handle)\n"
+    "  6  diff: the files differ beyond the tolerances\n";
 
 }  // namespace
 
 int main(int argc, char** argv) {
     std::setlocale(LC_ALL, "C");  // numbers are printed and parsed the same everywhere
-    CLI::App app{"proxycook: cooks skinned glTF 2.0 characters into per-bone convex collision proxies with mass "
-                 "properties.",
-                 "proxycook"};
+    CLI::App app{
+        "proxycook: cooks skinned glTF 2.0 characters into per-bone convex collision proxies with mass "
+        "properties.",
+        "proxycook"};
     app.footer(kExitCodes);
     app.set_version_flag("--version", proxycook::generatorName());
     app.require_subcommand(1);
     auto commands = proxycook::cli::makeCommands();
-    for (auto& command : commands) command->registerOn(app);
+    for (auto& command : commands)
+        command->registerOn(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -24,7 +24,8 @@ Json vec3Json(Vec3 v) { return Json::array({v.x, v.y, v.z}); }
 
 Json massJson(const MassProperties& mass) {
     Json inertia = Json::array();
-    for (const auto& row : mass.inertia.m) inertia.push_back(Json::array({row[0], row[1], row[2]}));
+    for (const auto& row : mass.inertia.m)
+        inertia.push_back(Json::array({row[0], row[1], row[2]}));
     const Quat& q = mass.principal_orientation;
     return Json{{"volume", mass.volume},
                 {"mass", mass.mass},
@@ -96,7 +97,8 @@ public:
                      {"triangles", topology.triangles},
                      {"density", density_}};
             const Json mass_json = massJson(*mass);
-            for (const auto& [key, value] : mass_json.items()) out[key] = value;
+            for (const auto& [key, value] : mass_json.items())
+                out[key] = value;
             std::cout << out.dump(2) << "\n";
         } else {
             std::printf("%s: closed surface, %zu vertices (welded from %zu), %zu triangles\n", input_.c_str(),
@@ -168,11 +170,14 @@ public:
         }
         auto written = writeFileAtomically(output_, *bytes);
         if (!written) return reporter_.fail(written.error());
-        for (const Warning& w : mesh->warnings) reporter_.warning(w.message);
-        for (const Warning& w : warnings) reporter_.warning(input_ + ": " + w.message);
+        for (const Warning& w : mesh->warnings)
+            reporter_.warning(w.message);
+        for (const Warning& w : warnings)
+            reporter_.warning(input_ + ": " + w.message);
         auto mass = computeHullMass(*hull, density_);
         Aabb box;
-        for (const Vec3& p : mesh->vertices) box.add(p);
+        for (const Vec3& p : mesh->vertices)
+            box.add(p);
         const HullContainment containment = measureContainment(*hull, mesh->vertices, 1e-9 * box.diagonal());
         if (json_) {
             Json out{{"file", input_},

@@ -27,8 +27,8 @@ Status writeFileAtomically(const std::string& path, const std::string& bytes) {
     std::string temp = (folder / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
     const int fd = ::mkstemp(temp.data());
     if (fd < 0) {
-        return makeError(ErrorKind::Io, path, "", std::string("cannot create a file in its folder: ") +
-                                                       std::strerror(errno));
+        return makeError(ErrorKind::Io, path, "",
+                         std::string("cannot create a file in its folder: ") + std::strerror(errno));
     }
     auto failWith = [&](const char* what) -> Status {
         const std::string reason = std::strerror(errno);

@@ -7,7 +7,8 @@ Mat4 multiply(const Mat4& a, const Mat4& b) {
     for (int row = 0; row < 4; ++row) {
         for (int col = 0; col < 4; ++col) {
             double s = 0;
-            for (int k = 0; k < 4; ++k) s += a.at(row, k) * b.at(k, col);
+            for (int k = 0; k < 4; ++k)
+                s += a.at(row, k) * b.at(k, col);
             r.at(row, col) = s;
         }
     }
@@ -20,9 +21,7 @@ Vec3 transformPoint(const Mat4& m, Vec3 p) {
             m.at(2, 0) * p.x + m.at(2, 1) * p.y + m.at(2, 2) * p.z + m.at(2, 3)};
 }
 
-bool isAffine(const Mat4& m) {
-    return m.at(3, 0) == 0 && m.at(3, 1) == 0 && m.at(3, 2) == 0 && m.at(3, 3) == 1;
-}
+bool isAffine(const Mat4& m) { return m.at(3, 0) == 0 && m.at(3, 1) == 0 && m.at(3, 2) == 0 && m.at(3, 3) == 1; }
 
 bool isFinite(const Mat4& m) {
     for (double v : m.m) {

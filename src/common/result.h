@@ -10,11 +10,11 @@ namespace proxycook {
 
 // The exit-code classes of CONTRACTS.md; the numeric value is the process exit code.
 enum class ErrorKind {
-    Usage = 1,        // unknown option, bad value, missing argument
-    Io = 2,           // cannot read an input or write the output
-    InvalidInput = 3, // malformed glTF/GLB/JSON, out-of-range indices, NaN/Inf, broken skin, unsafe path
-    Processing = 4,   // no body could be built; a hull or mass computation failed its own checks
-    Unsupported = 5,  // an extension or feature the tool does not handle
+    Usage = 1,         // unknown option, bad value, missing argument
+    Io = 2,            // cannot read an input or write the output
+    InvalidInput = 3,  // malformed glTF/GLB/JSON, out-of-range indices, NaN/Inf, broken skin, unsafe path
+    Processing = 4,    // no body could be built; a hull or mass computation failed its own checks
+    Unsupported = 5,   // an extension or feature the tool does not handle
 };
 
 struct Error {
@@ -22,7 +22,7 @@ struct Error {
     std::string file;   // the file concerned (as the user named it), may be empty
     std::string where;  // "mesh 0 'Body' primitive 1 accessor 7", "skin 0 joint 12 'spine_02'", may be empty
     std::string what;   // the problem, lower case, no trailing period
-    std::string code;   // short machine tag for callers that branch on it ("degenerate", "too-few-points"), may be empty
+    std::string code;  // short machine tag for callers that branch on it ("degenerate", "too-few-points"), may be empty
 
     // "FILE: WHERE: WHAT" with empty parts left out.
     std::string message() const {
@@ -70,8 +70,7 @@ private:
 struct Ok {};
 using Status = Result<Ok>;
 
-inline Error makeError(ErrorKind kind, std::string file, std::string where, std::string what,
-                       std::string code = {}) {
+inline Error makeError(ErrorKind kind, std::string file, std::string where, std::string what, std::string code = {}) {
     return Error{kind, std::move(file), std::move(where), std::move(what), std::move(code)};
 }
 

@@ -42,7 +42,8 @@ std::string describeBody(const BonePoints& body) {
 
 double pointsDiagonal(const std::vector<Vec3>& points) {
     Aabb box;
-    for (const Vec3& p : points) box.add(p);
+    for (const Vec3& p : points)
+        box.add(p);
     return box.diagonal();
 }
 
@@ -88,7 +89,8 @@ bool thickenFlatPoints(std::vector<Vec3>& points, double relative_thickness) {
     std::vector<Vec3> thick;
     thick.reserve(points.size() * offsets.size());
     for (const Vec3& offset : offsets) {
-        for (const Vec3& p : points) thick.push_back(p + offset);
+        for (const Vec3& p : points)
+            thick.push_back(p + offset);
     }
     points = std::move(thick);
     return true;
@@ -150,8 +152,10 @@ void cookBodies(const Partition& partition, const std::vector<int>& indices, con
         worker();
     } else {
         std::vector<std::thread> threads;
-        for (unsigned t = 0; t < jobs; ++t) threads.emplace_back(worker);
-        for (auto& thread : threads) thread.join();
+        for (unsigned t = 0; t < jobs; ++t)
+            threads.emplace_back(worker);
+        for (auto& thread : threads)
+            thread.join();
     }
     for (size_t i = 0; i < indices.size(); ++i) {
         results_by_node[partition.bodies[static_cast<size_t>(indices[i])].node] = std::move(slots[i]);
@@ -160,21 +164,30 @@ void cookBodies(const Partition& partition, const std::vector<int>& indices, con
 
 const char* hullModeName(HullMode mode) {
     switch (mode) {
-        case HullMode::Full: return "full";
-        case HullMode::Simplified: return "simplified";
-        case HullMode::Planes: return "planes";
+        case HullMode::Full:
+            return "full";
+        case HullMode::Simplified:
+            return "simplified";
+        case HullMode::Planes:
+            return "planes";
     }
     return "full";
 }
 
 const char* engineName(Engine engine) {
     switch (engine) {
-        case Engine::None: return "none";
-        case Engine::PhysX: return "physx";
-        case Engine::PhysXGpu: return "physx-gpu";
-        case Engine::Jolt: return "jolt";
-        case Engine::Bullet: return "bullet";
-        case Engine::Unity: return "unity";
+        case Engine::None:
+            return "none";
+        case Engine::PhysX:
+            return "physx";
+        case Engine::PhysXGpu:
+            return "physx-gpu";
+        case Engine::Jolt:
+            return "jolt";
+        case Engine::Bullet:
+            return "bullet";
+        case Engine::Unity:
+            return "unity";
     }
     return "none";
 }
@@ -221,7 +234,8 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
     // when it has none), and the ancestor is cooked again. Each round removes at least one body, so this ends.
     std::map<int, BodyResult> results_by_node;
     std::vector<int> pending(partition.bodies.size());
-    for (size_t i = 0; i < pending.size(); ++i) pending[i] = static_cast<int>(i);
+    for (size_t i = 0; i < pending.size(); ++i)
+        pending[i] = static_cast<int>(i);
     std::vector<Warning> cook_warnings;
     std::vector<int> thickened_nodes;
     while (!pending.empty()) {
@@ -269,8 +283,10 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
                                                              ") and no ancestor body to merge into; no body"});
                 partition.bodies.erase(partition.bodies.begin() + *it);
                 for (BonePoints& other : partition.bodies) {
-                    if (other.parent_body == *it) other.parent_body = -1;
-                    else if (other.parent_body > *it) --other.parent_body;
+                    if (other.parent_body == *it)
+                        other.parent_body = -1;
+                    else if (other.parent_body > *it)
+                        --other.parent_body;
                 }
             }
         }
@@ -290,7 +306,8 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
     double mass_scale = 1;
     if (settings.total_mass > 0) {
         double total_volume = 0;
-        for (const BonePoints& body : partition.bodies) total_volume += results_by_node[body.node].mass.volume;
+        for (const BonePoints& body : partition.bodies)
+            total_volume += results_by_node[body.node].mass.volume;
         mass_scale = settings.total_mass / (total_volume * settings.density);
     }
 

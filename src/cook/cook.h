@@ -15,12 +15,12 @@ namespace proxycook {
 struct CookSettings {
     PartitionSettings partition;
     HullSettings hull;
-    double density = 1000;   // kg per model unit^3
-    double total_mass = 0;   // > 0: distribute this mass over the bodies by volume (overrides density)
+    double density = 1000;  // kg per model unit^3
+    double total_mass = 0;  // > 0: distribute this mass over the bodies by volume (overrides density)
     // A flat or linear body with no ancestor to merge into is thickened by this much relative to its size
     // (0 = drop it instead), with a warning.
     double flat_thickness = 0.01;
-    int jobs = 0;            // worker threads over bodies; 0 = hardware concurrency. Never changes the output.
+    int jobs = 0;  // worker threads over bodies; 0 = hardware concurrency. Never changes the output.
     LoadOptions load;
 };
 
@@ -32,5 +32,15 @@ SettingsList describeSettings(const CookSettings& settings);
 
 // "proxycook X.Y.Z"
 std::string generatorName();
+
+struct ValidationProblem {
+    std::string where;  // JSON pointer into the proxy file
+    std::string what;
+};
+
+// The invariants every proxy file keeps: each shape passes checkHull (convex, planar faces, unit outward planes,
+// closed), its mass recomputed from the shape equals the stored one (volume, centre, inertia; relative 1e-9),
+// principal moments ascending and consistent with the orientation, parents acyclic, disabled pairs valid.
+std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& document);
 
 }  // namespace proxycook

@@ -22,7 +22,8 @@ Result<std::string> writeMesh(const ConvexHull& hull, const std::string& extensi
     Mesh mesh;
     std::vector<typename Mesh::VertexHandle> handles;
     handles.reserve(hull.vertices.size());
-    for (const Vec3& v : hull.vertices) handles.push_back(mesh.add_vertex(OpenMesh::Vec3d(v.x, v.y, v.z)));
+    for (const Vec3& v : hull.vertices)
+        handles.push_back(mesh.add_vertex(OpenMesh::Vec3d(v.x, v.y, v.z)));
     for (const std::vector<int>& face : hull.faces) {
         if (fan) {
             for (size_t k = 1; k + 1 < face.size(); ++k) {
@@ -31,7 +32,8 @@ Result<std::string> writeMesh(const ConvexHull& hull, const std::string& extensi
             }
         } else {
             std::vector<typename Mesh::VertexHandle> polygon;
-            for (int v : face) polygon.push_back(handles[static_cast<size_t>(v)]);
+            for (int v : face)
+                polygon.push_back(handles[static_cast<size_t>(v)]);
             mesh.add_face(polygon);
         }
     }

@@ -64,4 +64,8 @@ inline constexpr int kProxyFormatVersion = 1;
 // The proxy JSON text. Error (Processing, code "non-finite") if any number is NaN/Inf.
 Result<std::string> renderProxyJson(const ProxyDocument& document);
 
+// Reads a proxy JSON back. Error kind InvalidInput (code "not-json" or "not-a-proxy") with `where` the JSON
+// pointer of the first problem. Settings come back as scalars; ProxyBody::bind_pose is not stored (identity).
+Result<ProxyDocument> parseProxyJson(const std::string& text, const std::string& file);
+
 }  // namespace proxycook

@@ -14,9 +14,8 @@ MeshTopology analyzeMeshTopology(std::span<const Vec3> vertices, std::span<const
     std::vector<uint32_t> order(vertices.size());
     std::iota(order.begin(), order.end(), 0u);
     auto key = [&](uint32_t i) { return std::tie(vertices[i].x, vertices[i].y, vertices[i].z); };
-    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-        return key(a) < key(b) || (key(a) == key(b) && a < b);
-    });
+    std::sort(order.begin(), order.end(),
+              [&](uint32_t a, uint32_t b) { return key(a) < key(b) || (key(a) == key(b) && a < b); });
     std::vector<uint32_t> remap(vertices.size());
     for (size_t k = 0; k < order.size(); ++k) {
         if (k == 0 || !(vertices[order[k]] == vertices[order[k - 1]])) {

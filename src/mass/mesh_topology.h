@@ -11,12 +11,12 @@ namespace proxycook {
 
 struct MeshTopology {
     size_t input_vertices = 0;
-    size_t welded_vertices = 0;       // distinct positions (welded exactly, as split normals/UVs duplicate them)
-    size_t triangles = 0;             // triangles kept (those with three distinct welded corners)
-    size_t degenerate_triangles = 0;  // triangles with a repeated corner after welding (dropped)
-    size_t boundary_edges = 0;        // undirected edges used by one triangle: the surface has holes
-    size_t non_manifold_edges = 0;    // edges used by three or more triangles
-    size_t inconsistent_edges = 0;    // edges used twice in the same direction: neighbours disagree on winding
+    size_t welded_vertices = 0;              // distinct positions (welded exactly, as split normals/UVs duplicate them)
+    size_t triangles = 0;                    // triangles kept (those with three distinct welded corners)
+    size_t degenerate_triangles = 0;         // triangles with a repeated corner after welding (dropped)
+    size_t boundary_edges = 0;               // undirected edges used by one triangle: the surface has holes
+    size_t non_manifold_edges = 0;           // edges used by three or more triangles
+    size_t inconsistent_edges = 0;           // edges used twice in the same direction: neighbours disagree on winding
     std::vector<uint32_t> welded_triangles;  // 3 per kept triangle, indexing welded_positions
     std::vector<Vec3> welded_positions;
 

@@ -1,0 +1,144 @@
+#include <algorithm>
+#include <cmath>
+
+#include "cook/cook.h"
+#include "mass/mass.h"
+
+namespace proxycook {
+
+namespace {
+
+double hullDiagonal(const ConvexHull& hull) {
+    Aabb box;
+    for (const Vec3& v : hull.vertices)
+        box.add(v);
+    return box.diagonal();
+}
+
+bool close(double a, double b, double tolerance) { return std::fabs(a - b) <= tolerance; }
+
+std::string num(double v) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%.17g", v);
+    return buffer;
+}
+
+// R * diag(d) * R^T for the unit quaternion q (principal axes -> body frame).
+Mat3 inertiaFromPrincipal(const Quat& q, Vec3 d) {
+    const Mat4 r = composeTrs({}, q, {1, 1, 1});
+    Mat3 out;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            double s = 0;
+            for (int k = 0; k < 3; ++k)
+                s += r.at(i, k) * d[k] * r.at(j, k);
+            out.m[static_cast<size_t>(i)][static_cast<size_t>(j)] = s;
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& document) {
+    std::vector<ValidationProblem> problems;
+    auto report = [&](std::string where, std::string what) { problems.push_back({std::move(where), std::move(what)}); };
+    const int body_count = static_cast<int>(document.bodies.size());
+    for (int i = 0; i < body_count; ++i) {
+        const ProxyBody& body = document.bodies[static_cast<size_t>(i)];
+        const std::string where = "/bodies/" + std::to_string(i);
+        // Parents must form a forest whose parents come first... only acyclicity is required.
+        int steps = 0;
+        for (int p = body.parent; p >= 0 && steps <= body_count; p = document.bodies[static_cast<size_t>(p)].parent) {
+            ++steps;
+        }
+        if (steps > body_count) report(where + "/parent", "the parent chain is a cycle");
+        if (body.shapes.size() != 1) {
+            report(where + "/shapes", "expected exactly one convex shape");
+            continue;
+        }
+        const ConvexHull& hull = body.shapes[0];
+        const double size = hullDiagonal(hull);
+        if (Status check = checkHull(hull, 1e-8 * std::max(size, 1e-300)); !check) {
+            report(where + "/shapes/0", check.error().what);
+            continue;
+        }
+        if (body.quality.hull_vertices != static_cast<int64_t>(hull.vertices.size()) ||
+            body.quality.hull_faces != static_cast<int64_t>(hull.faces.size())) {
+            report(where + "/quality", "hullVertices/hullFaces do not match the shape");
+        }
+        const MassProperties& stored = body.mass;
+        if (!(stored.volume > 0) || !(stored.mass > 0)) {
+            report(where + "/mass", "volume and mass must be positive");
+            continue;
+        }
+        auto recomputed = computeHullMass(hull, stored.mass / stored.volume);
+        if (!recomputed) {
+            report(where + "/mass", "cannot recompute the mass of the shape: " + recomputed.error().what);
+            continue;
+        }
+        const double kRel = 1e-9;
+        if (!close(recomputed->volume, stored.volume, kRel * stored.volume)) {
+            report(where + "/mass/volume",
+                   "stored " + num(stored.volume) + ", the shape gives " + num(recomputed->volume));
+        }
+        if (!close(body.quality.hull_volume, stored.volume, kRel * stored.volume)) {
+            report(where + "/quality/hullVolume", "differs from mass.volume");
+        }
+        for (int k = 0; k < 3; ++k) {
+            if (!close(recomputed->center_of_mass[k], stored.center_of_mass[k], kRel * size)) {
+                report(where + "/mass/centerOfMass/" + std::to_string(k), "stored " + num(stored.center_of_mass[k]) +
+                                                                              ", the shape gives " +
+                                                                              num(recomputed->center_of_mass[k]));
+            }
+        }
+        double scale = 0;
+        for (const auto& row : stored.inertia.m) {
+            for (double v : row)
+                scale = std::max(scale, std::fabs(v));
+        }
+        for (size_t r = 0; r < 3; ++r) {
+            for (size_t c = 0; c < 3; ++c) {
+                if (!close(recomputed->inertia.m[r][c], stored.inertia.m[r][c], 1e-8 * scale)) {
+                    report(where + "/mass/inertia/" + std::to_string(r) + "/" + std::to_string(c),
+                           "stored " + num(stored.inertia.m[r][c]) + ", the shape gives " +
+                               num(recomputed->inertia.m[r][c]));
+                }
+                if (stored.inertia.m[r][c] != stored.inertia.m[c][r]) {
+                    report(where + "/mass/inertia", "not symmetric");
+                }
+            }
+        }
+        const Vec3 d = stored.principal_moments;
+        if (!(d.x <= d.y && d.y <= d.z)) report(where + "/mass/inertiaDiagonal", "not ascending");
+        if (!(d.x > 0) || d.z > d.x + d.y + 1e-9 * scale) {
+            report(where + "/mass/inertiaDiagonal", "violates positivity or the triangle inequality");
+        }
+        const Quat& q = stored.principal_orientation;
+        const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+        if (!close(norm, 1, 1e-12)) {
+            report(where + "/mass/inertiaOrientation", "not a unit quaternion (norm " + num(norm) + ")");
+        } else {
+            const Mat3 rebuilt = inertiaFromPrincipal(q, d);
+            for (size_t r = 0; r < 3; ++r) {
+                for (size_t c = 0; c < 3; ++c) {
+                    if (!close(rebuilt.m[r][c], stored.inertia.m[r][c], 1e-8 * scale)) {
+                        report(where + "/mass/inertiaOrientation",
+                               "rotating inertiaDiagonal by it does not give the inertia tensor");
+                        r = c = 3;
+                        break;
+                    }
+                }
+            }
+        }
+    }
+    for (size_t i = 0; i < document.disabled_collisions.size(); ++i) {
+        const auto [a, b] = document.disabled_collisions[i];
+        if (!(a < b) || a < 0 || b >= body_count) {
+            report("/disabledCollisions/" + std::to_string(i), "expected a pair of body indices a < b");
+        }
+    }
+    return problems;
+}
+
+}  // namespace proxycook

@@ -1,0 +1,203 @@
+// Reading a collision-proxy JSON back (for `validate`, `diff` and tests): strict about what it needs, naming the
+// JSON pointer of the first problem.
+#include <nlohmann/json.hpp>
+
+#include "export/proxy.h"
+
+namespace proxycook {
+
+namespace {
+
+using Json = nlohmann::json;
+
+// Thrown inside this file only; parseProxyJson turns it into an Error.
+struct ReadFailure {
+    std::string pointer;
+    std::string what;
+};
+
+[[noreturn]] void fail(const std::string& pointer, const std::string& what) { throw ReadFailure{pointer, what}; }
+
+const Json& member(const Json& object, const std::string& pointer, const char* key) {
+    if (!object.is_object()) fail(pointer, "expected an object");
+    auto it = object.find(key);
+    if (it == object.end()) fail(pointer + "/" + key, "missing");
+    return *it;
+}
+
+double number(const Json& value, const std::string& pointer) {
+    if (!value.is_number()) fail(pointer, "expected a number");
+    return value.get<double>();
+}
+
+int64_t integer(const Json& value, const std::string& pointer) {
+    if (!value.is_number_integer()) fail(pointer, "expected an integer");
+    return value.get<int64_t>();
+}
+
+int index(const Json& value, const std::string& pointer) {
+    const int64_t v = integer(value, pointer);
+    if (v < 0 || v > INT32_MAX) fail(pointer, "expected an index >= 0");
+    return static_cast<int>(v);
+}
+
+std::string text(const Json& value, const std::string& pointer) {
+    if (!value.is_string()) fail(pointer, "expected a string");
+    return value.get<std::string>();
+}
+
+const Json& array(const Json& value, const std::string& pointer, size_t exact = 0) {
+    if (!value.is_array()) fail(pointer, "expected an array");
+    if (exact > 0 && value.size() != exact) fail(pointer, "expected " + std::to_string(exact) + " elements");
+    return value;
+}
+
+Vec3 vec3(const Json& value, const std::string& pointer) {
+    array(value, pointer, 3);
+    return {number(value[0], pointer + "/0"), number(value[1], pointer + "/1"), number(value[2], pointer + "/2")};
+}
+
+ConvexHull readShape(const Json& shape, const std::string& p) {
+    if (text(member(shape, p, "type"), p + "/type") != "convex") fail(p + "/type", "only convex shapes are known");
+    ConvexHull hull;
+    const Json& vertices = array(member(shape, p, "vertices"), p + "/vertices");
+    for (size_t i = 0; i < vertices.size(); ++i)
+        hull.vertices.push_back(vec3(vertices[i], p + "/vertices/" + std::to_string(i)));
+    const Json& faces = array(member(shape, p, "faces"), p + "/faces");
+    for (size_t f = 0; f < faces.size(); ++f) {
+        const std::string fp = p + "/faces/" + std::to_string(f);
+        std::vector<int> face;
+        for (size_t k = 0; k < array(faces[f], fp).size(); ++k) {
+            const int v = index(faces[f][k], fp + "/" + std::to_string(k));
+            if (static_cast<size_t>(v) >= hull.vertices.size()) fail(fp + "/" + std::to_string(k), "no such vertex");
+            face.push_back(v);
+        }
+        if (face.size() < 3) fail(fp, "a face needs at least 3 vertices");
+        hull.faces.push_back(std::move(face));
+    }
+    const Json& planes = array(member(shape, p, "planes"), p + "/planes");
+    if (planes.size() != hull.faces.size()) fail(p + "/planes", "expected one plane per face");
+    for (size_t i = 0; i < planes.size(); ++i) {
+        const std::string pp = p + "/planes/" + std::to_string(i);
+        array(planes[i], pp, 4);
+        hull.planes.push_back(
+            {{number(planes[i][0], pp + "/0"), number(planes[i][1], pp + "/1"), number(planes[i][2], pp + "/2")},
+             number(planes[i][3], pp + "/3")});
+    }
+    return hull;
+}
+
+MassProperties readMass(const Json& m, const std::string& p) {
+    MassProperties mass;
+    mass.volume = number(member(m, p, "volume"), p + "/volume");
+    mass.mass = number(member(m, p, "mass"), p + "/mass");
+    mass.center_of_mass = vec3(member(m, p, "centerOfMass"), p + "/centerOfMass");
+    const Json& inertia = array(member(m, p, "inertia"), p + "/inertia", 3);
+    for (int r = 0; r < 3; ++r) {
+        const Vec3 row = vec3(inertia[static_cast<size_t>(r)], p + "/inertia/" + std::to_string(r));
+        for (int c = 0; c < 3; ++c)
+            mass.inertia.m[static_cast<size_t>(r)][static_cast<size_t>(c)] = row[c];
+    }
+    mass.principal_moments = vec3(member(m, p, "inertiaDiagonal"), p + "/inertiaDiagonal");
+    const Json& q = array(member(m, p, "inertiaOrientation"), p + "/inertiaOrientation", 4);
+    mass.principal_orientation = {number(q[0], p + "/inertiaOrientation/0"), number(q[1], p + "/inertiaOrientation/1"),
+                                  number(q[2], p + "/inertiaOrientation/2"), number(q[3], p + "/inertiaOrientation/3")};
+    return mass;
+}
+
+ProxyDocument readDocument(const Json& root) {
+    if (!root.is_object()) fail("", "expected a JSON object");
+    if (text(member(root, "", "format"), "/format") != kProxyFormat) {
+        fail("/format", std::string("expected \"") + kProxyFormat + "\"");
+    }
+    if (integer(member(root, "", "version"), "/version") != kProxyFormatVersion) {
+        fail("/version", "expected version " + std::to_string(kProxyFormatVersion));
+    }
+    ProxyDocument doc;
+    doc.generator = text(member(root, "", "generator"), "/generator");
+    const Json& source = member(root, "", "source");
+    doc.source_file = text(member(source, "/source", "file"), "/source/file");
+    doc.source_sha256 = text(member(source, "/source", "sha256"), "/source/sha256");
+    const Json& settings = member(root, "", "settings");
+    if (!settings.is_object()) fail("/settings", "expected an object");
+    for (const auto& [key, value] : settings.items()) {
+        if (value.is_null())
+            doc.settings.emplace_back(key, nullptr);
+        else if (value.is_boolean())
+            doc.settings.emplace_back(key, value.get<bool>());
+        else if (value.is_number_integer())
+            doc.settings.emplace_back(key, value.get<int64_t>());
+        else if (value.is_number())
+            doc.settings.emplace_back(key, value.get<double>());
+        else if (value.is_string())
+            doc.settings.emplace_back(key, value.get<std::string>());
+        else
+            fail("/settings/" + key, "expected a scalar");
+    }
+    const Json& bodies = array(member(root, "", "bodies"), "/bodies");
+    for (size_t i = 0; i < bodies.size(); ++i) {
+        const std::string p = "/bodies/" + std::to_string(i);
+        const Json& b = bodies[i];
+        ProxyBody body;
+        body.name = text(member(b, p, "name"), p + "/name");
+        body.node = index(member(b, p, "node"), p + "/node");
+        body.skin = index(member(b, p, "skin"), p + "/skin");
+        body.joint = index(member(b, p, "joint"), p + "/joint");
+        const Json& parent = member(b, p, "parent");
+        body.parent = parent.is_null() ? -1 : index(parent, p + "/parent");
+        if (body.parent >= static_cast<int>(bodies.size())) fail(p + "/parent", "no such body");
+        const Json& merged = array(member(b, p, "mergedNodes"), p + "/mergedNodes");
+        for (size_t k = 0; k < merged.size(); ++k) {
+            body.merged_nodes.push_back(index(merged[k], p + "/mergedNodes/" + std::to_string(k)));
+        }
+        if (text(member(b, p, "frame"), p + "/frame") != "joint") fail(p + "/frame", "expected \"joint\"");
+        const Json& shapes = array(member(b, p, "shapes"), p + "/shapes");
+        if (shapes.empty()) fail(p + "/shapes", "a body needs a shape");
+        for (size_t s = 0; s < shapes.size(); ++s) {
+            body.shapes.push_back(readShape(shapes[s], p + "/shapes/" + std::to_string(s)));
+        }
+        body.mass = readMass(member(b, p, "mass"), p + "/mass");
+        const Json& q = member(b, p, "quality");
+        const std::string qp = p + "/quality";
+        body.quality.points = integer(member(q, qp, "points"), qp + "/points");
+        body.quality.hull_volume = number(member(q, qp, "hullVolume"), qp + "/hullVolume");
+        body.quality.full_hull_volume = number(member(q, qp, "fullHullVolume"), qp + "/fullHullVolume");
+        body.quality.points_outside = integer(member(q, qp, "pointsOutside"), qp + "/pointsOutside");
+        body.quality.max_outside_distance = number(member(q, qp, "maxOutsideDistance"), qp + "/maxOutsideDistance");
+        body.quality.hull_vertices = integer(member(q, qp, "hullVertices"), qp + "/hullVertices");
+        body.quality.hull_faces = integer(member(q, qp, "hullFaces"), qp + "/hullFaces");
+        doc.bodies.push_back(std::move(body));
+    }
+    const Json& pairs = array(member(root, "", "disabledCollisions"), "/disabledCollisions");
+    for (size_t i = 0; i < pairs.size(); ++i) {
+        const std::string p = "/disabledCollisions/" + std::to_string(i);
+        array(pairs[i], p, 2);
+        const int a = index(pairs[i][0], p + "/0"), b = index(pairs[i][1], p + "/1");
+        if (a >= static_cast<int>(doc.bodies.size()) || b >= static_cast<int>(doc.bodies.size())) {
+            fail(p, "no such body");
+        }
+        doc.disabled_collisions.emplace_back(a, b);
+    }
+    const Json& warnings = array(member(root, "", "warnings"), "/warnings");
+    for (size_t i = 0; i < warnings.size(); ++i) {
+        const std::string p = "/warnings/" + std::to_string(i);
+        doc.warnings.push_back({text(member(warnings[i], p, "code"), p + "/code"),
+                                text(member(warnings[i], p, "message"), p + "/message")});
+    }
+    return doc;
+}
+
+}  // namespace
+
+Result<ProxyDocument> parseProxyJson(const std::string& json_text, const std::string& file) {
+    Json root = Json::parse(json_text, nullptr, false);
+    if (root.is_discarded()) return makeError(ErrorKind::InvalidInput, file, "", "not valid JSON", "not-json");
+    try {
+        return readDocument(root);
+    } catch (const ReadFailure& failure) {
+        return makeError(ErrorKind::InvalidInput, file, failure.pointer.empty() ? "/" : failure.pointer,
+                         failure.what + " (not a collision-proxy file)", "not-a-proxy");
+    }
+}
+
+}  // namespace proxycook
