@@ -7,6 +7,7 @@
 #include <map>
 
 #include "cli/commands.h"
+#include "cli/config.h"
 #include "cook/cook.h"
 #include "export/proxy.h"
 #include "io/scene.h"
@@ -27,6 +28,17 @@ const std::map<std::string, AssignMode> kAssignModes{{"dominant", AssignMode::Do
 
 bool endsWith(const std::string& s, const std::string& suffix) {
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// Make/Ninja depfile escaping: spaces and '#' get a backslash, '$' doubles.
+std::string escapeForMake(const std::string& path) {
+    std::string out;
+    for (char c : path) {
+        if (c == ' ' || c == '#') out += '\\';
+        if (c == '$') out += '$';
+        out += c;
+    }
+    return out;
 }
 
 void printSummary(const ProxyDocument& document) {
@@ -120,6 +132,12 @@ public:
             ->default_val(0);
         sub_->add_option("--allow-path", settings_.load.allowed_dirs,
                          "Also let external buffer URIs resolve into this folder (repeatable)");
+        sub_->add_option("--config", config_file_,
+                         "Cook settings as JSON (schemas/cook-config.schema.json), with per-joint overrides by name "
+                         "glob; the command line wins over per-joint overrides, which win over the file's settings");
+        sub_->add_option("--depfile", depfile_,
+                         "Write a Makefile-syntax depfile (Ninja reads it) naming each output and every file read "
+                         "for it: the input and its external buffers");
         sub_->add_flag("--summary", summary_, "Print a per-body table to stdout");
         sub_->add_flag("-q,--quiet", reporter_.quiet, "No warnings on stderr");
         sub_->add_flag("-v,--verbose", reporter_.verbose, "Print the effective settings");
@@ -131,6 +149,11 @@ public:
         settings_.hull.mode = kHullModes.at(hull_mode_);
         settings_.hull.engine = kEngines.at(engine_);
         settings_.partition.assign = kAssignModes.at(assign_);
+        if (!config_file_.empty()) {
+            auto applied = applyConfigFile(config_file_, settings_,
+                                           [this](const char* option) { return sub_->count(option) > 0; });
+            if (!applied) return reporter_.fail(applied.error());
+        }
         if (settings_.total_mass > 0) settings_.density = 1;  // the mass comes from the total; density is scale
 
         const bool to_directory = inputs_.size() > 1 || fs::is_directory(output_);
@@ -172,6 +195,10 @@ public:
             const int code = cookOne(input, output);
             if (code > worst) worst = code;
         }
+        if (!depfile_.empty() && !depfile_rules_.empty()) {
+            auto written = writeFileAtomically(depfile_, depfile_rules_);
+            if (!written) return std::max(worst, reporter_.fail(written.error()));
+        }
         return worst;
     }
 
@@ -189,6 +216,11 @@ private:
         }
         auto written = writeFileAtomically(output, *text);
         if (!written) return reporter_.fail(written.error());
+        depfile_rules_ += escapeForMake(output) + ":";
+        for (const std::string& file : scene->files_read)
+            depfile_rules_ += " " + escapeForMake(file);
+        if (!config_file_.empty()) depfile_rules_ += " " + escapeForMake(config_file_);
+        depfile_rules_ += "\n";
         for (const Warning& w : document->warnings)
             reporter_.warning(input + ": " + w.message);
         if (summary_) printSummary(*document);
@@ -202,6 +234,9 @@ private:
     std::string engine_ = "none";
     std::string assign_ = "dominant";
     bool summary_ = false;
+    std::string depfile_;
+    std::string config_file_;
+    std::string depfile_rules_;  // one "output: inputs..." line per cooked file
     CookSettings settings_;
     Reporter reporter_;
 };

@@ -8,6 +8,8 @@
 #include <optional>
 #include <thread>
 
+#include <fnmatch.h>
+
 #include "mass/mass.h"
 
 #ifndef PROXYCOOK_VERSION
@@ -99,7 +101,8 @@ bool thickenFlatPoints(std::vector<Vec3>& points, double relative_thickness) {
 // Hull, full-hull volume and mass of one body. Never throws; failures land in result.error.
 BodyResult cookBody(const BonePoints& body, const CookSettings& settings) {
     BodyResult result;
-    auto hull = buildHull(body.points, settings.hull, result.warnings);
+    const HullSettings hull_settings = hullSettingsForJoint(settings, body.name);
+    auto hull = buildHull(body.points, hull_settings, result.warnings);
     if (!hull) {
         result.error = hull.error();
         return result;
@@ -110,7 +113,7 @@ BodyResult cookBody(const BonePoints& body, const CookSettings& settings) {
         return result;
     }
     result.mass = *mass;
-    if (settings.hull.mode == HullMode::Full) {
+    if (hull_settings.mode == HullMode::Full) {
         result.full_hull_volume = mass->volume;
     } else {
         auto full = buildFullHull(body.points);
@@ -192,7 +195,73 @@ const char* engineName(Engine engine) {
     return "none";
 }
 
+// An fnmatch glob as an anchored ECMAScript regex, for joining config excludes with --exclude.
+std::string globToRegex(const std::string& glob) {
+    std::string out = "^(";
+    for (size_t i = 0; i < glob.size(); ++i) {
+        const char c = glob[i];
+        if (c == '*') {
+            out += ".*";
+        } else if (c == '?') {
+            out += '.';
+        } else if (c == '[') {
+            const size_t close = glob.find(']', i + 1);
+            if (close == std::string::npos) {
+                out += "\\[";
+            } else {
+                std::string set = glob.substr(i + 1, close - i - 1);
+                if (!set.empty() && set[0] == '!') set[0] = '^';
+                out += "[" + set + "]";
+                i = close;
+            }
+        } else {
+            if (std::string("\\^$.|+()[]{}").find(c) != std::string::npos) out += '\\';
+            out += c;
+        }
+    }
+    return out + ")$";
+}
+
+bool overrideFlag(const CookSettings& settings, const std::string& name, std::optional<bool> JointOverride::*field) {
+    bool value = false;
+    for (const JointOverride& o : settings.joint_overrides) {
+        if ((o.*field).has_value() && matchesGlob(o.pattern, name)) value = *(o.*field);
+    }
+    return value;
+}
+
+// Every descendant of a mergeChildren body merges into it (deepest first, so chains carry their points up).
+void mergeChildrenBodies(const Scene& scene, const CookSettings& settings, Partition& partition) {
+    for (int i = static_cast<int>(partition.bodies.size()) - 1; i >= 0; --i) {
+        bool under_merging_ancestor = false;
+        for (int p = partition.bodies[static_cast<size_t>(i)].parent_body; p >= 0;
+             p = partition.bodies[static_cast<size_t>(p)].parent_body) {
+            if (overrideFlag(settings, partition.bodies[static_cast<size_t>(p)].name, &JointOverride::merge_children)) {
+                under_merging_ancestor = true;
+                break;
+            }
+        }
+        if (under_merging_ancestor) mergeBodyIntoParent(scene, partition, i, "an ancestor has mergeChildren");
+    }
+}
+
 }  // namespace
+
+bool matchesGlob(const std::string& pattern, const std::string& name) {
+    return ::fnmatch(pattern.c_str(), name.c_str(), 0) == 0;
+}
+
+HullSettings hullSettingsForJoint(const CookSettings& settings, const std::string& joint_name) {
+    HullSettings hull = settings.hull;
+    for (const JointOverride& o : settings.joint_overrides) {
+        if (!matchesGlob(o.pattern, joint_name)) continue;
+        if (o.hull) hull.mode = *o.hull;
+        if (o.max_vertices) hull.max_vertices = *o.max_vertices;
+        if (o.max_planes) hull.max_planes = *o.max_planes;
+        if (o.tolerance) hull.tolerance = *o.tolerance;
+    }
+    return hull;
+}
 
 std::string generatorName() { return std::string("proxycook ") + PROXYCOOK_VERSION; }
 
@@ -218,17 +287,38 @@ SettingsList describeSettings(const CookSettings& settings) {
     } else {
         list.emplace_back("density", settings.density);
     }
+    if (!settings.config_file.empty()) {
+        list.emplace_back("config", std::filesystem::path(settings.config_file).filename().string());
+    }
+    for (const JointOverride& o : settings.joint_overrides) {
+        const std::string key = "joints[" + o.pattern + "].";
+        if (o.exclude) list.emplace_back(key + "exclude", *o.exclude);
+        if (o.merge_children) list.emplace_back(key + "mergeChildren", *o.merge_children);
+        if (o.hull) list.emplace_back(key + "hull", std::string(hullModeName(*o.hull)));
+        if (o.max_vertices) list.emplace_back(key + "maxVertices", int64_t{*o.max_vertices});
+        if (o.max_planes) list.emplace_back(key + "maxPlanes", int64_t{*o.max_planes});
+        if (o.tolerance) list.emplace_back(key + "tolerance", *o.tolerance);
+    }
     return list;
 }
 
 Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings) {
-    auto partitioned = partitionBones(scene, settings.partition);
+    // Config excludes join --exclude as anchored alternatives.
+    PartitionSettings partition_settings = settings.partition;
+    for (const JointOverride& o : settings.joint_overrides) {
+        if (o.exclude.value_or(false)) {
+            if (!partition_settings.exclude_regex.empty()) partition_settings.exclude_regex += "|";
+            partition_settings.exclude_regex += globToRegex(o.pattern);
+        }
+    }
+    auto partitioned = partitionBones(scene, partition_settings);
     if (!partitioned) {
         Error error = partitioned.error();
         if (error.file.empty()) error.file = scene.file;
         return error;
     }
     Partition partition = std::move(partitioned).value();
+    mergeChildrenBodies(scene, settings, partition);
 
     // Hull every body; a body too small or flat for a solid merges into its nearest ancestor body (or is dropped
     // when it has none), and the ancestor is cooked again. Each round removes at least one body, so this ends.

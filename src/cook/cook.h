@@ -1,6 +1,7 @@
 // cook: the only place the stages meet. load -> partition -> hull -> mass -> export, per body in parallel.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,18 @@
 
 namespace proxycook {
 
+// Per-joint settings from a config file, chosen by a glob on the joint name (fnmatch: * ? [...]). Every
+// override whose pattern matches applies, in file order; a later one wins for the same key.
+struct JointOverride {
+    std::string pattern;
+    std::optional<bool> exclude;         // no body of its own: its points merge into the nearest ancestor body
+    std::optional<bool> merge_children;  // every descendant body merges into this one
+    std::optional<HullMode> hull;
+    std::optional<int> max_vertices;
+    std::optional<int> max_planes;
+    std::optional<double> tolerance;
+};
+
 struct CookSettings {
     PartitionSettings partition;
     HullSettings hull;
@@ -22,7 +35,13 @@ struct CookSettings {
     double flat_thickness = 0.01;
     int jobs = 0;  // worker threads over bodies; 0 = hardware concurrency. Never changes the output.
     LoadOptions load;
+    std::vector<JointOverride> joint_overrides;
+    std::string config_file;  // recorded in the output's settings (file name only); empty when none
 };
+
+// The hull settings for one joint: settings.hull with every matching override applied.
+HullSettings hullSettingsForJoint(const CookSettings& settings, const std::string& joint_name);
+bool matchesGlob(const std::string& pattern, const std::string& name);
 
 // Cooks one input into a proxy document (not yet rendered). Errors carry the input file name.
 Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings);

@@ -1,0 +1,212 @@
+// --config FILE.json: cook settings as JSON (schemas/cook-config.schema.json), with per-joint overrides by glob.
+// Precedence: command line > per-joint override > config file > defaults.
+#include "cli/config.h"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace proxycook::cli {
+
+namespace {
+
+using Json = nlohmann::ordered_json;  // joint overrides apply in file order
+
+struct ConfigError {
+    std::string pointer;
+    std::string what;
+};
+
+[[noreturn]] void fail(const std::string& pointer, const std::string& what) { throw ConfigError{pointer, what}; }
+
+std::string getString(const Json& v, const std::string& p, std::initializer_list<const char*> allowed = {}) {
+    if (!v.is_string()) fail(p, "expected a string");
+    std::string s = v.get<std::string>();
+    if (allowed.size() == 0) return s;
+    std::string list;
+    for (const char* a : allowed) {
+        if (s == a) return s;
+        list += std::string(list.empty() ? "" : ", ") + a;
+    }
+    fail(p, "expected one of " + list);
+}
+
+double getNumber(const Json& v, const std::string& p, double min, double max, bool exclusive_min = false) {
+    if (!v.is_number()) fail(p, "expected a number");
+    const double d = v.get<double>();
+    if (!std::isfinite(d) || d < min || d > max || (exclusive_min && d == min)) {
+        fail(p, "out of range " + std::string(exclusive_min ? "(" : "[") + std::to_string(min) + ", " +
+                    std::to_string(max) + "]");
+    }
+    return d;
+}
+
+int getInt(const Json& v, const std::string& p, int64_t min, int64_t max) {
+    if (!v.is_number_integer()) fail(p, "expected an integer");
+    const int64_t i = v.get<int64_t>();
+    if (i < min || i > max) fail(p, "out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    return static_cast<int>(i);
+}
+
+bool getBool(const Json& v, const std::string& p) {
+    if (!v.is_boolean()) fail(p, "expected true or false");
+    return v.get<bool>();
+}
+
+HullMode hullMode(const std::string& s) {
+    return s == "simplified" ? HullMode::Simplified : (s == "planes" ? HullMode::Planes : HullMode::Full);
+}
+
+Engine engine(const std::string& s) {
+    if (s == "physx") return Engine::PhysX;
+    if (s == "physx-gpu") return Engine::PhysXGpu;
+    if (s == "jolt") return Engine::Jolt;
+    if (s == "bullet") return Engine::Bullet;
+    if (s == "unity") return Engine::Unity;
+    return Engine::None;
+}
+
+// One top-level key: the command-line option it mirrors, and how to apply its value.
+struct TopKey {
+    const char* key;
+    const char* option;
+    std::function<void(const Json&, const std::string&, CookSettings&)> apply;
+};
+
+const std::vector<TopKey>& topKeys() {
+    static const std::vector<TopKey> keys{
+        {"hull", "--hull",
+         [](const Json& v, const std::string& p, CookSettings& s) {
+             s.hull.mode = hullMode(getString(v, p, {"full", "simplified", "planes"}));
+         }},
+        {"maxVertices", "--max-vertices",
+         [](const Json& v, const std::string& p, CookSettings& s) { s.hull.max_vertices = getInt(v, p, 4, 100000); }},
+        {"maxPlanes", "--max-planes",
+         [](const Json& v, const std::string& p, CookSettings& s) { s.hull.max_planes = getInt(v, p, 4, 100000); }},
+        {"tolerance", "--tolerance",
+         [](const Json& v, const std::string& p, CookSettings& s) { s.hull.tolerance = getNumber(v, p, 0, 1); }},
+        {"quantizePlanes", "--quantize-planes",
+         [](const Json& v, const std::string& p, CookSettings& s) {
+             s.hull.quantize_planes = getInt(v, p, 0, 1 << 20);
+         }},
+        {"engine", "--engine",
+         [](const Json& v, const std::string& p, CookSettings& s) {
+             s.hull.engine = engine(getString(v, p, {"none", "physx", "physx-gpu", "jolt", "bullet", "unity"}));
+         }},
+        {"assign", "--assign",
+         [](const Json& v, const std::string& p, CookSettings& s) {
+             s.partition.assign = getString(v, p, {"dominant", "threshold"}) == "threshold" ? AssignMode::Threshold
+                                                                                            : AssignMode::Dominant;
+         }},
+        {"weightThreshold", "--weight-threshold",
+         [](const Json& v, const std::string& p, CookSettings& s) {
+             s.partition.weight_threshold = getNumber(v, p, 0, 1, true);
+         }},
+        {"minPoints", "--min-points",
+         [](const Json& v, const std::string& p, CookSettings& s) {
+             s.partition.min_points = getInt(v, p, 0, 1 << 30);
+         }},
+        {"minSize", "--min-size",
+         [](const Json& v, const std::string& p, CookSettings& s) {
+             s.partition.min_size = getNumber(v, p, 0, std::numeric_limits<double>::max());
+         }},
+        {"include", "--include",
+         [](const Json& v, const std::string& p, CookSettings& s) { s.partition.include_regex = getString(v, p); }},
+        {"exclude", "--exclude",
+         [](const Json& v, const std::string& p, CookSettings& s) { s.partition.exclude_regex = getString(v, p); }},
+        {"flatThickness", "--flat-thickness",
+         [](const Json& v, const std::string& p, CookSettings& s) { s.flat_thickness = getNumber(v, p, 0, 1); }},
+        {"density", "--density",
+         [](const Json& v, const std::string& p, CookSettings& s) {
+             s.density = getNumber(v, p, 0, std::numeric_limits<double>::max(), true);
+         }},
+        {"totalMass", "--total-mass",
+         [](const Json& v, const std::string& p, CookSettings& s) {
+             s.total_mass = getNumber(v, p, 0, std::numeric_limits<double>::max(), true);
+         }},
+    };
+    return keys;
+}
+
+JointOverride readOverride(const std::string& pattern, const Json& v, const std::string& p,
+                           const std::function<bool(const char*)>& given_on_command_line) {
+    if (!v.is_object()) fail(p, "expected an object of per-joint settings");
+    JointOverride o;
+    o.pattern = pattern;
+    for (const auto& [key, value] : v.items()) {
+        const std::string kp = p + "/" + key;
+        if (key == "exclude") {
+            o.exclude = getBool(value, kp);
+        } else if (key == "mergeChildren") {
+            o.merge_children = getBool(value, kp);
+        } else if (key == "hull") {
+            const HullMode mode = hullMode(getString(value, kp, {"full", "simplified", "planes"}));
+            if (!given_on_command_line("--hull")) o.hull = mode;
+        } else if (key == "maxVertices") {
+            const int n = getInt(value, kp, 4, 100000);
+            if (!given_on_command_line("--max-vertices")) o.max_vertices = n;
+        } else if (key == "maxPlanes") {
+            const int n = getInt(value, kp, 4, 100000);
+            if (!given_on_command_line("--max-planes")) o.max_planes = n;
+        } else if (key == "tolerance") {
+            const double t = getNumber(value, kp, 0, 1);
+            if (!given_on_command_line("--tolerance")) o.tolerance = t;
+        } else {
+            fail(kp,
+                 "unknown per-joint setting (known: exclude, mergeChildren, hull, maxVertices, maxPlanes, "
+                 "tolerance)");
+        }
+    }
+    return o;
+}
+
+}  // namespace
+
+Status applyConfigFile(const std::string& path, CookSettings& settings,
+                       const std::function<bool(const char*)>& given_on_command_line) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return makeError(ErrorKind::Io, path, "", "cannot open the config file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    const Json root = Json::parse(text.str(), nullptr, false);
+    if (root.is_discarded()) return makeError(ErrorKind::InvalidInput, path, "", "the config file is not valid JSON");
+    try {
+        if (!root.is_object()) fail("", "expected a JSON object");
+        for (const auto& [key, value] : root.items()) {
+            if (key == "$schema" || key == "joints") continue;
+            const TopKey* known = nullptr;
+            for (const TopKey& k : topKeys()) {
+                if (key == k.key) known = &k;
+            }
+            if (!known) fail("/" + key, "unknown setting (see schemas/cook-config.schema.json)");
+            // The command line wins; the value is still checked.
+            CookSettings scratch;
+            known->apply(value, "/" + key, scratch);
+            // --density and --total-mass exclude each other: either on the command line beats both in the file.
+            const bool mass_given = given_on_command_line("--density") || given_on_command_line("--total-mass");
+            const bool is_mass_key = key == "density" || key == "totalMass";
+            if (!given_on_command_line(known->option) && !(is_mass_key && mass_given)) {
+                known->apply(value, "/" + key, settings);
+            }
+        }
+        if (settings.total_mass > 0 && root.contains("density") && root.contains("totalMass")) {
+            fail("/totalMass", "density and totalMass exclude each other");
+        }
+        if (auto joints = root.find("joints"); joints != root.end()) {
+            if (!joints->is_object()) fail("/joints", "expected an object mapping joint-name globs to settings");
+            for (const auto& [pattern, value] : joints->items()) {
+                settings.joint_overrides.push_back(
+                    readOverride(pattern, value, "/joints/" + pattern, given_on_command_line));
+            }
+        }
+    } catch (const ConfigError& e) {
+        return makeError(ErrorKind::InvalidInput, path, e.pointer.empty() ? "/" : e.pointer, e.what);
+    }
+    settings.config_file = path;
+    return Ok{};
+}
+
+}  // namespace proxycook::cli
