@@ -1,10 +1,19 @@
 // proxycook cook INPUT... -o OUTPUT [options]
+#include <unistd.h>
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cinttypes>
+#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <thread>
 
 #include "cli/commands.h"
 #include "cli/config.h"
@@ -17,6 +26,7 @@ namespace proxycook::cli {
 namespace {
 
 namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
 
 const std::map<std::string, HullMode> kHullModes{
     {"full", HullMode::Full}, {"simplified", HullMode::Simplified}, {"planes", HullMode::Planes}};
@@ -139,6 +149,8 @@ public:
                          "Write a Makefile-syntax depfile (Ninja reads it) naming each output and every file read "
                          "for it: the input and its external buffers");
         sub_->add_flag("--summary", summary_, "Print a per-body table to stdout");
+        sub_->add_flag("--json-log", json_log_,
+                       "Log one JSON object per event (warning, cooked, failed) to stderr instead of text");
         sub_->add_flag("-q,--quiet", reporter_.quiet, "No warnings on stderr");
         sub_->add_flag("-v,--verbose", reporter_.verbose, "Print the effective settings");
     }
@@ -187,44 +199,164 @@ public:
             }
             std::cerr << "\n";
         }
-        int worst = 0;
+        std::vector<std::string> outputs;
         for (const std::string& input : inputs_) {
-            const std::string output =
-                to_directory ? (fs::path(output_) / (fs::path(input).stem().string() + ".proxy.json")).string()
-                             : output_;
-            const int code = cookOne(input, output);
-            if (code > worst) worst = code;
+            outputs.push_back(to_directory
+                                  ? (fs::path(output_) / (fs::path(input).stem().string() + ".proxy.json")).string()
+                                  : output_);
         }
-        if (!depfile_.empty() && !depfile_rules_.empty()) {
-            auto written = writeFileAtomically(depfile_, depfile_rules_);
-            if (!written) return std::max(worst, reporter_.fail(written.error()));
+        return cookAll(outputs);
+    }
+
+private:
+    // What one input gave; printed by the main thread in input order, so logs do not depend on scheduling.
+    struct FileOutcome {
+        int code = 0;
+        std::string output;
+        std::vector<std::string> warnings;  // full messages
+        std::string error;                  // full message when code != 0
+        size_t bodies = 0;
+        double seconds = 0;
+        std::string depfile_rule;
+        std::optional<ProxyDocument> document;  // kept for --summary
+    };
+
+    // Files in parallel when there are several (each cooked on one thread), bodies in parallel otherwise.
+    int cookAll(const std::vector<std::string>& outputs) {
+        const size_t n = inputs_.size();
+        unsigned jobs =
+            settings_.jobs > 0 ? static_cast<unsigned>(settings_.jobs) : std::thread::hardware_concurrency();
+        jobs = std::clamp<unsigned>(jobs, 1, static_cast<unsigned>(n));
+        CookSettings file_settings = settings_;
+        if (n > 1) file_settings.jobs = 1;
+        std::vector<FileOutcome> outcomes(n);
+        std::vector<bool> done(n, false);
+        std::mutex mutex;
+        std::condition_variable finished;
+        std::atomic<size_t> next{0};
+        auto worker = [&] {
+            for (size_t i = next++; i < n; i = next++) {
+                FileOutcome outcome;
+                try {
+                    outcome = cookOne(inputs_[i], outputs[i], file_settings);
+                } catch (const std::exception& e) {  // e.g. out of memory: this file fails, the batch goes on
+                    outcome.code = static_cast<int>(ErrorKind::Processing);
+                    outcome.error = inputs_[i] + ": internal error: " + e.what();
+                }
+                std::lock_guard<std::mutex> lock(mutex);
+                outcomes[i] = std::move(outcome);
+                done[i] = true;
+                finished.notify_all();
+            }
+        };
+        std::vector<std::thread> threads;
+        for (unsigned t = 0; t < jobs; ++t)
+            threads.emplace_back(worker);
+
+        const bool progress = n > 1 && !reporter_.quiet && !json_log_ && ::isatty(2);
+        int worst = 0;
+        std::string depfile_text;
+        for (size_t i = 0; i < n; ++i) {
+            {
+                std::unique_lock<std::mutex> lock(mutex);
+                finished.wait(lock, [&] { return done[i]; });
+            }
+            const FileOutcome& o = outcomes[i];
+            if (progress) std::cerr << "\r\033[K";
+            report(inputs_[i], o, n);
+            if (progress && i + 1 < n) {
+                std::cerr << "[" << (i + 1) << "/" << n << "] cooking " << inputs_[i + 1] << std::flush;
+            }
+            worst = std::max(worst, o.code);
+            depfile_text += o.depfile_rule;
+        }
+        for (auto& thread : threads)
+            thread.join();
+        if (n > 1 && !reporter_.quiet && !json_log_) printBatchTable(outcomes);
+        if (!depfile_.empty() && !depfile_text.empty()) {
+            auto written = writeFileAtomically(depfile_, depfile_text);
+            if (!written) worst = std::max(worst, reporter_.fail(written.error()));
         }
         return worst;
     }
 
-private:
-    int cookOne(const std::string& input, const std::string& output) {
-        auto scene = loadScene(input, settings_.load);
-        if (!scene) return reporter_.fail(scene.error());
-        auto document = cookScene(*scene, settings_);
-        if (!document) return reporter_.fail(document.error());
+    void report(const std::string& input, const FileOutcome& o, size_t file_count) const {
+        if (json_log_) {
+            for (const std::string& w : o.warnings) {
+                std::cerr << Json{{"event", "warning"}, {"file", input}, {"message", w}}.dump(
+                                 -1, ' ', false, Json::error_handler_t::replace)
+                          << "\n";
+            }
+            Json event = o.code == 0 ? Json{{"event", "cooked"},
+                                            {"file", input},
+                                            {"output", o.output},
+                                            {"bodies", o.bodies},
+                                            {"warnings", o.warnings.size()},
+                                            {"seconds", o.seconds}}
+                                     : Json{{"event", "failed"},
+                                            {"file", input},
+                                            {"exitCode", o.code},
+                                            {"message", o.error},
+                                            {"seconds", o.seconds}};
+            std::cerr << event.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n";
+        } else {
+            for (const std::string& w : o.warnings)
+                reporter_.warning(w);
+            if (o.code != 0) std::cerr << "proxycook: error: " << o.error << "\n";
+            if (o.code == 0 && file_count > 1 && !reporter_.quiet) {
+                std::fprintf(stderr, "proxycook: %s -> %s: %zu bodies, %zu warnings, %.3f s\n", input.c_str(),
+                             o.output.c_str(), o.bodies, o.warnings.size(), o.seconds);
+            }
+        }
+        if (summary_ && o.document) printSummary(*o.document);
+    }
+
+    void printBatchTable(const std::vector<FileOutcome>& outcomes) const {
+        std::fprintf(stderr, "%-40s %6s %8s %9s  %s\n", "file", "bodies", "warnings", "seconds", "result");
+        double total = 0;
+        for (size_t i = 0; i < outcomes.size(); ++i) {
+            const FileOutcome& o = outcomes[i];
+            total += o.seconds;
+            std::fprintf(stderr, "%-40s %6zu %8zu %9.3f  %s\n", fs::path(inputs_[i]).filename().string().c_str(),
+                         o.bodies, o.warnings.size(), o.seconds,
+                         o.code == 0 ? "ok" : ("exit " + std::to_string(o.code)).c_str());
+        }
+        std::fprintf(stderr, "%zu files, %.3f s of cooking\n", outcomes.size(), total);
+    }
+
+    FileOutcome cookOne(const std::string& input, const std::string& output, const CookSettings& settings) const {
+        FileOutcome outcome;
+        outcome.output = output;
+        const auto start = std::chrono::steady_clock::now();
+        auto finish = [&](const Error& error) {
+            outcome.code = static_cast<int>(error.kind);
+            outcome.error = error.message();
+            outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            return outcome;
+        };
+        auto scene = loadScene(input, settings.load);
+        if (!scene) return finish(scene.error());
+        auto document = cookScene(*scene, settings);
+        if (!document) return finish(document.error());
         auto text = renderProxyJson(*document);
         if (!text) {
             Error error = text.error();
             error.file = input;
-            return reporter_.fail(error);
+            return finish(error);
         }
         auto written = writeFileAtomically(output, *text);
-        if (!written) return reporter_.fail(written.error());
-        depfile_rules_ += escapeForMake(output) + ":";
+        if (!written) return finish(written.error());
+        outcome.depfile_rule = escapeForMake(output) + ":";
         for (const std::string& file : scene->files_read)
-            depfile_rules_ += " " + escapeForMake(file);
-        if (!config_file_.empty()) depfile_rules_ += " " + escapeForMake(config_file_);
-        depfile_rules_ += "\n";
+            outcome.depfile_rule += " " + escapeForMake(file);
+        if (!config_file_.empty()) outcome.depfile_rule += " " + escapeForMake(config_file_);
+        outcome.depfile_rule += "\n";
         for (const Warning& w : document->warnings)
-            reporter_.warning(input + ": " + w.message);
-        if (summary_) printSummary(*document);
-        return 0;
+            outcome.warnings.push_back(input + ": " + w.message);
+        outcome.bodies = document->bodies.size();
+        outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (summary_) outcome.document = std::move(document).value();
+        return outcome;
     }
 
     CLI::App* sub_ = nullptr;
@@ -236,7 +368,7 @@ private:
     bool summary_ = false;
     std::string depfile_;
     std::string config_file_;
-    std::string depfile_rules_;  // one "output: inputs..." line per cooked file
+    bool json_log_ = false;
     CookSettings settings_;
     Reporter reporter_;
 };
