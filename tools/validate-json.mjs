@@ -1,16 +1,17 @@
 #!/usr/bin/env node
-// Validates a JSON file against a JSON Schema (draft 2020-12) with ajv in strict mode, reporting every error.
-//   node tools/validate-json.mjs SCHEMA.json FILE.json [--ref OTHER.schema.json ...]
+// Validates JSON files against a JSON Schema (draft 2020-12) with ajv in strict mode, reporting every error.
+//   node tools/validate-json.mjs SCHEMA.json FILE.json [FILE.json ...] [--ref OTHER.schema.json ...]
 // --ref adds schemas that SCHEMA.json refers to by $id. ajv and ajv-formats are loaded from ../node_modules
 // (relative to this script), installed by tools/setup.
-// Exit: 0 valid; 1 invalid (one line per error: instancePath, message, details); 2 usage or I/O error (unreadable
+// Exit: 0 all valid; 1 some file invalid (one line per error: "FILE: instancePath: message {details}", and
+// "FILE: valid" for the others); 2 usage or I/O error (unreadable
 // file, malformed JSON, a schema ajv rejects, missing node_modules).
 import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
-const usage = 'usage: node tools/validate-json.mjs SCHEMA.json FILE.json [--ref OTHER.schema.json ...]';
+const usage = 'usage: node tools/validate-json.mjs SCHEMA.json FILE.json [FILE.json ...] [--ref OTHER.schema.json ...]';
 
 function fail(message) {
   process.stderr.write(`validate-json: ${message}\n`);
@@ -33,8 +34,8 @@ for (let i = 0; i < args.length; ++i) {
     positional.push(args[i]);
   }
 }
-if (positional.length !== 2) fail(usage);
-const [schemaPath, dataPath] = positional;
+if (positional.length < 2) fail(usage);
+const [schemaPath, ...dataPaths] = positional;
 
 function readJson(path) {
   let text;
@@ -72,13 +73,18 @@ try {
   fail(`${schemaPath}: schema rejected: ${e.message}`);
 }
 
-const data = readJson(dataPath);
-if (validate(data)) {
-  process.stdout.write(`${dataPath}: valid\n`);
-  process.exit(0);
+// Read every file first, so an unreadable one is exit 2 even when an earlier one is invalid.
+const documents = dataPaths.map((path) => [path, readJson(path)]);
+let invalid = 0;
+for (const [path, data] of documents) {
+  if (validate(data)) {
+    process.stdout.write(`${path}: valid\n`);
+    continue;
+  }
+  ++invalid;
+  for (const error of validate.errors) {
+    const where = error.instancePath === '' ? '/' : error.instancePath;
+    process.stdout.write(`${path}: ${where}: ${error.message} ${JSON.stringify(error.params)}\n`);
+  }
 }
-for (const error of validate.errors) {
-  const where = error.instancePath === '' ? '/' : error.instancePath;
-  process.stdout.write(`${dataPath}: ${where}: ${error.message} ${JSON.stringify(error.params)}\n`);
-}
-process.exit(1);
+process.exit(invalid ? 1 : 0);

@@ -435,6 +435,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
             document.warnings.push_back(std::move(w));
         }
         if (bone.parent_body >= 0) document.disabled_collisions.emplace_back(bone.parent_body, static_cast<int>(i));
+        document.bodies.push_back(std::move(body));
     }
     for (auto& pair : document.disabled_collisions) {
         if (pair.first > pair.second) std::swap(pair.first, pair.second);

@@ -51,7 +51,8 @@ public:
     template <typename WhereFn>
     Json vec3(Vec3 v, WhereFn&& where) {
         Json a = Json::array();
-        for (int i = 0; i < 3; ++i) a.push_back(number(v[i], where));
+        for (int i = 0; i < 3; ++i)
+            a.push_back(number(v[i], where));
         return a;
     }
 
@@ -76,12 +77,14 @@ Json buildShape(TreeBuilder& builder, const ConvexHull& hull, const std::string&
     shape["type"] = "convex";
     Json vertices = Json::array();
     for (size_t i = 0; i < hull.vertices.size(); ++i)
-        vertices.push_back(builder.vec3(hull.vertices[i], [&] { return prefix + ".vertices[" + std::to_string(i) + "]"; }));
+        vertices.push_back(
+            builder.vec3(hull.vertices[i], [&] { return prefix + ".vertices[" + std::to_string(i) + "]"; }));
     shape["vertices"] = std::move(vertices);
     Json faces = Json::array();
     for (const auto& face : hull.faces) {
         Json f = Json::array();
-        for (int index : face) f.push_back(index);
+        for (int index : face)
+            f.push_back(index);
         faces.push_back(std::move(f));
     }
     shape["faces"] = std::move(faces);
@@ -107,7 +110,8 @@ Json buildBody(TreeBuilder& builder, size_t index, const ProxyBody& body) {
     b["joint"] = body.joint;
     b["parent"] = body.parent < 0 ? Json(nullptr) : Json(body.parent);
     Json merged = Json::array();
-    for (int node : body.merged_nodes) merged.push_back(node);
+    for (int node : body.merged_nodes)
+        merged.push_back(node);
     b["mergedNodes"] = std::move(merged);
     b["frame"] = "joint";
     Json shapes = Json::array();
@@ -123,14 +127,16 @@ Json buildBody(TreeBuilder& builder, size_t index, const ProxyBody& body) {
     Json inertia = Json::array();
     for (const auto& row : m.inertia.m) {
         Json r = Json::array();
-        for (double v : row) r.push_back(builder.number(v, field("mass.inertia")));
+        for (double v : row)
+            r.push_back(builder.number(v, field("mass.inertia")));
         inertia.push_back(std::move(r));
     }
     mass["inertia"] = std::move(inertia);
     mass["inertiaDiagonal"] = builder.vec3(m.principal_moments, field("mass.inertiaDiagonal"));
     const Quat& q = m.principal_orientation;
     Json orientation = Json::array();
-    for (double v : {q.x, q.y, q.z, q.w}) orientation.push_back(builder.number(v, field("mass.inertiaOrientation")));
+    for (double v : {q.x, q.y, q.z, q.w})
+        orientation.push_back(builder.number(v, field("mass.inertiaOrientation")));
     mass["inertiaOrientation"] = std::move(orientation);
     b["mass"] = std::move(mass);
 
@@ -169,8 +175,7 @@ Status checkReferences(const ProxyDocument& document) {
                                  "] is not two body indices with first < second",
                              "invalid-reference");
         if (i > 0 && !(document.disabled_collisions[i - 1] < document.disabled_collisions[i]))
-            return makeError(ErrorKind::Processing, {}, where, "pairs are not strictly ascending",
-                             "invalid-reference");
+            return makeError(ErrorKind::Processing, {}, where, "pairs are not strictly ascending", "invalid-reference");
     }
     std::set<std::string> names;
     for (const auto& [name, value] : document.settings)
@@ -191,26 +196,33 @@ Json buildTree(TreeBuilder& builder, const ProxyDocument& document) {
     Json settings = Json::object();
     for (const auto& [name, value] : document.settings) {
         Json v;
-        if (std::holds_alternative<std::nullptr_t>(value)) v = nullptr;
-        else if (const bool* b = std::get_if<bool>(&value)) v = *b;
-        else if (const int64_t* i = std::get_if<int64_t>(&value)) v = *i;
+        if (std::holds_alternative<std::nullptr_t>(value))
+            v = nullptr;
+        else if (const bool* b = std::get_if<bool>(&value))
+            v = *b;
+        else if (const int64_t* i = std::get_if<int64_t>(&value))
+            v = *i;
         else if (const double* d = std::get_if<double>(&value))
             v = builder.number(*d, [&name] { return "settings '" + name + "'"; });
-        else v = std::get<std::string>(value);
+        else
+            v = std::get<std::string>(value);
         settings[name] = std::move(v);
     }
     root["settings"] = std::move(settings);
 
     Json bodies = Json::array();
-    for (size_t i = 0; i < document.bodies.size(); ++i) bodies.push_back(buildBody(builder, i, document.bodies[i]));
+    for (size_t i = 0; i < document.bodies.size(); ++i)
+        bodies.push_back(buildBody(builder, i, document.bodies[i]));
     root["bodies"] = std::move(bodies);
 
     Json disabled = Json::array();
-    for (auto [a, b] : document.disabled_collisions) disabled.push_back(Json::array({a, b}));
+    for (auto [a, b] : document.disabled_collisions)
+        disabled.push_back(Json::array({a, b}));
     root["disabledCollisions"] = std::move(disabled);
 
     Json warnings = Json::array();
-    for (const Warning& w : document.warnings) warnings.push_back(Json{{"code", w.code}, {"message", w.message}});
+    for (const Warning& w : document.warnings)
+        warnings.push_back(Json{{"code", w.code}, {"message", w.message}});
     root["warnings"] = std::move(warnings);
     return root;
 }
@@ -290,7 +302,8 @@ void appendValue(std::string& out, const Json& value, int indent) {
             return;
         }
         bool flat = true;
-        for (const auto& child : value) flat = flat && !child.is_structured();
+        for (const auto& child : value)
+            flat = flat && !child.is_structured();
         if (flat) {
             out += '[';
             for (size_t i = 0; i < value.size(); ++i) {

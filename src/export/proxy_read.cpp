@@ -8,7 +8,7 @@ namespace proxycook {
 
 namespace {
 
-using Json = nlohmann::json;
+using Json = nlohmann::ordered_json;  // keeps the order of "settings"
 
 // Thrown inside this file only; parseProxyJson turns it into an Error.
 struct ReadFailure {

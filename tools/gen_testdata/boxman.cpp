@@ -81,6 +81,34 @@ void appendPart(SkinnedMesh& mesh, const Mat4& world, int joint, const std::vect
     }
 }
 
+// The head prism as two stacked half-height prisms: 9 points, of which the middle ring lies on the vertical edges.
+// That gives the head enough distinct points for the default --min-points 8, and checks that points on hull
+// edges never become hull vertices (the hull is still the 6-corner prism).
+std::vector<Vec3> stackedPrismCorners() {
+    std::vector<Vec3> corners;
+    for (double z : {kHeadZ0, kHeadZ0 + kHeadT / 2, kHeadZ0 + kHeadT}) {
+        corners.push_back({kHeadX0, kHeadY0, z});
+        corners.push_back({kHeadX0 + kHeadA, kHeadY0, z});
+        corners.push_back({kHeadX0, kHeadY0 + kHeadB, z});
+    }
+    return corners;
+}
+
+std::vector<std::array<int, 3>> stackedPrismTriangles() {
+    std::vector<std::array<int, 3>> triangles{{0, 2, 1}, {6, 7, 8}};  // caps -z, +z
+    for (int lo : {0, 3}) {
+        const int hi = lo + 3;
+        // y = y0 side, x = x0 side, hypotenuse; counter-clockwise seen from outside.
+        triangles.push_back({lo + 0, lo + 1, hi + 1});
+        triangles.push_back({lo + 0, hi + 1, hi + 0});
+        triangles.push_back({lo + 0, hi + 0, hi + 2});
+        triangles.push_back({lo + 0, hi + 2, lo + 2});
+        triangles.push_back({lo + 1, lo + 2, hi + 2});
+        triangles.push_back({lo + 1, hi + 2, hi + 1});
+    }
+    return triangles;
+}
+
 // The glTF document of boxman with its root (hips) and the skinned mesh moved by `offset`.
 GltfBuilder buildBoxman(Vec3 offset) {
     const std::vector<NodeSpec> specs = jointSpecs(offset);
@@ -91,8 +119,7 @@ GltfBuilder buildBoxman(Vec3 offset) {
         appendPart(mesh, world[static_cast<std::size_t>(box.joint)], box.joint, boxCorners(box.min, box.max),
                    boxTriangles());
     }
-    appendPart(mesh, world[kHead], kHead, rightPrismCorners(kHeadX0, kHeadY0, kHeadA, kHeadB, kHeadZ0, kHeadT),
-               rightPrismTriangles());
+    appendPart(mesh, world[kHead], kHead, stackedPrismCorners(), stackedPrismTriangles());
     appendPart(mesh, world[kFingerR], kFingerR, kFingerTriangle, {{0, 1, 2}});
 
     GltfBuilder b;
@@ -202,7 +229,7 @@ std::vector<ExpectedBody> expectedBodies() {
     head.name = "head";
     head.node = head.joint = kHead;
     head.parent = body_parent[kHead];
-    head.points = 6;
+    head.points = 9;
     head.solid = "right triangular prism";
     head.hull_vertices = rightPrismCorners(kHeadX0, kHeadY0, kHeadA, kHeadB, kHeadZ0, kHeadT);
     head.hull_faces = 5;

@@ -1,0 +1,569 @@
+// The glTF physics writer (see gltf_physics.h for the layout it produces).
+//
+// The input JSON is parsed into nlohmann::ordered_json (key order kept, integers stay integers, doubles re-print
+// in shortest round-trip form) and only appended to, so every existing object keeps its index and content. Binary
+// data we add (float32 positions, uint16/uint32 indices, or Draco bytes) is one blob, each bufferView 4-byte
+// aligned, placed after the input's buffers[0] bytes (.glb) or in its own buffer file (.gltf).
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "export/gltf_container.h"
+#include "export/gltf_physics.h"
+
+namespace proxycook {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+using namespace gltf_detail;
+
+static_assert(std::endian::native == std::endian::little, "glTF buffers are little-endian; add byte swapping");
+
+constexpr int kFloat = 5126;
+constexpr int kUnsignedShort = 5123;
+constexpr int kUnsignedInt = 5125;
+constexpr int kArrayBuffer = 34962;
+constexpr int kElementArrayBuffer = 34963;
+constexpr int kTriangles = 4;
+
+constexpr const char* kKhrPhysics = "KHR_physics_rigid_bodies";
+constexpr const char* kOmiBody = "OMI_physics_body";
+constexpr const char* kOmiShape = "OMI_physics_shape";
+constexpr const char* kNodeVisibility = "KHR_node_visibility";
+constexpr const char* kDraco = "KHR_draco_mesh_compression";
+
+std::string lowerExtension(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+void padTo4(std::string& blob) {
+    while (blob.size() % 4 != 0)
+        blob.push_back('\0');
+}
+
+template <typename T>
+void appendRaw(std::string& blob, const T* data, size_t count) {
+    const size_t old = blob.size();
+    blob.resize(old + count * sizeof(T));
+    if (count) std::memcpy(blob.data() + old, data, count * sizeof(T));
+}
+
+Json& objectMember(Json& parent, const char* key) {
+    if (!parent.contains(key) || !parent[key].is_object()) parent[key] = Json::object();
+    return parent[key];
+}
+
+Json& arrayMember(Json& parent, const char* key) {
+    if (!parent.contains(key) || !parent[key].is_array()) parent[key] = Json::array();
+    return parent[key];
+}
+
+void addUnique(Json& array, const std::string& name, std::vector<std::string>* added) {
+    for (const Json& e : array)
+        if (e.is_string() && e.get<std::string>() == name) return;
+    array.push_back(name);
+    if (added) added->push_back(name);
+}
+
+bool finite3(Vec3 v) { return isFinite(v); }
+
+Json vec3Json(Vec3 v) { return Json::array({v.x == 0 ? 0.0 : v.x, v.y == 0 ? 0.0 : v.y, v.z == 0 ? 0.0 : v.z}); }
+
+// One hull as render data: float positions and fanned triangles.
+struct HullMesh {
+    std::vector<float> positions;  // xyz
+    std::vector<uint32_t> indices;
+    std::array<float, 3> min{}, max{};
+};
+
+Result<HullMesh> triangulateHull(const ConvexHull& hull, const std::string& where) {
+    HullMesh mesh;
+    if (hull.vertices.size() < 4 || hull.faces.size() < 4)
+        return makeError(ErrorKind::Processing, {}, where, "the hull has fewer than 4 vertices or faces", "bad-hull");
+    for (const Vec3& v : hull.vertices) {
+        if (!isFinite(v)) return makeError(ErrorKind::Processing, {}, where, "non-finite hull vertex", "non-finite");
+        for (int k = 0; k < 3; ++k)
+            mesh.positions.push_back(static_cast<float>(v[k]));
+    }
+    for (int k = 0; k < 3; ++k) {
+        mesh.min[static_cast<size_t>(k)] = HUGE_VALF;
+        mesh.max[static_cast<size_t>(k)] = -HUGE_VALF;
+    }
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        const size_t k = i % 3;
+        mesh.min[k] = std::min(mesh.min[k], mesh.positions[i]);
+        mesh.max[k] = std::max(mesh.max[k], mesh.positions[i]);
+    }
+    for (size_t f = 0; f < hull.faces.size(); ++f) {
+        const std::vector<int>& face = hull.faces[f];
+        for (int index : face)
+            if (index < 0 || static_cast<size_t>(index) >= hull.vertices.size())
+                return makeError(ErrorKind::Processing, {}, where + " face " + std::to_string(f),
+                                 "vertex index " + std::to_string(index) + " out of range", "bad-hull");
+        for (size_t i = 2; i < face.size(); ++i) {
+            mesh.indices.push_back(static_cast<uint32_t>(face[0]));
+            mesh.indices.push_back(static_cast<uint32_t>(face[i - 1]));
+            mesh.indices.push_back(static_cast<uint32_t>(face[i]));
+        }
+    }
+    if (mesh.indices.empty())
+        return makeError(ErrorKind::Processing, {}, where, "the hull has no triangles", "bad-hull");
+    return mesh;
+}
+
+Result<std::string> readWholeFile(const std::filesystem::path& path, const std::string& file,
+                                  const std::string& where) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return makeError(ErrorKind::Io, file, where, "cannot open " + path.string(), "io");
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in.bad()) return makeError(ErrorKind::Io, file, where, "cannot read " + path.string(), "io");
+    return bytes;
+}
+
+// Collision system names: the body name when unique and non-empty, otherwise "<name>#<index>".
+std::vector<std::string> systemNames(const ProxyDocument& document) {
+    std::map<std::string, int> uses;
+    for (const ProxyBody& body : document.bodies)
+        ++uses[body.name];
+    std::vector<std::string> names;
+    for (size_t i = 0; i < document.bodies.size(); ++i) {
+        const std::string& name = document.bodies[i].name;
+        names.push_back(!name.empty() && uses[name] == 1 ? name : name + "#" + std::to_string(i));
+    }
+    return names;
+}
+
+// The motion object's mass fields, only when they satisfy the schema (mass and moments > 0, all finite); an engine
+// computes them otherwise.
+void addMassFields(Json& motion, const MassProperties& mass) {
+    const bool mass_ok = std::isfinite(mass.mass) && mass.mass > 0;
+    if (!mass_ok) return;
+    motion["mass"] = mass.mass;
+    if (finite3(mass.center_of_mass)) motion["centerOfMass"] = vec3Json(mass.center_of_mass);
+    const Vec3& m = mass.principal_moments;
+    const Quat& q = mass.principal_orientation;
+    const bool inertia_ok = finite3(m) && m.x > 0 && m.y > 0 && m.z > 0 && std::isfinite(q.x) && std::isfinite(q.y) &&
+                            std::isfinite(q.z) && std::isfinite(q.w);
+    if (inertia_ok) {
+        motion["inertiaDiagonal"] = vec3Json(m);
+        motion["inertiaOrientation"] =
+            Json::array({q.x == 0 ? 0.0 : q.x, q.y == 0 ? 0.0 : q.y, q.z == 0 ? 0.0 : q.z, q.w == 0 ? 0.0 : q.w});
+    }
+}
+
+}  // namespace
+
+Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const std::filesystem::path& input_path,
+                                           std::string_view input_bytes, const std::filesystem::path& output_path,
+                                           const GltfPhysicsSettings& settings) {
+    const std::string file = input_path.string();
+    const std::string out_ext = lowerExtension(output_path);
+    if (out_ext != ".glb" && out_ext != ".gltf")
+        return makeError(ErrorKind::Usage, output_path.string(), {}, "a glTF output must end in .gltf or .glb",
+                         "bad-output");
+    const bool out_glb = out_ext == ".glb";
+    const bool want_khr = settings.flavor != PhysicsFlavor::Omi;
+    const bool want_omi = settings.flavor != PhysicsFlavor::Khr;
+
+    auto container = splitGltfContainer(input_bytes, file);
+    if (!container) return container.error();
+    Json root;
+    try {
+        root = Json::parse(container->json);
+    } catch (const Json::exception& e) {
+        return makeError(ErrorKind::InvalidInput, file, "JSON", std::string("not valid JSON: ") + e.what(), "bad-json");
+    }
+    if (!root.is_object())
+        return makeError(ErrorKind::InvalidInput, file, "JSON", "the root is not an object", "bad-json");
+
+    std::set<std::string> present;  // top-level arrays the input had: only arrays we created may be dropped
+    for (const char* key : {"accessors", "bufferViews", "buffers", "meshes", "nodes", "extensionsUsed"})
+        if (root.contains(key)) present.insert(key);
+    Json& nodes = arrayMember(root, "nodes");
+    const size_t input_node_count = nodes.size();
+    const size_t body_count = document.bodies.size();
+    for (size_t b = 0; b < body_count; ++b) {
+        const ProxyBody& body = document.bodies[b];
+        const std::string where = "body " + std::to_string(b) + " '" + body.name + "'";
+        if (body.node < 0 || static_cast<size_t>(body.node) >= input_node_count || !nodes[body.node].is_object())
+            return makeError(ErrorKind::InvalidInput, file, where,
+                             "joint node " + std::to_string(body.node) + " is not a node of the input", "bad-index");
+        if (body.shapes.empty())
+            return makeError(ErrorKind::Processing, {}, where, "the body has no shape", "bad-hull");
+        if (body.shapes.size() > 1)
+            return makeError(ErrorKind::Unsupported, {}, where,
+                             "bodies with more than one shape cannot be written to glTF yet", "compound-body");
+    }
+    // Disabled partners per body.
+    std::vector<std::set<int>> partners(body_count);
+    for (const auto& [i, j] : document.disabled_collisions) {
+        if (i < 0 || j < 0 || static_cast<size_t>(i) >= body_count || static_cast<size_t>(j) >= body_count || i == j)
+            return makeError(ErrorKind::Processing, {}, "disabled collisions",
+                             "pair (" + std::to_string(i) + ", " + std::to_string(j) + ") does not name two bodies",
+                             "bad-index");
+        partners[static_cast<size_t>(i)].insert(j);
+        partners[static_cast<size_t>(j)].insert(i);
+    }
+
+    // --- binary data -------------------------------------------------------------------------------------------
+    std::vector<HullMesh> hulls;
+    for (size_t b = 0; b < body_count; ++b) {
+        auto mesh = triangulateHull(document.bodies[b].shapes[0],
+                                    "body " + std::to_string(b) + " '" + document.bodies[b].name + "'");
+        if (!mesh) return mesh.error();
+        hulls.push_back(std::move(*mesh));
+    }
+    struct ViewSpec {
+        size_t offset = 0, length = 0;
+        int target = 0;  // 0: none (Draco)
+    };
+    std::vector<ViewSpec> views;
+    std::string blob;
+    auto addView = [&](const std::string& bytes, int target) {
+        padTo4(blob);
+        views.push_back({blob.size(), bytes.size(), target});
+        blob += bytes;
+        return views.size() - 1;
+    };
+    struct BodyData {
+        size_t position_view = 0, index_view = 0, draco_view = 0;
+        int index_type = kUnsignedInt;
+        DracoEncodedMesh draco;
+    };
+    std::vector<BodyData> data(body_count);
+    const bool draco = static_cast<bool>(settings.draco_encoder);
+    for (size_t b = 0; b < body_count; ++b) {
+        const HullMesh& h = hulls[b];
+        BodyData& d = data[b];
+        if (draco) {
+            auto encoded = settings.draco_encoder(h.positions, h.indices);
+            if (!encoded)
+                return makeError(encoded.error().kind, {},
+                                 "body " + std::to_string(b) + " '" + document.bodies[b].name + "'",
+                                 "Draco encoding failed: " + encoded.error().what, encoded.error().code);
+            d.draco = std::move(*encoded);
+            d.draco_view = addView(d.draco.bytes, 0);
+            continue;
+        }
+        std::string bytes;
+        appendRaw(bytes, h.positions.data(), h.positions.size());
+        d.position_view = addView(bytes, kArrayBuffer);
+        bytes.clear();
+        const size_t vertex_count = h.positions.size() / 3;
+        if (vertex_count <= 65535) {
+            std::vector<uint16_t> narrow(h.indices.begin(), h.indices.end());
+            appendRaw(bytes, narrow.data(), narrow.size());
+            d.index_type = kUnsignedShort;
+        } else {
+            appendRaw(bytes, h.indices.data(), h.indices.size());
+        }
+        d.index_view = addView(bytes, kElementArrayBuffer);
+    }
+    padTo4(blob);
+
+    // --- buffers -----------------------------------------------------------------------------------------------
+    const std::filesystem::path in_folder = input_path.parent_path().empty() ? "." : input_path.parent_path();
+    const std::filesystem::path out_folder = output_path.parent_path().empty() ? "." : output_path.parent_path();
+    const std::string stem = output_path.stem().string();
+    Json& buffers = arrayMember(root, "buffers");
+    GltfPhysicsOutput result;
+    std::optional<std::string> out_bin;  // GLB BIN chunk
+    std::vector<GltfOutputFile> side_files;
+    size_t our_buffer = 0, our_base = 0;
+    // buffers[0] without a uri is the GLB BIN chunk.
+    const bool buffer0_is_bin = !buffers.empty() && buffers[0].is_object() && !buffers[0].contains("uri");
+    if (buffer0_is_bin && !container->bin)
+        return makeError(ErrorKind::InvalidInput, file, "buffer 0", "has no uri but the file has no GLB BIN chunk",
+                         "bad-buffer");
+    for (size_t i = 0; i < buffers.size(); ++i) {
+        if (!buffers[i].is_object())
+            return makeError(ErrorKind::InvalidInput, file, "buffer " + std::to_string(i), "is not an object",
+                             "bad-buffer");
+        if (buffers[i].contains("uri") && !buffers[i]["uri"].is_string())
+            return makeError(ErrorKind::InvalidInput, file, "buffer " + std::to_string(i), "uri is not a string",
+                             "bad-buffer");
+    }
+    if (out_glb) {
+        std::string bin;
+        if (buffers.empty()) {
+            if (!blob.empty()) buffers.push_back(Json::object());
+        } else if (buffer0_is_bin) {
+            bin = *container->bin;
+        } else {
+            const std::string uri = buffers[0]["uri"].get<std::string>();
+            if (isDataUri(uri)) {
+                if (!decodeDataUri(uri, bin))
+                    return makeError(ErrorKind::InvalidInput, file, "buffer 0", "malformed data: URI", "bad-uri");
+            } else {
+                std::filesystem::path relative;
+                if (!isRelativeUri(uri) || !uriToPath(uri, relative))
+                    return makeError(ErrorKind::InvalidInput, file, "buffer 0",
+                                     "uri '" + uri + "' is not a relative reference or data: URI", "bad-uri");
+                auto bytes = readWholeFile(in_folder / relative, file, "buffer 0");
+                if (!bytes) return bytes.error();
+                bin = std::move(*bytes);
+            }
+            buffers[0].erase("uri");
+        }
+        if (buffers[0].contains("byteLength") && buffers[0]["byteLength"].is_number_unsigned()) {
+            const auto declared = buffers[0]["byteLength"].get<uint64_t>();
+            if (declared > bin.size())
+                return makeError(ErrorKind::InvalidInput, file, "buffer 0",
+                                 "byteLength " + std::to_string(declared) + " exceeds its " +
+                                     std::to_string(bin.size()) + " bytes of data",
+                                 "bad-buffer");
+        }
+        padTo4(bin);
+        our_buffer = 0;
+        our_base = bin.size();
+        bin += blob;
+        if (!buffers.empty()) {
+            buffers[0]["byteLength"] = bin.size();
+            out_bin = std::move(bin);
+        }
+        for (size_t i = 1; i < buffers.size(); ++i)
+            buffers[i]["uri"] = rebaseUri(buffers[i]["uri"].get<std::string>(), in_folder, out_folder);
+    } else {
+        for (size_t i = 0; i < buffers.size(); ++i) {
+            if (i == 0 && buffer0_is_bin) {
+                const std::string name = stem + ".bin";
+                side_files.push_back({out_folder / name, *container->bin});
+                buffers[0]["uri"] = pathToUri(name);
+                continue;
+            }
+            buffers[i]["uri"] = rebaseUri(buffers[i]["uri"].get<std::string>(), in_folder, out_folder);
+        }
+        const std::string name = stem + ".physics.bin";
+        our_buffer = buffers.size();
+        our_base = 0;
+        if (!blob.empty()) {
+            Json buffer = Json::object();
+            buffer["byteLength"] = blob.size();
+            buffer["uri"] = pathToUri(name);
+            buffer["name"] = "proxycook physics";
+            buffers.push_back(std::move(buffer));
+            side_files.push_back({out_folder / name, blob});
+        }
+    }
+    if (root.contains("images") && root["images"].is_array())
+        for (Json& image : root["images"])
+            if (image.is_object() && image.contains("uri") && image["uri"].is_string())
+                image["uri"] = rebaseUri(image["uri"].get<std::string>(), in_folder, out_folder);
+
+    // --- bufferViews and accessors -----------------------------------------------------------------------------
+    Json& buffer_views = arrayMember(root, "bufferViews");
+    const size_t first_view = buffer_views.size();
+    for (const ViewSpec& v : views) {
+        Json view = Json::object();
+        view["buffer"] = our_buffer;
+        view["byteOffset"] = our_base + v.offset;
+        view["byteLength"] = v.length;
+        if (v.target) view["target"] = v.target;
+        buffer_views.push_back(std::move(view));
+    }
+    Json& accessors = arrayMember(root, "accessors");
+    std::vector<std::pair<size_t, size_t>> body_accessors;  // POSITION, indices
+    for (size_t b = 0; b < body_count; ++b) {
+        const HullMesh& h = hulls[b];
+        const BodyData& d = data[b];
+        Json position = Json::object();
+        Json indices = Json::object();
+        if (draco) {
+            position["componentType"] = kFloat;
+            position["count"] = d.draco.vertex_count;
+            position["type"] = "VEC3";
+            const bool bounds = d.draco.decoded_min.size() == 3 && d.draco.decoded_max.size() == 3;
+            position["min"] = bounds ? Json(d.draco.decoded_min) : Json(h.min);
+            position["max"] = bounds ? Json(d.draco.decoded_max) : Json(h.max);
+            indices["componentType"] = d.draco.vertex_count <= 65535 ? kUnsignedShort : kUnsignedInt;
+            indices["count"] = d.draco.index_count;
+            indices["type"] = "SCALAR";
+        } else {
+            position["bufferView"] = first_view + d.position_view;
+            position["componentType"] = kFloat;
+            position["count"] = h.positions.size() / 3;
+            position["type"] = "VEC3";
+            position["min"] = h.min;
+            position["max"] = h.max;
+            indices["bufferView"] = first_view + d.index_view;
+            indices["componentType"] = d.index_type;
+            indices["count"] = h.indices.size();
+            indices["type"] = "SCALAR";
+        }
+        body_accessors.emplace_back(accessors.size(), accessors.size() + 1);
+        accessors.push_back(std::move(position));
+        accessors.push_back(std::move(indices));
+    }
+
+    // --- meshes ------------------------------------------------------------------------------------------------
+    Json& meshes = arrayMember(root, "meshes");
+    const size_t first_mesh = meshes.size();
+    for (size_t b = 0; b < body_count; ++b) {
+        Json primitive = Json::object();
+        primitive["attributes"] = Json::object({{"POSITION", body_accessors[b].first}});
+        primitive["indices"] = body_accessors[b].second;
+        primitive["mode"] = kTriangles;
+        if (draco) {
+            Json ext = Json::object();
+            ext["bufferView"] = first_view + data[b].draco_view;
+            ext["attributes"] = Json::object({{"POSITION", data[b].draco.position_attribute_id}});
+            primitive["extensions"] = Json::object({{kDraco, std::move(ext)}});
+        }
+        Json mesh = Json::object();
+        mesh["name"] = document.bodies[b].name + "_hull";
+        mesh["primitives"] = Json::array({std::move(primitive)});
+        meshes.push_back(std::move(mesh));
+    }
+
+    // --- document-level extensions -----------------------------------------------------------------------------
+    const std::vector<std::string> systems = systemNames(document);
+    const bool any_pairs = !document.disabled_collisions.empty();
+    int first_filter = 0;
+    int filters_added = 0;
+    if (want_khr && any_pairs) {
+        Json& khr = objectMember(objectMember(root, "extensions"), kKhrPhysics);
+        Json& filters = arrayMember(khr, "collisionFilters");
+        first_filter = static_cast<int>(filters.size());
+        for (size_t b = 0; b < body_count; ++b) {
+            Json filter = Json::object();
+            filter["collisionSystems"] = Json::array({systems[b]});
+            if (!partners[b].empty()) {
+                Json not_with = Json::array();
+                for (int p : partners[b])
+                    not_with.push_back(systems[static_cast<size_t>(p)]);
+                filter["notCollideWithSystems"] = std::move(not_with);
+            }
+            filters.push_back(std::move(filter));
+            ++filters_added;
+        }
+    }
+    int first_shape = 0;
+    if (want_omi) {
+        Json& omi = objectMember(objectMember(root, "extensions"), kOmiShape);
+        Json& shapes = arrayMember(omi, "shapes");
+        first_shape = static_cast<int>(shapes.size());
+        for (size_t b = 0; b < body_count; ++b) {
+            Json shape = Json::object();
+            shape["type"] = "convex";
+            shape["convex"] = Json::object({{"mesh", first_mesh + b}});
+            shapes.push_back(std::move(shape));
+        }
+    }
+
+    // --- nodes -------------------------------------------------------------------------------------------------
+    const size_t first_node = nodes.size();
+    const bool helper_nodes = want_khr && settings.collider_ref == ColliderRef::Node;
+    const bool hidden = settings.mesh_on_collider_node && settings.hide_collider_meshes;
+    for (size_t b = 0; b < body_count; ++b) {
+        const ProxyBody& body = document.bodies[b];
+        const size_t mesh_index = first_mesh + b;
+        Json node = Json::object();
+        node["name"] = body.name + "_collider";
+        if (settings.mesh_on_collider_node) node["mesh"] = mesh_index;
+        Json extensions = Json::object();
+        if (want_khr) {
+            Json motion = Json::object();
+            motion["isKinematic"] = settings.motion == BodyMotion::Kinematic;
+            addMassFields(motion, body.mass);
+            Json geometry = Json::object();
+            geometry["convexHull"] = true;
+            if (helper_nodes)
+                geometry["node"] = first_node + body_count + b;
+            else
+                geometry["mesh"] = mesh_index;
+            Json collider = Json::object();
+            collider["geometry"] = std::move(geometry);
+            if (any_pairs) collider["collisionFilter"] = first_filter + static_cast<int>(b);
+            Json khr = Json::object();
+            khr["motion"] = std::move(motion);
+            khr["collider"] = std::move(collider);
+            extensions[kKhrPhysics] = std::move(khr);
+        }
+        if (want_omi) {
+            Json motion = Json::object();
+            motion["type"] = settings.motion == BodyMotion::Kinematic ? "kinematic" : "dynamic";
+            addMassFields(motion, body.mass);
+            Json omi = Json::object();
+            omi["motion"] = std::move(motion);
+            omi["collider"] = Json::object({{"shape", first_shape + static_cast<int>(b)}});
+            extensions[kOmiBody] = std::move(omi);
+        }
+        if (hidden) extensions[kNodeVisibility] = Json::object({{"visible", false}});
+        node["extensions"] = std::move(extensions);
+        nodes.push_back(std::move(node));
+    }
+    if (helper_nodes) {
+        for (size_t b = 0; b < body_count; ++b) {
+            Json node = Json::object();
+            node["name"] = document.bodies[b].name + "_hull";
+            node["mesh"] = first_mesh + b;
+            nodes.push_back(std::move(node));
+        }
+    }
+    for (size_t b = 0; b < body_count; ++b) {
+        Json& joint = nodes[static_cast<size_t>(document.bodies[b].node)];
+        arrayMember(joint, "children").push_back(first_node + b);
+    }
+
+    // --- extension lists ---------------------------------------------------------------------------------------
+    Json& used = arrayMember(root, "extensionsUsed");
+    std::vector<std::string>& added = result.summary.extensions_added;
+    if (want_khr) addUnique(used, kKhrPhysics, &added);
+    if (want_omi) {
+        addUnique(used, kOmiBody, &added);
+        addUnique(used, kOmiShape, &added);
+    }
+    if (hidden && body_count > 0) addUnique(used, kNodeVisibility, &added);
+    if (draco && body_count > 0) {
+        addUnique(used, kDraco, &added);
+        addUnique(arrayMember(root, "extensionsRequired"), kDraco, nullptr);
+    }
+    if (root.contains("extensions") && root["extensions"].is_object() && root["extensions"].empty())
+        root.erase("extensions");
+    for (const char* key : {"accessors", "bufferViews", "buffers", "meshes", "nodes", "extensionsUsed"})
+        if (!present.count(key) && root.contains(key) && root[key].empty()) root.erase(key);
+
+    if (!settings.generator.empty()) {
+        Json& asset = objectMember(root, "asset");
+        std::string generator = asset.contains("generator") && asset["generator"].is_string()
+                                    ? asset["generator"].get<std::string>() + "; "
+                                    : std::string();
+        asset["generator"] = generator + settings.generator;
+    }
+
+    // --- serialise ---------------------------------------------------------------------------------------------
+    std::string text;
+    try {
+        text = out_glb ? root.dump(-1, ' ', false, Json::error_handler_t::replace)
+                       : root.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+    } catch (const Json::exception& e) {
+        return makeError(ErrorKind::Processing, output_path.string(), {}, std::string("cannot serialise: ") + e.what(),
+                         "serialise");
+    }
+    if (out_glb)
+        result.files.push_back({output_path, joinGlb(text, out_bin)});
+    else
+        result.files.push_back({output_path, std::move(text)});
+    for (GltfOutputFile& f : side_files)
+        result.files.push_back(std::move(f));
+
+    result.summary.bodies_written = static_cast<int>(body_count);
+    result.summary.first_new_node = static_cast<int>(first_node);
+    result.summary.first_new_mesh = static_cast<int>(first_mesh);
+    result.summary.collision_filters = filters_added;
+    return result;
+}
+
+}  // namespace proxycook

@@ -1,0 +1,175 @@
+// export: the input glTF scene written back with one collider body per proxy body, as glTF physics extensions
+// (KHR_physics_rigid_bodies, OMI_physics_body + OMI_physics_shape), plus the bind-pose overlap search that feeds
+// the disabled collision pairs.
+//
+// The input is kept whole. Its JSON is parsed as an ordered tree and only appended to: new accessors,
+// bufferViews, meshes, nodes and (for .gltf output) one new buffer; each joint node's `children` gains its
+// collider node; document-level extension objects gain entries; `extensionsUsed` gains the names we add (never
+// `extensionsRequired`, which Blender refuses for physics). Every existing index, key order, extension and extra
+// passes through unchanged; input Draco meshes keep their compressed bufferViews.
+//
+// Buffers:
+//   .glb output: one BIN chunk = the bytes of buffers[0] (the input's BIN chunk, a data: URI decoded, or the
+//     external file read from the input's folder) + zero padding to 4 + our data; buffers[0] loses its uri and
+//     gets the new byteLength. Further input buffers keep their URIs (relative ones rewritten so they resolve
+//     from the output's folder; data: URIs untouched). An input without buffers gets buffers[0] for our data.
+//   .gltf output: our data goes into a new buffer "<output stem>.physics.bin" beside the output. A GLB input's
+//     BIN chunk becomes "<output stem>.bin". Relative URIs of buffers and images are rewritten for the output's
+//     folder (percent-encoded); data: and absolute URIs are untouched.
+// Library code never writes files: the result lists every file to write (path -> bytes); the caller writes each
+// one atomically. The only file this module reads is an external buffers[0] when a .gltf input becomes a .glb.
+//
+// Per body b (in document order) the writer adds:
+//   - mesh "<name>_hull": one TRIANGLES primitive (faces fanned), POSITION float32 with min/max, unsigned
+//     short/int indices, no material. Vertices are the hull in the joint's bind frame, rounded to float.
+//   - node "<name>_collider", child of the joint node body.node, identity transform. With KHR it carries
+//     extensions.KHR_physics_rigid_bodies = { motion: { isKinematic, mass, centerOfMass, inertiaDiagonal,
+//     inertiaOrientation }, collider: { geometry: { convexHull: true, mesh | node }, collisionFilter } }.
+//     With OMI: extensions.OMI_physics_body = { motion: { type: kinematic|dynamic, mass, centerOfMass,
+//     inertiaDiagonal, inertiaOrientation }, collider: { shape } } and a document-level OMI_physics_shape shape
+//     { type: "convex", convex: { mesh } }.
+//   - with mesh_on_collider_node, the collider node's own `mesh` is the hull (Blender only makes rigid bodies of
+//     objects that have a mesh), and with hide_collider_meshes it also gets KHR_node_visibility { visible: false }
+//     so viewers that know that extension do not draw it.
+//   - with ColliderRef::Node, a helper node "<name>_hull" holding the hull mesh, in no scene, and
+//     geometry.node pointing at it (the published 2025 schema's form).
+// Collision filters (KHR only, written when some pair is disabled): every body gets a filter with its own
+// collision system (the body name, or "<name>#<index>" when names repeat or are empty) and notCollideWithSystems
+// listing the systems of its disabled partners (omitted when it has none).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "common/geometry.h"
+#include "common/result.h"
+#include "export/proxy.h"
+
+namespace proxycook {
+
+enum class PhysicsFlavor { Khr, Omi, Both };   // --gltf-physics khr|omi|both
+enum class ColliderRef { Mesh, Node };         // --collider-ref mesh|node
+enum class BodyMotion { Kinematic, Dynamic };  // --bodies kinematic|dynamic
+
+// Draco encoding of one hull (positions float xyz, triangle indices) into the bytes of a Draco mesh, and the
+// attribute id of POSITION in it. The writer stays free of Draco: the caller passes src/io's encodeDracoMesh.
+struct DracoEncodedMesh {
+    std::string bytes;
+    int position_attribute_id = 0;
+    int64_t vertex_count = 0;  // points and indices of the mesh as it decodes (the accessors' counts)
+    int64_t index_count = 0;
+    std::vector<float> decoded_min, decoded_max;  // POSITION bounds as decoded (3 each): the accessor's min/max
+};
+using DracoMeshEncoder =
+    std::function<Result<DracoEncodedMesh>(std::span<const float> positions, std::span<const uint32_t> indices)>;
+
+struct GltfPhysicsSettings {
+    PhysicsFlavor flavor = PhysicsFlavor::Khr;
+    ColliderRef collider_ref = ColliderRef::Mesh;
+    BodyMotion motion = BodyMotion::Kinematic;
+    bool mesh_on_collider_node = true;  // --collider-mesh-on-node / --no-collider-mesh-on-node
+    bool hide_collider_meshes = true;   // KHR_node_visibility visible:false on collider nodes carrying the mesh
+    // --draco: when set, the hull primitives carry KHR_draco_mesh_compression (the extension is then also listed
+    // in extensionsRequired, as the Draco spec asks when there is no uncompressed fallback).
+    DracoMeshEncoder draco_encoder;
+    std::string generator;  // appended to asset.generator when non-empty ("<old>; <generator>")
+};
+
+struct GltfOutputFile {
+    std::filesystem::path path;  // the output path given, or a sibling of it
+    std::string bytes;
+};
+
+// What was added, for messages and tests.
+struct GltfPhysicsSummary {
+    int bodies_written = 0;
+    int first_new_node = 0;     // collider node of body b is first_new_node + b (helper nodes follow them)
+    int first_new_mesh = 0;     // hull mesh of body b is first_new_mesh + b
+    int collision_filters = 0;  // filters added
+    std::vector<std::string> extensions_added;  // names appended to extensionsUsed
+};
+
+struct GltfPhysicsOutput {
+    std::vector<GltfOutputFile> files;  // the main output first
+    GltfPhysicsSummary summary;
+};
+
+// Writes `document`'s bodies onto the input glTF. `input_path` (.gltf or .glb, as the user named it) locates
+// relative URIs and names errors; `input_bytes` is that file's content. `output_path` must end in .gltf or .glb
+// (case-insensitive) and decides the container. Bodies need body.node to be a node of the input and shapes[0] a
+// hull with faces; disabled_collisions index bodies.
+// Errors: InvalidInput (malformed JSON/GLB, a body node out of range, a bad buffer URI), Io (an external
+// buffers[0] that cannot be read), Usage (an output extension other than .gltf/.glb), Processing (a non-finite
+// number, a hull without faces, a Draco encoder failure).
+Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const std::filesystem::path& input_path,
+                                           std::string_view input_bytes, const std::filesystem::path& output_path,
+                                           const GltfPhysicsSettings& settings);
+
+// --- bind-pose overlap search ---------------------------------------------------------------------------------
+
+struct BodyOverlapReport {
+    std::vector<std::pair<int, int>> overlapping;  // (i, j) with i < j, ascending; excludes pairs already disabled
+    int64_t pairs_considered = 0;                  // body pairs not already in document.disabled_collisions
+    int64_t pairs_tested = 0;  // of those, the ones whose bounding boxes overlap: the exact test ran
+};
+
+// Every pair of bodies whose shapes (each mapped to model space by its bind_pose) overlap or touch, or lie closer
+// than `gap` model units (hullsOverlap in hull/hull_intersect.h). Pairs already listed in
+// document.disabled_collisions are skipped. Deterministic; O(n^2) bounding-box broad phase.
+BodyOverlapReport findOverlappingBodies(const ProxyDocument& document, double gap = 0);
+
+// The sorted union of two pair lists, each pair normalised to (low, high); pairs (i, i) are dropped.
+std::vector<std::pair<int, int>> mergeBodyPairs(std::span<const std::pair<int, int>> a,
+                                                std::span<const std::pair<int, int>> b);
+
+// --- reading physics back (inspect, round-trip tests) ---------------------------------------------------------
+
+struct PhysicsBodyReadback {
+    int node = -1;          // the node carrying the body
+    int parent_node = -1;   // the node listing it as a child, or -1
+    std::string name;       // node name
+    std::string extension;  // "KHR_physics_rigid_bodies" or "OMI_physics_body"
+    bool has_motion = false;
+    bool is_kinematic = false;  // KHR isKinematic, or OMI motion.type "kinematic"
+    bool has_mass = false;
+    double mass = 0;
+    Vec3 center_of_mass;
+    Vec3 inertia_diagonal;
+    Quat inertia_orientation;
+    int collision_filter = -1;  // KHR collider.collisionFilter
+    int mesh = -1;              // the collider's mesh (geometry.mesh, the mesh of geometry.node, or the OMI shape's)
+    bool convex_hull = false;   // KHR geometry.convexHull, or OMI shape type convex/hull
+    bool draco_compressed = false;  // the primitive uses KHR_draco_mesh_compression (decoded only with a decoder)
+    std::vector<Vec3> vertices;     // POSITION of the mesh's first primitive, in the collider node's frame
+    std::vector<uint32_t> triangles;
+};
+
+struct PhysicsReadback {
+    std::vector<PhysicsBodyReadback> bodies;  // KHR bodies first (node order), then OMI-only ones
+    // KHR collisionFilters: per filter, its systems and its notCollideWithSystems.
+    std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> collision_filters;
+    std::vector<std::string> extensions_used;
+    std::vector<std::string> extensions_required;
+};
+
+// Decodes one KHR_draco_mesh_compression bitstream into positions (xyz) and triangle indices; the caller passes
+// a wrapper of src/io's decodeDracoTriangles (this stage does not link Draco).
+struct DracoDecodedMesh {
+    std::vector<float> positions;
+    std::vector<uint32_t> indices;
+};
+using DracoMeshDecoder = std::function<Result<DracoDecodedMesh>(std::string_view bytes, int position_attribute_id)>;
+
+// Parses the physics extensions of a .gltf/.glb file (buffers: GLB BIN chunk, data: URIs, files beside it).
+// Draco-compressed collider meshes are decoded with `draco_decoder` when given (else only flagged).
+// Errors: Io (unreadable file or buffer), InvalidInput (malformed JSON/GLB, indices out of range, a Draco
+// bitstream the decoder rejects).
+Result<PhysicsReadback> readGltfPhysics(const std::filesystem::path& path, const DracoMeshDecoder& draco_decoder = {});
+
+}  // namespace proxycook
