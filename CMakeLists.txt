@@ -156,6 +156,11 @@ if(PROXYCOOK_TESTS)
     gtest_discover_tests(test_${stage} DISCOVERY_MODE PRE_TEST
                          PROPERTIES ENVIRONMENT "PROXYCOOK_BINARY_DIR=${CMAKE_BINARY_DIR}")
   endforeach()
+  if(TARGET test_bad)
+    # The case list comes from the manifest: re-discover the tests when tools/gen-bad rewrites it.
+    set_property(SOURCE tests/bad/bad_input_test.cpp APPEND PROPERTY OBJECT_DEPENDS
+                 "${CMAKE_SOURCE_DIR}/tests/bad/cases.json")
+  endif()
   if(TARGET test_io)
     target_link_libraries(test_io PRIVATE proxycook_tinygltf draco::draco)
   endif()
