@@ -7,6 +7,7 @@ option(PROXYCOOK_WERROR "Treat warnings in proxycook's own code as errors" ON)
 option(PROXYCOOK_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(PROXYCOOK_TESTS "Build the test suite" ON)
 option(PROXYCOOK_BENCH "Build the benchmark (needs qhull and Bullet)" OFF)
+option(PROXYCOOK_FUZZ "Build libFuzzer targets (clang only)" OFF)
 set(PROXYCOOK_CORPUS_DIR "${CMAKE_SOURCE_DIR}/../shared/corpus" CACHE PATH
     "Folder of third-party glTF models for corpus tests (env PROXYCOOK_CORPUS overrides it at run time)")
 set(PROXYCOOK_NODE_MODULES "${CMAKE_SOURCE_DIR}/node_modules" CACHE PATH
@@ -168,4 +169,8 @@ endif()
 
 if(PROXYCOOK_BENCH AND EXISTS "${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt")
   add_subdirectory(bench)
+endif()
+
+if(PROXYCOOK_FUZZ AND EXISTS "${CMAKE_SOURCE_DIR}/fuzz/CMakeLists.txt")
+  add_subdirectory(fuzz)
 endif()

@@ -221,7 +221,9 @@ TEST(Cli, EveryCorpusSkinnedModelCooksAndValidates) {
             EXPECT_EQ(body["quality"]["pointsOutside"], 0) << input << " " << body["name"];
         }
         const std::string verdict = validateProxy(out);
-        if (verdict != "skip") EXPECT_EQ(verdict, "") << input;
+        if (verdict != "skip") {
+            EXPECT_EQ(verdict, "") << input;
+        }
         ++cooked;
     }
     EXPECT_GE(cooked, 15);  // CesiumMan, RiggedFigure, RiggedSimple x5 variants, SimpleSkin x2, Fox x2
