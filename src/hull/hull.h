@@ -57,14 +57,14 @@ struct HullReport {
     int vertex_budget = 0;                // the max_vertices / max_planes finally used (0 for a full hull)
     int vertex_count = 0;
     int plane_count = 0;
-    HullContainment containment;          // the input points against the returned hull (check tolerance)
-    double quantize_max_outside = 0;      // largest extra distance any input point moved outside by snapping
-    double check_tolerance = 0;           // the tolerance checkHull and `containment` used
+    HullContainment containment;      // the input points against the returned hull (check tolerance)
+    double quantize_max_outside = 0;  // largest extra distance any input point moved outside by snapping
+    double check_tolerance = 0;       // the tolerance checkHull and `containment` used
 };
 
 // buildHull that also fills `report`.
-Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& settings,
-                             std::vector<Warning>& warnings, HullReport& report);
+Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& settings, std::vector<Warning>& warnings,
+                             HullReport& report);
 
 // The seed talk's greedy hull: the largest tetrahedron, then repeatedly the point farthest above its face (the
 // largest volume gain), until `max_vertices` vertices or until that distance is below tolerance * (bounding-box

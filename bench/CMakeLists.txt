@@ -1,0 +1,29 @@
+# Benchmarks (configure with -DPROXYCOOK_BENCH=ON; run them all with tools/bench). One executable per bench/*.cpp,
+# named after the file (bench_full_hull.cpp -> bench_full_hull), each linked to the hull and mass stages and to the
+# peers it is compared with: CGAL, qhull (libqhull_r, reentrant) and Bullet's LinearMath in double precision
+# (btConvexHullComputer, Melax's HullLibrary). Benchmark-only dependencies: tools/setup --bench installs them.
+
+find_library(PROXYCOOK_QHULL_R_LIBRARY qhull_r REQUIRED)
+find_path(PROXYCOOK_QHULL_R_INCLUDE_DIR libqhull_r/libqhull_r.h REQUIRED)
+add_library(proxycook_bench_qhull INTERFACE)
+target_include_directories(proxycook_bench_qhull SYSTEM INTERFACE "${PROXYCOOK_QHULL_R_INCLUDE_DIR}")
+target_link_libraries(proxycook_bench_qhull INTERFACE "${PROXYCOOK_QHULL_R_LIBRARY}")
+
+# Debian's BulletConfig*.cmake carry relative paths, so find the library directly. The float64 build must be used
+# with BT_USE_DOUBLE_PRECISION (btScalar = double), matching proxycook's double input.
+find_library(PROXYCOOK_LINEARMATH_LIBRARY NAMES LinearMath-float64 REQUIRED)
+find_path(PROXYCOOK_BULLET_INCLUDE_DIR LinearMath/btConvexHullComputer.h PATHS /usr/include/bullet REQUIRED)
+add_library(proxycook_bench_bullet INTERFACE)
+target_include_directories(proxycook_bench_bullet SYSTEM INTERFACE "${PROXYCOOK_BULLET_INCLUDE_DIR}")
+target_compile_definitions(proxycook_bench_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
+target_link_libraries(proxycook_bench_bullet INTERFACE "${PROXYCOOK_LINEARMATH_LIBRARY}")
+
+file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+foreach(source ${bench_sources})
+  get_filename_component(name "${source}" NAME_WE)
+  add_executable(${name} "${source}")
+  target_compile_options(${name} PRIVATE ${PROXYCOOK_WARNINGS})
+  target_link_libraries(${name} PRIVATE proxycook_hull proxycook_mass proxycook_common CGAL::CGAL
+                        proxycook_bench_qhull proxycook_bench_bullet)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+endforeach()

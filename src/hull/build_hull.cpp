@@ -1,0 +1,122 @@
+// buildHull: the hull stage's one entry point for cook. Mode -> optional quantum planes -> engine limits -> audit.
+//
+// Engine limits are applied after simplification: when the hull breaks a limit, it is rebuilt with a tighter
+// budget (a full hull becomes a simplified one) until it fits, and one "engine-limit" warning says which limit
+// forced what. Budgets shrink by the bound each limit implies (V <= vertex limit; a plane hull's N planes give at
+// most 2N - 4 vertices and N polygons; T triangles need V <= (T + 4) / 2), else by 10 %, never below 4.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "hull/budget_hulls.h"
+
+namespace proxycook {
+namespace {
+
+const char* modeName(HullMode mode) {
+    switch (mode) {
+        case HullMode::Full:
+            return "full";
+        case HullMode::Simplified:
+            return "simplified";
+        case HullMode::Planes:
+            return "planes";
+    }
+    return "?";
+}
+
+Result<ConvexHull> buildOnce(std::span<const Vec3> points, HullMode mode, int budget, const HullSettings& settings,
+                             double& quantize_outside) {
+    Result<ConvexHull> hull = mode == HullMode::Full         ? buildFullHull(points)
+                              : mode == HullMode::Simplified ? buildSimplifiedHull(points, budget, settings.tolerance)
+                                                             : buildPlaneHull(points, budget, settings.tolerance);
+    if (!hull || settings.quantize_planes <= 0) return hull;
+    return quantizePlanes(*hull, settings.quantize_planes, points, &quantize_outside);
+}
+
+}  // namespace
+
+Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& settings, std::vector<Warning>& warnings,
+                             HullReport& report) {
+    if (settings.mode == HullMode::Simplified && settings.max_vertices < 4)
+        return makeError(ErrorKind::Usage, {}, {},
+                         "max-vertices must be at least 4 (got " + std::to_string(settings.max_vertices) + ")",
+                         "bad-budget");
+    if (settings.mode == HullMode::Planes && settings.max_planes < 4)
+        return makeError(ErrorKind::Usage, {}, {},
+                         "max-planes must be at least 4 (got " + std::to_string(settings.max_planes) + ")",
+                         "bad-budget");
+    if (!(settings.tolerance >= 0) || !std::isfinite(settings.tolerance))
+        return makeError(ErrorKind::Usage, {}, {}, "tolerance must be a finite number >= 0", "bad-budget");
+    if (settings.quantize_planes < 0)
+        return makeError(ErrorKind::Usage, {}, {}, "quantize-planes must be >= 0", "bad-quantize");
+
+    const EngineLimits limits = engineLimits(settings.engine);
+    HullMode mode = settings.mode;
+    int budget = mode == HullMode::Simplified ? settings.max_vertices
+                 : mode == HullMode::Planes   ? settings.max_planes
+                                              : 0;
+    std::string first_violation;
+    double quantize_outside = 0;
+    Result<ConvexHull> hull = buildOnce(points, mode, budget, settings, quantize_outside);
+    for (;;) {
+        if (!hull) return hull.error();
+        const std::string violation = describeLimitViolation(*hull, limits);
+        if (violation.empty()) break;
+        if (first_violation.empty()) first_violation = violation;
+        const int vertices = static_cast<int>(hull->vertices.size());
+        int next = budget;
+        if (mode == HullMode::Full) {
+            mode = HullMode::Simplified;
+            next = vertices;
+        }
+        int cap = next - 1;
+        if (mode == HullMode::Simplified) {
+            if (limits.max_vertices > 0) cap = std::min(cap, limits.max_vertices);
+            if (limits.max_triangles > 0) cap = std::min(cap, (limits.max_triangles + 4) / 2);
+        } else {
+            if (limits.max_polygons > 0) cap = std::min(cap, limits.max_polygons);
+            if (limits.max_vertices > 0) cap = std::min(cap, (limits.max_vertices + 4) / 2);
+            if (limits.max_triangles > 0) cap = std::min(cap, (limits.max_triangles + 8) / 4);
+        }
+        // Limits that no count bound fixes (vertices per polygon, quantisation splitting vertices): shrink by 10 %.
+        if (cap >= next - 1 && next > 10) cap = std::min(cap, next * 9 / 10);
+        if (cap < 4)
+            return makeError(ErrorKind::Processing, {}, {},
+                             "no " + std::string(modeName(mode)) + " hull of at least 4 vertices meets the " +
+                                 limits.name + " limits: " + violation,
+                             "engine-limit");
+        budget = cap;
+        quantize_outside = 0;
+        hull = buildOnce(points, mode, budget, settings, quantize_outside);
+    }
+    if (!first_violation.empty()) {
+        warnings.push_back({"engine-limit", first_violation + ": built a " + modeName(mode) + " hull with at most " +
+                                                std::to_string(budget) +
+                                                (mode == HullMode::Planes ? " planes" : " vertices") + " instead"});
+    }
+
+    report.check_tolerance = detail::hullCheckTolerance(points);
+    if (Status check = checkHull(*hull, report.check_tolerance); !check) {
+        Error e = check.error();
+        e.what = "the " + std::string(modeName(mode)) + " hull failed its checks: " + e.what;
+        e.kind = ErrorKind::Processing;
+        e.code = "invalid-hull";
+        return e;
+    }
+    report.mode_used = mode;
+    report.vertex_budget = budget;
+    report.vertex_count = static_cast<int>(hull->vertices.size());
+    report.plane_count = static_cast<int>(hull->planes.size());
+    report.containment = measureContainment(*hull, points, report.check_tolerance);
+    report.quantize_max_outside = quantize_outside;
+    return hull;
+}
+
+Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& settings,
+                             std::vector<Warning>& warnings) {
+    HullReport report;
+    return buildHull(points, settings, warnings, report);
+}
+
+}  // namespace proxycook

@@ -1,0 +1,537 @@
+// buildFullHull: the exact convex hull by Quickhull (Barber, Dobkin, Huhdanpaa 1996), the seed talk's incremental
+// hull with conflict lists.
+//
+// Exactness. Every above/on/below decision is orient3d's exact sign (predicates.h), so the combinatorics are those
+// of the true hull of the input doubles: a point is added only when it is strictly above a face, points exactly on
+// a face or edge are never vertices, and no point can "slip between" two faces. Each face caches the floating-point
+// cross product and permanent that orient3d would compute for it, so a test costs a subtraction, two dot products
+// and the error-bound comparison; only undecided cases go to CGAL's exact arithmetic.
+//
+// Duplicates. Welding is implicit: a point equal to a hull vertex is never strictly above any face (every current
+// face plane supports the current hull, which contains its vertices), so duplicates are discarded like interior
+// points and the output vertices are distinct. The distinct count is computed (sort + unique) only to word the
+// too-few-points / degenerate errors.
+//
+// Output is canonical for the point set: vertices sorted by (x, y, z), each polygon starting at its smallest vertex
+// index, polygons sorted lexicographically. The same points in any order give the same bytes.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "hull/hull.h"
+#include "hull/predicates.h"
+
+namespace proxycook {
+namespace {
+
+constexpr int kNone = -1;
+
+bool lessXyz(Vec3 a, Vec3 b) {
+    if (a.x != b.x) return a.x < b.x;
+    if (a.y != b.y) return a.y < b.y;
+    return a.z < b.z;
+}
+
+// A point in a conflict list, with its coordinates copied so redistribution streams through memory instead of
+// gathering from the (large, spatially unordered) input array.
+struct Conflict {
+    Vec3 p;
+    int index = 0;
+};
+
+// A triangle of the hull under construction. Edge i runs v[i] -> v[(i + 1) % 3]; adj[i] is the face across it.
+struct Face {
+    std::array<int, 3> v{};
+    std::array<int, 3> adj{};
+    Vec3 origin;                    // the point v[0]
+    double nx = 0, ny = 0, nz = 0;  // cross(v1 - v0, v2 - v0), evaluated exactly as orient3d does
+    double px = 0, py = 0, pz = 0;  // the matching permanent terms for the error bound
+    int furthest = kNone;           // conflict point with the largest (floating) height, ties to the lower index
+    double furthest_height = 0;
+    std::uint32_t visit = 0;  // stamp of the last point addition that classified this face
+    bool visible = false;     // valid when visit is the current stamp
+    bool alive = false;
+    std::vector<Conflict> conflicts;  // points strictly above this face, each assigned to exactly one face
+};
+
+struct HorizonEdge {
+    int from = 0, to = 0;  // the edge as the visible face runs it
+    int outside = 0;       // the non-visible face across it
+    int visible = 0;       // the visible face it belonged to
+};
+
+class Quickhull {
+public:
+    explicit Quickhull(std::span<const Vec3> points) : points_(points) {}
+
+    // Finds four affinely independent points spanning a large tetrahedron. Returns false when there are none;
+    // degeneracy() then says why: "identical", "collinear" or "coplanar" (the caller counts distinct points).
+    bool findSimplex();
+    void build();
+    ConvexHull extract();
+    const std::string& degeneracy() const { return degeneracy_; }
+
+private:
+    // Exact sign of orient3d(face, q); `height` gets the floating determinant (proportional to the distance).
+    int side(const Face& f, Vec3 p, double& height) const {
+        const double wx = p.x - f.origin.x, wy = p.y - f.origin.y, wz = p.z - f.origin.z;
+        const double det = wx * f.nx + wy * f.ny + wz * f.nz;
+        const double permanent = std::fabs(wx) * f.px + std::fabs(wy) * f.py + std::fabs(wz) * f.pz;
+        height = det;
+        if (permanent >= detail::kOrient3dMinPermanent && permanent < HUGE_VAL) {
+            const double bound = detail::kOrient3dErrBound * permanent;
+            if (det > bound) return 1;
+            if (-det > bound) return -1;
+        }
+        return detail::orient3dSlow(points_[f.v[0]], points_[f.v[1]], points_[f.v[2]], p);
+    }
+    int side(const Face& f, int q) const {
+        double ignored = 0;
+        return side(f, points_[q], ignored);
+    }
+
+    int allocateFace(int a, int b, int c);
+    void addConflict(int face, const Conflict& c, double height);
+    void addPoint(int face);
+
+    std::span<const Vec3> points_;
+    std::array<int, 4> simplex_{};
+    std::string degeneracy_;
+    std::vector<Face> faces_;
+    std::vector<int> free_faces_;
+    std::vector<int> work_;  // faces that may have conflicts, processed last-in first-out
+    std::uint32_t stamp_ = 0;
+    // Scratch, reused by every addition.
+    std::vector<int> visible_;
+    std::vector<HorizonEdge> horizon_;
+    std::vector<int> new_faces_;
+    std::vector<int> cone_;
+    std::vector<int> face_starting_at_;  // per point: the new face whose horizon edge starts there
+};
+
+int Quickhull::allocateFace(int a, int b, int c) {
+    int index;
+    if (!free_faces_.empty()) {
+        index = free_faces_.back();
+        free_faces_.pop_back();
+    } else {
+        index = static_cast<int>(faces_.size());
+        faces_.emplace_back();
+    }
+    Face& f = faces_[index];
+    f.v = {a, b, c};
+    f.adj = {kNone, kNone, kNone};
+    const Vec3 pa = points_[a], pb = points_[b], pc = points_[c];
+    const double ux = pb.x - pa.x, uy = pb.y - pa.y, uz = pb.z - pa.z;
+    const double vx = pc.x - pa.x, vy = pc.y - pa.y, vz = pc.z - pa.z;
+    const double uyvz = uy * vz, uzvy = uz * vy, uzvx = uz * vx, uxvz = ux * vz, uxvy = ux * vy, uyvx = uy * vx;
+    f.origin = pa;
+    f.nx = uyvz - uzvy;
+    f.ny = uzvx - uxvz;
+    f.nz = uxvy - uyvx;
+    f.px = std::fabs(uyvz) + std::fabs(uzvy);
+    f.py = std::fabs(uzvx) + std::fabs(uxvz);
+    f.pz = std::fabs(uxvy) + std::fabs(uyvx);
+    f.furthest = kNone;
+    f.furthest_height = 0;
+    f.visit = 0;
+    f.visible = false;
+    f.alive = true;
+    f.conflicts.clear();
+    return index;
+}
+
+void Quickhull::addConflict(int face, const Conflict& c, double height) {
+    Face& f = faces_[face];
+    f.conflicts.push_back(c);
+    if (f.furthest == kNone || height > f.furthest_height || (height == f.furthest_height && c.index < f.furthest)) {
+        f.furthest = c.index;
+        f.furthest_height = height;
+    }
+}
+
+bool Quickhull::findSimplex() {
+    const int n = static_cast<int>(points_.size());
+    const auto fail = [&](const char* why) {
+        degeneracy_ = why;
+        return false;
+    };
+    if (n == 0) return fail("identical");
+
+    // A, B: the farthest pair among the axis extremes (first index on ties).
+    std::array<int, 6> extremes{0, 0, 0, 0, 0, 0};
+    for (int i = 1; i < n; ++i) {
+        for (int axis = 0; axis < 3; ++axis) {
+            if (points_[i][axis] < points_[extremes[2 * axis]][axis]) extremes[2 * axis] = i;
+            if (points_[i][axis] > points_[extremes[2 * axis + 1]][axis]) extremes[2 * axis + 1] = i;
+        }
+    }
+    int a = extremes[0], b = extremes[1];
+    double best = -1;
+    for (int i = 0; i < 6; ++i) {
+        for (int j = i + 1; j < 6; ++j) {
+            const Vec3 d = points_[extremes[j]] - points_[extremes[i]];
+            if (dot(d, d) > best) {
+                best = dot(d, d);
+                a = extremes[i];
+                b = extremes[j];
+            }
+        }
+    }
+    if (points_[a] == points_[b]) {  // only if the extremes coincide: then every point equals points_[a]
+        return fail("identical");
+    }
+
+    // C: farthest from the line AB, then confirmed exactly non-collinear.
+    const Vec3 pa = points_[a], ab = points_[b] - pa;
+    const auto collinear = [&](int c) {
+        return orient2dProjected(pa, points_[b], points_[c], 0) == 0 &&
+               orient2dProjected(pa, points_[b], points_[c], 1) == 0 &&
+               orient2dProjected(pa, points_[b], points_[c], 2) == 0;
+    };
+    int c = kNone;
+    best = -1;
+    for (int i = 0; i < n; ++i) {
+        const Vec3 x = cross(points_[i] - pa, ab);
+        if (dot(x, x) > best) {
+            best = dot(x, x);
+            c = i;
+        }
+    }
+    if (collinear(c)) {  // rounding hid the best point; search exactly
+        c = kNone;
+        for (int i = 0; i < n && c == kNone; ++i) {
+            if (!collinear(i)) c = i;
+        }
+        if (c == kNone) return fail("collinear");
+    }
+
+    // D: farthest from the plane ABC, then confirmed exactly off it.
+    const Vec3 normal = cross(ab, points_[c] - pa);
+    int d = kNone;
+    best = -1;
+    for (int i = 0; i < n; ++i) {
+        const double h = std::fabs(dot(normal, points_[i] - pa));
+        if (h > best) {
+            best = h;
+            d = i;
+        }
+    }
+    if (orient3d(pa, points_[b], points_[c], points_[d]) == 0) {
+        d = kNone;
+        for (int i = 0; i < n && d == kNone; ++i) {
+            if (orient3d(pa, points_[b], points_[c], points_[i]) != 0) d = i;
+        }
+        if (d == kNone) return fail("coplanar");
+    }
+    simplex_ = {a, b, c, d};
+    return true;
+}
+
+void Quickhull::build() {
+    const int n = static_cast<int>(points_.size());
+    face_starting_at_.assign(static_cast<size_t>(n), kNone);
+    faces_.reserve(4);
+
+    // The tetrahedron: each face wound so the fourth vertex is below it.
+    auto [a, b, c, d] = simplex_;
+    if (orient3d(points_[a], points_[b], points_[c], points_[d]) > 0) std::swap(b, c);
+    const std::array<std::array<int, 3>, 4> tetra{{{a, b, c}, {a, d, b}, {b, d, c}, {c, d, a}}};
+    for (const auto& t : tetra)
+        allocateFace(t[0], t[1], t[2]);
+    for (int f = 0; f < 4; ++f) {
+        for (int i = 0; i < 3; ++i) {
+            const int from = faces_[f].v[i], to = faces_[f].v[(i + 1) % 3];
+            for (int g = 0; g < 4; ++g) {
+                for (int j = 0; j < 3; ++j) {
+                    if (faces_[g].v[j] == to && faces_[g].v[(j + 1) % 3] == from) faces_[f].adj[i] = g;
+                }
+            }
+        }
+    }
+
+    // Initial partition: each point to the first face it is strictly above; the rest are inside and dropped.
+    for (int q = 0; q < n; ++q) {
+        if (q == a || q == b || q == c || q == d) continue;
+        for (int f = 0; f < 4; ++f) {
+            double height = 0;
+            if (side(faces_[f], points_[q], height) > 0) {
+                addConflict(f, {points_[q], q}, height);
+                break;
+            }
+        }
+    }
+    for (int f = 3; f >= 0; --f) {
+        if (!faces_[f].conflicts.empty()) work_.push_back(f);
+    }
+    // A hull of V vertices has 2 V - 4 triangles; V <= 4 + (outside points). Reserving for that (capped: the
+    // untouched tail of a large reservation costs address space only) avoids regrowing the face pool.
+    size_t outside = 0;
+    for (int f = 0; f < 4; ++f)
+        outside += faces_[f].conflicts.size();
+    faces_.reserve(std::min<size_t>(2 * outside + 16, size_t{1} << 18));
+
+    while (!work_.empty()) {
+        const int f = work_.back();
+        work_.pop_back();
+        if (faces_[f].alive && !faces_[f].conflicts.empty()) addPoint(f);
+    }
+}
+
+void Quickhull::addPoint(int start) {
+    const int p = faces_[start].furthest;
+    ++stamp_;
+
+    // Visible faces: p strictly above. They form a connected patch (a disc), found by BFS from `start`.
+    visible_.clear();
+    faces_[start].visit = stamp_;
+    faces_[start].visible = true;
+    visible_.push_back(start);
+    for (size_t k = 0; k < visible_.size(); ++k) {
+        const int f = visible_[k];
+        for (int i = 0; i < 3; ++i) {
+            const int g = faces_[f].adj[i];
+            Face& face = faces_[g];
+            if (face.visit == stamp_) continue;
+            face.visit = stamp_;
+            face.visible = side(face, p) > 0;
+            if (face.visible) visible_.push_back(g);
+        }
+    }
+
+    // Horizon: edges from a visible to a non-visible face; they form one simple cycle.
+    horizon_.clear();
+    for (const int f : visible_) {
+        for (int i = 0; i < 3; ++i) {
+            const int g = faces_[f].adj[i];
+            if (!faces_[g].visible || faces_[g].visit != stamp_) {
+                horizon_.push_back({faces_[f].v[i], faces_[f].v[(i + 1) % 3], g, f});
+            }
+        }
+    }
+
+    // The cone of new faces (from, to, p), each keeping the visible face's winding of its horizon edge.
+    new_faces_.clear();
+    for (const HorizonEdge& h : horizon_) {
+        const int nf = allocateFace(h.from, h.to, p);
+        faces_[nf].adj[0] = h.outside;
+        for (int& adj : faces_[h.outside].adj) {
+            if (adj == h.visible) adj = nf;
+        }
+        face_starting_at_[h.from] = nf;
+        new_faces_.push_back(nf);
+    }
+    for (const int nf : new_faces_) {
+        const int next = face_starting_at_[faces_[nf].v[1]];  // the face (to, x, p): shares the edge to -> p
+        faces_[nf].adj[1] = next;
+        faces_[next].adj[2] = nf;
+    }
+    for (const HorizonEdge& h : horizon_)
+        face_starting_at_[h.from] = kNone;
+    // The cone in order around the horizon (adj[1] is the next face), so that faces near each other in space are
+    // near each other in new_faces_; the search below exploits that.
+    const int cone = static_cast<int>(new_faces_.size());
+    cone_.clear();
+    for (int f = new_faces_[0], k = 0; k < cone; ++k, f = faces_[f].adj[1])
+        cone_.push_back(f);
+    if (cone_.size() == new_faces_.size() && faces_[cone_.back()].adj[1] == cone_.front()) new_faces_.swap(cone_);
+
+    // Redistribute only the deleted faces' conflict points; a point above none of the new faces is inside.
+    // Consecutive points of one conflict list lie close together, so the search starts at the face that took the
+    // previous point and widens alternately both ways around the cone: usually a hit within a few tests. A point
+    // that is inside costs one test per cone face, whatever the order.
+    int last = 0;
+    for (const int f : visible_) {
+        faces_[f].alive = false;
+        for (const Conflict& q : faces_[f].conflicts) {
+            if (q.index == p) continue;
+            for (int k = 0; k < cone; ++k) {
+                const int offset = (k & 1) ? (k + 1) / 2 : cone - k / 2;  // 0, +1, -1, +2, -2, ...
+                const int slot = (last + offset) % cone;
+                double height = 0;
+                if (side(faces_[new_faces_[slot]], q.p, height) > 0) {
+                    addConflict(new_faces_[slot], q, height);
+                    last = slot;
+                    break;
+                }
+            }
+        }
+        faces_[f].conflicts.clear();
+    }
+    for (auto it = visible_.rbegin(); it != visible_.rend(); ++it)
+        free_faces_.push_back(*it);
+    for (auto it = new_faces_.rbegin(); it != new_faces_.rend(); ++it) {
+        if (!faces_[*it].conflicts.empty()) work_.push_back(*it);
+    }
+}
+
+ConvexHull Quickhull::extract() {
+    const int face_count = static_cast<int>(faces_.size());
+
+    // Facets: connected sets of exactly coplanar triangles. Every triangle's plane supports the hull, so coplanar
+    // neighbours lie in the same facet of the polytope.
+    std::vector<int> facet_of(static_cast<size_t>(face_count), kNone);
+    std::vector<int> facet_triangles;  // triangles grouped by facet: facet k is [facet_start[k], facet_start[k + 1])
+    std::vector<int> facet_start;
+    facet_triangles.reserve(static_cast<size_t>(face_count));
+    const auto farVertex = [&](int f, int i) {  // the vertex of adj[i] that is not on edge i of f
+        const Face& g = faces_[faces_[f].adj[i]];
+        for (int j = 0; j < 3; ++j) {
+            if (g.v[j] != faces_[f].v[i] && g.v[j] != faces_[f].v[(i + 1) % 3]) return g.v[j];
+        }
+        return kNone;
+    };
+    for (int f = 0; f < face_count; ++f) {
+        if (!faces_[f].alive || facet_of[f] != kNone) continue;
+        const int id = static_cast<int>(facet_start.size());
+        facet_start.push_back(static_cast<int>(facet_triangles.size()));
+        facet_of[f] = id;
+        facet_triangles.push_back(f);
+        for (size_t k = facet_start.back(); k < facet_triangles.size(); ++k) {  // BFS within the facet
+            const int t = facet_triangles[k];
+            for (int i = 0; i < 3; ++i) {
+                const int g = faces_[t].adj[i];
+                if (facet_of[g] != kNone) continue;
+                if (side(faces_[t], farVertex(t, i)) == 0) {
+                    facet_of[g] = id;
+                    facet_triangles.push_back(g);
+                }
+            }
+        }
+    }
+    const int facet_count = static_cast<int>(facet_start.size());
+    facet_start.push_back(static_cast<int>(facet_triangles.size()));
+
+    // Each facet's boundary loop, without vertices where the boundary does not turn (points inside a hull edge).
+    // A single triangle is its own polygon: its corners are never collinear.
+    std::vector<int>& next_on_boundary = face_starting_at_;  // per point scratch, all kNone between uses
+    std::vector<std::vector<int>> polygons(static_cast<size_t>(facet_count));
+    std::vector<int> loop;
+    for (int id = 0; id < facet_count; ++id) {
+        const int begin = facet_start[id], end = facet_start[id + 1];
+        if (end - begin == 1) {
+            const Face& t = faces_[facet_triangles[begin]];
+            polygons[id] = {t.v[0], t.v[1], t.v[2]};
+            continue;
+        }
+        int first = kNone, edges = 0, off = kNone;
+        for (int k = begin; k < end; ++k) {
+            const int t = facet_triangles[k];
+            for (int i = 0; i < 3; ++i) {
+                if (facet_of[faces_[t].adj[i]] == id) continue;
+                next_on_boundary[faces_[t].v[i]] = faces_[t].v[(i + 1) % 3];
+                if (first == kNone) {
+                    first = faces_[t].v[i];
+                    off = farVertex(t, i);  // across the facet's boundary, so strictly below its plane
+                }
+                ++edges;
+            }
+        }
+        loop.clear();
+        for (int v = first; v != kNone && static_cast<int>(loop.size()) <= edges;) {
+            loop.push_back(v);
+            const int next = next_on_boundary[v];
+            next_on_boundary[v] = kNone;
+            v = next == first ? kNone : next;
+        }
+        // With `off` outside the facet's plane, "prev, v, next collinear" is exactly orient3d(prev, v, next, off) == 0.
+        std::vector<int>& polygon = polygons[id];
+        const int m = static_cast<int>(loop.size());
+        for (int k = 0; k < m; ++k) {
+            const int prev = loop[(k + m - 1) % m], v = loop[k], next = loop[(k + 1) % m];
+            if (orient3d(points_[prev], points_[v], points_[next], points_[off]) != 0) polygon.push_back(v);
+        }
+    }
+
+    // Canonical numbering: vertices by coordinates, polygons from their smallest vertex, sorted.
+    std::vector<int> used;
+    std::vector<int>& number = face_starting_at_;  // per point scratch again: kNone = not yet seen
+    for (const auto& polygon : polygons) {
+        for (const int v : polygon) {
+            if (number[v] == kNone) {
+                number[v] = 0;
+                used.push_back(v);
+            }
+        }
+    }
+    std::sort(used.begin(), used.end(), [&](int i, int j) {
+        if (points_[i] == points_[j]) return i < j;
+        return lessXyz(points_[i], points_[j]);
+    });
+    ConvexHull hull;
+    hull.vertices.reserve(used.size());
+    for (size_t k = 0; k < used.size(); ++k) {
+        number[used[k]] = static_cast<int>(k);
+        hull.vertices.push_back(points_[used[k]]);
+    }
+    for (auto& polygon : polygons) {
+        for (int& v : polygon)
+            v = number[v];
+        std::rotate(polygon.begin(), std::min_element(polygon.begin(), polygon.end()), polygon.end());
+    }
+    for (const int v : used)
+        number[v] = kNone;
+    std::sort(polygons.begin(), polygons.end());
+    hull.faces = std::move(polygons);
+
+    // Planes: Newell's normal relative to the hull's bounding-box centre, d through the polygon's centroid.
+    Aabb box;
+    for (const Vec3& v : hull.vertices)
+        box.add(v);
+    const Vec3 centre = box.center();
+    hull.planes.reserve(hull.faces.size());
+    for (const auto& polygon : hull.faces) {
+        Vec3 normal, mean;
+        const size_t m = polygon.size();
+        for (size_t k = 0; k < m; ++k) {
+            const Vec3 p = hull.vertices[polygon[k]] - centre, q = hull.vertices[polygon[(k + 1) % m]] - centre;
+            normal.x += (p.y - q.y) * (p.z + q.z);
+            normal.y += (p.z - q.z) * (p.x + q.x);
+            normal.z += (p.x - q.x) * (p.y + q.y);
+            mean += p;
+        }
+        normal = normal / length(normal);
+        mean = mean / static_cast<double>(m);
+        hull.planes.push_back({normal, -(dot(normal, mean) + dot(normal, centre))});
+    }
+    return hull;
+}
+
+}  // namespace
+
+Result<ConvexHull> buildFullHull(std::span<const Vec3> points) {
+    if (points.size() > static_cast<size_t>(std::numeric_limits<int>::max() / 4)) {  // indices are int
+        return makeError(ErrorKind::Processing, {}, {},
+                         std::to_string(points.size()) + " points are more than a hull can index", "too-many-points");
+    }
+    for (size_t i = 0; i < points.size(); ++i) {
+        if (!isFinite(points[i])) {
+            return makeError(
+                ErrorKind::Processing, {}, {},
+                "point " + std::to_string(i) + " of " + std::to_string(points.size()) + " has a non-finite coordinate",
+                "non-finite");
+        }
+    }
+    Quickhull quickhull(points);
+    if (!quickhull.findSimplex()) {
+        std::vector<Vec3> sorted(points.begin(), points.end());
+        std::sort(sorted.begin(), sorted.end(), lessXyz);
+        const auto distinct = std::unique(sorted.begin(), sorted.end()) - sorted.begin();
+        const std::string counts =
+            std::to_string(points.size()) + " points (" + std::to_string(distinct) + " distinct)";
+        if (distinct < 4) {
+            return makeError(ErrorKind::Processing, {}, {}, "a hull needs 4 distinct points, got " + counts,
+                             "too-few-points");
+        }
+        return makeError(ErrorKind::Processing, {}, {}, "all " + counts + " are " + quickhull.degeneracy(),
+                         "degenerate");
+    }
+    quickhull.build();
+    return quickhull.extract();
+}
+
+}  // namespace proxycook

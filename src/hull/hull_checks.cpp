@@ -1,0 +1,141 @@
+// measureContainment and checkHull: floating-point audits of a finished hull (any mode), with tolerances in model
+// units. They do not use the exact predicates: they judge the doubles that will be written.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hull/hull.h"
+
+namespace proxycook {
+namespace {
+
+// Shortest-ish human form for messages: 2.1e-06 -> "2.1e-06", 0.5 -> "0.5".
+std::string formatNumber(double x) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.3g", x);
+    return buffer;
+}
+
+Status invalid(std::string what) { return makeError(ErrorKind::Processing, {}, {}, std::move(what), "invalid-hull"); }
+
+// A unit normal may be off by rounding of its normalisation only.
+constexpr double kUnitTolerance = 1e-9;
+
+}  // namespace
+
+HullContainment measureContainment(const ConvexHull& hull, std::span<const Vec3> points, double tolerance) {
+    HullContainment result;
+    for (const Vec3& p : points) {
+        double worst = 0;
+        for (const Plane& plane : hull.planes)
+            worst = std::max(worst, plane.distance(p));
+        if (worst > tolerance) ++result.points_outside;
+        result.max_outside_distance = std::max(result.max_outside_distance, worst);
+    }
+    return result;
+}
+
+Status checkHull(const ConvexHull& hull, double tolerance) {
+    const int vertex_count = static_cast<int>(hull.vertices.size());
+    const int face_count = static_cast<int>(hull.faces.size());
+    const std::string tol = " (tolerance " + formatNumber(tolerance) + ")";
+    if (vertex_count < 4) return invalid("hull has " + std::to_string(vertex_count) + " vertices, needs at least 4");
+    if (face_count < 4) return invalid("hull has " + std::to_string(face_count) + " faces, needs at least 4");
+    if (hull.planes.size() != hull.faces.size()) {
+        return invalid("hull has " + std::to_string(face_count) + " faces but " + std::to_string(hull.planes.size()) +
+                       " planes");
+    }
+    for (int v = 0; v < vertex_count; ++v) {
+        if (!isFinite(hull.vertices[v])) return invalid("vertex " + std::to_string(v) + " is not finite");
+    }
+    for (int f = 0; f < face_count; ++f) {
+        const Plane& plane = hull.planes[f];
+        if (!isFinite(plane.normal) || !std::isfinite(plane.d)) {
+            return invalid("plane " + std::to_string(f) + " is not finite");
+        }
+        const double norm = length(plane.normal);
+        if (std::fabs(norm - 1) > kUnitTolerance) {
+            return invalid("plane " + std::to_string(f) + " normal has length " + std::to_string(norm) +
+                           ", not 1 (tolerance " + formatNumber(kUnitTolerance) + ")");
+        }
+    }
+
+    // Faces: valid indices, no repeats, planar, counter-clockwise seen from outside (Newell normal along the plane's).
+    std::vector<std::pair<int, int>> edges;  // directed, as the faces run them
+    std::vector<int> uses(static_cast<size_t>(vertex_count), 0);
+    for (int f = 0; f < face_count; ++f) {
+        const std::vector<int>& face = hull.faces[f];
+        const std::string name = "face " + std::to_string(f);
+        if (face.size() < 3) return invalid(name + " has " + std::to_string(face.size()) + " vertices, needs 3");
+        std::vector<int> sorted = face;
+        std::sort(sorted.begin(), sorted.end());
+        if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+            return invalid(name + " repeats vertex " +
+                           std::to_string(*std::adjacent_find(sorted.begin(), sorted.end())));
+        }
+        Vec3 newell;
+        const Vec3 origin = hull.vertices[std::clamp(face[0], 0, vertex_count - 1)];
+        for (size_t k = 0; k < face.size(); ++k) {
+            const int a = face[k], b = face[(k + 1) % face.size()];
+            if (a < 0 || a >= vertex_count) {
+                return invalid(name + " vertex index " + std::to_string(a) + " out of range (" +
+                               std::to_string(vertex_count) + " vertices)");
+            }
+            const double distance = std::fabs(hull.planes[f].distance(hull.vertices[a]));
+            if (distance > tolerance) {
+                return invalid(name + " vertex " + std::to_string(a) + " is " + formatNumber(distance) +
+                               " off its own plane" + tol);
+            }
+            if (b >= 0 && b < vertex_count) {
+                const Vec3 p = hull.vertices[a] - origin, q = hull.vertices[b] - origin;
+                newell += cross(p, q);
+            }
+            edges.emplace_back(a, b);
+            ++uses[a];
+        }
+        if (!(dot(newell, hull.planes[f].normal) > 0)) {
+            return invalid(name + " is not counter-clockwise seen from outside its plane " + std::to_string(f));
+        }
+    }
+
+    // Convexity: every vertex on or below every plane.
+    for (int f = 0; f < face_count; ++f) {
+        for (int v = 0; v < vertex_count; ++v) {
+            const double distance = hull.planes[f].distance(hull.vertices[v]);
+            if (distance > tolerance) {
+                return invalid("vertex " + std::to_string(v) + " is " + formatNumber(distance) +
+                               " above the plane of face " + std::to_string(f) + tol);
+            }
+        }
+    }
+
+    // Closed 2-manifold: each directed edge once, with its reverse once; every vertex on >= 3 faces; Euler.
+    std::sort(edges.begin(), edges.end());
+    for (size_t k = 0; k < edges.size(); ++k) {
+        const auto [a, b] = edges[k];
+        if (k + 1 < edges.size() && edges[k + 1] == edges[k]) {
+            return invalid("edge " + std::to_string(a) + "-" + std::to_string(b) + " is used twice in one direction");
+        }
+        if (!std::binary_search(edges.begin(), edges.end(), std::make_pair(b, a))) {
+            return invalid("edge " + std::to_string(a) + "-" + std::to_string(b) + " has no opposite edge (hole)");
+        }
+    }
+    for (int v = 0; v < vertex_count; ++v) {
+        if (uses[v] < 3) {
+            return invalid("vertex " + std::to_string(v) + " is used by " + std::to_string(uses[v]) +
+                           " faces, needs at least 3");
+        }
+    }
+    const long long euler = static_cast<long long>(vertex_count) - static_cast<long long>(edges.size() / 2) +
+                            static_cast<long long>(face_count);
+    if (euler != 2) {
+        return invalid("V - E + F = " + std::to_string(vertex_count) + " - " + std::to_string(edges.size() / 2) +
+                       " + " + std::to_string(face_count) + " = " + std::to_string(euler) + ", not 2");
+    }
+    return Ok{};
+}
+
+}  // namespace proxycook

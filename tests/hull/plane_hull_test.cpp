@@ -1,0 +1,182 @@
+// buildPlaneHull: plane budget, containment of every point, vertex bound 2N - 4, nesting, boxes, determinism.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "hull/hull.h"
+
+namespace proxycook {
+namespace {
+
+using Cloud = std::vector<Vec3>;
+
+std::vector<std::pair<std::string, Cloud>> makeClouds(int n) {
+    std::mt19937 rng(0x1ee7c0de);
+    std::uniform_real_distribution<double> uni(-1, 1);
+    std::normal_distribution<double> gauss(0, 1);
+    Cloud cube, ball, sphere, gaussian, flat, dup, far;
+    for (int i = 0; i < n; ++i)
+        cube.push_back({uni(rng), uni(rng), uni(rng)});
+    while (static_cast<int>(ball.size()) < n) {
+        const Vec3 p{uni(rng), uni(rng), uni(rng)};
+        if (dot(p, p) <= 1) ball.push_back(p);
+    }
+    for (int i = 0; i < n; ++i) {
+        const Vec3 p{gauss(rng), gauss(rng), gauss(rng)};
+        sphere.push_back(p / length(p));
+        gaussian.push_back({gauss(rng), 0.5 * gauss(rng), 2 * gauss(rng)});
+        flat.push_back({uni(rng), uni(rng), 1e-4 * uni(rng)});  // a thin slab
+    }
+    for (int i = 0; i < n / 4; ++i) {
+        const Vec3 p{uni(rng), uni(rng), uni(rng)};
+        for (int k = 0; k < 4; ++k)
+            dup.push_back(p);
+    }
+    for (const Vec3& p : ball)
+        far.push_back(p + Vec3{1e4, -1e4, 1e4});
+    return {{"cube", cube},          {"ball", ball},      {"sphere", sphere},      {"gaussian", gaussian},
+            {"near-coplanar", flat}, {"duplicates", dup}, {"far-from-origin", far}};
+}
+
+double sizeOf(const Cloud& points) {
+    Aabb box;
+    for (const Vec3& p : points)
+        box.add(p);
+    return box.diagonal();
+}
+
+double checkTolerance(const Cloud& points) {
+    double m = 0;
+    for (const Vec3& p : points)
+        m = std::max({m, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+    return 1e-9 * sizeOf(points) + 1e-14 * m;
+}
+
+double volumeOf(const ConvexHull& hull) {
+    const Vec3 o = hull.vertices[0];
+    double v = 0;
+    for (const auto& f : hull.faces)
+        for (size_t k = 1; k + 1 < f.size(); ++k)
+            v += dot(hull.vertices[f[0]] - o, cross(hull.vertices[f[k]] - o, hull.vertices[f[k + 1]] - o)) / 6;
+    return v;
+}
+
+TEST(PlaneHull, ContainsEveryPointWithinBudget) {
+    for (const auto& [name, points] : makeClouds(3000)) {
+        SCOPED_TRACE(name);
+        const Result<ConvexHull> full = buildFullHull(points);
+        ASSERT_TRUE(full.ok());
+        const double full_volume = volumeOf(*full);
+        double previous = HUGE_VAL;
+        for (int n : {8, 12, 16, 32, 64}) {
+            SCOPED_TRACE(n);
+            const Result<ConvexHull> hull = buildPlaneHull(points, n, 0);
+            ASSERT_TRUE(hull.ok()) << hull.error().message();
+            EXPECT_LE(hull->planes.size(), static_cast<size_t>(n));
+            EXPECT_LE(hull->vertices.size(), static_cast<size_t>(2 * n - 4));
+            const Status check = checkHull(*hull, checkTolerance(points));
+            EXPECT_TRUE(check.ok()) << check.error().message();
+            const HullContainment c = measureContainment(*hull, points, 1e-9 * sizeOf(points));
+            EXPECT_EQ(c.points_outside, 0) << "max outside " << c.max_outside_distance;
+            // Every plane is one of the full hull's planes (the offset may be pushed out by rounding only).
+            for (const Plane& p : hull->planes) {
+                bool found = false;
+                for (const Plane& q : full->planes)
+                    found |= p.normal == q.normal && std::fabs(p.d - q.d) <= checkTolerance(points);
+                EXPECT_TRUE(found);
+            }
+            // Conservative, and tighter with more planes (the dual hulls are nested).
+            const double volume = volumeOf(*hull);
+            EXPECT_GE(volume, full_volume * (1 - 1e-9));
+            EXPECT_LE(volume, previous * (1 + 1e-9));
+            previous = volume;
+        }
+    }
+}
+
+TEST(PlaneHull, FullPlaneBudgetGivesTheFullHull) {
+    const auto clouds = makeClouds(500);
+    const Result<ConvexHull> full = buildFullHull(clouds[0].second);
+    ASSERT_TRUE(full.ok());
+    const Result<ConvexHull> hull = buildPlaneHull(clouds[0].second, static_cast<int>(full->planes.size()), 0);
+    ASSERT_TRUE(hull.ok());
+    EXPECT_EQ(hull->vertices, full->vertices);
+    EXPECT_EQ(hull->faces, full->faces);
+}
+
+TEST(PlaneHull, BoxNeedsSixPlanes) {
+    // A box with points inside: 6 planes give the box exactly; 5 hull planes cannot bound it.
+    std::mt19937 rng(0x1ee7c0de);
+    std::uniform_real_distribution<double> uni(-1, 1);
+    Cloud points;
+    for (int k = 0; k < 8; ++k)
+        points.push_back({k & 1 ? 2.0 : -2.0, k & 2 ? 1.0 : -1.0, k & 4 ? 0.5 : -0.5});
+    for (int i = 0; i < 200; ++i)
+        points.push_back({2 * uni(rng), uni(rng), 0.5 * uni(rng)});
+    const Result<ConvexHull> six = buildPlaneHull(points, 6, 0);
+    ASSERT_TRUE(six.ok()) << six.error().message();
+    EXPECT_EQ(six->planes.size(), 6u);
+    EXPECT_EQ(six->vertices.size(), 8u);
+    EXPECT_NEAR(volumeOf(*six), 8.0, 1e-12);
+    const Result<ConvexHull> five = buildPlaneHull(points, 5, 0);
+    ASSERT_FALSE(five.ok());
+    EXPECT_EQ(five.error().code, "plane-budget");
+    EXPECT_EQ(five.error().kind, ErrorKind::Processing);
+}
+
+TEST(PlaneHull, OctahedronFromCubePlanes) {
+    // A cuboctahedron-like cloud: the sphere hull's 8 diagonal planes alone bound an octahedron.
+    Cloud points;
+    for (int k = 0; k < 8; ++k)
+        points.push_back({k & 1 ? 1.0 : -1.0, k & 2 ? 1.0 : -1.0, k & 4 ? 1.0 : -1.0});
+    for (int a = 0; a < 3; ++a)
+        for (double s : {-1.5, 1.5}) {
+            Vec3 p;
+            p[a] = s;
+            points.push_back(p);  // pyramids on the faces: 24 triangles, 14 vertices
+        }
+    const Result<ConvexHull> full = buildFullHull(points);
+    ASSERT_TRUE(full.ok());
+    ASSERT_EQ(full->planes.size(), 24u);
+    for (int n : {6, 8, 10, 16}) {
+        const Result<ConvexHull> hull = buildPlaneHull(points, n, 0);
+        ASSERT_TRUE(hull.ok()) << n << ": " << hull.error().message();
+        EXPECT_LE(hull->planes.size(), static_cast<size_t>(n));
+        EXPECT_EQ(measureContainment(*hull, points, 1e-12).points_outside, 0);
+    }
+}
+
+TEST(PlaneHull, Deterministic) {
+    for (const auto& [name, points] : makeClouds(3000)) {
+        const Result<ConvexHull> a = buildPlaneHull(points, 14, 0);
+        const Result<ConvexHull> b = buildPlaneHull(points, 14, 0);
+        ASSERT_TRUE(a.ok() && b.ok());
+        EXPECT_EQ(a->vertices, b->vertices) << name;
+        EXPECT_EQ(a->faces, b->faces) << name;
+        EXPECT_EQ(a->planes, b->planes) << name;
+    }
+}
+
+TEST(PlaneHull, ToleranceUsesFewerPlanes) {
+    const auto clouds = makeClouds(3000);
+    const Cloud& sphere = clouds[2].second;
+    const Result<ConvexHull> tight = buildPlaneHull(sphere, 200, 0);
+    const Result<ConvexHull> loose = buildPlaneHull(sphere, 200, 0.05);
+    ASSERT_TRUE(tight.ok() && loose.ok());
+    EXPECT_LT(loose->planes.size(), tight->planes.size());
+    EXPECT_EQ(measureContainment(*loose, sphere, 1e-9).points_outside, 0);
+}
+
+TEST(PlaneHull, BadBudget) {
+    const auto clouds = makeClouds(100);
+    const Result<ConvexHull> r = buildPlaneHull(clouds[0].second, 3, 0);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().kind, ErrorKind::Usage);
+}
+
+}  // namespace
+}  // namespace proxycook
