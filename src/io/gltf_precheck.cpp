@@ -2,6 +2,10 @@
 
 #include <cstdint>
 #include <cstring>
+#include <fstream>
+#include <memory>
+
+#include <draco/compression/decode.h>
 
 namespace proxycook {
 namespace {
@@ -87,10 +91,64 @@ bool isValidComponentType(const json& v) {
     return t == 5120 || t == 5121 || t == 5122 || t == 5123 || t == 5125 || t == 5126;
 }
 
+// RFC 4648 base64 (the payload of a data: URI), whitespace-free; false on a bad character.
+bool decodeBase64(std::string_view text, std::vector<unsigned char>& out) {
+    auto value = [](char c) -> int {
+        if (c >= 'A' && c <= 'Z') return c - 'A';
+        if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+        if (c >= '0' && c <= '9') return c - '0' + 52;
+        if (c == '+' || c == '-') return 62;
+        if (c == '/' || c == '_') return 63;
+        return -1;
+    };
+    out.clear();
+    uint32_t acc = 0;
+    int bits = 0;
+    for (char c : text) {
+        if (c == '=') break;
+        const int v = value(c);
+        if (v < 0) return false;
+        acc = (acc << 6) | uint32_t(v);
+        bits += 6;
+        if (bits >= 8) {
+            bits -= 8;
+            out.push_back(uint8_t(acc >> bits));
+        }
+    }
+    return true;
+}
+
+// The bytes of buffer `index` as tinygltf will see them: GLB BIN chunk, data: URI or confined external file.
+Status bufferBytes(const std::string& file, const json& root, const GlbView& glb, size_t index,
+                   const fs::path& base_dir, ConfinedFiles& files, std::vector<unsigned char>& out) {
+    const json& buffer = root["buffers"][index];
+    const std::string where = describeIndex("buffer", index, buffer);
+    if (!buffer.contains("uri") || !buffer["uri"].is_string()) {
+        if (!glb.is_glb || glb.rest.size() < 8)
+            return makeError(ErrorKind::InvalidInput, file, where, "has no uri and there is no GLB BIN chunk");
+        uint32_t length = 0;
+        std::memcpy(&length, glb.rest.data(), 4);
+        out.assign(glb.rest.begin() + 8, glb.rest.begin() + 8 + std::min<size_t>(length, glb.rest.size() - 8));
+        return Ok{};
+    }
+    const std::string uri = buffer["uri"].get<std::string>();
+    if (uri.rfind("data:", 0) == 0) {
+        const size_t comma = uri.find(',');
+        if (comma == std::string::npos || uri.rfind(";base64", comma) == std::string::npos ||
+            !decodeBase64(std::string_view(uri).substr(comma + 1), out))
+            return makeError(ErrorKind::InvalidInput, file, where, "data: URI is not valid base64");
+        return Ok{};
+    }
+    std::string err;
+    if (!files.read((base_dir / percentDecode(uri)).string(), out, err))
+        return makeError(ErrorKind::InvalidInput, file, where, "cannot read uri '" + uri + "': " + err);
+    return Ok{};
+}
+
 // tinygltf's Draco decoder (ParseDracoExtension) indexes bufferViews, buffers and accessors from these fields
 // without bounds checks and sizes buffers from the accessors' componentType: validate all of them first.
 Status checkDracoPrimitive(const std::string& file, const std::string& where, const json& root, const json& primitive,
-                           const json& draco) {
+                           const json& draco, const GlbView& glb, const fs::path& base_dir, ConfinedFiles& files) {
     auto fail = [&](const std::string& what) {
         return makeError(ErrorKind::InvalidInput, file, where, "KHR_draco_mesh_compression: " + what);
     };
@@ -135,6 +193,33 @@ Status checkDracoPrimitive(const std::string& file, const std::string& where, co
         if (!id.is_number_integer()) return fail("attribute " + name + " has a non-integer Draco id");
         if (!attributes.is_object() || !attributes.contains(name) || !accessorOk(attributes[name]))
             return fail("attribute " + name + " has no valid accessor in the primitive's attributes");
+    }
+
+    // Decode the stream once: it must decode, and name every attribute id the extension lists.
+    std::vector<unsigned char> bytes;
+    if (auto s = bufferBytes(file, root, glb, view["buffer"].get<size_t>(), base_dir, files, bytes); !s) return s;
+    if (offset > bytes.size() || length > bytes.size() - offset)
+        return fail("bufferView " + std::to_string(view_it->get<size_t>()) + " runs past the end of its buffer's " +
+                    std::to_string(bytes.size()) + " bytes of data");
+    draco::DecoderBuffer stream;
+    stream.Init(reinterpret_cast<const char*>(bytes.data() + offset), size_t(length));
+    draco::Decoder decoder;
+    auto decoded = decoder.DecodeMeshFromBuffer(&stream);
+    if (!decoded.ok())
+        return fail("the Draco data of bufferView " + std::to_string(view_it->get<size_t>()) +
+                    " could not be decoded: " + decoded.status().error_msg_string());
+    const std::unique_ptr<draco::Mesh>& mesh = decoded.value();
+    for (const auto& [name, id] : attrs_it->items()) {
+        const int64_t unique_id = id.get<int64_t>();
+        const draco::PointAttribute* attribute = unique_id < 0 || unique_id > int64_t(UINT32_MAX)
+                                                     ? nullptr
+                                                     : mesh->GetAttributeByUniqueId(uint32_t(unique_id));
+        if (attribute == nullptr)
+            return fail("attribute " + name + " names Draco attribute id " + std::to_string(unique_id) +
+                        ", which the stream does not have");
+        if (attribute->num_components() < 1 || attribute->num_components() > 4)
+            return fail("attribute " + name + " has " + std::to_string(attribute->num_components()) +
+                        " components in the Draco stream (1 to 4 are supported)");
     }
     return Ok{};
 }
@@ -181,7 +266,34 @@ Result<GlbView> splitGlb(const std::string& file, std::string_view bytes) {
         return fail("truncated: " + std::to_string(rest) + " stray bytes after the JSON chunk");
     }
     out.json = bytes.substr(20, size_t(json_length));
+    out.rest = bytes.substr(size_t(20 + json_length), size_t(rest));
     return out;
+}
+
+bool patchJsonForTinygltf(json& root) {
+    bool changed = false;
+    if (auto skins = root.find("skins"); skins != root.end() && skins->is_array())
+        for (json& skin : *skins)
+            if (skin.is_object() && !skin.contains("inverseBindMatrices")) {
+                skin["inverseBindMatrices"] = -1;
+                changed = true;
+            }
+    return changed;
+}
+
+std::string rebuildInput(const GlbView& glb, const json& root) {
+    std::string text = root.dump();
+    if (!glb.is_glb) return text;
+    while (text.size() % 4 != 0)
+        text += ' ';  // GLB chunks are 4-byte aligned, JSON padded with spaces
+    auto u32 = [](uint32_t v) {
+        std::string s(4, '\0');
+        std::memcpy(s.data(), &v, 4);
+        return s;
+    };
+    const uint64_t total = 20 + text.size() + glb.rest.size();
+    return "glTF" + u32(2) + u32(uint32_t(total)) + u32(uint32_t(text.size())) + u32(0x4E4F534Au) + text +
+           std::string(glb.rest);
 }
 
 Result<nlohmann::json> parseGltfJson(const std::string& file, std::string_view text) {
@@ -224,8 +336,41 @@ bool isInsideRoots(const fs::path& path, const std::vector<fs::path>& roots) {
     return false;
 }
 
-Status precheckGltfJson(const std::string& file, const json& root, const fs::path& base_dir,
-                        const std::vector<fs::path>& roots) {
+bool ConfinedFiles::allows(const std::string& path) const {
+    std::error_code ec;
+    return isInsideRoots(path, roots) && fs::is_regular_file(path, ec);
+}
+
+bool ConfinedFiles::read(const std::string& path, std::vector<unsigned char>& out, std::string& err) {
+    if (!allows(path)) {
+        err = "refusing to read " + path + " (not a file inside the allowed folders)";
+        return false;
+    }
+    std::error_code ec;
+    const std::string key = fs::weakly_canonical(fs::absolute(path, ec), ec).string();
+    if (auto it = cache.find(key); it != cache.end()) {
+        out = it->second;
+        return true;
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        err = "cannot open " + path;
+        return false;
+    }
+    out.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (in.bad()) {
+        err = "read error on " + path;
+        return false;
+    }
+    cache[key] = out;
+    if (files_read) files_read->push_back(path);
+    bytes_read += out.size();
+    return true;
+}
+
+Status precheckGltfJson(const std::string& file, const json& root, const GlbView& glb, const fs::path& base_dir,
+                        ConfinedFiles& files) {
+    const std::vector<fs::path>& roots = files.roots;
     if (auto it = root.find("extensionsRequired"); it != root.end() && it->is_array())
         for (const json& name : *it)
             if (name.is_string() && !isSupportedRequiredExtension(name.get<std::string>()))
@@ -256,8 +401,8 @@ Status precheckGltfJson(const std::string& file, const json& root, const fs::pat
                 const json& extensions = primitive["extensions"];
                 if (!extensions.is_object() || !extensions.contains("KHR_draco_mesh_compression")) continue;
                 const std::string where = describeIndex("mesh", m, mesh) + " primitive " + std::to_string(p);
-                if (auto s =
-                        checkDracoPrimitive(file, where, root, primitive, extensions["KHR_draco_mesh_compression"]);
+                if (auto s = checkDracoPrimitive(file, where, root, primitive, extensions["KHR_draco_mesh_compression"],
+                                                 glb, base_dir, files);
                     !s)
                     return s;
             }

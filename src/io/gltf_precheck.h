@@ -2,7 +2,9 @@
 // URI safety, and the Draco references that tinygltf's decoder indexes without bounds checks. Internal to io.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,7 +18,14 @@ namespace proxycook {
 struct GlbView {
     bool is_glb = false;
     std::string_view json;  // the JSON text (the whole file for .gltf)
+    std::string_view rest;  // GLB: the chunks after the JSON chunk (BIN), up to the header's length
 };
+
+// tinygltf 2.7 refuses a skin without inverseBindMatrices, which glTF 2.0 makes optional (identity): give such
+// skins an explicit -1, which it reads as "absent". True when the JSON was changed.
+bool patchJsonForTinygltf(nlohmann::json& root);
+// The file bytes to hand tinygltf after patching: the dumped JSON, or a GLB rebuilt around it.
+std::string rebuildInput(const GlbView& glb, const nlohmann::json& root);
 
 // Splits a GLB (magic "glTF", version 2, length, JSON chunk, optional BIN chunk) or passes a .gltf through.
 Result<GlbView> splitGlb(const std::string& file, std::string_view bytes);
@@ -30,8 +39,22 @@ std::vector<std::filesystem::path> resolveAllowedRoots(const std::string& input_
 // True when `path` (made canonical) lies in one of `roots` or below.
 bool isInsideRoots(const std::filesystem::path& path, const std::vector<std::filesystem::path>& roots);
 
-// extensionsRequired (Unsupported), buffer/image URIs (InvalidInput), Draco references (InvalidInput).
-Status precheckGltfJson(const std::string& file, const nlohmann::json& root, const std::filesystem::path& base_dir,
-                        const std::vector<std::filesystem::path>& roots);
+// External files, readable only inside `roots`; each is read from disk once (the pre-check and tinygltf share the
+// cache) and recorded once in *files_read.
+struct ConfinedFiles {
+    std::vector<std::filesystem::path> roots;
+    std::vector<std::string>* files_read = nullptr;
+    uint64_t bytes_read = 0;                                  // total size of the distinct files read
+    std::map<std::string, std::vector<unsigned char>> cache;  // canonical path -> bytes
+
+    bool allows(const std::string& path) const;  // inside a root and a regular file
+    bool read(const std::string& path, std::vector<unsigned char>& out, std::string& err);
+};
+
+// extensionsRequired (Unsupported), buffer/image URIs (InvalidInput), Draco references and streams (InvalidInput:
+// every KHR_draco_mesh_compression stream is decoded once here, because tinygltf's decoder dereferences a missing
+// attribute id and overruns a 4-value array for attributes of more than 4 components).
+Status precheckGltfJson(const std::string& file, const nlohmann::json& root, const GlbView& glb,
+                        const std::filesystem::path& base_dir, ConfinedFiles& files);
 
 }  // namespace proxycook
