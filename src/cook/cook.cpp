@@ -20,10 +20,6 @@ namespace proxycook {
 
 namespace {
 
-// Relative tolerance for "a point is outside a hull": far below float32 resolution of the input, far above the
-// double roundoff of a plane evaluated near the body.
-constexpr double kContainmentTolerance = 1e-9;
-
 struct BodyResult {
     std::optional<ConvexHull> hull;
     std::optional<Error> error;  // set when the hull failed
@@ -42,12 +38,6 @@ std::string describeBody(const BonePoints& body) {
            std::to_string(body.node) + " '" + body.name + "'";
 }
 
-double pointsDiagonal(const std::vector<Vec3>& points) {
-    Aabb box;
-    for (const Vec3& p : points)
-        box.add(p);
-    return box.diagonal();
-}
 
 // A flat or linear point set has no solid hull. When it cannot merge into an ancestor, it is given a thickness
 // instead: copies of the points offset by +-thickness/2 along the plane normal (coplanar sets) or along two
@@ -102,7 +92,8 @@ bool thickenFlatPoints(std::vector<Vec3>& points, double relative_thickness) {
 BodyResult cookBody(const BonePoints& body, const CookSettings& settings) {
     BodyResult result;
     const HullSettings hull_settings = hullSettingsForJoint(settings, body.name);
-    auto hull = buildHull(body.points, hull_settings, result.warnings);
+    HullReport report;
+    auto hull = buildHull(body.points, hull_settings, result.warnings, report);
     if (!hull) {
         result.error = hull.error();
         return result;
@@ -128,8 +119,8 @@ BodyResult cookBody(const BonePoints& body, const CookSettings& settings) {
         }
         result.full_hull_volume = full_mass->volume;
     }
-    result.containment =
-        measureContainment(*hull, body.points, kContainmentTolerance * std::max(pointsDiagonal(body.points), 1e-300));
+    // Measured against the hull as written (after any quantising or engine limit), at buildHull's check tolerance.
+    result.containment = report.containment;
     result.hull = std::move(hull).value();
     return result;
 }
