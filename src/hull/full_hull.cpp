@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "hull/budget_hulls.h"
 #include "hull/hull.h"
 #include "hull/predicates.h"
 
@@ -385,8 +386,52 @@ ConvexHull Quickhull::extract() {
         }
         return kNone;
     };
+    // Triangles also merge when they are coplanar up to the input's own rounding: a neighbour's far vertex within
+    // a few ulps of the largest coordinate of the seed triangle's plane (points carried through rotations by
+    // node transforms are coplanar only to ~1e-16). The seed's plane, not the neighbour's, so curved surfaces
+    // never drift into one facet; only well-shaped seeds (sine of their angle >= 1e-4) are trusted.
+    double magnitude = 0;
+    for (int f = 0; f < face_count; ++f) {
+        if (!faces_[f].alive) continue;
+        for (int i = 0; i < 3; ++i) {
+            const Vec3& p = points_[faces_[f].v[i]];
+            magnitude = std::max({magnitude, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+        }
+    }
+    const long double merge_eps = 16.0L * std::numeric_limits<double>::epsilon() * magnitude;
+    struct SeedPlane {
+        long double nx = 0, ny = 0, nz = 0;
+        Vec3 origin;
+        bool trusted = false;
+    };
+    const auto seedPlane = [&](int f) {
+        const Vec3 &a = points_[faces_[f].v[0]], &b = points_[faces_[f].v[1]], &c = points_[faces_[f].v[2]];
+        const long double ux = static_cast<long double>(b.x) - a.x, uy = static_cast<long double>(b.y) - a.y,
+                          uz = static_cast<long double>(b.z) - a.z;
+        const long double vx = static_cast<long double>(c.x) - a.x, vy = static_cast<long double>(c.y) - a.y,
+                          vz = static_cast<long double>(c.z) - a.z;
+        SeedPlane plane;
+        plane.nx = uy * vz - uz * vy;
+        plane.ny = uz * vx - ux * vz;
+        plane.nz = ux * vy - uy * vx;
+        plane.origin = a;
+        const long double n = std::sqrt(plane.nx * plane.nx + plane.ny * plane.ny + plane.nz * plane.nz);
+        const long double uv = std::sqrt(ux * ux + uy * uy + uz * uz) * std::sqrt(vx * vx + vy * vy + vz * vz);
+        plane.trusted = n > 1e-4L * uv && n > 0;
+        if (plane.trusted) plane.nx /= n, plane.ny /= n, plane.nz /= n;
+        return plane;
+    };
+    const auto nearSeedPlane = [&](const SeedPlane& plane, int q) {
+        if (!plane.trusted) return false;
+        const Vec3& p = points_[q];
+        const long double distance = plane.nx * (static_cast<long double>(p.x) - plane.origin.x) +
+                                     plane.ny * (static_cast<long double>(p.y) - plane.origin.y) +
+                                     plane.nz * (static_cast<long double>(p.z) - plane.origin.z);
+        return std::fabs(distance) <= merge_eps;
+    };
     for (int f = 0; f < face_count; ++f) {
         if (!faces_[f].alive || facet_of[f] != kNone) continue;
+        const SeedPlane seed = seedPlane(f);
         const int id = static_cast<int>(facet_start.size());
         facet_start.push_back(static_cast<int>(facet_triangles.size()));
         facet_of[f] = id;
@@ -396,7 +441,10 @@ ConvexHull Quickhull::extract() {
             for (int i = 0; i < 3; ++i) {
                 const int g = faces_[t].adj[i];
                 if (facet_of[g] != kNone) continue;
-                if (side(faces_[t], farVertex(t, i)) == 0) {
+                const int far = farVertex(t, i);
+                if (side(faces_[t], far) == 0 ||
+                    (nearSeedPlane(seed, far) && nearSeedPlane(seed, faces_[g].v[0]) &&
+                     nearSeedPlane(seed, faces_[g].v[1]) && nearSeedPlane(seed, faces_[g].v[2]))) {
                     facet_of[g] = id;
                     facet_triangles.push_back(g);
                 }
@@ -478,26 +526,9 @@ ConvexHull Quickhull::extract() {
     std::sort(polygons.begin(), polygons.end());
     hull.faces = std::move(polygons);
 
-    // Planes: Newell's normal relative to the hull's bounding-box centre, d through the polygon's centroid.
-    Aabb box;
-    for (const Vec3& v : hull.vertices)
-        box.add(v);
-    const Vec3 centre = box.center();
-    hull.planes.reserve(hull.faces.size());
-    for (const auto& polygon : hull.faces) {
-        Vec3 normal, mean;
-        const size_t m = polygon.size();
-        for (size_t k = 0; k < m; ++k) {
-            const Vec3 p = hull.vertices[polygon[k]] - centre, q = hull.vertices[polygon[(k + 1) % m]] - centre;
-            normal.x += (p.y - q.y) * (p.z + q.z);
-            normal.y += (p.z - q.z) * (p.x + q.x);
-            normal.z += (p.x - q.x) * (p.y + q.y);
-            mean += p;
-        }
-        normal = normal / length(normal);
-        mean = mean / static_cast<double>(m);
-        hull.planes.push_back({normal, -(dot(normal, mean) + dot(normal, centre))});
-    }
+    // Planes: Newell's normal relative to the hull's bounding-box centre (in long double), d through the
+    // polygon's centroid; shared with the budgeted hulls.
+    detail::setNewellPlanes(hull);
     return hull;
 }
 

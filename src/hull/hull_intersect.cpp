@@ -103,30 +103,49 @@ double faceQuery(const Prepared& a, const Prepared& b) {
 }
 
 // Gregorius: edges (a: normals n1, n2) and (b: normals m1, m2) build a face of the Minkowski difference A - B when
-// the arcs n1n2 and (-m1)(-m2) cross on the Gauss map.
-bool isMinkowskiFace(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
-    const Vec3 b_x_a = cross(b, a);
-    const Vec3 d_x_c = cross(d, c);
-    const double cba = dot(c, b_x_a);
-    const double dba = dot(d, b_x_a);
-    const double adc = dot(a, d_x_c);
-    const double bdc = dot(b, d_x_c);
-    return cba * dba < 0 && adc * bdc < 0 && cba * bdc > 0;
+// the arcs n1n2 and (-m1)(-m2) cross on the Gauss map: with b_x_a = n2 x n1 and d_x_c = (-m2) x (-m1),
+//   (c·b_x_a)(d·b_x_a) < 0, (a·d_x_c)(b·d_x_c) < 0 and (c·b_x_a)(b·d_x_c) > 0   (a = n1, b = n2, c = -m1, d = -m2).
+struct GaussArc {
+    Vec3 a, b, b_x_a;
+    bool valid = false;  // false on open or non-manifold edges
+};
+
+std::vector<GaussArc> gaussArcs(const Prepared& p, bool negate) {
+    std::vector<GaussArc> arcs(p.edges.size());
+    for (size_t e = 0; e < p.edges.size(); ++e) {
+        const Prepared::Edge& edge = p.edges[e];
+        if (edge.face_left < 0) continue;
+        Vec3 a = p.face_normals[static_cast<size_t>(edge.face_left)];
+        Vec3 b = p.face_normals[static_cast<size_t>(edge.face_right)];
+        if (negate) a = -a, b = -b;
+        arcs[e] = {a, b, cross(b, a), true};
+    }
+    return arcs;
 }
 
-double edgeQuery(const Prepared& a, const Prepared& b) {
+// Largest gap over the edge pairs of a and b that are Minkowski faces (all pairs at an edge without a Gauss arc).
+// Stops early once the gap exceeds `stop`.
+double edgeQuery(const Prepared& a, const Prepared& b, double stop) {
+    const std::vector<GaussArc> arcs_a = gaussArcs(a, false);
+    const std::vector<GaussArc> arcs_b = gaussArcs(b, true);
     double best = -HUGE_VAL;
-    for (const Prepared::Edge& ea : a.edges) {
+    for (size_t i = 0; i < a.edges.size(); ++i) {
+        const Prepared::Edge& ea = a.edges[i];
+        const GaussArc& arc_a = arcs_a[i];
         const Vec3 pa = a.vertices[static_cast<size_t>(ea.from)];
         const Vec3 da = a.vertices[static_cast<size_t>(ea.to)] - pa;
         const double la = length(da);
-        for (const Prepared::Edge& eb : b.edges) {
-            const bool manifold = ea.face_left >= 0 && eb.face_left >= 0;
-            if (manifold && !isMinkowskiFace(a.face_normals[static_cast<size_t>(ea.face_left)],
-                                             a.face_normals[static_cast<size_t>(ea.face_right)],
-                                             -b.face_normals[static_cast<size_t>(eb.face_left)],
-                                             -b.face_normals[static_cast<size_t>(eb.face_right)]))
-                continue;
+        for (size_t j = 0; j < b.edges.size(); ++j) {
+            const GaussArc& arc_b = arcs_b[j];
+            const bool manifold = arc_a.valid && arc_b.valid;
+            if (manifold) {
+                const double cba = dot(arc_b.a, arc_a.b_x_a);
+                const double dba = dot(arc_b.b, arc_a.b_x_a);
+                const double adc = dot(arc_a.a, arc_b.b_x_a);
+                const double bdc = dot(arc_a.b, arc_b.b_x_a);
+                if (!(cba * dba < 0 && adc * bdc < 0 && cba * bdc > 0)) continue;
+            }
+            const Prepared::Edge& eb = b.edges[j];
             const Vec3 pb = b.vertices[static_cast<size_t>(eb.from)];
             const Vec3 db = b.vertices[static_cast<size_t>(eb.to)] - pb;
             Vec3 axis = cross(da, db);
@@ -146,12 +165,14 @@ double edgeQuery(const Prepared& a, const Prepared& b) {
                     min_b = std::min(min_b, dot(axis, v));
                 best = std::max(best, min_b - max_a);
             }
+            if (best > stop) return best;
         }
     }
     return best;
 }
 
-double separationOf(const ConvexHull& a, const ConvexHull& b, const Aabb& box_a, const Aabb& box_b) {
+// The SAT separation; with a finite `stop` it returns as soon as some axis separates by more than `stop`.
+double separationOf(const ConvexHull& a, const ConvexHull& b, const Aabb& box_a, const Aabb& box_b, double stop) {
     Aabb both = box_a;
     both.add(box_b.min);
     both.add(box_b.max);
@@ -159,9 +180,10 @@ double separationOf(const ConvexHull& a, const ConvexHull& b, const Aabb& box_a,
     const Prepared pa = prepare(a, origin);
     const Prepared pb = prepare(b, origin);
     double best = faceQuery(pa, pb);
+    if (best > stop) return best;
     best = std::max(best, faceQuery(pb, pa));
-    best = std::max(best, edgeQuery(pa, pb));
-    return best;
+    if (best > stop) return best;
+    return std::max(best, edgeQuery(pa, pb, stop));
 }
 
 }  // namespace
@@ -207,7 +229,7 @@ ConvexHull transformHull(const ConvexHull& hull, const Mat4& transform) {
 
 double hullSeparation(const ConvexHull& a, const ConvexHull& b) {
     if (a.vertices.empty() || b.vertices.empty() || a.faces.empty() || b.faces.empty()) return HUGE_VAL;
-    return separationOf(a, b, hullBounds(a), hullBounds(b));
+    return separationOf(a, b, hullBounds(a), hullBounds(b), HUGE_VAL);
 }
 
 bool hullsOverlap(const ConvexHull& a, const ConvexHull& b, double gap) {
@@ -218,7 +240,7 @@ bool hullsOverlap(const ConvexHull& a, const ConvexHull& b, double gap) {
     const double slack = std::max(gap, 0.0) + kHullOverlapRelativeSlack * size;
     for (int axis = 0; axis < 3; ++axis)
         if (box_a.min[axis] - box_b.max[axis] > slack || box_b.min[axis] - box_a.max[axis] > slack) return false;
-    return separationOf(a, b, box_a, box_b) <= slack;
+    return separationOf(a, b, box_a, box_b, slack) <= slack;
 }
 
 }  // namespace proxycook

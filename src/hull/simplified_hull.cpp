@@ -606,24 +606,43 @@ ConvexHull toConvexHull(std::span<const Vec3> points, const PolygonMesh& mesh) {
 }
 
 void setNewellPlanes(ConvexHull& hull) {
+    // Long double (64-bit mantissa on x86-64): a sliver face of an exact hull (three nearly collinear vertices) has
+    // a normal that double arithmetic gets wrong by up to eps / sin(angle) — the talk's "skinny triangle with bad
+    // normal". Eleven more bits keep such planes within 1e-12 of their own vertices.
     Aabb box;
     for (const Vec3& v : hull.vertices)
         box.add(v);
     const Vec3 centre = box.center();
     hull.planes.clear();
+    hull.planes.reserve(hull.faces.size());
     for (const auto& polygon : hull.faces) {
-        Vec3 normal, mean;
+        long double nx = 0, ny = 0, nz = 0, mx = 0, my = 0, mz = 0;
         const size_t m = polygon.size();
         for (size_t k = 0; k < m; ++k) {
-            const Vec3 p = hull.vertices[polygon[k]] - centre, q = hull.vertices[polygon[(k + 1) % m]] - centre;
-            normal.x += (p.y - q.y) * (p.z + q.z);
-            normal.y += (p.z - q.z) * (p.x + q.x);
-            normal.z += (p.x - q.x) * (p.y + q.y);
-            mean += p;
+            const Vec3& a = hull.vertices[static_cast<size_t>(polygon[k])];
+            const Vec3& b = hull.vertices[static_cast<size_t>(polygon[(k + 1) % m])];
+            const long double px = static_cast<long double>(a.x) - centre.x,
+                              py = static_cast<long double>(a.y) - centre.y,
+                              pz = static_cast<long double>(a.z) - centre.z;
+            const long double qx = static_cast<long double>(b.x) - centre.x,
+                              qy = static_cast<long double>(b.y) - centre.y,
+                              qz = static_cast<long double>(b.z) - centre.z;
+            nx += (py - qy) * (pz + qz);
+            ny += (pz - qz) * (px + qx);
+            nz += (px - qx) * (py + qy);
+            mx += px;
+            my += py;
+            mz += pz;
         }
-        normal = normal / length(normal);
-        mean = mean / static_cast<double>(m);
-        hull.planes.push_back({normal, -(dot(normal, mean) + dot(normal, centre))});
+        const long double norm = std::sqrt(nx * nx + ny * ny + nz * nz);
+        nx /= norm;
+        ny /= norm;
+        nz /= norm;
+        const long double count = static_cast<long double>(m);
+        const long double d =
+            -(nx * (mx / count + centre.x) + ny * (my / count + centre.y) + nz * (mz / count + centre.z));
+        hull.planes.push_back(
+            {{static_cast<double>(nx), static_cast<double>(ny), static_cast<double>(nz)}, static_cast<double>(d)});
     }
 }
 

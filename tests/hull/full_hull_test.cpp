@@ -456,6 +456,21 @@ TEST(FullHull, SmallLatticeCloudsFullOfCoplanarity) {
     EXPECT_GT(built, 140);
 }
 
+TEST(FullHull, CylinderRingsAllPointsAreVertices) {
+    // A limb-like cloud: 9 rings of random angles. Every point is extreme; the ring planes make big coplanar caps.
+    // (Was quadratic before the cone search started from the last hit; kept as a regression for speed and counts.)
+    std::mt19937 rng(0x1ee7c0de);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Cloud c;
+    for (int i = 0; i < 3000; ++i) {
+        const double a = u(rng) * 3.14159265;
+        c.push_back({std::cos(a), std::sin(a), std::round(u(rng) * 4) / 4});
+    }
+    const ConvexHull hull = expectExactHull(c);
+    EXPECT_EQ(static_cast<int>(hull.vertices.size()), cgalVertexCount(c));
+    EXPECT_EQ(hull.vertices.size(), c.size());
+}
+
 TEST(FullHull, TranslationKeepsCombinatoricsAndPlanes) {
     std::mt19937 rng(0x1ee7c0de);
     // Coordinates that are exact multiples of 2^-20, so translation by 1e4 or 1e7 is exact and the translated
