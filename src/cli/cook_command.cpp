@@ -8,17 +8,21 @@
 #include <condition_variable>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "cli/commands.h"
 #include "cli/config.h"
 #include "cook/cook.h"
+#include "export/gltf_physics.h"
 #include "export/proxy.h"
+#include "io/draco_encode.h"
 #include "io/scene.h"
 
 namespace proxycook::cli {
@@ -40,6 +44,15 @@ bool endsWith(const std::string& s, const std::string& suffix) {
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+Result<std::string> readWholeFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return makeError(ErrorKind::Io, path, "", "cannot open the file");
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    if (in.bad()) return makeError(ErrorKind::Io, path, "", "cannot read the file");
+    return bytes.str();
+}
+
 // Make/Ninja depfile escaping: spaces and '#' get a backslash, '$' doubles.
 std::string escapeForMake(const std::string& path) {
     std::string out;
@@ -52,7 +65,9 @@ std::string escapeForMake(const std::string& path) {
 }
 
 void printSummary(const ProxyDocument& document) {
-    std::printf("%s: %zu bodies\n", document.source_file.c_str(), document.bodies.size());
+    std::printf("%s: %zu bodies, %zu disabled pairs (%lld pairs tested for bind-pose overlap)\n",
+                document.source_file.c_str(), document.bodies.size(), document.disabled_collisions.size(),
+                static_cast<long long>(document.overlap_pairs_tested));
     std::printf("%4s  %-32s %6s %6s %5s %5s %12s %10s  %s\n", "body", "joint", "parent", "points", "verts", "faces",
                 "volume", "mass", "merged");
     for (size_t i = 0; i < document.bodies.size(); ++i) {
@@ -148,6 +163,28 @@ public:
         sub_->add_option("--depfile", depfile_,
                          "Write a Makefile-syntax depfile (Ninja reads it) naming each output and every file read "
                          "for it: the input and its external buffers");
+        sub_->add_option("--output-format", output_format_,
+                         "With -o DIR: write each input as json (collision proxy), glb or gltf (the input scene with "
+                         "physics extensions)")
+            ->check(CLI::IsMember({"json", "glb", "gltf"}))
+            ->default_str("json");
+        sub_->add_option("--bodies", bodies_,
+                         "glTF output: kinematic (hitboxes that follow the animation) or dynamic (ragdoll bodies)")
+            ->check(CLI::IsMember({"kinematic", "dynamic"}))
+            ->default_str("kinematic");
+        sub_->add_option("--collider-ref", collider_ref_,
+                         "glTF output: collider geometry by geometry.mesh (the 2026 draft; Babylon, Blender exporter) "
+                         "or geometry.node with an out-of-scene helper node (the published 2025 schema; Blender "
+                         "add-on importers up to 0.6)")
+            ->check(CLI::IsMember({"mesh", "node"}))
+            ->default_str("mesh");
+        sub_->add_option("--gltf-physics", gltf_physics_,
+                         "glTF output: khr (KHR_physics_rigid_bodies), omi (OMI_physics_body/shape, Godot 4) or both")
+            ->check(CLI::IsMember({"khr", "omi", "both"}))
+            ->default_str("khr");
+        sub_->add_flag(
+            "--draco", draco_,
+            "glTF output: compress the added hull meshes with KHR_draco_mesh_compression (22-bit positions)");
         sub_->add_flag("--summary", summary_, "Print a per-body table to stdout");
         sub_->add_flag("--json-log", json_log_,
                        "Log one JSON object per event (warning, cooked, failed) to stderr instead of text");
@@ -169,9 +206,30 @@ public:
         if (settings_.total_mass > 0) settings_.density = 1;  // the mass comes from the total; density is scale
 
         const bool to_directory = inputs_.size() > 1 || fs::is_directory(output_);
-        if (!to_directory && !endsWith(output_, ".json")) {
+        if (!to_directory && !endsWith(output_, ".json") && !endsWith(output_, ".gltf") && !endsWith(output_, ".glb")) {
             return reporter_.fail(makeError(ErrorKind::Usage, output_, "",
-                                            "the output must be a .json file (or a directory for several inputs)"));
+                                            "the output must be a .json, .gltf or .glb file (or a directory for "
+                                            "several inputs)"));
+        }
+        gltf_settings_.flavor = gltf_physics_ == "omi"    ? PhysicsFlavor::Omi
+                                : gltf_physics_ == "both" ? PhysicsFlavor::Both
+                                                          : PhysicsFlavor::Khr;
+        gltf_settings_.collider_ref = collider_ref_ == "node" ? ColliderRef::Node : ColliderRef::Mesh;
+        gltf_settings_.motion = bodies_ == "dynamic" ? BodyMotion::Dynamic : BodyMotion::Kinematic;
+        gltf_settings_.generator = generatorName();
+        if (draco_) {
+            // 22 bits over the hull's extent: every vertex decodes within 1.2e-7 of the body's size.
+            gltf_settings_.draco_encoder = [](std::span<const float> positions,
+                                              std::span<const uint32_t> indices) -> Result<DracoEncodedMesh> {
+                auto encoded = encodeDracoTriangles(positions, indices, 22);
+                if (!encoded) return encoded.error();
+                return DracoEncodedMesh{std::move(encoded->bytes),
+                                        encoded->position_attribute_id,
+                                        static_cast<int64_t>(encoded->positions.size() / 3),
+                                        static_cast<int64_t>(encoded->indices.size()),
+                                        encoded->min,
+                                        encoded->max};
+            };
         }
         if (to_directory) {
             std::error_code ec;
@@ -201,9 +259,9 @@ public:
         }
         std::vector<std::string> outputs;
         for (const std::string& input : inputs_) {
-            outputs.push_back(to_directory
-                                  ? (fs::path(output_) / (fs::path(input).stem().string() + ".proxy.json")).string()
-                                  : output_);
+            const std::string suffix = output_format_ == "json" ? ".proxy.json" : ".physics." + output_format_;
+            outputs.push_back(to_directory ? (fs::path(output_) / (fs::path(input).stem().string() + suffix)).string()
+                                           : output_);
         }
         return cookAll(outputs);
     }
@@ -338,14 +396,30 @@ private:
         if (!scene) return finish(scene.error());
         auto document = cookScene(*scene, settings);
         if (!document) return finish(document.error());
-        auto text = renderProxyJson(*document);
-        if (!text) {
-            Error error = text.error();
-            error.file = input;
-            return finish(error);
+        if (endsWith(output, ".json")) {
+            auto text = renderProxyJson(*document);
+            if (!text) {
+                Error error = text.error();
+                error.file = input;
+                return finish(error);
+            }
+            auto written = writeFileAtomically(output, *text);
+            if (!written) return finish(written.error());
+        } else {
+            auto input_bytes = readWholeFile(input);
+            if (!input_bytes) return finish(input_bytes.error());
+            auto gltf = writeGltfPhysics(*document, input, *input_bytes, output, gltf_settings_);
+            if (!gltf) {
+                Error error = gltf.error();
+                if (error.file.empty()) error.file = input;
+                return finish(error);
+            }
+            // Side files (buffers) first, the main file last: a reader never sees a main file without its buffers.
+            for (size_t k = gltf->files.size(); k-- > 0;) {
+                auto written = writeFileAtomically(gltf->files[k].path.string(), gltf->files[k].bytes);
+                if (!written) return finish(written.error());
+            }
         }
-        auto written = writeFileAtomically(output, *text);
-        if (!written) return finish(written.error());
         outcome.depfile_rule = escapeForMake(output) + ":";
         for (const std::string& file : scene->files_read)
             outcome.depfile_rule += " " + escapeForMake(file);
@@ -369,6 +443,12 @@ private:
     std::string depfile_;
     std::string config_file_;
     bool json_log_ = false;
+    std::string output_format_ = "json";
+    std::string bodies_ = "kinematic";
+    std::string collider_ref_ = "mesh";
+    std::string gltf_physics_ = "khr";
+    bool draco_ = false;
+    GltfPhysicsSettings gltf_settings_;
     CookSettings settings_;
     Reporter reporter_;
 };

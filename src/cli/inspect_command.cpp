@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "export/gltf_physics.h"
+#include "io/draco_encode.h"
 #include "io/scene.h"
 #include "skin/bones.h"
 
@@ -137,6 +139,35 @@ Json inventoryJson(const Scene& scene, const Inventory& inventory) {
     return out;
 }
 
+// The physics bodies already in the file (KHR_physics_rigid_bodies / OMI_physics_body), e.g. a cooked .glb.
+// Called only after loadScene accepted the file, so every buffer URI it follows was already checked.
+Result<PhysicsReadback> readPhysics(const std::string& input) {
+    DracoMeshDecoder decoder = [](std::string_view bytes, int position_attribute_id) -> Result<DracoDecodedMesh> {
+        auto decoded = decodeDracoTriangles(bytes, position_attribute_id);
+        if (!decoded) return decoded.error();
+        return DracoDecodedMesh{std::move(decoded->positions), std::move(decoded->indices)};
+    };
+    return readGltfPhysics(input, decoder);
+}
+
+Json physicsJson(const PhysicsReadback& physics) {
+    Json bodies = Json::array();
+    for (const PhysicsBodyReadback& b : physics.bodies) {
+        Json body{{"node", b.node},
+                  {"name", b.name},
+                  {"parentNode", b.parent_node >= 0 ? Json(b.parent_node) : Json(nullptr)},
+                  {"extension", b.extension},
+                  {"kinematic", b.is_kinematic},
+                  {"mesh", b.mesh >= 0 ? Json(b.mesh) : Json(nullptr)},
+                  {"convexHull", b.convex_hull},
+                  {"dracoCompressed", b.draco_compressed},
+                  {"vertices", b.vertices.size()}};
+        if (b.has_mass) body["mass"] = b.mass;
+        bodies.push_back(body);
+    }
+    return bodies;
+}
+
 class InspectCommand final : public Command {
 public:
     void registerOn(CLI::App& app) override {
@@ -154,8 +185,12 @@ public:
         auto scene = loadScene(input_, load_);
         if (!scene) return reporter_.fail(scene.error());
         const Inventory inventory = takeInventory(*scene);
+        auto physics = readPhysics(input_);
+        if (!physics) return reporter_.fail(physics.error());
         if (json_) {
-            std::cout << inventoryJson(*scene, inventory).dump(2, ' ', false, Json::error_handler_t::replace) << "\n";
+            Json out = inventoryJson(*scene, inventory);
+            out["physicsBodies"] = physicsJson(*physics);
+            std::cout << out.dump(2, ' ', false, Json::error_handler_t::replace) << "\n";
             return 0;
         }
         std::cout << scene->file << " (sha256 " << scene->sha256 << ")\n";
@@ -173,6 +208,15 @@ public:
         std::cout << "tree:\n";
         for (size_t i = 0; i < scene->nodes.size(); ++i) {
             if (scene->nodes[i].parent < 0) printTree(*scene, inventory, static_cast<int>(i));
+        }
+        std::cout << "physics bodies: " << physics->bodies.size() << "\n";
+        for (const PhysicsBodyReadback& b : physics->bodies) {
+            std::cout << "  node " << b.node << " " << quoted(b.name) << " (" << b.extension << ", "
+                      << (b.is_kinematic ? "kinematic" : "dynamic");
+            if (b.parent_node >= 0) std::cout << ", child of node " << b.parent_node;
+            if (b.has_mass) std::cout << ", mass " << b.mass << " kg";
+            std::cout << ", " << b.vertices.size() << " hull vertices" << (b.draco_compressed ? ", Draco" : "")
+                      << ")\n";
         }
         std::cout << "problems: " << (inventory.problems.empty() ? "none" : std::to_string(inventory.problems.size()))
                   << "\n";

@@ -10,6 +10,7 @@
 
 #include <fnmatch.h>
 
+#include "export/gltf_physics.h"
 #include "mass/mass.h"
 
 #ifndef PROXYCOOK_VERSION
@@ -37,7 +38,6 @@ std::string describeBody(const BonePoints& body) {
     return "skin " + std::to_string(body.skin) + " joint " + std::to_string(body.joint) + " node " +
            std::to_string(body.node) + " '" + body.name + "'";
 }
-
 
 // A flat or linear point set has no solid hull. When it cannot merge into an ancestor, it is given a thickness
 // instead: copies of the points offset by +-thickness/2 along the plane normal (coplanar sets) or along two
@@ -432,6 +432,11 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
         if (pair.first > pair.second) std::swap(pair.first, pair.second);
     }
     std::sort(document.disabled_collisions.begin(), document.disabled_collisions.end());
+    // Bodies whose hulls already touch in the bind pose would fight from the first simulation step: disable
+    // those pairs too (exact separating-axis test after an AABB broad phase, in model space).
+    const BodyOverlapReport overlap = findOverlappingBodies(document);
+    document.disabled_collisions = mergeBodyPairs(document.disabled_collisions, overlap.overlapping);
+    document.overlap_pairs_tested = overlap.pairs_tested;
     return document;
 }
 

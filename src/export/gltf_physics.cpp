@@ -5,14 +5,16 @@
 // data we add (float32 positions, uint16/uint32 indices, or Draco bytes) is one blob, each bufferView 4-byte
 // aligned, placed after the input's buffers[0] bytes (.glb) or in its own buffer file (.gltf).
 #include <algorithm>
+#include <array>
 #include <bit>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <set>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -77,6 +79,49 @@ void addUnique(Json& array, const std::string& name, std::vector<std::string>* a
     if (added) added->push_back(name);
 }
 
+// Top-level members taken out of the root for editing (see writeGltfPhysics). Members the input had go back to
+// their place; new ones are appended in first-use order, and only when not empty (no empty arrays or objects).
+class TopLevel {
+public:
+    explicit TopLevel(Json& root) : root_(root) {}
+    Json& array(const std::string& key) { return take(key, Json::array()); }
+    Json& object(const std::string& key) { return take(key, Json::object()); }
+    void putBack() {
+        for (auto& [key, entry] : taken_) {
+            if (entry.existed) root_[key] = std::move(entry.value);
+        }
+        for (const std::string& key : order_) {
+            Entry& entry = taken_[key];
+            if (!entry.existed && !entry.value.empty()) root_[key] = std::move(entry.value);
+        }
+    }
+
+private:
+    struct Entry {
+        Json value;
+        bool existed = false;
+    };
+    Json& take(const std::string& key, Json empty) {
+        auto it = taken_.find(key);
+        if (it != taken_.end()) return it->second.value;
+        Entry entry;
+        auto found = root_.find(key);
+        if (found != root_.end() && found->type() == empty.type()) {
+            entry.value = std::move(*found);
+            entry.existed = true;
+        } else {
+            entry.value = std::move(empty);
+            // A member of the wrong type is replaced where it stands.
+            entry.existed = found != root_.end();
+        }
+        order_.push_back(key);
+        return taken_.emplace(key, std::move(entry)).first->second.value;
+    }
+    Json& root_;
+    std::map<std::string, Entry> taken_;  // std::map: references to its values stay valid
+    std::vector<std::string> order_;
+};
+
 bool finite3(Vec3 v) { return isFinite(v); }
 
 Json vec3Json(Vec3 v) { return Json::array({v.x == 0 ? 0.0 : v.x, v.y == 0 ? 0.0 : v.y, v.z == 0 ? 0.0 : v.z}); }
@@ -132,16 +177,22 @@ Result<std::string> readWholeFile(const std::filesystem::path& path, const std::
     return bytes;
 }
 
-// Collision system names: the body name when unique and non-empty, otherwise "<name>#<index>".
+// Collision system names: the body name when unique and non-empty, otherwise "<name>#<index>"; if that still
+// collides with some other name (a body literally named "a#1"), every system is "#<index>".
 std::vector<std::string> systemNames(const ProxyDocument& document) {
     std::map<std::string, int> uses;
     for (const ProxyBody& body : document.bodies)
         ++uses[body.name];
     std::vector<std::string> names;
+    std::set<std::string> distinct;
     for (size_t i = 0; i < document.bodies.size(); ++i) {
         const std::string& name = document.bodies[i].name;
         names.push_back(!name.empty() && uses[name] == 1 ? name : name + "#" + std::to_string(i));
+        distinct.insert(names.back());
     }
+    if (distinct.size() != names.size())
+        for (size_t i = 0; i < names.size(); ++i)
+            names[i] = "#" + std::to_string(i);
     return names;
 }
 
@@ -165,9 +216,13 @@ void addMassFields(Json& motion, const MassProperties& mass) {
 
 }  // namespace
 
-Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const std::filesystem::path& input_path,
-                                           std::string_view input_bytes, const std::filesystem::path& output_path,
-                                           const GltfPhysicsSettings& settings) {
+namespace {
+
+Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& document,
+                                                    const std::filesystem::path& input_path,
+                                                    std::string_view input_bytes,
+                                                    const std::filesystem::path& output_path,
+                                                    const GltfPhysicsSettings& settings) {
     const std::string file = input_path.string();
     const std::string out_ext = lowerExtension(output_path);
     if (out_ext != ".glb" && out_ext != ".gltf")
@@ -188,10 +243,10 @@ Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const 
     if (!root.is_object())
         return makeError(ErrorKind::InvalidInput, file, "JSON", "the root is not an object", "bad-json");
 
-    std::set<std::string> present;  // top-level arrays the input had: only arrays we created may be dropped
-    for (const char* key : {"accessors", "bufferViews", "buffers", "meshes", "nodes", "extensionsUsed"})
-        if (root.contains(key)) present.insert(key);
-    Json& nodes = arrayMember(root, "nodes");
+    // The top-level members we change are moved out into locals and put back at the end: references into an
+    // ordered_json object do not survive inserting a key into it (its storage is a vector).
+    TopLevel top(root);
+    Json& nodes = top.array("nodes");
     const size_t input_node_count = nodes.size();
     const size_t body_count = document.bodies.size();
     for (size_t b = 0; b < body_count; ++b) {
@@ -277,7 +332,7 @@ Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const 
     const std::filesystem::path in_folder = input_path.parent_path().empty() ? "." : input_path.parent_path();
     const std::filesystem::path out_folder = output_path.parent_path().empty() ? "." : output_path.parent_path();
     const std::string stem = output_path.stem().string();
-    Json& buffers = arrayMember(root, "buffers");
+    Json& buffers = top.array("buffers");
     GltfPhysicsOutput result;
     std::optional<std::string> out_bin;  // GLB BIN chunk
     std::vector<GltfOutputFile> side_files;
@@ -334,7 +389,8 @@ Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const 
             out_bin = std::move(bin);
         }
         for (size_t i = 1; i < buffers.size(); ++i)
-            buffers[i]["uri"] = rebaseUri(buffers[i]["uri"].get<std::string>(), in_folder, out_folder);
+            if (buffers[i].contains("uri"))
+                buffers[i]["uri"] = rebaseUri(buffers[i]["uri"].get<std::string>(), in_folder, out_folder);
     } else {
         for (size_t i = 0; i < buffers.size(); ++i) {
             if (i == 0 && buffer0_is_bin) {
@@ -343,7 +399,8 @@ Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const 
                 buffers[0]["uri"] = pathToUri(name);
                 continue;
             }
-            buffers[i]["uri"] = rebaseUri(buffers[i]["uri"].get<std::string>(), in_folder, out_folder);
+            if (buffers[i].contains("uri"))
+                buffers[i]["uri"] = rebaseUri(buffers[i]["uri"].get<std::string>(), in_folder, out_folder);
         }
         const std::string name = stem + ".physics.bin";
         our_buffer = buffers.size();
@@ -363,7 +420,7 @@ Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const 
                 image["uri"] = rebaseUri(image["uri"].get<std::string>(), in_folder, out_folder);
 
     // --- bufferViews and accessors -----------------------------------------------------------------------------
-    Json& buffer_views = arrayMember(root, "bufferViews");
+    Json& buffer_views = top.array("bufferViews");
     const size_t first_view = buffer_views.size();
     for (const ViewSpec& v : views) {
         Json view = Json::object();
@@ -373,7 +430,7 @@ Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const 
         if (v.target) view["target"] = v.target;
         buffer_views.push_back(std::move(view));
     }
-    Json& accessors = arrayMember(root, "accessors");
+    Json& accessors = top.array("accessors");
     std::vector<std::pair<size_t, size_t>> body_accessors;  // POSITION, indices
     for (size_t b = 0; b < body_count; ++b) {
         const HullMesh& h = hulls[b];
@@ -408,7 +465,7 @@ Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const 
     }
 
     // --- meshes ------------------------------------------------------------------------------------------------
-    Json& meshes = arrayMember(root, "meshes");
+    Json& meshes = top.array("meshes");
     const size_t first_mesh = meshes.size();
     for (size_t b = 0; b < body_count; ++b) {
         Json primitive = Json::object();
@@ -433,7 +490,7 @@ Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const 
     int first_filter = 0;
     int filters_added = 0;
     if (want_khr && any_pairs) {
-        Json& khr = objectMember(objectMember(root, "extensions"), kKhrPhysics);
+        Json& khr = objectMember(top.object("extensions"), kKhrPhysics);
         Json& filters = arrayMember(khr, "collisionFilters");
         first_filter = static_cast<int>(filters.size());
         for (size_t b = 0; b < body_count; ++b) {
@@ -451,7 +508,7 @@ Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const 
     }
     int first_shape = 0;
     if (want_omi) {
-        Json& omi = objectMember(objectMember(root, "extensions"), kOmiShape);
+        Json& omi = objectMember(top.object("extensions"), kOmiShape);
         Json& shapes = arrayMember(omi, "shapes");
         first_shape = static_cast<int>(shapes.size());
         for (size_t b = 0; b < body_count; ++b) {
@@ -518,7 +575,7 @@ Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const 
     }
 
     // --- extension lists ---------------------------------------------------------------------------------------
-    Json& used = arrayMember(root, "extensionsUsed");
+    Json& used = top.array("extensionsUsed");
     std::vector<std::string>& added = result.summary.extensions_added;
     if (want_khr) addUnique(used, kKhrPhysics, &added);
     if (want_omi) {
@@ -528,12 +585,9 @@ Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const 
     if (hidden && body_count > 0) addUnique(used, kNodeVisibility, &added);
     if (draco && body_count > 0) {
         addUnique(used, kDraco, &added);
-        addUnique(arrayMember(root, "extensionsRequired"), kDraco, nullptr);
+        addUnique(top.array("extensionsRequired"), kDraco, nullptr);
     }
-    if (root.contains("extensions") && root["extensions"].is_object() && root["extensions"].empty())
-        root.erase("extensions");
-    for (const char* key : {"accessors", "bufferViews", "buffers", "meshes", "nodes", "extensionsUsed"})
-        if (!present.count(key) && root.contains(key) && root[key].empty()) root.erase(key);
+    top.putBack();
 
     if (!settings.generator.empty()) {
         Json& asset = objectMember(root, "asset");
@@ -546,8 +600,9 @@ Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const 
     // --- serialise ---------------------------------------------------------------------------------------------
     std::string text;
     try {
-        text = out_glb ? root.dump(-1, ' ', false, Json::error_handler_t::replace)
-                       : root.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+        const int indent = !out_glb && settings.indent_gltf ? 2 : -1;
+        text = root.dump(indent, ' ', false, Json::error_handler_t::replace);
+        if (!out_glb) text += "\n";
     } catch (const Json::exception& e) {
         return makeError(ErrorKind::Processing, output_path.string(), {}, std::string("cannot serialise: ") + e.what(),
                          "serialise");
@@ -564,6 +619,21 @@ Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const 
     result.summary.first_new_mesh = static_cast<int>(first_mesh);
     result.summary.collision_filters = filters_added;
     return result;
+}
+
+}  // namespace
+
+Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const std::filesystem::path& input_path,
+                                           std::string_view input_bytes, const std::filesystem::path& output_path,
+                                           const GltfPhysicsSettings& settings) {
+    // The input is only checked where we use it; a member of an unexpected type elsewhere (a node that is not an
+    // object, a string index) surfaces as nlohmann's type_error, which is reported, never thrown on.
+    try {
+        return writeGltfPhysicsUnguarded(document, input_path, input_bytes, output_path, settings);
+    } catch (const nlohmann::ordered_json::exception& e) {
+        return makeError(ErrorKind::InvalidInput, input_path.string(), "JSON",
+                         std::string("unexpected value type: ") + e.what(), "bad-json");
+    }
 }
 
 }  // namespace proxycook

@@ -18,6 +18,7 @@
 //     folder (percent-encoded); data: and absolute URIs are untouched.
 // Library code never writes files: the result lists every file to write (path -> bytes); the caller writes each
 // one atomically. The only file this module reads is an external buffers[0] when a .gltf input becomes a .glb.
+// JSON is written compact (GLB JSON chunk space-padded; .gltf with one trailing newline) unless indent_gltf.
 //
 // Per body b (in document order) the writer adds:
 //   - mesh "<name>_hull": one TRIANGLES primitive (faces fanned), POSITION float32 with min/max, unsigned
@@ -33,8 +34,15 @@
 //     so viewers that know that extension do not draw it.
 //   - with ColliderRef::Node, a helper node "<name>_hull" holding the hull mesh, in no scene, and
 //     geometry.node pointing at it (the published 2025 schema's form).
+// Motion: isKinematic true (--bodies kinematic: hitboxes that follow the animation) or false (dynamic); mass,
+// centerOfMass (joint frame = collider frame), inertiaDiagonal (principal moments) and inertiaOrientation
+// (x, y, z, w: principal axes -> joint frame) only when mass and all moments are finite and > 0 (the schema's
+// exclusiveMinimum), otherwise left to the engine.
+// Blender (reference add-on 0.6.0) reads geometry.node, not geometry.mesh: ColliderRef::Node is the setting for
+// files meant for Blender; the default follows the 2026 draft (Babylon, the add-on's exporter).
 // Collision filters (KHR only, written when some pair is disabled): every body gets a filter with its own
-// collision system (the body name, or "<name>#<index>" when names repeat or are empty) and notCollideWithSystems
+// collision system (the body name, or "<name>#<index>" when names repeat or are empty; "#<index>" for all if that
+// still collides) and notCollideWithSystems
 // listing the systems of its disabled partners (omitted when it has none).
 #pragma once
 
@@ -58,7 +66,7 @@ enum class ColliderRef { Mesh, Node };         // --collider-ref mesh|node
 enum class BodyMotion { Kinematic, Dynamic };  // --bodies kinematic|dynamic
 
 // Draco encoding of one hull (positions float xyz, triangle indices) into the bytes of a Draco mesh, and the
-// attribute id of POSITION in it. The writer stays free of Draco: the caller passes src/io's encodeDracoMesh.
+// attribute id of POSITION in it. The writer stays free of Draco: the caller wraps src/io's encodeDracoTriangles.
 struct DracoEncodedMesh {
     std::string bytes;
     int position_attribute_id = 0;
@@ -78,6 +86,9 @@ struct GltfPhysicsSettings {
     // --draco: when set, the hull primitives carry KHR_draco_mesh_compression (the extension is then also listed
     // in extensionsRequired, as the Draco spec asks when there is no uncompressed fallback).
     DracoMeshEncoder draco_encoder;
+    // .gltf output: two-space indented JSON instead of compact (nlohmann puts every array element on its own
+    // line, so an indented CesiumMan is ~1.7x the size of the compact one).
+    bool indent_gltf = false;
     std::string generator;  // appended to asset.generator when non-empty ("<old>; <generator>")
 };
 

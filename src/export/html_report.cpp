@@ -212,16 +212,23 @@ std::string renderViews(const ProxyBody& body, const std::vector<Vec3>& points, 
         }
         if (!edge_path.empty()) out += "<path class=\"edges\" d=\"" + edge_path + "\"/>\n";
 
-        // Dots are zero-length subpaths with round caps: one element for all points of a view.
+        // The outline goes under the dots: points on the hull (its vertices) stay visible.
+        for (const std::string& s : silhouettes)
+            out += "<polygon class=\"sil\" points=\"" + s + "\"/>\n";
+
+        // Dots are zero-length subpaths with round caps: one element for all points of a view. Few points get
+        // bigger dots.
         std::string inside_path, outside_path;
         for (size_t i = 0; i < drawn.size(); ++i) {
             (outside[i] ? outside_path : inside_path) += "M" + px(sx(drawn[i])) + " " + px(sy(drawn[i])) + "h0";
         }
-        if (!inside_path.empty()) out += "<path class=\"pts\" d=\"" + inside_path + "\"/>\n";
-        if (!outside_path.empty()) out += "<path class=\"out\" d=\"" + outside_path + "\"/>\n";
-
-        for (const std::string& s : silhouettes)
-            out += "<polygon class=\"sil\" points=\"" + s + "\"/>\n";
+        const double dot = drawn.size() < 100 ? 5 : (drawn.size() < 500 ? 3.2 : 2.2);
+        if (!inside_path.empty()) {
+            out += "<path class=\"pts\" style=\"stroke-width:" + px(dot) + "\" d=\"" + inside_path + "\"/>\n";
+        }
+        if (!outside_path.empty()) {
+            out += "<path class=\"out\" style=\"stroke-width:" + px(dot + 1.4) + "\" d=\"" + outside_path + "\"/>\n";
+        }
 
         const Vec3 origin{0, 0, 0};
         const double ox = sx(origin), oy = sy(origin);
@@ -508,8 +515,8 @@ Result<std::string> renderHtmlReport(const ProxyDocument& document, const std::v
         if (!merged.empty()) html += " &middot; merged nodes " + merged;
         html += " &middot; " + std::to_string(points.size()) + " points";
         if (stride > 1) {
-            html += " (every " + std::to_string(stride) +
-                    "th drawn: " + std::to_string((points.size() + stride - 1) / stride) + ")";
+            html += " (1 in " + std::to_string(stride) +
+                    " drawn: " + std::to_string((points.size() + stride - 1) / stride) + ")";
         }
         html += " &middot; hull " + std::to_string(body.quality.hull_vertices) + " vertices, " +
                 std::to_string(body.quality.hull_faces) + " faces &middot; volume " + num(body.mass.volume);

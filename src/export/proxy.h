@@ -54,6 +54,7 @@ struct ProxyDocument {
     std::vector<ProxyBody> bodies;
     std::vector<std::pair<int, int>> disabled_collisions;  // body index pairs, first < second, ascending
     std::vector<Warning> warnings;
+    int64_t overlap_pairs_tested = 0;  // body pairs the exact overlap test ran on (for reports; not written)
 };
 
 inline constexpr const char* kProxySchemaId =
