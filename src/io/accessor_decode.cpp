@@ -229,12 +229,16 @@ Result<std::vector<double>> decodeAccessor(const tinygltf::Model& model, int acc
         sparse_values = values.value();
     }
 
+    // Charged before allocating: 8 bytes per decoded double (count x components), all overflow-checked.
     uint64_t values_count = 0, bytes = 0;
-    if (!mulAdd(count, uint64_t(layout.components), 0, values_count) || !mulAdd(values_count, 8, 0, bytes) ||
-        bytes > budget.limit - std::min(budget.limit, budget.used))
+    const bool representable =
+        mulAdd(count, uint64_t(layout.components), 0, values_count) && mulAdd(values_count, 8, 0, bytes);
+    if (!representable || bytes > budget.limit - std::min(budget.limit, budget.used))
         return fail("decoded data would exceed the limit of " + std::to_string(budget.limit) + " bytes (count " +
-                    std::to_string(count) + " of " + typeName(accessor.type) + ", " + std::to_string(budget.used) +
-                    " bytes decoded before)");
+                    std::to_string(count) + " of " + typeName(accessor.type) + " needs " +
+                    (representable ? std::to_string(bytes) : std::string("more than 2^64")) + " bytes of doubles, " +
+                    std::to_string(budget.used) + " bytes decoded before" +
+                    (budget.limit_origin.empty() ? std::string() : "; " + budget.limit_origin) + ")");
     budget.used += bytes;
 
     const int columns = layout.components / layout.rows;

@@ -1,8 +1,11 @@
 #include "io/gltf_precheck.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <memory>
 
 #include <draco/compression/decode.h>
@@ -27,6 +30,38 @@ std::string describeIndex(const char* kind, size_t index, const json& object) {
             s += " '" + it->get<std::string>() + "'";
     }
     return s;
+}
+
+bool hasGlbExtension(const std::string& file) {
+    std::string ext = fs::path(file).extension().string();
+    for (char& c : ext)
+        c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".glb";
+}
+
+// The first `keep` bytes of UTF-8 `text`, not splitting a multi-byte character.
+std::string utf8Prefix(const std::string& text, size_t keep) {
+    if (text.size() <= keep) return text;
+    while (keep > 0 && (static_cast<unsigned char>(text[keep]) & 0xC0) == 0x80)
+        --keep;
+    return text.substr(0, keep);
+}
+
+// Bytes for a message: printable ASCII kept, anything else as '?'.
+std::string printable(std::string_view bytes) {
+    std::string out;
+    for (char c : bytes)
+        out += (c >= 0x20 && c < 0x7f) ? c : '?';
+    return out;
+}
+
+// A URI for a message: data: URIs hold whole buffers, so only their first characters are shown.
+std::string shortUri(const std::string& uri) {
+    constexpr size_t kDataUriShown = 40;
+    constexpr size_t kUriShown = 300;
+    const size_t keep = uri.rfind("data:", 0) == 0 ? kDataUriShown : kUriShown;
+    if (uri.size() <= keep) return uri;
+    return utf8Prefix(uri, keep) + "... (" + std::to_string(uri.size()) + " characters)";
 }
 
 // Percent-decoding as tinygltf does before opening a file, so "%2e%2e/" cannot slip past the check.
@@ -69,7 +104,7 @@ bool isUnsignedInteger(const json& v) {
 Status checkUri(const std::string& file, const std::string& where, const std::string& uri, const fs::path& base_dir,
                 const std::vector<fs::path>& roots) {
     auto fail = [&](const std::string& what) {
-        return makeError(ErrorKind::InvalidInput, file, where, "uri '" + uri + "' " + what, "unsafe-uri");
+        return makeError(ErrorKind::InvalidInput, file, where, "uri '" + shortUri(uri) + "' " + what, "unsafe-uri");
     };
     const std::string scheme = uriScheme(uri);
     if (scheme == "data") return Ok{};
@@ -141,7 +176,7 @@ Status bufferBytes(const std::string& file, const json& root, const GlbView& glb
     }
     std::string err;
     if (!files.read((base_dir / percentDecode(uri)).string(), out, err))
-        return makeError(ErrorKind::InvalidInput, file, where, "cannot read uri '" + uri + "': " + err);
+        return makeError(ErrorKind::InvalidInput, file, where, "cannot read uri '" + shortUri(uri) + "': " + err);
     return Ok{};
 }
 
@@ -229,15 +264,242 @@ bool isSupportedRequiredExtension(const std::string& name) {
            name.rfind("KHR_materials_", 0) == 0;
 }
 
+// "a string (\"72\")", "an object ({\"first\":1})": the JSON type and a short excerpt of the value.
+std::string describeJsonValue(const json& v) {
+    const std::string type = v.type_name();
+    const char* article = (type == "object" || type == "array") ? "an " : "a ";
+    std::string text = v.dump();
+    if (text.size() > 40) text = utf8Prefix(text, 40) + "...";
+    return article + type + " (" + text + ")";
+}
+
+bool isInteger(const json& v) { return v.is_number_integer(); }
+bool isString(const json& v) { return v.is_string(); }
+bool isObject(const json& v) { return v.is_object(); }
+bool isBoolean(const json& v) { return v.is_boolean(); }
+bool isNumberArray(const json& v) {
+    return v.is_array() && std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_number(); });
+}
+bool isIntegerArray(const json& v) {
+    return v.is_array() && std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_number_integer(); });
+}
+bool isIndexObject(const json& v) {
+    return v.is_object() && std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_number_integer(); });
+}
+bool isObjectArray(const json& v) {
+    return v.is_array() && !v.empty() && std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_object(); });
+}
+
+// One property of a glTF object whose JSON type tinygltf would otherwise ignore, coerce or report without naming
+// the object. Value ranges (indices below the array sizes, element counts) are checked later, with more context.
+struct FieldSpec {
+    const char* key;
+    bool required;
+    bool (*accepts)(const json&);
+    const char* expected;  // "a non-negative integer", for the message
+};
+
+constexpr FieldSpec kNodeFields[] = {
+    {"children", false, isIntegerArray, "an array of node indices"},
+    {"mesh", false, isInteger, "a mesh index"},
+    {"skin", false, isInteger, "a skin index"},
+    {"camera", false, isInteger, "a camera index"},
+    {"matrix", false, isNumberArray, "an array of 16 numbers"},
+    {"translation", false, isNumberArray, "an array of 3 numbers"},
+    {"rotation", false, isNumberArray, "an array of 4 numbers"},
+    {"scale", false, isNumberArray, "an array of 3 numbers"},
+    {"weights", false, isNumberArray, "an array of numbers"},
+    {"name", false, isString, "a string"},
+};
+constexpr FieldSpec kMeshFields[] = {
+    {"primitives", true, isObjectArray, "a non-empty array of primitive objects"},
+    {"weights", false, isNumberArray, "an array of numbers"},
+    {"name", false, isString, "a string"},
+};
+constexpr FieldSpec kPrimitiveFields[] = {
+    {"attributes", true, isIndexObject, "an object mapping attribute names to accessor indices"},
+    {"indices", false, isInteger, "an accessor index"},
+    {"mode", false, isInteger, "an integer primitive mode"},
+    {"material", false, isInteger, "a material index"},
+};
+constexpr FieldSpec kAccessorFields[] = {
+    {"componentType", true, isInteger, "an integer glTF component type"},
+    {"count", true, isUnsignedInteger, "a non-negative integer"},
+    {"type", true, isString, "a string such as \"VEC3\""},
+    {"bufferView", false, isInteger, "a bufferView index"},
+    {"byteOffset", false, isUnsignedInteger, "a non-negative integer"},
+    {"normalized", false, isBoolean, "true or false"},
+    {"sparse", false, isObject, "an object"},
+    {"min", false, isNumberArray, "an array of numbers"},
+    {"max", false, isNumberArray, "an array of numbers"},
+    {"name", false, isString, "a string"},
+};
+constexpr FieldSpec kSparseFields[] = {
+    {"count", true, isUnsignedInteger, "a non-negative integer"},
+    {"indices", true, isObject, "an object"},
+    {"values", true, isObject, "an object"},
+};
+constexpr FieldSpec kSparseIndicesFields[] = {
+    {"bufferView", true, isInteger, "a bufferView index"},
+    {"byteOffset", false, isUnsignedInteger, "a non-negative integer"},
+    {"componentType", true, isInteger, "an integer glTF component type"},
+};
+constexpr FieldSpec kSparseValuesFields[] = {
+    {"bufferView", true, isInteger, "a bufferView index"},
+    {"byteOffset", false, isUnsignedInteger, "a non-negative integer"},
+};
+constexpr FieldSpec kBufferViewFields[] = {
+    {"buffer", true, isInteger, "a buffer index"},
+    {"byteLength", true, isUnsignedInteger, "a non-negative integer"},
+    {"byteOffset", false, isUnsignedInteger, "a non-negative integer"},
+    {"byteStride", false, isUnsignedInteger, "a non-negative integer"},
+    {"target", false, isInteger, "an integer"},
+    {"name", false, isString, "a string"},
+};
+constexpr FieldSpec kBufferFields[] = {
+    {"byteLength", true, isUnsignedInteger, "a non-negative integer"},
+    {"uri", false, isString, "a string"},
+    {"name", false, isString, "a string"},
+};
+constexpr FieldSpec kSkinFields[] = {
+    {"joints", true, isIntegerArray, "an array of node indices"},
+    {"inverseBindMatrices", false, isInteger, "an accessor index"},
+    {"skeleton", false, isInteger, "a node index"},
+    {"name", false, isString, "a string"},
+};
+
+template <size_t N>
+Status checkFields(const std::string& file, const std::string& where, const json& object,
+                   const FieldSpec (&fields)[N]) {
+    for (const FieldSpec& field : fields) {
+        const auto it = object.find(field.key);
+        if (it == object.end()) {
+            if (field.required)
+                return makeError(ErrorKind::InvalidInput, file, where,
+                                 std::string(field.key) + " is missing (required)", "missing-field");
+            continue;
+        }
+        if (!field.accepts(*it))
+            return makeError(ErrorKind::InvalidInput, file, where,
+                             std::string(field.key) + " must be " + field.expected + ", not " + describeJsonValue(*it),
+                             "bad-json-type");
+    }
+    return Ok{};
+}
+
+// The top-level array `key` (absent is fine): an array of objects whose fields pass `fields`.
+template <size_t N>
+Status checkObjectArray(const std::string& file, const json& root, const char* key, const char* singular,
+                        const FieldSpec (&fields)[N]) {
+    const auto it = root.find(key);
+    if (it == root.end()) return Ok{};
+    if (!it->is_array())
+        return makeError(ErrorKind::InvalidInput, file, key,
+                         "must be an array of objects, not " + describeJsonValue(*it), "bad-json-type");
+    for (size_t i = 0; i < it->size(); ++i) {
+        const json& item = (*it)[i];
+        const std::string where = describeIndex(singular, i, item);
+        if (!item.is_object())
+            return makeError(ErrorKind::InvalidInput, file, where, "must be an object, not " + describeJsonValue(item),
+                             "bad-json-type");
+        if (auto s = checkFields(file, where, item, fields); !s) return s;
+    }
+    return Ok{};
+}
+
+// Byte count of base64 `text` once decoded (stops at '='), or false at the first character outside the alphabet
+// (its position in *bad_at).
+bool base64DecodedSize(std::string_view text, uint64_t& size, size_t* bad_at) {
+    uint64_t symbols = 0;
+    for (size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (c == '=') break;
+        const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '+' ||
+                        c == '/' || c == '-' || c == '_';
+        if (!ok) {
+            *bad_at = i;
+            return false;
+        }
+        ++symbols;
+    }
+    size = symbols * 6 / 8;
+    return true;
+}
+
+// Every buffer's data must exist and hold at least its byteLength: the GLB BIN chunk (buffer 0 without a uri), a
+// data: URI, or an external file (by its size on disk; tinygltf reads it later through the same confinement).
+Status checkBufferSources(const std::string& file, const json& root, const GlbView& glb, const fs::path& base_dir,
+                          const ConfinedFiles& files) {
+    const auto buffers = root.find("buffers");
+    if (buffers == root.end()) return Ok{};
+    for (size_t i = 0; i < buffers->size(); ++i) {
+        const json& buffer = (*buffers)[i];
+        const std::string where = describeIndex("buffer", i, buffer);
+        auto fail = [&](const std::string& what) {
+            return makeError(ErrorKind::InvalidInput, file, where, what, "bad-buffer");
+        };
+        const uint64_t declared = buffer["byteLength"].get<uint64_t>();
+        const std::string declared_text = "byteLength " + std::to_string(declared);
+        if (!buffer.contains("uri")) {
+            if (!glb.is_glb) return fail("has no uri (only a GLB's buffer 0 may omit it)");
+            if (i != 0) return fail("has no uri; only buffer 0 may refer to the GLB BIN chunk");
+            if (glb.rest.size() < 8) return fail("has no uri and the GLB has no BIN chunk");
+            if (readU32(glb.rest, 4) != 0x004E4942u) return fail("has no uri and the chunk after JSON is not BIN");
+            const uint64_t bin = readU32(glb.rest, 0);
+            if (bin < declared)
+                return fail(declared_text + " is more than the " + std::to_string(bin) + " bytes of the GLB BIN chunk");
+            continue;
+        }
+        const std::string uri = buffer["uri"].get<std::string>();
+        if (uriScheme(uri) == "data") {
+            const size_t comma = uri.find(',');
+            if (comma == std::string::npos || uri.rfind(";base64", comma) == std::string::npos)
+                return fail("data: URI '" + shortUri(uri) + "' is not base64 (expected data:...;base64,...)");
+            uint64_t decoded = 0;
+            size_t bad_at = 0;
+            if (!base64DecodedSize(std::string_view(uri).substr(comma + 1), decoded, &bad_at))
+                return fail("data: URI '" + shortUri(uri) + "' is not valid base64: character " +
+                            std::to_string(comma + 1 + bad_at) + " is '" +
+                            printable(std::string_view(uri).substr(comma + 1 + bad_at, 1)) + "'");
+            if (decoded < declared)
+                return fail("data: URI '" + shortUri(uri) + "' decodes to " + std::to_string(decoded) +
+                            " bytes, fewer than its " + declared_text);
+            continue;
+        }
+        const fs::path path = base_dir / percentDecode(uri);
+        if (!files.allows(path.string()))
+            return fail("uri '" + shortUri(uri) + "' names no readable file (" + path.string() + ")");
+        std::error_code ec;
+        const uint64_t size = fs::file_size(path, ec);
+        if (ec) return fail("uri '" + shortUri(uri) + "': cannot get the size of " + path.string());
+        if (size < declared)
+            return fail(declared_text + " is more than the " + std::to_string(size) + " bytes of uri '" +
+                        shortUri(uri) + "'");
+    }
+    return Ok{};
+}
+
 }  // namespace
 
 Result<GlbView> splitGlb(const std::string& file, std::string_view bytes) {
     GlbView out;
+    if (bytes.empty()) return makeError(ErrorKind::InvalidInput, file, "", "the file is empty (0 bytes)", "empty");
+    auto fail = [&](const std::string& what) { return makeError(ErrorKind::InvalidInput, file, "GLB", what); };
     if (bytes.size() < 4 || bytes.substr(0, 4) != "glTF") {
+        // A .glb must be binary: parsing its bytes as JSON would only produce a misleading syntax error.
+        if (hasGlbExtension(file)) {
+            std::string seen;
+            for (size_t i = 0; i < std::min<size_t>(bytes.size(), 4); ++i) {
+                static constexpr char kHex[] = "0123456789abcdef";
+                const auto c = static_cast<unsigned char>(bytes[i]);
+                seen += std::string(seen.empty() ? "" : " ") + kHex[c >> 4] + kHex[c & 15];
+            }
+            return fail("the magic is " + seen + " ('" + printable(bytes.substr(0, 4)) +
+                        "'), expected 67 6c 54 46 ('glTF')");
+        }
         out.json = bytes;
         return out;
     }
-    auto fail = [&](const std::string& what) { return makeError(ErrorKind::InvalidInput, file, "GLB", what); };
     out.is_glb = true;
     if (bytes.size() < 20)
         return fail("truncated: " + std::to_string(bytes.size()) +
@@ -256,15 +518,21 @@ Result<GlbView> splitGlb(const std::string& file, std::string_view bytes) {
     if (20 + json_length > length)
         return fail("truncated: the JSON chunk of " + std::to_string(json_length) + " bytes runs past the end (" +
                     std::to_string(length) + " bytes)");
-    const uint64_t rest = length - 20 - json_length;
-    if (rest >= 8) {
-        const uint64_t bin_length = readU32(bytes, size_t(20 + json_length));
-        if (bin_length > rest - 8)
-            return fail("truncated: the chunk after JSON declares " + std::to_string(bin_length) + " bytes, only " +
-                        std::to_string(rest - 8) + " follow");
-    } else if (rest != 0) {
-        return fail("truncated: " + std::to_string(rest) + " stray bytes after the JSON chunk");
+    // Every chunk after JSON (BIN first, then any others) must fit whole; nothing may follow the last one.
+    uint64_t at = 20 + json_length;
+    for (int chunk = 1; at < length; ++chunk) {
+        const uint64_t left = length - at;
+        if (left < 8)
+            return fail(std::to_string(left) + " stray bytes after the last chunk (at byte " + std::to_string(at) +
+                        "), too few for a chunk header of 8");
+        const uint64_t chunk_length = readU32(bytes, size_t(at));
+        if (chunk_length > left - 8)
+            return fail("truncated: the chunk after JSON declares " + std::to_string(chunk_length) + " bytes, only " +
+                        std::to_string(left - 8) + " follow" +
+                        (chunk > 1 ? " (chunk " + std::to_string(chunk) + ")" : std::string()));
+        at += 8 + chunk_length;
     }
+    const uint64_t rest = length - 20 - json_length;
     out.json = bytes.substr(20, size_t(json_length));
     out.rest = bytes.substr(size_t(20 + json_length), size_t(rest));
     return out;
@@ -368,8 +636,79 @@ bool ConfinedFiles::read(const std::string& path, std::vector<unsigned char>& ou
     return true;
 }
 
+Status checkGltfStructure(const std::string& file, const json& root) {
+    const auto asset = root.find("asset");
+    if (asset == root.end())
+        return makeError(ErrorKind::InvalidInput, file, "", "the required asset object is missing", "missing-field");
+    if (!asset->is_object())
+        return makeError(ErrorKind::InvalidInput, file, "", "asset must be an object, not " + describeJsonValue(*asset),
+                         "bad-json-type");
+    const auto version = asset->find("version");
+    if (version == asset->end())
+        return makeError(ErrorKind::InvalidInput, file, "", "asset.version is missing (required, e.g. \"2.0\")",
+                         "missing-field");
+    if (!version->is_string())
+        return makeError(ErrorKind::InvalidInput, file, "",
+                         "asset.version must be a string, not " + describeJsonValue(*version), "bad-json-type");
+    if (auto s = checkObjectArray(file, root, "nodes", "node", kNodeFields); !s) return s;
+    if (auto s = checkObjectArray(file, root, "meshes", "mesh", kMeshFields); !s) return s;
+    if (auto s = checkObjectArray(file, root, "accessors", "accessor", kAccessorFields); !s) return s;
+    if (auto s = checkObjectArray(file, root, "bufferViews", "bufferView", kBufferViewFields); !s) return s;
+    if (auto s = checkObjectArray(file, root, "buffers", "buffer", kBufferFields); !s) return s;
+    if (auto s = checkObjectArray(file, root, "skins", "skin", kSkinFields); !s) return s;
+    if (const auto meshes = root.find("meshes"); meshes != root.end())
+        for (size_t m = 0; m < meshes->size(); ++m) {
+            const json& primitives = (*meshes)[m]["primitives"];
+            for (size_t p = 0; p < primitives.size(); ++p)
+                if (auto s =
+                        checkFields(file, describeIndex("mesh", m, (*meshes)[m]) + " primitive " + std::to_string(p),
+                                    primitives[p], kPrimitiveFields);
+                    !s)
+                    return s;
+        }
+    if (const auto accessors = root.find("accessors"); accessors != root.end())
+        for (size_t a = 0; a < accessors->size(); ++a) {
+            const json& accessor = (*accessors)[a];
+            const auto sparse = accessor.find("sparse");
+            if (sparse == accessor.end()) continue;
+            const std::string where = describeIndex("accessor", a, accessor) + " sparse";
+            if (auto s = checkFields(file, where, *sparse, kSparseFields); !s) return s;
+            if (auto s = checkFields(file, where + " indices", (*sparse)["indices"], kSparseIndicesFields); !s)
+                return s;
+            if (auto s = checkFields(file, where + " values", (*sparse)["values"], kSparseValuesFields); !s) return s;
+        }
+    return Ok{};
+}
+
+uint64_t countTriangleVertices(const json& root) {
+    const auto meshes = root.find("meshes");
+    const auto accessors = root.find("accessors");
+    if (meshes == root.end() || !meshes->is_array() || accessors == root.end() || !accessors->is_array()) return 0;
+    uint64_t total = 0;
+    for (const json& mesh : *meshes) {
+        if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+        for (const json& primitive : mesh["primitives"]) {
+            if (!primitive.is_object()) continue;
+            const json mode = primitive.value("mode", json(4));
+            // TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN: the modes loadScene decodes; others are skipped.
+            if (!mode.is_number_integer() || mode.get<int64_t>() < 4 || mode.get<int64_t>() > 6) continue;
+            const auto attributes = primitive.find("attributes");
+            if (attributes == primitive.end() || !attributes->is_object()) continue;
+            const auto position = attributes->find("POSITION");
+            if (position == attributes->end() || !isUnsignedInteger(*position) ||
+                position->get<uint64_t>() >= accessors->size())
+                continue;
+            const json& accessor = (*accessors)[position->get<size_t>()];
+            if (!accessor.is_object() || !accessor.contains("count") || !isUnsignedInteger(accessor["count"])) continue;
+            if (__builtin_add_overflow(total, accessor["count"].get<uint64_t>(), &total))
+                return std::numeric_limits<uint64_t>::max();
+        }
+    }
+    return total;
+}
+
 Status precheckGltfJson(const std::string& file, const json& root, const GlbView& glb, const fs::path& base_dir,
-                        ConfinedFiles& files) {
+                        ConfinedFiles& files, uint64_t max_vertices_total) {
     const std::vector<fs::path>& roots = files.roots;
     if (auto it = root.find("extensionsRequired"); it != root.end() && it->is_array())
         for (const json& name : *it)
@@ -377,6 +716,16 @@ Status precheckGltfJson(const std::string& file, const json& root, const GlbView
                 return makeError(ErrorKind::Unsupported, file, "extensionsRequired",
                                  "required extension " + name.get<std::string>() + " is not supported",
                                  "unsupported-extension");
+    if (auto s = checkGltfStructure(file, root); !s) return s;
+    if (max_vertices_total != 0) {
+        const uint64_t vertices = countTriangleVertices(root);
+        if (vertices > max_vertices_total)
+            return makeError(ErrorKind::InvalidInput, file, "meshes",
+                             std::to_string(vertices) + " vertices exceed --max-vertices-total " +
+                                 std::to_string(max_vertices_total) +
+                                 " (the POSITION counts of all triangle primitives, checked before decoding)",
+                             "too-many-vertices");
+    }
     for (const char* kind : {"buffers", "images"}) {
         auto it = root.find(kind);
         if (it == root.end() || !it->is_array()) continue;
@@ -390,6 +739,7 @@ Status precheckGltfJson(const std::string& file, const json& root, const GlbView
                 return s;
         }
     }
+    if (auto s = checkBufferSources(file, root, glb, base_dir, files); !s) return s;
     if (auto meshes = root.find("meshes"); meshes != root.end() && meshes->is_array()) {
         for (size_t m = 0; m < meshes->size(); ++m) {
             const json& mesh = (*meshes)[m];

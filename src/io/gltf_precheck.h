@@ -27,7 +27,8 @@ bool patchJsonForTinygltf(nlohmann::json& root);
 // The file bytes to hand tinygltf after patching: the dumped JSON, or a GLB rebuilt around it.
 std::string rebuildInput(const GlbView& glb, const nlohmann::json& root);
 
-// Splits a GLB (magic "glTF", version 2, length, JSON chunk, optional BIN chunk) or passes a .gltf through.
+// Splits a GLB (magic "glTF", version 2, length, JSON chunk, optional BIN chunk and further chunks, nothing after
+// the last one) or passes a .gltf through. An empty file, and a file named .glb without the magic, are refused.
 Result<GlbView> splitGlb(const std::string& file, std::string_view bytes);
 
 // Parses the JSON text; syntax errors say so, with nlohmann's line/column.
@@ -51,10 +52,22 @@ struct ConfinedFiles {
     bool read(const std::string& path, std::vector<unsigned char>& out, std::string& err);
 };
 
-// extensionsRequired (Unsupported), buffer/image URIs (InvalidInput), Draco references and streams (InvalidInput:
-// every KHR_draco_mesh_compression stream is decoded once here, because tinygltf's decoder dereferences a missing
+// asset.version, and the JSON types of every field of nodes, meshes (and their primitives), accessors, bufferViews,
+// buffers and skins that loading relies on (required fields present), naming the object by index: tinygltf silently
+// ignores some wrong types (a `children` object) and reports others without saying which object. Index ranges are
+// not checked here (the scene builder and accessor decoder do, with more context).
+Status checkGltfStructure(const std::string& file, const nlohmann::json& root);
+
+// Sum of the POSITION accessor counts of the TRIANGLES/STRIP/FAN primitives (the ones loadScene decodes), saturating
+// at UINT64_MAX; primitives whose POSITION is not a valid accessor reference count 0.
+uint64_t countTriangleVertices(const nlohmann::json& root);
+
+// In order: extensionsRequired (Unsupported), checkGltfStructure, the vertex cap (`max_vertices_total`, 0 = none;
+// InvalidInput), buffer/image URIs (InvalidInput), every buffer's data present with at least its byteLength (GLB BIN
+// chunk, data: URI, external file size), Draco references and streams (InvalidInput: every
+// KHR_draco_mesh_compression stream is decoded once here, because tinygltf's decoder dereferences a missing
 // attribute id and overruns a 4-value array for attributes of more than 4 components).
 Status precheckGltfJson(const std::string& file, const nlohmann::json& root, const GlbView& glb,
-                        const std::filesystem::path& base_dir, ConfinedFiles& files);
+                        const std::filesystem::path& base_dir, ConfinedFiles& files, uint64_t max_vertices_total = 0);
 
 }  // namespace proxycook

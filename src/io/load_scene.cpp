@@ -23,7 +23,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr uint64_t kMinDefaultDecodeBudget = uint64_t(256) << 20;  // bytes
+// Default decode budget, in bytes of decoded doubles: 64 per byte read (decoding a float VEC3 grows it 2x, u8
+// indices or JOINTS 8x; Draco streams more), never below 16 MiB. Peak memory is a small multiple of it (decoded
+// doubles plus the Scene's copies), so a 2 kB file stays far below 100 MB.
+constexpr uint64_t kMinDefaultDecodeBudget = uint64_t(16) << 20;
 constexpr uint64_t kDecodeBudgetPerFileByte = 64;
 constexpr double kWeightSumTolerance = 1e-4;
 constexpr double kAffineRowTolerance = 1e-6;
@@ -62,6 +65,12 @@ std::string formatNumber(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.3g", v);
     return buf;
+}
+
+// Index and joint values are integers in the file: print them exactly (65535, not 6.55e+04).
+std::string formatInteger(double v) {
+    if (v == std::floor(v) && std::fabs(v) < 9007199254740992.0) return std::to_string(int64_t(v));
+    return formatNumber(v);
 }
 
 // tinygltf's messages are newline-separated sentences; join them into one line.
@@ -361,7 +370,7 @@ private:
                 const double value = (*indices)[i];
                 if (!(value < double(vertex_count)))
                     return fail(idx_ctx.where,
-                                "index " + formatNumber(value) + " at position " + std::to_string(i) +
+                                "index " + formatInteger(value) + " at position " + std::to_string(i) +
                                     " is not below the vertex count " + std::to_string(vertex_count),
                                 "index-out-of-range");
                 order[i] = uint32_t(value);
@@ -460,10 +469,10 @@ private:
                     const double w = (*weights)[4 * v + size_t(k)];
                     const size_t slot = v * size_t(per_vertex) + size_t(4 * n + k);
                     if (!(j >= 0) || j != std::floor(j) || j > double(std::numeric_limits<uint32_t>::max()))
-                        return fail(jctx.where, "vertex " + std::to_string(v) + " has joint value " + formatNumber(j));
+                        return fail(jctx.where, "vertex " + std::to_string(v) + " has joint value " + formatInteger(j));
                     if (limit.joints >= 0 && j >= double(limit.joints))
                         return fail(jctx.where,
-                                    "vertex " + std::to_string(v) + " uses joint " + formatNumber(j) +
+                                    "vertex " + std::to_string(v) + " uses joint " + formatInteger(j) +
                                         ", not below the " + std::to_string(limit.joints) + " joints of " +
                                         describe("skin", size_t(limit.skin), scene_.skins[size_t(limit.skin)].name) +
                                         " (used by " + nodeName(limit.node) + ")",
@@ -572,7 +581,8 @@ Result<Scene> loadScene(const std::string& path, const LoadOptions& options) {
     ConfinedFiles fs_ctx;
     fs_ctx.roots = resolveAllowedRoots(path, options.allowed_dirs);
     fs_ctx.files_read = &scene.files_read;
-    if (auto s = precheckGltfJson(path, *json, *glb, base_dir, fs_ctx); !s) return s.error();
+    if (auto s = precheckGltfJson(path, *json, *glb, base_dir, fs_ctx, options.max_vertices_total); !s)
+        return s.error();
     // Only when the JSON needed a patch does tinygltf get other bytes than the file's.
     const std::string patched_input = patchJsonForTinygltf(*json) ? rebuildInput(*glb, *json) : std::string();
     const std::string& input = patched_input.empty() ? *bytes : patched_input;
@@ -601,10 +611,16 @@ Result<Scene> loadScene(const std::string& path, const LoadOptions& options) {
     if (!loaded || !err.empty()) return translateLoaderError(path, *json, joinLines(err));
 
     DecodeBudget budget;
-    budget.limit = options.max_decoded_bytes != 0
-                       ? options.max_decoded_bytes
-                       : std::max(kMinDefaultDecodeBudget,
-                                  kDecodeBudgetPerFileByte * (uint64_t(bytes->size()) + fs_ctx.bytes_read));
+    if (options.max_decoded_bytes != 0) {
+        budget.limit = options.max_decoded_bytes;
+    } else {
+        // Bytes held in memory, far below 2^58: the product cannot overflow.
+        const uint64_t read = uint64_t(bytes->size()) + fs_ctx.bytes_read;
+        budget.limit = std::max(kMinDefaultDecodeBudget, kDecodeBudgetPerFileByte * read);
+        budget.limit_origin = "the default limit is " + std::to_string(kDecodeBudgetPerFileByte) + " x the " +
+                              std::to_string(read) + " bytes of the input and its buffers, at least " +
+                              std::to_string(kMinDefaultDecodeBudget >> 20) + " MiB";
+    }
     SceneBuilder builder(model, scene, budget, int(json_buffer_views));
     if (auto s = builder.build(); !s) return s.error();
     return scene;

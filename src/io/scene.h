@@ -61,8 +61,13 @@ struct Scene {
 struct LoadOptions {
     // Directories that external URIs may resolve into, besides the input file's own folder (and below).
     std::vector<std::string> allowed_dirs;
-    // Refuse decoding more than this many bytes of vertex/index data in total (0 = a default relative to the file).
+    // Refuse decoding more than this many bytes of vertex/index data in total, counted as 8 bytes per decoded double
+    // (what loading allocates, not the file's packed bytes). 0 = the default: 64 x (input file + external buffer
+    // files), at least 16 MiB, so a tiny file cannot make the loader allocate more than ~100 MB.
     uint64_t max_decoded_bytes = 0;
+    // Refuse (InvalidInput, before decoding anything) a file whose triangle primitives' POSITION counts sum to more
+    // than this (0 = no cap). The CLI's --max-vertices-total.
+    uint64_t max_vertices_total = 0;
 };
 
 // Loads and validates a glTF/GLB file. Errors: Io (cannot read), InvalidInput (malformed, out of range, NaN/Inf,

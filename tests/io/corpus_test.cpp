@@ -196,5 +196,35 @@ TEST(Corpus, SimpleSkinInverseBindMatricesCarryTheShift) {
     EXPECT_DOUBLE_EQ(s.skins[0].inverse_bind_matrices[0].at(0, 3), -0.5);
 }
 
+// --max-vertices-total counts the JSON's POSITION counts before decoding: on the uncompressed models that is exactly
+// the number of vertices loaded, so the cap at that number passes and one below refuses.
+TEST(Corpus, VertexCapMatchesTheDecodedVertexCount) {
+    PROXYCOOK_REQUIRE_CORPUS();
+    size_t checked = 0;
+    for (const auto& entry : fs::recursive_directory_iterator(test::corpusDir())) {
+        const fs::path& path = entry.path();
+        if (path.extension() != ".gltf" && path.extension() != ".glb") continue;
+        if (path.string().find("raco") != std::string::npos) continue;  // Draco decodes to its own point count
+        SCOPED_TRACE(path.string());
+        const Scene full = loadOrFail(path);
+        const size_t vertices = countVertices(full);
+        ASSERT_GT(vertices, 0u);
+        LoadOptions cap;
+        cap.max_vertices_total = vertices;
+        auto at_cap = loadScene(path.string(), cap);
+        EXPECT_TRUE(at_cap.ok()) << (at_cap.ok() ? "" : at_cap.error().message());
+        cap.max_vertices_total = vertices - 1;
+        auto over = loadScene(path.string(), cap);
+        ASSERT_FALSE(over.ok());
+        EXPECT_EQ(over.error().kind, ErrorKind::InvalidInput);
+        EXPECT_NE(over.error().what.find(std::to_string(vertices) + " vertices exceed --max-vertices-total " +
+                                         std::to_string(vertices - 1)),
+                  std::string::npos)
+            << over.error().message();
+        ++checked;
+    }
+    EXPECT_GE(checked, 10u);
+}
+
 }  // namespace
 }  // namespace proxycook

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <draco/compression/encode.h>
@@ -622,6 +623,212 @@ TEST(LoadSceneErrors, SkinJointNamingAMissingNode) {
     GltfBuilder b = makeSkinnedScene({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});
     b.doc["skins"][0]["joints"] = {1, 2, 3, 40};
     expectError(loadBuilt(b, "io-skinjoint"), ErrorKind::InvalidInput, "skin 0 'Armature' joint 3", "node 40");
+}
+
+// ---- input-size caps -------------------------------------------------------------------------------------------
+
+TEST(LoadSceneLimits, MaxVerticesTotalCountsTrianglePrimitivesBeforeDecoding) {
+    GltfBuilder b = makeTriangleScene();  // mesh 0: 3 vertices
+    const int pos = b.addPositions({0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 2, 0, 0, 0, 2, 0});
+    b.addMesh({{"attributes", {{"POSITION", pos}}}}, "Six");                  // mesh 1: 6 vertices
+    b.addMesh({{"attributes", {{"POSITION", pos}}}, {"mode", 0}}, "Points");  // skipped: not counted
+    LoadOptions cap;
+    cap.max_vertices_total = 9;
+    auto ok = loadBuilt(b, "io-vcap", GltfFormat::Glb, cap);
+    ASSERT_TRUE(ok.ok()) << ok.error().message();
+    cap.max_vertices_total = 8;
+    expectError(loadBuilt(b, "io-vcap", GltfFormat::Glb, cap), ErrorKind::InvalidInput, "meshes",
+                "9 vertices exceed --max-vertices-total 8");
+    // Refused before decoding: a 2^40-vertex accessor without a bufferView hits the cap, not the decode budget.
+    b.doc["accessors"][0].erase("bufferView");
+    b.doc["accessors"][0]["count"] = uint64_t(1) << 40;
+    expectError(loadBuilt(b, "io-vcap", GltfFormat::Glb, cap), ErrorKind::InvalidInput, "meshes",
+                std::to_string((uint64_t(1) << 40) + 6) + " vertices exceed --max-vertices-total 8");
+    // 0 means no cap (then the decode budget refuses it).
+    cap.max_vertices_total = 0;
+    expectError(loadBuilt(b, "io-vcap", GltfFormat::Glb, cap), ErrorKind::InvalidInput, "accessor 0 (POSITION)",
+                "decoded data would exceed");
+}
+
+TEST(LoadSceneLimits, DefaultDecodeBudgetIsRelativeToTheInputWithA16MiBFloor) {
+    // Accessors without a bufferView are all zeros and cost no file bytes: only the budget bounds them. A ~1 kB
+    // file gets the 16 MiB floor: 699,999 VEC3 (16.8 MB of doubles) is refused, 600,000 (14.4 MB) decodes.
+    auto zeros = [](uint64_t count) {
+        GltfBuilder b = makeTriangleScene();
+        b.doc["accessors"][0].erase("bufferView");
+        b.doc["accessors"][0]["count"] = count;
+        return b;
+    };
+    auto r = loadBuilt(zeros(699999), "io-floor");
+    expectError(r, ErrorKind::InvalidInput, "accessor 0 (POSITION)",
+                "decoded data would exceed the limit of 16777216 bytes (count 699999 of VEC3 needs 16799976 bytes");
+    EXPECT_NE(r.error().what.find("64 x the"), std::string::npos) << r.error().what;
+    auto fits = loadBuilt(zeros(600000), "io-floor");
+    ASSERT_TRUE(fits.ok()) << fits.error().message();
+    EXPECT_EQ(fits->meshes[0].primitives[0].positions.size(), 600000u);
+    // A bigger file gets 64 bytes of doubles per byte read: a 1 MiB external buffer allows 64 MiB.
+    GltfBuilder big = zeros(2499999);  // 60 MB of doubles: over the floor, under 64 x (1 MiB + JSON)
+    big.addView(std::string(size_t(1) << 20, '\0'));
+    auto with_buffer = loadBuilt(big, "io-budget-big", GltfFormat::ExternalBin);
+    ASSERT_TRUE(with_buffer.ok()) << with_buffer.error().message();
+    big.doc["accessors"][0]["count"] = 2999997;  // 72 MB > 64 x 1.05 MB
+    expectError(loadBuilt(big, "io-budget-big", GltfFormat::ExternalBin), ErrorKind::InvalidInput,
+                "accessor 0 (POSITION)", "decoded data would exceed the limit of");
+}
+
+// ---- JSON types and required fields ------------------------------------------------------------------------------
+
+TEST(LoadSceneErrors, WrongJsonTypesNameTheObject) {
+    struct Case {
+        const char* label;
+        void (*mutate)(json&);
+        const char* where;
+        const char* what;
+    };
+    const Case cases[] = {
+        {"children-object",
+         [](json& d) {
+             d["nodes"][0]["children"] = {{"first", 1}};
+         },
+         "node 0 'root'", "children must be an array of node indices, not an object"},
+        {"children-float", [](json& d) { d["nodes"][0]["children"] = {1.5}; }, "node 0 'root'", "children must be"},
+        {"count-string", [](json& d) { d["accessors"][0]["count"] = "3"; }, "accessor 0",
+         "count must be a non-negative integer, not a string (\"3\")"},
+        {"count-negative", [](json& d) { d["accessors"][0]["count"] = -3; }, "accessor 0", "count must be"},
+        {"no-component-type", [](json& d) { d["accessors"][0].erase("componentType"); }, "accessor 0",
+         "componentType is missing"},
+        {"no-type", [](json& d) { d["accessors"][0].erase("type"); }, "accessor 0", "type is missing"},
+        {"view-no-buffer", [](json& d) { d["bufferViews"][0].erase("buffer"); }, "bufferView 0", "buffer is missing"},
+        {"view-no-length", [](json& d) { d["bufferViews"][0].erase("byteLength"); }, "bufferView 0",
+         "byteLength is missing"},
+        {"buffer-no-length", [](json& d) { d["buffers"][0].erase("byteLength"); }, "buffer 0", "byteLength is missing"},
+        {"nodes-object",
+         [](json& d) {
+             d["nodes"] = {{"0", d["nodes"][0]}};
+         },
+         "nodes", "must be an array of objects, not an object"},
+        {"node-number", [](json& d) { d["nodes"][0] = 7; }, "node 0", "must be an object, not a number"},
+        {"no-primitives", [](json& d) { d["meshes"][0].erase("primitives"); }, "mesh 0 'Tri'", "primitives is missing"},
+        {"attributes-array", [](json& d) { d["meshes"][0]["primitives"][0]["attributes"] = {0}; },
+         "mesh 0 'Tri' primitive 0", "attributes must be an object"},
+        {"skin-joints-object",
+         [](json& d) {
+             d["skins"] = {{{"joints", {{"a", 0}}}}};
+         },
+         "skin 0", "joints must be an array of node indices"},
+        {"sparse-count-string",
+         [](json& d) {
+             d["accessors"][0]["sparse"] = {{"count", "1"},
+                                            {"indices", {{"bufferView", 0}, {"componentType", 5125}}},
+                                            {"values", {{"bufferView", 0}}}};
+         },
+         "accessor 0 sparse", "count must be a non-negative integer"},
+        {"sparse-values-no-view",
+         [](json& d) {
+             d["accessors"][0]["sparse"] = {
+                 {"count", 1}, {"indices", {{"bufferView", 0}, {"componentType", 5125}}}, {"values", json::object()}};
+         },
+         "accessor 0 sparse values", "bufferView is missing"},
+        {"no-asset", [](json& d) { d.erase("asset"); }, "", "the required asset object is missing"},
+        {"no-asset-version", [](json& d) { d["asset"].erase("version"); }, "", "asset.version is missing"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.label);
+        const fs::path dir = test::makeTempDir(std::string("io-type-") + c.label);
+        const fs::path path = makeTriangleScene().write(dir, "scene", GltfFormat::DataUri);
+        json doc = json::parse(test::readFile(path));
+        c.mutate(doc);
+        test::writeFile(path, doc.dump());
+        expectError(loadScene(path.string()), ErrorKind::InvalidInput, c.where, c.what);
+    }
+}
+
+// ---- GLB framing and buffer sources ------------------------------------------------------------------------------
+
+TEST(LoadSceneErrors, GlbMagicEmptyFilesAndBytesAfterTheLastChunk) {
+    const fs::path dir = test::makeTempDir("io-glbframe");
+    const std::string glb = test::readFile(makeTriangleScene().write(dir, "tri", GltfFormat::Glb));
+    for (const char* name : {"empty.glb", "empty.gltf"}) {
+        test::writeFile(dir / name, "");
+        expectError(loadScene((dir / name).string()), ErrorKind::InvalidInput, "", "the file is empty");
+    }
+    std::string bad_magic = glb;
+    bad_magic[0] = 'G';
+    test::writeFile(dir / "magic.GLB", bad_magic);
+    expectError(loadScene((dir / "magic.GLB").string()), ErrorKind::InvalidInput, "GLB",
+                "the magic is 47 6c 54 46 ('GlTF'), expected 67 6c 54 46 ('glTF')");
+    // Appends bytes inside the header's length.
+    auto appended = [&](const std::string& extra) {
+        std::string out = glb + extra;
+        const uint32_t length = uint32_t(out.size());
+        std::memcpy(out.data() + 8, &length, 4);
+        return out;
+    };
+    test::writeFile(dir / "stray.glb", appended(std::string(4, '\0')));
+    expectError(loadScene((dir / "stray.glb").string()), ErrorKind::InvalidInput, "GLB",
+                "4 stray bytes after the last chunk");
+    // A further chunk after BIN (unknown type, skipped by readers) is fine when it fits.
+    const std::string chunk = std::string("\x04\0\0\0XTRA", 8) + "abcd";
+    test::writeFile(dir / "extra.glb", appended(chunk));
+    auto extra = loadScene((dir / "extra.glb").string());
+    ASSERT_TRUE(extra.ok()) << extra.error().message();
+    test::writeFile(dir / "extra_cut.glb", appended(chunk.substr(0, 10)));
+    expectError(loadScene((dir / "extra_cut.glb").string()), ErrorKind::InvalidInput, "GLB", "truncated");
+}
+
+TEST(LoadSceneErrors, BufferDataShorterThanByteLengthOrMissing) {
+    GltfBuilder b = makeTriangleScene();  // one 36-byte buffer
+    const fs::path dir = test::makeTempDir("io-bufsrc");
+    auto rewrite = [&](GltfFormat format, const std::string& stem, void (*mutate)(json&)) {
+        const fs::path path = b.write(dir, stem, format);
+        std::string bytes = test::readFile(path);
+        if (format == GltfFormat::Glb) {
+            // The JSON chunk is padded with spaces: rewrite it in place with the same length.
+            uint32_t json_length = 0;
+            std::memcpy(&json_length, bytes.data() + 12, 4);
+            json doc = json::parse(bytes.substr(20, json_length));
+            mutate(doc);
+            std::string text = doc.dump();
+            EXPECT_LE(text.size(), json_length);
+            text.resize(json_length, ' ');
+            bytes.replace(20, json_length, text);
+        } else {
+            json doc = json::parse(bytes);
+            mutate(doc);
+            bytes = doc.dump();
+        }
+        test::writeFile(path, bytes);
+        return path.string();
+    };
+    expectError(loadScene(rewrite(GltfFormat::Glb, "longer", [](json& d) { d["buffers"][0]["byteLength"] = 40; })),
+                ErrorKind::InvalidInput, "buffer 0", "byteLength 40 is more than the 36 bytes of the GLB BIN chunk");
+    expectError(loadScene(rewrite(GltfFormat::ExternalBin, "ext", [](json& d) { d["buffers"][0]["byteLength"] = 40; })),
+                ErrorKind::InvalidInput, "buffer 0", "byteLength 40 is more than the 36 bytes of uri 'ext.bin'");
+    expectError(loadScene(rewrite(GltfFormat::ExternalBin, "gone", [](json& d) { d["buffers"][0]["uri"] = "no.bin"; })),
+                ErrorKind::InvalidInput, "buffer 0", "uri 'no.bin' names no readable file");
+    auto too_short =
+        loadScene(rewrite(GltfFormat::DataUri, "short", [](json& d) { d["buffers"][0]["byteLength"] = 37; }));
+    expectError(too_short, ErrorKind::InvalidInput, "buffer 0", "decodes to 36 bytes, fewer than its byteLength 37");
+    // Whole buffers can be inside a data: URI: the message shows only its start.
+    auto bad = loadScene(rewrite(GltfFormat::DataUri, "bad64", [](json& d) {
+        std::string uri = d["buffers"][0]["uri"];
+        uri[uri.size() - 5] = '!';
+        d["buffers"][0]["uri"] = uri;
+    }));
+    expectError(bad, ErrorKind::InvalidInput, "buffer 0", "is not valid base64");
+    EXPECT_NE(bad.error().what.find("'data:application/octet-stream;base64,AAA... ("), std::string::npos)
+        << bad.error().what;
+    EXPECT_LT(bad.error().message().size(), 250u) << bad.error().message();
+}
+
+TEST(LoadSceneErrors, IndexValuesArePrintedAsIntegers) {
+    GltfBuilder b;
+    const int pos = b.addPositions(kTriangle);
+    const int idx = b.addData(std::vector<uint16_t>{0, 1, 65535}, test::kUnsignedShort, "SCALAR", 1);
+    b.addMesh({{"attributes", {{"POSITION", pos}}}, {"indices", idx}}, "Body");
+    b.addNode({{"mesh", 0}});
+    expectError(loadBuilt(b, "io-index16"), ErrorKind::InvalidInput, "accessor 1 (indices)",
+                "index 65535 at position 2 is not below the vertex count 3");
 }
 
 }  // namespace
