@@ -495,6 +495,30 @@ ConvexHull Quickhull::extract() {
         }
     }
 
+    // A vertex left in only two polygons lies, within rounding, on the edge those two near-coplanar facets share
+    // (an exact hull has no such vertex): drop it from both, and drop a polygon that shrinks below a triangle (a
+    // sliver flap of its neighbour). Repeats until stable; each pass removes a vertex, so it ends.
+    if (facet_count < face_count) {
+        std::vector<int> uses(points_.size(), 0);
+        for (bool changed = true; changed;) {
+            changed = false;
+            for (const auto& polygon : polygons) {
+                for (const int v : polygon) ++uses[static_cast<size_t>(v)];
+            }
+            for (auto& polygon : polygons) {
+                const size_t before = polygon.size();
+                polygon.erase(std::remove_if(polygon.begin(), polygon.end(),
+                                             [&](int v) { return uses[static_cast<size_t>(v)] == 2; }),
+                              polygon.end());
+                changed = changed || polygon.size() != before;
+            }
+            std::fill(uses.begin(), uses.end(), 0);
+            polygons.erase(std::remove_if(polygons.begin(), polygons.end(),
+                                          [](const std::vector<int>& polygon) { return polygon.size() < 3; }),
+                           polygons.end());
+        }
+    }
+
     // Canonical numbering: vertices by coordinates, polygons from their smallest vertex, sorted.
     std::vector<int> used;
     std::vector<int>& number = face_starting_at_;  // per point scratch again: kNone = not yet seen
@@ -562,7 +586,16 @@ Result<ConvexHull> buildFullHull(std::span<const Vec3> points) {
                          "degenerate");
     }
     quickhull.build();
-    return quickhull.extract();
+    ConvexHull hull = quickhull.extract();
+    // Every triangle coplanar with one seed within the input's rounding: a flat set that the exact arithmetic
+    // saw as a sliver of zero-ish volume. No solid there; say so like an exactly coplanar set.
+    if (hull.faces.size() < 4 || hull.vertices.size() < 4) {
+        return makeError(ErrorKind::Processing, {}, {},
+                         "all " + std::to_string(points.size()) +
+                             " points are coplanar within rounding (the hull is flat)",
+                         "degenerate");
+    }
+    return hull;
 }
 
 }  // namespace proxycook

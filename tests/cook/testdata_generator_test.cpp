@@ -187,15 +187,26 @@ TEST(TestdataGenerator, BoxmanInverseBindTimesPositionIsExactlyTheExpectedSolid)
         const int j = static_cast<int>(joints[4 * v]);
         ++counts[j];
         if (j == 7 || j == 8) continue;  // forearm_r's hull also has the sword's corners; finger_r merges
+        // head: the middle ring of its stacked prism lies on the vertical edges (a point, not a corner).
+        const bool head_middle_ring = j == 3 && counts[j] >= 4 && counts[j] <= 6;
         std::vector<double> local(3);
         for (int r = 0; r < 3; ++r) {
             const double* m = &ibm[16 * static_cast<std::size_t>(j)];  // column-major
             local[static_cast<std::size_t>(r)] =
                 m[r] * positions[3 * v] + m[4 + r] * positions[3 * v + 1] + m[8 + r] * positions[3 * v + 2] + m[12 + r];
         }
-        EXPECT_TRUE(corners[j].count(local)) << "vertex " << v << " of joint " << j << " is not exactly a corner";
+        if (head_middle_ring) {
+            // Exactly halfway between two corners of the same vertical edge.
+            std::vector<double> below = local, above = local;
+            below[2] = -0.078125;
+            above[2] = 0.078125;
+            EXPECT_EQ(local[2], 0.0) << "vertex " << v;
+            EXPECT_TRUE(corners[j].count(below) && corners[j].count(above)) << "vertex " << v << " is not on an edge";
+        } else {
+            EXPECT_TRUE(corners[j].count(local)) << "vertex " << v << " of joint " << j << " is not exactly a corner";
+        }
     }
-    EXPECT_EQ(counts, (std::map<int, int>{{0, 8}, {1, 8}, {2, 8}, {3, 6}, {4, 8}, {5, 8}, {6, 8}, {7, 8}, {8, 3}}));
+    EXPECT_EQ(counts, (std::map<int, int>{{0, 8}, {1, 8}, {2, 8}, {3, 9}, {4, 8}, {5, 8}, {6, 8}, {7, 8}, {8, 3}}));
 }
 
 TEST(TestdataGenerator, KhronosValidatorFindsNoIssues) {
