@@ -22,6 +22,20 @@ struct ConfigError {
 
 [[noreturn]] void fail(const std::string& pointer, const std::string& what) { throw ConfigError{pointer, what}; }
 
+// RFC 6901: '~' -> "~0", '/' -> "~1" inside one reference token.
+std::string token(const std::string& key) {
+    std::string out;
+    for (char c : key) {
+        if (c == '~')
+            out += "~0";
+        else if (c == '/')
+            out += "~1";
+        else
+            out += c;
+    }
+    return "/" + out;
+}
+
 std::string getString(const Json& v, const std::string& p, std::initializer_list<const char*> allowed = {}) {
     if (!v.is_string()) fail(p, "expected a string");
     std::string s = v.get<std::string>();
@@ -137,7 +151,7 @@ JointOverride readOverride(const std::string& pattern, const Json& v, const std:
     JointOverride o;
     o.pattern = pattern;
     for (const auto& [key, value] : v.items()) {
-        const std::string kp = p + "/" + key;
+        const std::string kp = p + token(key);
         if (key == "exclude") {
             o.exclude = getBool(value, kp);
         } else if (key == "mergeChildren") {
@@ -181,25 +195,25 @@ Status applyConfigFile(const std::string& path, CookSettings& settings,
             for (const TopKey& k : topKeys()) {
                 if (key == k.key) known = &k;
             }
-            if (!known) fail("/" + key, "unknown setting (see schemas/cook-config.schema.json)");
+            if (!known) fail(token(key), "unknown setting (see schemas/cook-config.schema.json)");
             // The command line wins; the value is still checked.
             CookSettings scratch;
-            known->apply(value, "/" + key, scratch);
+            known->apply(value, token(key), scratch);
             // --density and --total-mass exclude each other: either on the command line beats both in the file.
             const bool mass_given = given_on_command_line("--density") || given_on_command_line("--total-mass");
             const bool is_mass_key = key == "density" || key == "totalMass";
             if (!given_on_command_line(known->option) && !(is_mass_key && mass_given)) {
-                known->apply(value, "/" + key, settings);
+                known->apply(value, token(key), settings);
             }
         }
-        if (settings.total_mass > 0 && root.contains("density") && root.contains("totalMass")) {
+        if (root.contains("density") && root.contains("totalMass")) {
             fail("/totalMass", "density and totalMass exclude each other");
         }
         if (auto joints = root.find("joints"); joints != root.end()) {
             if (!joints->is_object()) fail("/joints", "expected an object mapping joint-name globs to settings");
             for (const auto& [pattern, value] : joints->items()) {
                 settings.joint_overrides.push_back(
-                    readOverride(pattern, value, "/joints/" + pattern, given_on_command_line));
+                    readOverride(pattern, value, "/joints" + token(pattern), given_on_command_line));
             }
         }
     } catch (const ConfigError& e) {

@@ -21,6 +21,7 @@
 #include "cli/config.h"
 #include "cook/cook.h"
 #include "export/gltf_physics.h"
+#include "export/html_report.h"
 #include "export/proxy.h"
 #include "io/draco_encode.h"
 #include "io/scene.h"
@@ -185,6 +186,16 @@ public:
         sub_->add_flag(
             "--draco", draco_,
             "glTF output: compress the added hull meshes with KHR_draco_mesh_compression (22-bit positions)");
+        sub_->add_option("--report", report_,
+                         "Write a self-contained HTML page with three views and a table row per body (with several "
+                         "inputs: a directory, one OUTPUT_STEM.report.html each)");
+        sub_->add_option("--max-vertices-total", settings_.load.max_vertices_total,
+                         "Refuse inputs whose triangle primitives hold more vertices than this (0: no limit)")
+            ->default_val(0);
+        sub_->add_option("--max-decoded-bytes", settings_.load.max_decoded_bytes,
+                         "Refuse inputs that would decode more than this many bytes of vertex data (0: 64 times the "
+                         "input's size, at least 16 MiB)")
+            ->default_val(0);
         sub_->add_flag("--summary", summary_, "Print a per-body table to stdout");
         sub_->add_flag("--json-log", json_log_,
                        "Log one JSON object per event (warning, cooked, failed) to stderr instead of text");
@@ -257,11 +268,44 @@ public:
             }
             std::cerr << "\n";
         }
+        // Outputs are named after their inputs' stems; inputs sharing a stem (hero.gltf, hero.glb) keep their
+        // extension in the name; two inputs with the same file name would overwrite each other and are refused.
         std::vector<std::string> outputs;
+        std::map<std::string, int> stems, names;
         for (const std::string& input : inputs_) {
+            ++stems[fs::path(input).stem().string()];
+            ++names[fs::path(input).filename().string()];
+        }
+        for (const std::string& input : inputs_) {
+            const fs::path path(input);
+            if (to_directory && names[path.filename().string()] > 1) {
+                return reporter_.fail(makeError(ErrorKind::Usage, input, "",
+                                                "another input has the same file name; their outputs in " + output_ +
+                                                    " would overwrite each other"));
+            }
+            const std::string base = stems[path.stem().string()] > 1 ? path.filename().string() : path.stem().string();
             const std::string suffix = output_format_ == "json" ? ".proxy.json" : ".physics." + output_format_;
-            outputs.push_back(to_directory ? (fs::path(output_) / (fs::path(input).stem().string() + suffix)).string()
-                                           : output_);
+            outputs.push_back(to_directory ? (fs::path(output_) / (base + suffix)).string() : output_);
+        }
+        if (!report_.empty()) {
+            settings_.keep_points = true;
+            if (to_directory) {
+                std::error_code ec;
+                fs::create_directories(report_, ec);
+                if (ec) {
+                    return reporter_.fail(
+                        makeError(ErrorKind::Io, report_, "", "cannot create the report directory: " + ec.message()));
+                }
+            }
+            for (size_t i = 0; i < inputs_.size(); ++i) {
+                // The output's name without its ".proxy.json" / ".physics.glb" suffix.
+                std::string stem = fs::path(outputs[i]).filename().string();
+                for (const char* suffix : {".proxy.json", ".physics.glb", ".physics.gltf"}) {
+                    if (endsWith(stem, suffix)) stem.resize(stem.size() - std::string(suffix).size());
+                }
+                report_paths_.push_back(to_directory ? (fs::path(report_) / (stem + ".report.html")).string()
+                                                     : report_);
+            }
         }
         return cookAll(outputs);
     }
@@ -420,6 +464,20 @@ private:
                 if (!written) return finish(written.error());
             }
         }
+        if (!report_paths_.empty()) {
+            std::vector<std::vector<Vec3>> body_points;
+            for (const ProxyBody& body : document->bodies)
+                body_points.push_back(body.points);
+            auto page = renderHtmlReport(*document, body_points);
+            if (!page) {
+                Error error = page.error();
+                error.file = input;
+                return finish(error);
+            }
+            const auto at = std::find(inputs_.begin(), inputs_.end(), input) - inputs_.begin();
+            auto written = writeFileAtomically(report_paths_[static_cast<size_t>(at)], *page);
+            if (!written) return finish(written.error());
+        }
         outcome.depfile_rule = escapeForMake(output) + ":";
         for (const std::string& file : scene->files_read)
             outcome.depfile_rule += " " + escapeForMake(file);
@@ -444,6 +502,8 @@ private:
     std::string config_file_;
     bool json_log_ = false;
     std::string output_format_ = "json";
+    std::string report_;
+    std::vector<std::string> report_paths_;  // one per input when --report is given
     std::string bodies_ = "kinematic";
     std::string collider_ref_ = "mesh";
     std::string gltf_physics_ = "khr";

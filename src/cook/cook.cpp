@@ -421,6 +421,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
         body.quality.hull_vertices = static_cast<int64_t>(r.hull->vertices.size());
         body.quality.hull_faces = static_cast<int64_t>(r.hull->faces.size());
         body.shapes.push_back(std::move(*r.hull));
+        if (settings.keep_points) body.points = bone.points;
         for (Warning& w : r.warnings) {
             w.message = describeBody(bone) + ": " + w.message;
             document.warnings.push_back(std::move(w));

@@ -36,6 +36,7 @@ struct CookSettings {
     int jobs = 0;  // worker threads over bodies; 0 = hardware concurrency. Never changes the output.
     LoadOptions load;
     std::vector<JointOverride> joint_overrides;
+    bool keep_points = false;  // copy each body's points into ProxyBody::points (for --report)
     std::string config_file;  // recorded in the output's settings (file name only); empty when none
 };
 

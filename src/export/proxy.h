@@ -42,6 +42,8 @@ struct ProxyBody {
     std::vector<int> merged_nodes;
     Mat4 bind_pose;  // joint bind frame -> skinned-mesh (model) space: inverse(inverseBindMatrix); not written
     std::vector<ConvexHull> shapes;  // convex shapes in the joint frame
+    std::vector<Vec3> points;        // the points the shape was built from (joint frame), when the cook kept them
+                                     // for a report; not written
     MassProperties mass;
     BodyQuality quality;
 };

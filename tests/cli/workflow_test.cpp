@@ -689,6 +689,9 @@ TEST(WorkflowConfig, LaterMatchingOverrideWins) {
     cookOrFail(testdata("boxman.glb"), a, {"--config", full_last.string()});
     cookOrFail(testdata("boxman.glb"), b, {"--config", planes_last.string()});
     const Json cooked_a = readJson(a), cooked_b = readJson(b);
+    ASSERT_NE(findBody(cooked_a, "forearm_r"), nullptr) << cooked_a.dump().substr(0, 300);
+    ASSERT_NE(findBody(cooked_b, "forearm_r"), nullptr) << cooked_b.dump().substr(0, 300);
+    ASSERT_NE(findBody(defaults, "forearm_r"), nullptr) << defaults.dump().substr(0, 300);
     const Json& forearm_full = *findBody(cooked_a, "forearm_r");
     const Json& forearm_planes = *findBody(cooked_b, "forearm_r");
     EXPECT_EQ(forearm_full.at("shapes"), findBody(defaults, "forearm_r")->at("shapes"));
