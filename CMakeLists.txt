@@ -165,6 +165,9 @@ if(PROXYCOOK_TESTS)
   if(TARGET test_io)
     target_link_libraries(test_io PRIVATE proxycook_tinygltf draco::draco)
   endif()
+  if(TARGET test_hull)
+    target_link_libraries(test_hull PRIVATE CGAL::CGAL)  # CGAL's convex_hull_3 is the test's reference
+  endif()
 endif()
 
 if(PROXYCOOK_BENCH AND EXISTS "${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt")

@@ -27,3 +27,11 @@ foreach(source ${bench_sources})
                         proxycook_bench_qhull proxycook_bench_bullet)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 endforeach()
+
+# bench_cook times the whole proxycook process (and the generator's 1M-vertex character).
+if(TARGET bench_cook)
+  add_dependencies(bench_cook proxycook proxycook_gen_testdata)
+  target_compile_definitions(bench_cook PRIVATE PROXYCOOK_BINARY="$<TARGET_FILE:proxycook>"
+                             PROXYCOOK_GENERATOR="$<TARGET_FILE:proxycook_gen_testdata>"
+                             PROXYCOOK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
