@@ -44,7 +44,7 @@ find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb REQUIRED)
 
 set(PROXYCOOK_WARNINGS -Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wpedantic
     # GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string at -O3 (GCC bug 105329).
-    -Wno-restrict)
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(PROXYCOOK_WERROR)
   list(APPEND PROXYCOOK_WARNINGS -Werror)
 endif()
