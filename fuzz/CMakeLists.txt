@@ -1,0 +1,64 @@
+# libFuzzer targets (PROXYCOOK_FUZZ=ON; clang only). tools/fuzz configures, builds and runs one of them.
+#
+# The stage libraries (and our tinygltf build) get coverage instrumentation plus ASan/UBSan, so a memory error or
+# undefined behaviour anywhere in proxycook's code, tinygltf or the header-only CGAL/Eigen code it instantiates is
+# a crash the fuzzer reports. Debian's prebuilt Draco and OpenMesh libraries are not instrumented (crashes in them
+# are still caught, silent out-of-bounds reads are not).
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "PROXYCOOK_FUZZ needs clang (configure with CC=clang CXX=clang++); found ${CMAKE_CXX_COMPILER_ID}")
+endif()
+
+set(proxycook_fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+foreach(lib proxycook_common proxycook_io proxycook_skin proxycook_hull proxycook_mass proxycook_tinygltf)
+  if(NOT TARGET ${lib})
+    continue()
+  endif()
+  get_target_property(lib_type ${lib} TYPE)
+  if(lib_type STREQUAL "INTERFACE_LIBRARY")
+    continue()
+  endif()
+  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${proxycook_fuzz_sanitizers}
+                         # CGAL's CMake adds -frounding-math, which clang 14 accepts but does not honour.
+                         -Wno-unused-command-line-argument -Wno-ignored-optimization-argument
+                         # the top level passes GCC's -Wno-restrict, unknown to clang
+                         -Wno-unknown-warning-option)
+endforeach()
+
+# fuzz_NAME from NAME.cpp, linked with libFuzzer's main.
+function(proxycook_fuzz_target name)
+  add_executable(${name} ${name}.cpp fuzz_support.cpp)
+  target_compile_options(${name} PRIVATE ${PROXYCOOK_WARNINGS} -Wno-unknown-warning-option -fsanitize=fuzzer
+                         ${proxycook_fuzz_sanitizers})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer ${proxycook_fuzz_sanitizers})
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE ${ARGN})
+endfunction()
+
+proxycook_fuzz_target(fuzz_gltf_load proxycook_io proxycook_skin proxycook_hull)
+proxycook_fuzz_target(fuzz_draco proxycook_io proxycook_skin)
+target_sources(fuzz_draco PRIVATE draco_glb.cpp)
+proxycook_fuzz_target(fuzz_hull proxycook_hull)
+proxycook_fuzz_target(fuzz_mass proxycook_mass proxycook_hull)
+
+# Writes the Draco seed inputs of fuzz/corpus/fuzz_draco with our own encoder (tools/fuzz adds fresh ones each run).
+add_executable(fuzz_draco_seeds draco_seeds.cpp draco_glb.cpp)
+target_compile_options(fuzz_draco_seeds PRIVATE ${PROXYCOOK_WARNINGS} -Wno-unknown-warning-option
+                       ${proxycook_fuzz_sanitizers})
+target_link_options(fuzz_draco_seeds PRIVATE ${proxycook_fuzz_sanitizers})
+target_include_directories(fuzz_draco_seeds PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(fuzz_draco_seeds PRIVATE proxycook_io)
+
+# Replays: each target runs its seed corpus and every saved finding in fuzz/regressions/TARGET once (libFuzzer
+# given files runs each and exits non-zero on a crash). `ctest --test-dir build-fuzz/fuzz`.
+enable_testing()
+foreach(target fuzz_gltf_load fuzz_draco fuzz_hull fuzz_mass)
+  file(GLOB replay_inputs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}/*"
+       "${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target}/*")
+  if(target STREQUAL "fuzz_gltf_load")  # its seeds: the committed glTF test inputs, good and bad
+    file(GLOB gltf_inputs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/testdata/*.gl*" "${CMAKE_SOURCE_DIR}/tests/bad/*.gl*")
+    list(APPEND replay_inputs ${gltf_inputs})
+  endif()
+  if(replay_inputs)
+    add_test(NAME replay_${target} COMMAND ${target} ${replay_inputs})
+  endif()
+endforeach()

@@ -1,0 +1,215 @@
+// fuzz_gltf_load: arbitrary bytes as a .glb/.gltf file -> loadScene -> partitionBones -> buildFullHull per body.
+//
+// Invariants (a violation aborts, which libFuzzer reports as a crash): no crash, leak or UB anywhere; a scene that
+// loads is consistent (parents/children, indices < positions, finite positions, weights >= 0); every hull that
+// builds passes checkHull and contains its points.
+//
+// The custom mutator knows GLB: it mutates the JSON chunk's text or the BIN chunk's bytes on their own and then
+// rewrites the header and chunk lengths, so most mutants get past the container checks and reach the JSON and
+// accessor validation. One mutation in eight is a plain byte mutation of the whole file, which keeps the container
+// checks themselves fuzzed. Inputs not starting with the GLB magic are mutated as plain bytes (.gltf JSON).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fuzz_support.h"
+#include "hull/hull.h"
+#include "io/scene.h"
+#include "skin/bones.h"
+
+extern "C" size_t LLVMFuzzerMutate(uint8_t* data, size_t size, size_t max_size);
+
+namespace {
+
+using proxycook::fuzz::failInvariant;
+
+// Hulls of more points only cost time: the builder's behaviour on many points is fuzz_hull's job.
+constexpr size_t kMaxHullPoints = 512;
+
+uint32_t readU32(const uint8_t* p) {
+    return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
+}
+
+void appendU32(std::string& out, uint32_t v) {
+    for (int i = 0; i < 4; ++i)
+        out.push_back(char((v >> (8 * i)) & 0xFF));
+}
+
+// A GLB split into its two chunks; `ok` false when the bytes are not a well-formed two-chunk (or JSON-only) GLB.
+struct GlbParts {
+    bool ok = false;
+    std::string json;
+    bool has_bin = false;
+    std::string bin;
+};
+
+GlbParts splitGlbParts(const uint8_t* data, size_t size) {
+    GlbParts parts;
+    if (size < 20 || std::memcmp(data, "glTF", 4) != 0) return parts;
+    const uint64_t json_length = readU32(data + 12);
+    if (readU32(data + 16) != 0x4E4F534Au || 20 + json_length > size) return parts;
+    parts.json.assign(reinterpret_cast<const char*>(data + 20), size_t(json_length));
+    const size_t bin_header = size_t(20 + json_length);
+    if (bin_header + 8 <= size) {
+        const uint64_t bin_length = std::min<uint64_t>(readU32(data + bin_header), size - bin_header - 8);
+        parts.has_bin = true;
+        parts.bin.assign(reinterpret_cast<const char*>(data + bin_header + 8), size_t(bin_length));
+    }
+    parts.ok = true;
+    return parts;
+}
+
+// GLB with correct lengths; chunks padded to 4 bytes (JSON with spaces, BIN with zeros) as the spec requires.
+std::string joinGlbParts(std::string json, bool has_bin, std::string bin) {
+    while (json.size() % 4 != 0)
+        json.push_back(' ');
+    while (bin.size() % 4 != 0)
+        bin.push_back('\0');
+    std::string out = "glTF";
+    appendU32(out, 2);
+    appendU32(out, uint32_t(12 + 8 + json.size() + (has_bin ? 8 + bin.size() : 0)));
+    appendU32(out, uint32_t(json.size()));
+    appendU32(out, 0x4E4F534Au);
+    out += json;
+    if (has_bin) {
+        appendU32(out, uint32_t(bin.size()));
+        appendU32(out, 0x004E4942u);
+        out += bin;
+    }
+    return out;
+}
+
+// Mutates one chunk in place with libFuzzer's own mutator, allowing it to grow by up to `room` bytes.
+void mutateChunk(std::string& chunk, size_t room) {
+    const size_t size = chunk.size();
+    chunk.resize(size + room);
+    if (chunk.empty()) return;
+    const size_t new_size = LLVMFuzzerMutate(reinterpret_cast<uint8_t*>(chunk.data()), size, chunk.size());
+    chunk.resize(new_size);
+}
+
+void checkScene(const proxycook::Scene& scene) {
+    const size_t nodes = scene.nodes.size();
+    for (size_t n = 0; n < nodes; ++n) {
+        const proxycook::SceneNode& node = scene.nodes[n];
+        if (node.parent >= int(nodes) || node.parent < -1) failInvariant("node parent out of range");
+        for (int child : node.children)
+            if (child < 0 || size_t(child) >= nodes || scene.nodes[size_t(child)].parent != int(n))
+                failInvariant("node " + std::to_string(n) + " lists a child that does not name it as parent");
+        if (node.mesh >= int(scene.meshes.size()) || node.skin >= int(scene.skins.size()))
+            failInvariant("node " + std::to_string(n) + " names a mesh or skin out of range");
+    }
+    for (const proxycook::SceneMesh& mesh : scene.meshes)
+        for (const proxycook::ScenePrimitive& prim : mesh.primitives) {
+            if (prim.indices.size() % 3 != 0) failInvariant("a primitive's index count is not a multiple of 3");
+            for (uint32_t i : prim.indices)
+                if (i >= prim.positions.size()) failInvariant("a primitive index is out of range");
+            for (const proxycook::Vec3& p : prim.positions)
+                if (!proxycook::isFinite(p)) failInvariant("a loaded position is not finite");
+            const size_t slots = prim.positions.size() * size_t(std::max(prim.influences_per_vertex, 0));
+            if (prim.joints.size() != slots || prim.weights.size() != slots)
+                failInvariant("joints/weights arrays do not match influences_per_vertex");
+            for (double w : prim.weights)
+                if (!(w >= 0) || !std::isfinite(w)) failInvariant("a loaded weight is negative or not finite");
+        }
+    for (const proxycook::SceneSkin& skin : scene.skins) {
+        if (skin.inverse_bind_matrices.size() != skin.joints.size())
+            failInvariant("a skin has not one inverse bind matrix per joint");
+        for (int j : skin.joints)
+            if (j < 0 || size_t(j) >= nodes) failInvariant("a skin joint is out of range");
+    }
+}
+
+// "body 'NAME' (N points, box MIN..MAX) points {x, y, z}...": findings name the magnitudes involved, which is most of a
+// hull bug's story.
+std::string describeBody(const proxycook::BonePoints& body, std::span<const proxycook::Vec3> points) {
+    proxycook::Aabb box;
+    for (const proxycook::Vec3& p : points)
+        box.add(p);
+    char text[256];
+    std::snprintf(text, sizeof text, " (%zu points, box %.17g %.17g %.17g .. %.17g %.17g %.17g)", points.size(),
+                  box.min.x, box.min.y, box.min.z, box.max.x, box.max.y, box.max.z);
+    std::string out = "body '" + body.name + "'" + text;
+    if (points.size() <= 16) {  // small enough to paste into a hull unit test
+        out += " points";
+        for (const proxycook::Vec3& p : points) {
+            std::snprintf(text, sizeof text, " {%.17g, %.17g, %.17g}", p.x, p.y, p.z);
+            out += text;
+        }
+    }
+    return out;
+}
+
+void checkBodies(const proxycook::Partition& partition) {
+    for (const proxycook::BonePoints& body : partition.bodies) {
+        const size_t count = std::min(body.points.size(), kMaxHullPoints);
+        const std::span<const proxycook::Vec3> points(body.points.data(), count);
+        auto hull = proxycook::buildFullHull(points);
+        if (!hull) continue;
+        // The same audit buildHull applies, with its tolerance.
+        std::vector<proxycook::Warning> warnings;
+        proxycook::HullReport report;
+        auto audited = proxycook::buildHull(points, proxycook::HullSettings{}, warnings, report);
+        if (!audited)
+            failInvariant("buildFullHull succeeded but buildHull(Full) failed on " + describeBody(body, points) + ": " +
+                          audited.error().message());
+        if (auto s = proxycook::checkHull(*hull, report.check_tolerance); !s)
+            failInvariant("full hull of " + describeBody(body, points) + " fails checkHull: " + s.error().message());
+        if (proxycook::measureContainment(*hull, points, report.check_tolerance).points_outside != 0)
+            failInvariant("full hull of " + describeBody(body, points) + " leaves input points outside");
+    }
+}
+
+}  // namespace
+
+extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max_size, unsigned int seed) {
+    std::minstd_rand rng(seed);
+    GlbParts parts = splitGlbParts(data, size);
+    if (!parts.ok || rng() % 8 == 0) return LLVMFuzzerMutate(data, size, max_size);
+    const size_t overhead = 20 + (parts.has_bin ? 8 : 0) + 6;  // header, chunk headers, padding
+    if (max_size <= overhead + parts.json.size() + parts.bin.size()) return LLVMFuzzerMutate(data, size, max_size);
+    const size_t room = max_size - overhead - parts.json.size() - parts.bin.size();
+    switch (rng() % 4) {
+        case 0:  // BIN only (accessor data, Draco streams)
+            if (parts.has_bin) {
+                mutateChunk(parts.bin, room);
+                break;
+            }
+            [[fallthrough]];
+        case 1:
+        case 2:  // JSON text, the richer half
+            mutateChunk(parts.json, room);
+            break;
+        default:  // both
+            mutateChunk(parts.json, room / 2);
+            if (parts.has_bin) mutateChunk(parts.bin, room - room / 2);
+            break;
+    }
+    const std::string out = joinGlbParts(std::move(parts.json), parts.has_bin, std::move(parts.bin));
+    if (out.size() > max_size) return LLVMFuzzerMutate(data, size, max_size);
+    std::memcpy(data, out.data(), out.size());
+    return out.size();
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    const std::filesystem::path& dir = proxycook::fuzz::scratchDir();
+    const bool glb = size > 0 && data[0] == 'g';
+    const std::filesystem::path path = dir / (glb ? "input.glb" : "input.gltf");
+    // Only one input file at a time: a uri naming the other must not see a previous input (reproducibility).
+    std::error_code ec;
+    std::filesystem::remove(dir / (glb ? "input.gltf" : "input.glb"), ec);
+    proxycook::fuzz::writeBytes(path, std::string_view(reinterpret_cast<const char*>(data), size));
+
+    auto scene = proxycook::loadScene(path.string());
+    if (!scene) return 0;
+    checkScene(*scene);
+    auto partition = proxycook::partitionBones(*scene, proxycook::PartitionSettings{});
+    if (!partition) return 0;
+    checkBodies(*partition);
+    return 0;
+}

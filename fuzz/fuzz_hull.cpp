@@ -1,0 +1,109 @@
+// fuzz_hull: bytes -> settings + a point set (raw doubles with NaN/Inf, float32 or a small integer lattice full of
+// coplanar and collinear runs) -> buildFullHull, then buildHull in Full, Simplified and Planes mode.
+//
+// Invariants (abort = finding): no crash or UB; when buildFullHull succeeds, buildHull(Full) does too, the hull
+// passes checkHull and no input point lies outside it (the audit tolerance of HullReport); a simplified hull
+// passes checkHull and its vertices lie inside the full hull; a plane hull passes checkHull and contains every
+// input point.
+#include <fuzzer/FuzzedDataProvider.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "fuzz_support.h"
+#include "hull/hull.h"
+
+namespace {
+
+using proxycook::HullMode;
+using proxycook::Vec3;
+using proxycook::fuzz::failInvariant;
+
+constexpr size_t kMaxPoints = 256;  // enough for rich combinatorics, small enough for thousands of runs a second
+
+double readCoordinate(FuzzedDataProvider& in, int encoding, double scale, Vec3 offset, int axis) {
+    switch (encoding) {
+        case 0: {  // raw IEEE doubles: NaN, Inf, subnormals, huge and tiny magnitudes
+            const uint64_t bits = in.ConsumeIntegral<uint64_t>();
+            double v;
+            std::memcpy(&v, &bits, sizeof v);
+            return v;
+        }
+        case 1: {  // float32, as glTF stores positions
+            const uint32_t bits = in.ConsumeIntegral<uint32_t>();
+            float v;
+            std::memcpy(&v, &bits, sizeof v);
+            return double(v);
+        }
+        default:  // a lattice of -8..7 steps: many exactly coplanar faces and duplicate points, then scaled/offset
+            return double(int(in.ConsumeIntegral<uint8_t>() & 15) - 8) * scale + offset[axis];
+    }
+}
+
+void requireInside(const proxycook::ConvexHull& hull, std::span<const Vec3> points, double tolerance,
+                   const std::string& what) {
+    const proxycook::HullContainment c = proxycook::measureContainment(hull, points, tolerance);
+    if (c.points_outside != 0)
+        failInvariant(what + ": " + std::to_string(c.points_outside) + " points outside, the farthest by " +
+                      std::to_string(c.max_outside_distance) + " (tolerance " + std::to_string(tolerance) + ")");
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    FuzzedDataProvider in(data, size);
+    const uint8_t flags = in.ConsumeIntegral<uint8_t>();
+    const int encoding = flags % 3;
+    const int max_vertices = 4 + in.ConsumeIntegral<uint8_t>() % 61;
+    const int max_planes = 4 + in.ConsumeIntegral<uint8_t>() % 29;
+    const double tolerance = (flags & 0x10) ? double(in.ConsumeIntegral<uint8_t>()) / 256.0 : 0.0;
+    const int quantize = (flags & 0x20) ? 1 + in.ConsumeIntegral<uint8_t>() : 0;
+    // Lattice scale 2^-30 .. 2^30 and an offset far from the origin exercise the local-origin arithmetic.
+    const double scale = std::ldexp(1.0, int(in.ConsumeIntegral<uint8_t>() % 61) - 30);
+    const Vec3 offset = (flags & 0x40) ? Vec3{12345.0, -67890.5, 1e7} : Vec3{};
+
+    std::vector<Vec3> points;
+    while (in.remaining_bytes() > 0 && points.size() < kMaxPoints) {
+        Vec3 p;
+        for (int axis = 0; axis < 3; ++axis)
+            p[axis] = readCoordinate(in, encoding, scale, offset, axis);
+        points.push_back(p);
+    }
+
+    auto full = proxycook::buildFullHull(points);
+    double check_tolerance = 0;
+    if (full) {
+        std::vector<proxycook::Warning> warnings;
+        proxycook::HullReport report;
+        auto audited = proxycook::buildHull(points, proxycook::HullSettings{}, warnings, report);
+        if (!audited) failInvariant("buildFullHull succeeded but buildHull(Full) failed: " + audited.error().message());
+        check_tolerance = report.check_tolerance;
+        if (auto s = proxycook::checkHull(*full, check_tolerance); !s)
+            failInvariant("full hull fails checkHull: " + s.error().message());
+        requireInside(*full, points, check_tolerance, "full hull");
+    }
+
+    for (HullMode mode : {HullMode::Simplified, HullMode::Planes}) {
+        proxycook::HullSettings settings;
+        settings.mode = mode;
+        settings.max_vertices = max_vertices;
+        settings.max_planes = max_planes;
+        settings.tolerance = tolerance;
+        settings.quantize_planes = quantize;
+        std::vector<proxycook::Warning> warnings;
+        proxycook::HullReport report;
+        auto hull = proxycook::buildHull(points, settings, warnings, report);
+        if (!hull) continue;
+        const char* name = mode == HullMode::Simplified ? "simplified hull" : "plane hull";
+        if (!full)
+            failInvariant(std::string(name) + " succeeded where the full hull failed: " + full.error().message());
+        if (auto s = proxycook::checkHull(*hull, report.check_tolerance); !s)
+            failInvariant(std::string(name) + " fails checkHull: " + s.error().message());
+        if (quantize != 0) continue;  // snapped planes move vertices outward by design
+        if (mode == HullMode::Simplified)
+            requireInside(*full, hull->vertices, check_tolerance, "simplified hull vertices vs the full hull");
+        if (mode == HullMode::Planes) requireInside(*hull, points, report.check_tolerance, "plane hull");
+    }
+    return 0;
+}
