@@ -1,0 +1,81 @@
+// End to end: every generated character and every skinned corpus model cooks to .glb and .gltf; the Khronos
+// validator finds no error that the input did not already have, every physics object validates against the
+// extension schemas, and reading the output back gives the bodies and masses of the proxy JSON.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "support/test_env.h"
+
+namespace proxycook::test {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+int validatorErrors(const fs::path& file) {
+    ProcessResult r = runProcess({"node", (sourceDir() / "tools/validate-gltf.mjs").string(), file.string()});
+    const Json report = Json::parse(r.out, nullptr, false);
+    if (report.is_discarded() || !report.contains("numErrors")) return -1;
+    return report["numErrors"].get<int>();
+}
+
+void cookAndCheck(const fs::path& input, const fs::path& dir, const std::vector<std::string>& extra) {
+    const fs::path proxy = dir / "proxy.json";
+    ProcessResult p = runProxycook({"cook", input.string(), "-o", proxy.string(), "-q"});
+    ASSERT_EQ(p.exit_code, 0) << input << p.err;
+    const Json expected = Json::parse(readFile(proxy));
+    const int input_errors = validatorErrors(input);
+    for (const char* ext : {".glb", ".gltf"}) {
+        const fs::path out = dir / (input.stem().string() + ext);
+        std::vector<std::string> args{"cook", input.string(), "-o", out.string(), "-q"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        ProcessResult r = runProxycook(args);
+        ASSERT_EQ(r.exit_code, 0) << input << " -> " << ext << "\n" << r.err;
+        EXPECT_LE(validatorErrors(out), std::max(input_errors, 0)) << out << " (input had " << input_errors << ")";
+        ProcessResult physics =
+            runProcess({"node", (sourceDir() / "tools/validate-physics.mjs").string(), out.string()});
+        EXPECT_EQ(physics.exit_code, 0) << out << "\n" << physics.out << physics.err;
+        // Read back with our own reader: one body per proxy body, same masses (written as doubles in JSON).
+        ProcessResult inspect = runProxycook({"inspect", out.string(), "--json", "--allow-path",
+                                              input.parent_path().string()});
+        ASSERT_EQ(inspect.exit_code, 0) << out << inspect.err;
+        const Json bodies = Json::parse(inspect.out)["physicsBodies"];
+        ASSERT_EQ(bodies.size(), expected["bodies"].size()) << out;
+        for (size_t i = 0; i < bodies.size(); ++i) {
+            EXPECT_EQ(bodies[i]["name"], expected["bodies"][i]["name"].get<std::string>() + "_collider");
+            EXPECT_EQ(bodies[i]["parentNode"], expected["bodies"][i]["node"]);
+            EXPECT_EQ(bodies[i]["mass"].get<double>(), expected["bodies"][i]["mass"]["mass"].get<double>());
+            EXPECT_TRUE(bodies[i]["convexHull"].get<bool>());
+        }
+    }
+}
+
+TEST(GltfOutput, GeneratedCharactersCookToValidGltf) {
+    if (nodeModulesDir().empty()) GTEST_SKIP() << "node_modules missing (run tools/setup)";
+    for (const char* name : {"boxman.glb", "boxman.gltf", "layouts.gltf", "boxman_offset.glb"}) {
+        const fs::path dir = makeTempDir("gltf-out");
+        cookAndCheck(testdataDir() / name, dir, {});
+        cookAndCheck(testdataDir() / name, makeTempDir("gltf-out-draco"), {"--draco", "--gltf-physics", "both"});
+    }
+}
+
+TEST(GltfOutput, EveryCorpusSkinnedModelCooksToValidGltf) {
+    PROXYCOOK_REQUIRE_CORPUS();
+    if (nodeModulesDir().empty()) GTEST_SKIP() << "node_modules missing (run tools/setup)";
+    int cooked = 0;
+    for (const auto& entry : fs::recursive_directory_iterator(corpusDir())) {
+        const fs::path input = entry.path();
+        if (input.extension() != ".gltf" && input.extension() != ".glb") continue;
+        ProcessResult info = runProxycook({"inspect", input.string(), "--json"});
+        ASSERT_EQ(info.exit_code, 0) << input;
+        if (Json::parse(info.out)["skins"].empty()) continue;
+        cookAndCheck(input, makeTempDir("gltf-corpus"), {});
+        ++cooked;
+    }
+    EXPECT_GE(cooked, 15);
+}
+
+}  // namespace
+}  // namespace proxycook::test
