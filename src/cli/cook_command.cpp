@@ -268,24 +268,34 @@ public:
             }
             std::cerr << "\n";
         }
-        // Outputs are named after their inputs' stems; inputs sharing a stem (hero.gltf, hero.glb) keep their
-        // extension in the name; two inputs with the same file name would overwrite each other and are refused.
+        // Outputs are named after their inputs' stems. Inputs sharing a stem (hero.gltf, hero.glb) keep their
+        // extension in the name; inputs sharing a file name (a/hero.glb, b/hero.glb) are prefixed with their
+        // folder's name (a-hero.glb); if even that collides the batch is refused rather than overwrite.
         std::vector<std::string> outputs;
-        std::map<std::string, int> stems, names;
-        for (const std::string& input : inputs_) {
-            ++stems[fs::path(input).stem().string()];
-            ++names[fs::path(input).filename().string()];
-        }
+        std::map<std::string, int> stems, names, qualified;
         for (const std::string& input : inputs_) {
             const fs::path path(input);
-            if (to_directory && names[path.filename().string()] > 1) {
-                return reporter_.fail(makeError(ErrorKind::Usage, input, "",
-                                                "another input has the same file name; their outputs in " + output_ +
-                                                    " would overwrite each other"));
+            ++stems[path.stem().string()];
+            ++names[path.filename().string()];
+        }
+        std::vector<std::string> bases;
+        for (const std::string& input : inputs_) {
+            const fs::path path(input);
+            std::string base = stems[path.stem().string()] > 1 ? path.filename().string() : path.stem().string();
+            if (names[path.filename().string()] > 1) {
+                base = fs::absolute(path).parent_path().filename().string() + "-" + base;
             }
-            const std::string base = stems[path.stem().string()] > 1 ? path.filename().string() : path.stem().string();
+            ++qualified[base];
+            bases.push_back(base);
+        }
+        for (size_t i = 0; i < inputs_.size(); ++i) {
+            if (to_directory && qualified[bases[i]] > 1) {
+                return reporter_.fail(makeError(ErrorKind::Usage, inputs_[i], "",
+                                                "another input has the same folder and file name; their outputs in " +
+                                                    output_ + " would overwrite each other"));
+            }
             const std::string suffix = output_format_ == "json" ? ".proxy.json" : ".physics." + output_format_;
-            outputs.push_back(to_directory ? (fs::path(output_) / (base + suffix)).string() : output_);
+            outputs.push_back(to_directory ? (fs::path(output_) / (bases[i] + suffix)).string() : output_);
         }
         if (!report_.empty()) {
             settings_.keep_points = true;
