@@ -72,6 +72,11 @@ target_compile_definitions(proxycook_tinygltf PUBLIC TINYGLTF_ENABLE_DRACO TINYG
                                                      TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE)
 target_link_libraries(proxycook_tinygltf PUBLIC draco::draco nlohmann_json::nlohmann_json)
 
+# OpenMesh's headers raise -Wmaybe-uninitialized at some optimisation levels (its Property.hh); only in the files
+# that instantiate its meshes.
+set_source_files_properties(src/export/mesh_writer.cpp src/io/mesh_files.cpp PROPERTIES COMPILE_OPTIONS
+                            "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
+
 proxycook_stage(proxycook_common common)
 proxycook_stage(proxycook_io io proxycook_common PRIVATE proxycook_tinygltf draco::draco OpenMeshCore
                 nlohmann_json::nlohmann_json)

@@ -180,6 +180,76 @@ Status bufferBytes(const std::string& file, const json& root, const GlbView& glb
     return Ok{};
 }
 
+// The first point whose `attribute` value Draco cannot convert to OutT (out of range, NaN/Inf to an integer, a
+// normalized float outside [0, 1]), as tinygltf's GetAttributeForAllPoints converts it; -1 when all convert.
+template <typename OutT>
+int64_t firstUnconvertiblePoint(const draco::Mesh& mesh, const draco::PointAttribute& attribute) {
+    OutT values[4] = {0, 0, 0, 0};
+    for (draco::PointIndex i(0); i < mesh.num_points(); ++i)
+        if (!attribute.ConvertValue<OutT>(attribute.mapped_index(i), attribute.num_components(), values))
+            return int64_t(i.value());
+    return -1;
+}
+
+int64_t firstUnconvertiblePoint(int64_t component_type, const draco::Mesh& mesh,
+                                const draco::PointAttribute& attribute) {
+    switch (component_type) {
+        case 5120:
+            return firstUnconvertiblePoint<int8_t>(mesh, attribute);
+        case 5121:
+            return firstUnconvertiblePoint<uint8_t>(mesh, attribute);
+        case 5122:
+            return firstUnconvertiblePoint<int16_t>(mesh, attribute);
+        case 5123:
+            return firstUnconvertiblePoint<uint16_t>(mesh, attribute);
+        case 5125:
+            return firstUnconvertiblePoint<uint32_t>(mesh, attribute);
+        default:
+            return firstUnconvertiblePoint<float>(mesh, attribute);  // 5126; the only other valid glTF type
+    }
+}
+
+// "DT_FLOAT32", for messages; unknown values as their number.
+std::string describeDracoType(draco::DataType type) {
+    switch (type) {
+        case draco::DT_INT8:
+            return "DT_INT8";
+        case draco::DT_UINT8:
+            return "DT_UINT8";
+        case draco::DT_INT16:
+            return "DT_INT16";
+        case draco::DT_UINT16:
+            return "DT_UINT16";
+        case draco::DT_INT32:
+            return "DT_INT32";
+        case draco::DT_UINT32:
+            return "DT_UINT32";
+        case draco::DT_INT64:
+            return "DT_INT64";
+        case draco::DT_UINT64:
+            return "DT_UINT64";
+        case draco::DT_FLOAT32:
+            return "DT_FLOAT32";
+        case draco::DT_FLOAT64:
+            return "DT_FLOAT64";
+        case draco::DT_BOOL:
+            return "DT_BOOL";
+        default:
+            return "Draco data type " + std::to_string(int(type));
+    }
+}
+
+// Components per element of glTF accessor type `type` (0 for an unknown type).
+int componentsOfAccessorType(const std::string& type) {
+    if (type == "SCALAR") return 1;
+    if (type == "VEC2") return 2;
+    if (type == "VEC3") return 3;
+    if (type == "VEC4" || type == "MAT2") return 4;
+    if (type == "MAT3") return 9;
+    if (type == "MAT4") return 16;
+    return 0;
+}
+
 // tinygltf's Draco decoder (ParseDracoExtension) indexes bufferViews, buffers and accessors from these fields
 // without bounds checks and sizes buffers from the accessors' componentType: validate all of them first.
 Status checkDracoPrimitive(const std::string& file, const std::string& where, const json& root, const json& primitive,
@@ -255,7 +325,39 @@ Status checkDracoPrimitive(const std::string& file, const std::string& where, co
         if (attribute->num_components() < 1 || attribute->num_components() > 4)
             return fail("attribute " + name + " has " + std::to_string(attribute->num_components()) +
                         " components in the Draco stream (1 to 4 are supported)");
+        // tinygltf converts every value to the accessor's componentType through Draco's ConvertValue, which loads
+        // DT_BOOL data as C++ bool: a byte other than 0/1 is undefined behaviour, so boolean data is refused before
+        // anything reads it. Other Draco types may differ from the accessor's (Khronos' own Draco samples store
+        // JOINTS_0 as DT_FLOAT32 behind UNSIGNED_SHORT accessors); Draco range-checks those conversions, and a
+        // value that does not convert makes tinygltf stop decoding and ignore the failure, leaving the accessor
+        // without data, so it is refused here, naming the point.
+        const size_t accessor_index = attributes[name].get<size_t>();
+        const json& accessor = accessors[accessor_index];
+        const int64_t component_type = accessor["componentType"].get<int64_t>();
+        const draco::DataType data_type = attribute->data_type();
+        if (data_type == draco::DT_BOOL)
+            return fail("attribute " + name + " is stored as boolean (DT_BOOL) in the Draco stream, which no glTF " +
+                        "accessor can hold");
+        if (data_type <= draco::DT_INVALID || data_type > draco::DT_FLOAT64)
+            return fail("attribute " + name + " is stored as " + describeDracoType(data_type) +
+                        " in the Draco stream, which is not a numeric type");
+        const json& type = accessor.value("type", json());
+        const int accessor_components = type.is_string() ? componentsOfAccessorType(type.get<std::string>()) : 0;
+        if (int(attribute->num_components()) != accessor_components)
+            return fail("attribute " + name + " has " + std::to_string(attribute->num_components()) +
+                        " components in the Draco stream, but its accessor " + std::to_string(accessor_index) +
+                        " is of type " + (type.is_string() ? type.get<std::string>() : std::string("(none)")));
+        if (const int64_t point = firstUnconvertiblePoint(component_type, *mesh, *attribute); point >= 0)
+            return fail("attribute " + name + " (" + describeDracoType(data_type) + " in the Draco stream) has a " +
+                        "value at point " + std::to_string(point) + " that accessor " + std::to_string(accessor_index) +
+                        "'s componentType " + std::to_string(component_type) + " cannot hold");
     }
+    // tinygltf's index decoder reads face(0) unconditionally (a null reference on an empty face list), and a
+    // triangle primitive without faces has nothing to load anyway. The accessors' counts are not compared:
+    // tinygltf replaces them with the decoded point and face counts.
+    if (mesh->num_faces() == 0)
+        return fail("the Draco data of bufferView " + std::to_string(view_it->get<size_t>()) + " decodes to " +
+                    std::to_string(mesh->num_points()) + " points and no faces");
     return Ok{};
 }
 

@@ -66,7 +66,9 @@ uint64_t countTriangleVertices(const nlohmann::json& root);
 // InvalidInput), buffer/image URIs (InvalidInput), every buffer's data present with at least its byteLength (GLB BIN
 // chunk, data: URI, external file size), Draco references and streams (InvalidInput: every
 // KHR_draco_mesh_compression stream is decoded once here, because tinygltf's decoder dereferences a missing
-// attribute id and overruns a 4-value array for attributes of more than 4 components).
+// attribute id, overruns a 4-value array for attributes of more than 4 components, loads DT_BOOL data as C++ bool
+// and reads face 0 of a mesh without faces; every mapped attribute must also be numeric, have as many components as
+// its accessor's type and every value must convert to the accessor's componentType).
 Status precheckGltfJson(const std::string& file, const nlohmann::json& root, const GlbView& glb,
                         const std::filesystem::path& base_dir, ConfinedFiles& files, uint64_t max_vertices_total = 0);
 

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 
+#include <draco/compression/decode.h>
 #include <draco/compression/encode.h>
 #include <draco/mesh/triangle_soup_mesh_builder.h>
 
@@ -443,6 +444,149 @@ TEST(LoadScene, DracoPrimitiveDecodesToTheEncodedTriangles) {
     bad_view.doc["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"] = 7;
     expectError(loadBuilt(bad_view, "io-draco-view"), ErrorKind::InvalidInput, "mesh 0 'Grid' primitive 0",
                 "bufferView");
+}
+
+// One triangle (3 points) whose POSITION is DT_FLOAT32 and, when `extra_type` is not DT_INVALID, a 1-component
+// GENERIC attribute of that Draco type holding `extra_values` (one per corner), encoded with `method`.
+struct EncodedDracoTriangle {
+    std::string bytes;
+    int position_id = -1;
+    int extra_id = -1;
+    uint32_t num_points = 0;
+};
+
+EncodedDracoTriangle encodeDracoTriangle(draco::DataType extra_type, const std::array<uint8_t, 3>& extra_values,
+                                         draco::MeshEncoderMethod method = draco::MESH_SEQUENTIAL_ENCODING) {
+    draco::TriangleSoupMeshBuilder builder;
+    builder.Start(1);
+    const int pos = builder.AddAttribute(draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32);
+    const float p0[3] = {0, 0, 0}, p1[3] = {1, 0, 0}, p2[3] = {0, 1, 0};
+    builder.SetAttributeValuesForFace(pos, draco::FaceIndex(0), p0, p1, p2);
+    int extra = -1;
+    if (extra_type != draco::DT_INVALID) {
+        extra = builder.AddAttribute(draco::GeometryAttribute::GENERIC, 1, extra_type);
+        builder.SetAttributeValuesForFace(extra, draco::FaceIndex(0), &extra_values[0], &extra_values[1],
+                                          &extra_values[2]);
+    }
+    // No deduplication: every corner keeps its own point, so the extra attribute's values stay as given.
+    std::unique_ptr<draco::Mesh> mesh = builder.Finalize();
+    EncodedDracoTriangle out;
+    if (mesh == nullptr) return out;
+    draco::Encoder encoder;
+    encoder.SetEncodingMethod(method);
+    draco::EncoderBuffer encoded;
+    if (!encoder.EncodeMeshToBuffer(*mesh, &encoded).ok()) return out;
+    out.bytes.assign(encoded.data(), encoded.size());
+    out.position_id = int(mesh->attribute(pos)->unique_id());
+    if (extra >= 0) out.extra_id = int(mesh->attribute(extra)->unique_id());
+    out.num_points = mesh->num_points();
+    return out;
+}
+
+// A scene drawing the Draco primitive `stream`: POSITION (and _FLAG when `flag_id` >= 0) mapped to the given ids.
+GltfBuilder makeDracoScene(const std::string& stream, int position_id, int flag_id, uint32_t num_points,
+                           int position_type = test::kFloat, const std::string& position_kind = "VEC3",
+                           int flag_type = test::kUnsignedByte) {
+    GltfBuilder b;
+    b.doc["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+    b.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+    const int view = b.addView(stream);
+    const int pos = b.addAccessor(-1, 0, position_type, position_kind, num_points);
+    const int idx = b.addAccessor(-1, 0, test::kUnsignedInt, "SCALAR", 3);
+    json attributes = {{"POSITION", pos}};
+    json draco_attributes = {{"POSITION", position_id}};
+    if (flag_id >= 0) {
+        attributes["_FLAG"] = b.addAccessor(-1, 0, flag_type, "SCALAR", num_points);
+        draco_attributes["_FLAG"] = flag_id;
+    }
+    b.addMesh(
+        {{"attributes", attributes},
+         {"indices", idx},
+         {"extensions", {{"KHR_draco_mesh_compression", {{"bufferView", view}, {"attributes", draco_attributes}}}}}},
+        "Tri");
+    b.addNode({{"mesh", 0}});
+    return b;
+}
+
+TEST(LoadSceneErrors, DracoAttributeDataMustFitItsAccessor) {
+    // The well-formed stream loads: one triangle, and a UNSIGNED_BYTE _FLAG attribute stored as DT_UINT8.
+    const EncodedDracoTriangle u8 = encodeDracoTriangle(draco::DT_UINT8, {0, 1, 7});
+    ASSERT_FALSE(u8.bytes.empty());
+    {
+        auto r = loadBuilt(makeDracoScene(u8.bytes, u8.position_id, u8.extra_id, u8.num_points), "io-draco-u8");
+        ASSERT_TRUE(r.ok()) << r.error().message();
+        ASSERT_EQ(r->meshes[0].primitives[0].indices.size(), 3u);
+        EXPECT_EQ(r->meshes[0].primitives[0].positions.size(), 3u);
+    }
+    // A boolean attribute (the fuzz finding stores bytes other than 0/1 there, which tinygltf would load as bool).
+    const EncodedDracoTriangle boolean = encodeDracoTriangle(draco::DT_BOOL, {0, 1, 1});
+    ASSERT_FALSE(boolean.bytes.empty());
+    expectError(loadBuilt(makeDracoScene(boolean.bytes, boolean.position_id, boolean.extra_id, boolean.num_points),
+                          "io-draco-bool"),
+                ErrorKind::InvalidInput, "mesh 0 'Tri' primitive 0", "attribute _FLAG is stored as boolean (DT_BOOL)");
+    // The same boolean data mapped as POSITION.
+    expectError(
+        loadBuilt(makeDracoScene(boolean.bytes, boolean.extra_id, -1, boolean.num_points, test::kFloat, "SCALAR"),
+                  "io-draco-bool-pos"),
+        ErrorKind::InvalidInput, "mesh 0 'Tri' primitive 0", "attribute POSITION is stored as boolean");
+    // A type that differs from the accessor's but converts (as Khronos' Draco samples store JOINTS_0 as DT_FLOAT32
+    // behind UNSIGNED_SHORT accessors): DT_UINT8 values 0, 1, 7 behind an UNSIGNED_SHORT accessor load.
+    {
+        auto r = loadBuilt(makeDracoScene(u8.bytes, u8.position_id, u8.extra_id, u8.num_points, test::kFloat, "VEC3",
+                                          test::kUnsignedShort),
+                           "io-draco-u16");
+        ASSERT_TRUE(r.ok()) << r.error().message();
+        EXPECT_EQ(r->meshes[0].primitives[0].indices.size(), 3u);
+    }
+    // A value the accessor's type cannot hold (200 behind a BYTE accessor): tinygltf would silently leave the
+    // accessor undecoded.
+    const EncodedDracoTriangle big = encodeDracoTriangle(draco::DT_UINT8, {1, 200, 2});
+    ASSERT_FALSE(big.bytes.empty());
+    {
+        auto r = loadBuilt(
+            makeDracoScene(big.bytes, big.position_id, big.extra_id, big.num_points, test::kFloat, "VEC3", test::kByte),
+            "io-draco-i8");
+        expectError(r, ErrorKind::InvalidInput, "mesh 0 'Tri' primitive 0",
+                    "attribute _FLAG (DT_UINT8 in the Draco stream) has a value at point ");
+        EXPECT_NE(r.error().what.find("componentType 5120 cannot hold"), std::string::npos) << r.error().message();
+    }
+    // Three Draco components behind a VEC2 accessor.
+    expectError(
+        loadBuilt(makeDracoScene(u8.bytes, u8.position_id, -1, u8.num_points, test::kFloat, "VEC2"), "io-draco-vec2"),
+        ErrorKind::InvalidInput, "mesh 0 'Tri' primitive 0",
+        "attribute POSITION has 3 components in the Draco stream, but its accessor 0 is of type VEC2");
+}
+
+TEST(LoadSceneErrors, DracoMeshWithoutFacesIsRefused) {
+    // An empty mesh (sequential encoding accepts it; Draco's decoder cannot decode one with points but no faces)
+    // decodes to an empty face list, which tinygltf's index decoder would read face 0 of.
+    draco::Mesh mesh;
+    draco::GeometryAttribute position;
+    position.Init(draco::GeometryAttribute::POSITION, nullptr, 3, draco::DT_FLOAT32, false, sizeof(float) * 3, 0);
+    const int att = mesh.AddAttribute(position, true, 0);
+    ASSERT_EQ(mesh.num_faces(), 0u);
+    draco::Encoder encoder;
+    encoder.SetEncodingMethod(draco::MESH_SEQUENTIAL_ENCODING);
+    draco::EncoderBuffer encoded;
+    ASSERT_TRUE(encoder.EncodeMeshToBuffer(mesh, &encoded).ok());
+    const std::string stream(encoded.data(), encoded.size());
+    // The stream really decodes to a mesh with no faces, so the refusal below is the face check's.
+    draco::DecoderBuffer in;
+    in.Init(stream.data(), stream.size());
+    draco::Decoder decoder;
+    auto decoded = decoder.DecodeMeshFromBuffer(&in);
+    ASSERT_TRUE(decoded.ok()) << decoded.status().error_msg_string();
+    ASSERT_EQ(decoded.value()->num_faces(), 0u);
+    ASSERT_EQ(decoded.value()->num_points(), 0u);
+
+    GltfBuilder b = makeDracoScene(stream, int(mesh.attribute(att)->unique_id()), -1, 3);
+    for (GltfFormat format : kAllFormats)
+        expectError(loadBuilt(b, "io-draco-nofaces", format), ErrorKind::InvalidInput, "mesh 0 'Tri' primitive 0",
+                    "decodes to 0 points and no faces");
+    // Without an indices accessor too: a triangle primitive with no faces has nothing to load.
+    b.doc["meshes"][0]["primitives"][0].erase("indices");
+    expectError(loadBuilt(b, "io-draco-nofaces-noidx"), ErrorKind::InvalidInput, "mesh 0 'Tri' primitive 0",
+                "no faces");
 }
 
 // ---- refusals -------------------------------------------------------------------------------------------------
