@@ -51,6 +51,12 @@ Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& s
     if (settings.quantize_planes < 0)
         return makeError(ErrorKind::Usage, {}, {}, "quantize-planes must be >= 0", "bad-quantize");
 
+    // The budgeted modes refuse exactly what the full hull refuses (identical, collinear, coplanar within
+    // rounding, numeric range): a simplified or plane hull of a set with no valid full hull would be a shape the
+    // exact polytope does not bound.
+    if (settings.mode != HullMode::Full) {
+        if (Result<ConvexHull> full = buildFullHull(points); !full) return full.error();
+    }
     const EngineLimits limits = engineLimits(settings.engine);
     HullMode mode = settings.mode;
     int budget = mode == HullMode::Simplified ? settings.max_vertices

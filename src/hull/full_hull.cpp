@@ -30,6 +30,9 @@ namespace proxycook {
 namespace {
 
 constexpr int kNone = -1;
+// Beyond these magnitudes the floating-point planes overflow or underflow (see buildFullHull).
+constexpr double kMaxHullCoordinate = 1e150;
+constexpr double kMinHullExtent = 1e-150;
 
 bool lessXyz(Vec3 a, Vec3 b) {
     if (a.x != b.x) return a.x < b.x;
@@ -73,8 +76,27 @@ public:
     // degeneracy() then says why: "identical", "collinear" or "coplanar" (the caller counts distinct points).
     bool findSimplex();
     void build();
-    ConvexHull extract();
+    // The hull's polygons and planes. `tolerant` also merges triangles coplanar within the input's rounding and
+    // drops the vertices that leaves on only two polygons; exact-only extraction (false) is the polytope of the
+    // exact combinatorics. Returns false when the tolerant merge produced a facet whose boundary is not one
+    // simple loop (then `hull` is unusable and the caller retries exactly).
+    bool extract(bool tolerant, ConvexHull& hull);
     const std::string& degeneracy() const { return degeneracy_; }
+    // The vertices of the exact hull (every vertex of a live triangle, once): a polyhedron within a tolerance of
+    // all of them contains every input point within that tolerance.
+    std::vector<Vec3> exactVertices() const {
+        std::vector<char> seen(points_.size(), 0);
+        std::vector<Vec3> result;
+        for (const Face& f : faces_) {
+            if (!f.alive) continue;
+            for (const int v : f.v) {
+                if (seen[static_cast<size_t>(v)]) continue;
+                seen[static_cast<size_t>(v)] = 1;
+                result.push_back(points_[v]);
+            }
+        }
+        return result;
+    }
 
 private:
     // Exact sign of orient3d(face, q); `height` gets the floating determinant (proportional to the distance).
@@ -370,8 +392,9 @@ void Quickhull::addPoint(int start) {
     }
 }
 
-ConvexHull Quickhull::extract() {
+bool Quickhull::extract(bool tolerant, ConvexHull& hull) {
     const int face_count = static_cast<int>(faces_.size());
+    bool broken = false;
 
     // Facets: connected sets of exactly coplanar triangles. Every triangle's plane supports the hull, so coplanar
     // neighbours lie in the same facet of the polytope.
@@ -386,22 +409,19 @@ ConvexHull Quickhull::extract() {
         }
         return kNone;
     };
-    // Triangles also merge when they are coplanar up to the input's own rounding: a neighbour's far vertex within
-    // a few ulps of the largest coordinate of the seed triangle's plane (points carried through rotations by
-    // node transforms are coplanar only to ~1e-16). The seed's plane, not the neighbour's, so curved surfaces
-    // never drift into one facet; only well-shaped seeds (sine of their angle >= 1e-4) are trusted.
-    double magnitude = 0;
-    for (int f = 0; f < face_count; ++f) {
-        if (!faces_[f].alive) continue;
-        for (int i = 0; i < 3; ++i) {
-            const Vec3& p = points_[faces_[f].v[i]];
-            magnitude = std::max({magnitude, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
-        }
-    }
-    const long double merge_eps = 16.0L * std::numeric_limits<double>::epsilon() * magnitude;
+    // Triangles also merge (when `tolerant`) if they are coplanar up to the input's own rounding: points carried
+    // through rotations by node transforms are coplanar only to ~1e-16 relative. The tolerance for a point q
+    // against a seed triangle is the rounding of THOSE points, 16 eps * max(|seed origin|, |q|) (max norm), and
+    // never more than 1e-9 of the seed's longest edge: a huge coordinate elsewhere in the set (a spike at 1e16)
+    // or a fine lattice far from the origin (steps of a few ulps) must not flatten faces that are not coplanar.
+    // The seed's plane, not the neighbour's, so curved surfaces never drift into one facet; only well-shaped seeds
+    // (sine of their angle >= 1e-4) are trusted.
+    constexpr long double kMergeUlps = 16.0L * std::numeric_limits<double>::epsilon();
+    const auto maxAbs = [](const Vec3& p) { return std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}); };
     struct SeedPlane {
         long double nx = 0, ny = 0, nz = 0;
         Vec3 origin;
+        long double size_cap = 0;  // 1e-9 * the longest edge
         bool trusted = false;
     };
     const auto seedPlane = [&](int f) {
@@ -410,24 +430,28 @@ ConvexHull Quickhull::extract() {
                           uz = static_cast<long double>(b.z) - a.z;
         const long double vx = static_cast<long double>(c.x) - a.x, vy = static_cast<long double>(c.y) - a.y,
                           vz = static_cast<long double>(c.z) - a.z;
+        const long double wx = vx - ux, wy = vy - uy, wz = vz - uz;
         SeedPlane plane;
         plane.nx = uy * vz - uz * vy;
         plane.ny = uz * vx - ux * vz;
         plane.nz = ux * vy - uy * vx;
         plane.origin = a;
         const long double n = std::sqrt(plane.nx * plane.nx + plane.ny * plane.ny + plane.nz * plane.nz);
-        const long double uv = std::sqrt(ux * ux + uy * uy + uz * uz) * std::sqrt(vx * vx + vy * vy + vz * vz);
-        plane.trusted = n > 1e-4L * uv && n > 0;
+        const long double lu = std::sqrt(ux * ux + uy * uy + uz * uz), lv = std::sqrt(vx * vx + vy * vy + vz * vz);
+        const long double lw = std::sqrt(wx * wx + wy * wy + wz * wz);
+        plane.size_cap = 1e-9L * std::max({lu, lv, lw});
+        plane.trusted = tolerant && n > 1e-4L * lu * lv && n > 0 && std::isfinite(n);
         if (plane.trusted) plane.nx /= n, plane.ny /= n, plane.nz /= n;
         return plane;
     };
     const auto nearSeedPlane = [&](const SeedPlane& plane, int q) {
-        if (!plane.trusted) return false;
+        if (!plane.trusted || q == kNone) return false;
         const Vec3& p = points_[q];
         const long double distance = plane.nx * (static_cast<long double>(p.x) - plane.origin.x) +
                                      plane.ny * (static_cast<long double>(p.y) - plane.origin.y) +
                                      plane.nz * (static_cast<long double>(p.z) - plane.origin.z);
-        return std::fabs(distance) <= merge_eps;
+        const long double eps = std::min(kMergeUlps * std::max(maxAbs(plane.origin), maxAbs(p)), plane.size_cap);
+        return std::fabs(distance) <= eps;
     };
     for (int f = 0; f < face_count; ++f) {
         if (!faces_[f].alive || facet_of[f] != kNone) continue;
@@ -442,6 +466,10 @@ ConvexHull Quickhull::extract() {
                 const int g = faces_[t].adj[i];
                 if (facet_of[g] != kNone) continue;
                 const int far = farVertex(t, i);
+                if (far == kNone) {  // not a proper neighbour (cannot happen on a closed hull): keep apart
+                    broken = true;
+                    continue;
+                }
                 if (side(faces_[t], far) == 0 ||
                     (nearSeedPlane(seed, far) && nearSeedPlane(seed, faces_[g].v[0]) &&
                      nearSeedPlane(seed, faces_[g].v[1]) && nearSeedPlane(seed, faces_[g].v[2]))) {
@@ -480,11 +508,25 @@ ConvexHull Quickhull::extract() {
             }
         }
         loop.clear();
+        bool closed = false;
         for (int v = first; v != kNone && static_cast<int>(loop.size()) <= edges;) {
             loop.push_back(v);
             const int next = next_on_boundary[v];
-            next_on_boundary[v] = kNone;
+            if (next == first) closed = true;
             v = next == first ? kNone : next;
+        }
+        // Reset every entry this facet wrote (a facet that is not a disc leaves some off the loop); the scratch is
+        // reused for the vertex numbering below, where a stale entry would be read as a vertex number.
+        for (int k = begin; k < end; ++k) {
+            const int t = facet_triangles[k];
+            for (int i = 0; i < 3; ++i)
+                next_on_boundary[faces_[t].v[i]] = kNone;
+        }
+        // A facet of a polytope is a disc bounded by one simple loop through each of its boundary edges once. A
+        // tolerant merge of rounding-coplanar triangles can break that (a ring, a pinched pair of loops).
+        if (!closed || static_cast<int>(loop.size()) != edges || off == kNone) {
+            broken = true;
+            continue;
         }
         // With `off` outside the facet's plane, "prev, v, next collinear" is exactly orient3d(prev, v, next, off) == 0.
         std::vector<int>& polygon = polygons[id];
@@ -498,12 +540,13 @@ ConvexHull Quickhull::extract() {
     // A vertex left in only two polygons lies, within rounding, on the edge those two near-coplanar facets share
     // (an exact hull has no such vertex): drop it from both, and drop a polygon that shrinks below a triangle (a
     // sliver flap of its neighbour). Repeats until stable; each pass removes a vertex, so it ends.
-    if (facet_count < face_count) {
+    if (tolerant && facet_count < face_count) {
         std::vector<int> uses(points_.size(), 0);
         for (bool changed = true; changed;) {
             changed = false;
             for (const auto& polygon : polygons) {
-                for (const int v : polygon) ++uses[static_cast<size_t>(v)];
+                for (const int v : polygon)
+                    ++uses[static_cast<size_t>(v)];
             }
             for (auto& polygon : polygons) {
                 const size_t before = polygon.size();
@@ -521,7 +564,7 @@ ConvexHull Quickhull::extract() {
 
     // Canonical numbering: vertices by coordinates, polygons from their smallest vertex, sorted.
     std::vector<int> used;
-    std::vector<int>& number = face_starting_at_;  // per point scratch again: kNone = not yet seen
+    std::vector<int> number(points_.size(), kNone);  // kNone = not yet seen
     for (const auto& polygon : polygons) {
         for (const int v : polygon) {
             if (number[v] == kNone) {
@@ -534,7 +577,7 @@ ConvexHull Quickhull::extract() {
         if (points_[i] == points_[j]) return i < j;
         return lessXyz(points_[i], points_[j]);
     });
-    ConvexHull hull;
+    hull = ConvexHull{};
     hull.vertices.reserve(used.size());
     for (size_t k = 0; k < used.size(); ++k) {
         number[used[k]] = static_cast<int>(k);
@@ -545,15 +588,13 @@ ConvexHull Quickhull::extract() {
             v = number[v];
         std::rotate(polygon.begin(), std::min_element(polygon.begin(), polygon.end()), polygon.end());
     }
-    for (const int v : used)
-        number[v] = kNone;
     std::sort(polygons.begin(), polygons.end());
     hull.faces = std::move(polygons);
 
     // Planes: Newell's normal relative to the hull's bounding-box centre (in long double), d through the
     // polygon's centroid; shared with the budgeted hulls.
     detail::setNewellPlanes(hull);
-    return hull;
+    return !broken;
 }
 
 }  // namespace
@@ -571,6 +612,26 @@ Result<ConvexHull> buildFullHull(std::span<const Vec3> points) {
                 "non-finite");
         }
     }
+    // Range. Newell normals, plane offsets and the audit work in floating point on products of up to three
+    // coordinate differences: beyond 1e150 they overflow, and a set whose whole extent is below 1e-150 has
+    // products that underflow to zero (or subnormals). No asset lives there; refuse rather than emit a hull whose
+    // planes are not finite.
+    Aabb box;
+    for (const Vec3& p : points) {
+        if (std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}) > kMaxHullCoordinate) {
+            return makeError(ErrorKind::Processing, {}, {},
+                             "coordinates too large or too small for a hull: a coordinate exceeds 1e150 in magnitude",
+                             "numeric-range");
+        }
+        box.add(p);
+    }
+    const Vec3 extent = points.empty() ? Vec3{} : box.extent();  // not diagonal(): its squares underflow
+    const double span = std::max({extent.x, extent.y, extent.z});
+    if (span > 0 && span < kMinHullExtent) {
+        return makeError(ErrorKind::Processing, {}, {},
+                         "coordinates too large or too small for a hull: the points span less than 1e-150",
+                         "numeric-range");
+    }
     Quickhull quickhull(points);
     if (!quickhull.findSimplex()) {
         std::vector<Vec3> sorted(points.begin(), points.end());
@@ -586,14 +647,36 @@ Result<ConvexHull> buildFullHull(std::span<const Vec3> points) {
                          "degenerate");
     }
     quickhull.build();
-    ConvexHull hull = quickhull.extract();
-    // Every triangle coplanar with one seed within the input's rounding: a flat set that the exact arithmetic
-    // saw as a sliver of zero-ish volume. No solid there; say so like an exactly coplanar set.
-    if (hull.faces.size() < 4 || hull.vertices.size() < 4) {
-        return makeError(ErrorKind::Processing, {}, {},
-                         "all " + std::to_string(points.size()) +
-                             " points are coplanar within rounding (the hull is flat)",
-                         "degenerate");
+    // Tolerant extraction first. Flat within rounding (every triangle coplanar with one seed within the input's
+    // rounding: a sliver of zero-ish volume that the exact arithmetic saw) means no solid; say so like an exactly
+    // coplanar set. If its polyhedron is not a valid hull (a merge that left holes, two-polygon vertices or bad
+    // planes), take the exact-only extraction, whose facets are those of the exact polytope; if even that fails
+    // the audit, the magnitudes defeat the floating-point planes.
+    const auto flat = [&](const ConvexHull& h) { return h.faces.size() < 4 || h.vertices.size() < 4; };
+    const auto flatError = [&] {
+        return makeError(
+            ErrorKind::Processing, {}, {},
+            "all " + std::to_string(points.size()) + " points are coplanar within rounding (the hull is flat)",
+            "degenerate");
+    };
+    const double tolerance = detail::hullCheckTolerance(points);
+    ConvexHull hull;
+    const bool merged = quickhull.extract(true, hull);
+    if (merged && flat(hull)) return flatError();
+    // The tolerant pass drops vertices; the result must still contain the exact hull's vertices (so every point).
+    if (!merged || !checkHull(hull, tolerance) ||
+        measureContainment(hull, quickhull.exactVertices(), tolerance).points_outside != 0) {
+        if (!quickhull.extract(false, hull)) {
+            return makeError(ErrorKind::Processing, {}, {},
+                             "coordinates too large or too small for a hull: the exact facets of " +
+                                 std::to_string(points.size()) + " points do not form closed polygons",
+                             "numeric-range");
+        }
+        if (flat(hull)) return flatError();
+        if (Status check = checkHull(hull, tolerance); !check) {
+            return makeError(ErrorKind::Processing, {}, {},
+                             "coordinates too large or too small for a hull: " + check.error().what, "numeric-range");
+        }
     }
     return hull;
 }

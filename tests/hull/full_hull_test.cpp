@@ -576,5 +576,244 @@ TEST(CheckHull, NamesTheBrokenInvariant) {
     expectBroken(h, "above the plane of face");
 }
 
+// ---------------------------------------------------------------------------------------------------------------
+// Fuzz regressions (fuzz/regressions/fuzz_hull, fuzz_gltf_load), the decoded point sets inline. Each must either be
+// refused with a named error (and then the budgeted modes refuse it too) or give a hull that passes checkHull at
+// the audit tolerance and contains every point.
+
+void expectValidOrRefused(const Cloud& points, const std::string& name) {
+    SCOPED_TRACE(name);
+    std::vector<Warning> warnings;
+    HullReport report;
+    const Result<ConvexHull> full = buildFullHull(points);
+    const Result<ConvexHull> audited = buildHull(points, HullSettings{}, warnings, report);
+    ASSERT_EQ(bool(full), bool(audited));
+    if (full) {
+        EXPECT_GE(full->vertices.size(), 4u);
+        EXPECT_GE(full->faces.size(), 4u);
+        const Status check = checkHull(*full, report.check_tolerance);
+        EXPECT_TRUE(check) << (check ? std::string() : check.error().message());
+        EXPECT_EQ(measureContainment(*full, points, report.check_tolerance).points_outside, 0);
+        for (const Plane& plane : full->planes)
+            EXPECT_TRUE(std::isfinite(plane.d) && isFinite(plane.normal));
+    } else {
+        const std::string code = full.error().code;
+        EXPECT_TRUE(code == "degenerate" || code == "too-few-points" || code == "numeric-range") << code;
+    }
+    for (const HullMode mode : {HullMode::Simplified, HullMode::Planes}) {
+        HullSettings settings;
+        settings.mode = mode;
+        settings.max_vertices = 8;
+        settings.max_planes = 8;
+        const Result<ConvexHull> budgeted = buildHull(points, settings, warnings, report);
+        if (!full) {
+            ASSERT_FALSE(budgeted);
+            EXPECT_EQ(budgeted.error().code, full.error().code);
+        } else if (budgeted) {
+            const Status check = checkHull(*budgeted, report.check_tolerance);
+            EXPECT_TRUE(check) << (check ? std::string() : check.error().message());
+        }
+    }
+}
+
+TEST(FullHullFuzz, SpanIndexOverflowExtract) {
+    // a far vertex lookup that failed indexed points with -1.
+    const Cloud points{{0x1.9p-539, 0x0.00000000b0b0bp-1022, 0x1.b0b0b0b0b0b0bp-847},
+                       {0x1.b00000000005ep-847, 0x0p+0, 0x0p+0},
+                       {0x0p+0, 0x1.000b43fp+993, 0x0.000080000003fp-1022},
+                       {0x1.4p-1012, 0x0p+0, 0x0p+0}};
+    expectValidOrRefused(points, "span_index_overflow_extract");
+}
+
+TEST(FullHullFuzz, SubnormalPointsNanPlane) {
+    // subnormal coordinates: products underflow, planes were NaN.
+    const Cloud points{{0x0p+0, 0x0.000007ff8p-1022, 0x0.000003ffp-1022},
+                       {0x0p+0, 0x0p+0, 0x0p+0},
+                       {0x0.000003ffp-1022, 0x0p+0, 0x0p+0},
+                       {0x0p+0, 0x0.000003ffp-1022, 0x0p+0},
+                       {0x0p+0, 0x0p+0, 0x0.000001e0808p-1022}};
+    expectValidOrRefused(points, "subnormal_points_nan_plane");
+}
+
+TEST(FullHullFuzz, HugeCoordinateEmptyHull) {
+    // huge coordinates: full hull flat, the budgeted modes used to succeed.
+    const Cloud points{{0x1p+2, 0x0p+0, 0x0p+0},  {-0x1p+2, 0x0p+0, 0x0p+0}, {0x0p+0, 0x1p+2, 0x0p+0},
+                       {0x0p+0, -0x1p+2, 0x0p+0}, {0x0p+0, 0x0p+0, 0x1p+2},  {0x0p+0, 0x1p+593, -0x1p+2}};
+    expectValidOrRefused(points, "huge_coordinate_empty_hull");
+}
+
+TEST(FullHullFuzz, Float32SubnormalThreeFaces) {
+    // float32 subnormals: a three-face 'hull'.
+    const Cloud points{{0x1.005ap-67, 0x0p+0, 0x0p+0},        {0x1.04p-127, 0x0p+0, 0x0p+0},
+                       {0x1.f8p-144, 0x1.68081p-126, 0x0p+0}, {0x1.fe083cp-126, 0x0p+0, 0x0p+0},
+                       {0x1.04p-143, 0x0p+0, 0x0p+0},         {0x1.bcp-134, 0x0p+0, 0x0p+0},
+                       {0x0p+0, 0x0p+0, 0x1.76p+0},           {0x1.0028p-55, 0x0p+0, 0x0p+0}};
+    expectValidOrRefused(points, "float32_subnormal_three_faces");
+}
+
+TEST(FullHullFuzz, LatticeFarOffset062912b5) {
+    // a lattice of steps 2^-24 near (12345, -67890.5, 1e7).
+    const Cloud points{{0x1.81c7ffffc8p+13, -0x1.09327ffff9p+16, 0x1.312cfffffffp+23},
+                       {0x1.81c7ffffcp+13, -0x1.0932800008p+16, 0x1.312cfffffffp+23},
+                       {0x1.81c8p+13, -0x1.0932800001p+16, 0x1.312cfffffff4p+23},
+                       {0x1.81c7ffffcp+13, -0x1.0932800002p+16, 0x1.312cfffffff4p+23},
+                       {0x1.81c7ffffc8p+13, -0x1.0932800007p+16, 0x1.312cfffffffp+23},
+                       {0x1.81c8000008p+13, -0x1.09327ffff9p+16, 0x1.312d0000000cp+23},
+                       {0x1.81c8p+13, -0x1.09328p+16, 0x1.312d00000006p+23},
+                       {0x1.81c800002p+13, -0x1.09328p+16, 0x1.312d00000008p+23},
+                       {0x1.81c800002p+13, -0x1.09327ffffcp+16, 0x1.312cfffffff8p+23},
+                       {0x1.81c800002p+13, -0x1.09327ffffcp+16, 0x1.312dp+23},
+                       {0x1.81c800002p+13, -0x1.09327ffffcp+16, 0x1.312dp+23},
+                       {0x1.81c800002p+13, -0x1.09327ffffcp+16, 0x1.312d00000008p+23}};
+    expectValidOrRefused(points, "lattice_far_offset_062912b5");
+}
+
+TEST(FullHullFuzz, LatticeFarOffset85ea4379) {
+    // a lattice of steps 2^-26 near (12345, -67890.5, 1e7): merged faces that are not coplanar.
+    const Cloud points{{0x1.81c7fffff8p+13, -0x1.09327fffffp+16, 0x1.312cfffffffep+23},
+                       {0x1.81c8p+13, -0x1.09327fffffp+16, 0x1.312cfffffffep+23},
+                       {0x1.81c8000008p+13, -0x1.09327fffffp+16, 0x1.312cfffffffep+23},
+                       {0x1.81c8000008p+13, -0x1.09327fffffp+16, 0x1.312dp+23},
+                       {0x1.81c7fffff8p+13, -0x1.09327fffffp+16, 0x1.312dp+23},
+                       {0x1.81c8p+13, -0x1.09327fffffp+16, 0x1.312dp+23},
+                       {0x1.81c8000008p+13, -0x1.0932800001p+16, 0x1.312cfffffffep+23},
+                       {0x1.81c8000008p+13, -0x1.09328p+16, 0x1.312dp+23},
+                       {0x1.81c8000008p+13, -0x1.0932800002p+16, 0x1.312d00000002p+23},
+                       {0x1.81c8000008p+13, -0x1.09327fffffp+16, 0x1.312cfffffffep+23},
+                       {0x1.81c8000008p+13, -0x1.09327fffffp+16, 0x1.312dp+23},
+                       {0x1.81c8000008p+13, -0x1.09327fffffp+16, 0x1.312dp+23},
+                       {0x1.81c8000008p+13, -0x1.09327fffffp+16, 0x1.312d00000002p+23},
+                       {0x1.81c8000008p+13, -0x1.09328p+16, 0x1.312cfffffffep+23},
+                       {0x1.81c8000008p+13, -0x1.09328p+16, 0x1.312dp+23},
+                       {0x1.81c8000008p+13, -0x1.09328p+16, 0x1.312d00000002p+23},
+                       {0x1.81c7fffff8p+13, -0x1.0932800001p+16, 0x1.312d00000002p+23},
+                       {0x1.81c8p+13, -0x1.09328p+16, 0x1.312d00000002p+23},
+                       {0x1.81c7fffffp+13, -0x1.09327fffffp+16, 0x1.312d00000002p+23},
+                       {0x1.81c8000008p+13, -0x1.0932800001p+16, 0x1.312d00000002p+23},
+                       {0x1.81c8000008p+13, -0x1.09328p+16, 0x1.312d00000002p+23},
+                       {0x1.81c8000008p+13, -0x1.09328p+16, 0x1.312d00000002p+23},
+                       {0x1.81c8000008p+13, -0x1.09327fffffp+16, 0x1.312cfffffffcp+23}};
+    expectValidOrRefused(points, "lattice_far_offset_85ea4379");
+}
+
+TEST(FullHullFuzz, HeapOverflowSetNewellPlanes) {
+    // a tolerant merge whose facet was not a disc left a stale vertex number.
+    const Cloud points{{0x1.e84800033605dp+19, -0x1.24a9f609d437bp-11, -0x1.86a00017f659ap+17},
+                       {0x1.e847ffffc7445p+19, 0x1.bd2b6a6f67a18p-11, -0x1.869fffeeb698ap+17},
+                       {0x1.e847fff837a7dp+19, 0x1.473392ef1fb26p-12, -0x1.86a000004c962p+17},
+                       {0x1.e8480001e1732p+19, -0x1.e4e5384f4a3ffp-11, -0x1.869ffff610b12p+17},
+                       {0x1.e8480004b3d8fp+19, 0x1.b16efe806d7d8p-14, -0x1.86a0001a9de7dp+17},
+                       {0x1.e847fffa76a95p+19, 0x1.3e8bc37c02082p-12, -0x1.869fffe9fecbep+17},
+                       {0x1.e8480006f94d9p+19, 0x1.7a0347bdc5915p-17, -0x1.869fffeecfabap+17},
+                       {0x1.e847fffe8d375p+19, -0x1.006ba960eee6fp-10, -0x1.86a0000394403p+17},
+                       {0x1.e84800067a9dep+19, -0x1.28fa1d02f6c83p-12, -0x1.86a00011c69d6p+17},
+                       {0x1.e8480004cb3efp+19, 0x1.dda7e86123d2bp-14, -0x1.869fffe5b12a3p+17},
+                       {0x1.e847fffd81bc6p+19, -0x1.53dc4b164fde6p-14, -0x1.86a0001f19b28p+17},
+                       {0x1.e847fffd1fe89p+19, 0x1.546a119d39ccdp-12, -0x1.869fffe3384cbp+17},
+                       {0x1.e847fffa0b071p+19, 0x1.9612113e8fcfcp-12, -0x1.86a0001292ac5p+17},
+                       {0x1.e84800007c9d2p+19, 0x1.5a998b7f344a6p-12, -0x1.86a0001edd627p+17},
+                       {0x1.e847fff7dfd01p+19, 0x1.b5fadb828ca9fp-16, -0x1.86a000041212cp+17},
+                       {0x1.e8480000d4acep+19, 0x1.b8222b575932bp-11, -0x1.86a000117e199p+17},
+                       {0x1.e847fff9718c7p+19, 0x1.b369dac1ef027p-13, -0x1.86a000126e124p+17},
+                       {0x1.e84800075d791p+19, 0x1.00246851c696cp-13, -0x1.86a0000dc6e11p+17},
+                       {0x1.e847fffa554a8p+19, -0x1.0ca7e616e3ecfp-12, -0x1.869fffe9e061ap+17},
+                       {0x1.e848000313ebap+19, 0x1.ce6683f74e79bp-11, -0x1.869ffff6acb26p+17},
+                       {0x1.e8480000e5e8dp+19, -0x1.161a56feabbadp-13, -0x1.869fffdfb87e2p+17},
+                       {0x1.e847fffd59155p+19, 0x1.28b886d214f6fp-11, -0x1.86a00018d8694p+17},
+                       {0x1.e847fffe3a11cp+19, -0x1.c8238cdf66826p-11, -0x1.869ffff17c1bbp+17},
+                       {0x1.e847fffc78dadp+19, 0x1.e10cc1237498p-13, -0x1.869fffe365bdfp+17},
+                       {0x1.e847fffd0bb42p+19, -0x1.597e7d58a6e22p-11, -0x1.869fffea5eeb8p+17},
+                       {0x1.e847fff994785p+19, -0x1.f826a0e0d34a6p-12, -0x1.86a0000ce2eddp+17},
+                       {0x1.e8480002ff9bdp+19, -0x1.15db050461948p-11, -0x1.869fffe6ef113p+17},
+                       {0x1.e847fff90e67dp+19, -0x1.1621a4d779aa4p-11, -0x1.869fffffa75a3p+17},
+                       {0x1.e848000022eb7p+19, 0x1.7e7d7d120bd19p-12, -0x1.86a0001e815c5p+17},
+                       {0x1.e847fffa58a55p+19, 0x1.b033d400bd30cp-12, -0x1.869fffec82628p+17},
+                       {0x1.e847fffa177b3p+19, -0x1.dedb4f6adb8cfp-13, -0x1.86a000156e068p+17},
+                       {0x1.e847fffc946f9p+19, -0x1.aa30418f840d2p-11, -0x1.869ffff2b18a9p+17},
+                       {0x1.e847fff8a54p+19, 0x1.7bd6fdb29c82cp-12, -0x1.86a0000836227p+17},
+                       {0x1.e848000174bcep+19, -0x1.01eeb1ced381fp-10, -0x1.869fffff72a08p+17},
+                       {0x1.e847fff9968ebp+19, 0x1.4593902ee53ccp-11, -0x1.869ffffea0b63p+17},
+                       {0x1.e84800080c9c2p+19, 0x1.8361c8bbd32acp-13, -0x1.86a00000aceap+17},
+                       {0x1.e840156e06841p+19, 0x1.47fffc946f9bfp-279, 0x1.30418f840d2c1p+171},
+                       {0x1.9ffff2b18a941p-889, 0x1.47fff8a54003fp-279, 0x1.d6fdb29c82cc1p-132},
+                       {0x1.a000083622741p-889, 0x1.48000174bcebfp-279, 0x1.eeb1ced381fc1p+258},
+                       {0x1.9fffff72a0841p-889, 0x1.47fff9968eb3fp-279, 0x1.93902ee53ccc1p+70},
+                       {0x1.9ffffea0b6341p-889, 0x1.4800080c9c23fp-279, 0x1.61c8bbd32acc1p-380},
+                       {0x1.a00000acea041p-889, 0x1.47ffff0900dbfp-279, 0x1.7fe736638c8c1p-102},
+                       {0x1.a0001deb03341p-889, 0x1.47fffe3e90dbfp-279, 0x1.feb62f1f9b6c1p-470},
+                       {0x1.9fffe05574941p-889, 0x1.480003d73a63fp-279, 0x1.745133c3e24c1p+786},
+                       {0x1.a00006f919e41p-889, 0x1.48000823d8cbfp-279, 0x1.57a9ec18a64c1p-552},
+                       {0x1.9fffffda71741p-889, 0x1.47fff952ababfp-279, 0x1.8123dadfd58c1p-333},
+                       {0x1.9fffee455ff41p-889, 0x1.480000a281a3fp-279, 0x1.3fddebcda05c1p+106},
+                       {0x1.9fffe86357341p-889, 0x1.480007d38e7bfp-279, 0x1.69743a6c839c1p-203},
+                       {0x1.9fffff18f3341p-889, 0x1.47fff82c4fc3fp-279, 0x1.1060360014cc1p-248},
+                       {0x1.9ffffae6d1e41p-889, 0x1.47fff90f6e5bfp-279, 0x1.4e9ee83ff0ac1p-235},
+                       {0x1.a0000f1ed9241p-889, 0x1.4800035132b3ep-279, -0x1.99fedfeec48c1p+760},
+                       {0x1.9fffe20adc841p-889, 0x1.480002e4180bfp-279, 0x1.1955976e7a1c1p+135},
+                       {0x1.9fffed690e141p-889, 0x1.47ffffb0904bfp-279, 0x1.6d820105bcac1p+77},
+                       {0x1.9fffe6b0fb541p-889, 0x1.47fff99b108bfp-279, 0x1.fe0c00cd9c1c1p-638},
+                       {0x1.9fffebbd7e441p-889, 0x1.47fff8bb1d83fp-279, 0x1.148c410c5dbc1p-45},
+                       {0x1.9ffffbfa96041p-889, 0x1.48000294e4ca9p-279, -0x1.869ffff8a15c5p+17},
+                       {0x1.e848000058638p+19, 0x1.56fcb9d0ed764p-12, -0x1.86a0001eef44p+17},
+                       {0x1.e847fffa9ab21p+19, -0x1.954c90a825481p-12, -0x1.86a00015277f1p+17},
+                       {0x1.e8480001b2d11p+19, -0x1.5a120f1000005p-11, -0x1.869fffe85746cp-447},
+                       {0x1.e8480002abdb1p+19, -0x1.817c29096b261p-11, -0x1.869fffec8787bp+17}};
+    expectValidOrRefused(points, "heap_overflow_set_newell_planes");
+}
+
+TEST(FullHullFuzz, TolerantMergeMustKeepEveryPointInside) {
+    // Found while fixing the above (float32 input, coordinates 1e-39..6e19): the tolerant merge plus the
+    // two-polygon vertex drop gave a valid-looking hull with 9 points outside by 3.7e19.
+    const Cloud points{
+        {0x1.11601p-111, 0x1.b7b7b6p-102, -0x1.b7b7b6p+56}, {0x1.c0c0cp+65, 0x1.c0c0cp+65, 0x1.09fc18p-119},
+        {0x1.dcc0cp-119, 0x1.c0c0cp+65, 0x1.c0c0cp+65},     {0x1.cp+65, 0x1.2c0cp-130, 0x1.c0c0cp+65},
+        {0x1.c02828p+65, 0x1.282828p-87, 0x1.282828p-87},   {0x1.282828p-87, 0x1.282828p-87, 0x1.282828p-87},
+        {0x1.282828p-87, 0x1.282828p-87, 0x1.282828p-87},   {0x1.282828p-87, 0x1.282828p-87, 0x1.282828p-87},
+        {0x1.282828p-87, 0x1.282828p-87, 0x1.282828p-87},   {0x1.282828p-87, 0x1.282828p-87, 0x1.282828p-87},
+        {0x1.282828p-87, 0x1.282828p-87, 0x1.282828p-87},   {0x1.282828p-87, 0x1.282828p-87, 0x1.282828p-87},
+        {0x1.28p-87, 0x1.2c0cp-130, 0x1.c0c0cp+65},         {0x1.c0c0cp+65, 0x1.c1fc08p+65, 0x1.18092p-119},
+        {0x1.180818p-103, 0x1.c0e0cp+65, 0x1.c0c0cp+65},    {0x1.c0c0cp+65, 0x1.180818p-103, 0x1.181818p-111}};
+    expectValidOrRefused(points, "crash-a70ade61");
+}
+
+TEST(FullHullFuzz, BoxWithFarSpikeKeepsItsFaces) {
+    // fuzz_gltf_load/gltf_body_sliver_hull_hole: a box plus one point 4.4e16 along x. The old merge tolerance
+    // (16 eps * the largest coordinate, ~156 here) flattened faces of the 0.19-wide box and left a hole.
+    const Cloud points{{43980052794169584, 0, -0.078125},
+                       {0.09375, 0, -0.078125},
+                       {-0.09375, 0.25, -0.078125},
+                       {-0.09375, 0, 0},
+                       {0.09375, 0, 0},
+                       {-0.09375, 0.25, 0},
+                       {-0.09375, 0, 0.078125},
+                       {0.09375, 0, 0.078125},
+                       {-0.09375, 0.25, 0.078125}};
+    expectValidOrRefused(points, "gltf_body_sliver_hull_hole");
+}
+
+TEST(FullHullFuzz, RefusesCoordinatesOutOfRange) {
+    const Cloud huge{{0, 0, 0}, {1e200, 0, 0}, {0, 1e200, 0}, {0, 0, 1e200}};
+    const Result<ConvexHull> a = buildFullHull(huge);
+    ASSERT_FALSE(a);
+    EXPECT_EQ(a.error().code, "numeric-range");
+    const Cloud tiny{{0, 0, 0}, {1e-300, 0, 0}, {0, 1e-300, 0}, {0, 0, 1e-300}};
+    const Result<ConvexHull> b = buildFullHull(tiny);
+    ASSERT_FALSE(b);
+    EXPECT_EQ(b.error().code, "numeric-range");
+    HullSettings settings;
+    settings.mode = HullMode::Simplified;
+    std::vector<Warning> warnings;
+    const Result<ConvexHull> c = buildHull(tiny, settings, warnings);
+    ASSERT_FALSE(c);
+    EXPECT_EQ(c.error().code, "numeric-range");
+    // Large but in range stays exact: a cube of side 1e100 far from nothing.
+    const Cloud big{{0, 0, 0},         {1e100, 0, 0},     {0, 1e100, 0},     {0, 0, 1e100},
+                    {1e100, 1e100, 0}, {1e100, 0, 1e100}, {0, 1e100, 1e100}, {1e100, 1e100, 1e100}};
+    const Result<ConvexHull> d = buildFullHull(big);
+    ASSERT_TRUE(d) << d.error().message();
+    EXPECT_EQ(d->vertices.size(), 8u);
+    EXPECT_EQ(d->faces.size(), 6u);
+}
+
 }  // namespace
 }  // namespace proxycook
