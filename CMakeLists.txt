@@ -45,6 +45,11 @@ find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb REQUIRED)
 set(PROXYCOOK_WARNINGS -Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wpedantic
     # GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string at -O3 (GCC bug 105329).
     $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+if(PROXYCOOK_SANITIZE)
+  # GCC 12 with -fsanitize raises false -Wmaybe-uninitialized inside libstdc++ (<regex>, std::function); the
+  # Release tree keeps the warning.
+  list(APPEND PROXYCOOK_WARNINGS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+endif()
 if(PROXYCOOK_WERROR)
   list(APPEND PROXYCOOK_WARNINGS -Werror)
 endif()
