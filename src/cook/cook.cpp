@@ -156,18 +156,6 @@ void cookBodies(const Partition& partition, const std::vector<int>& indices, con
     }
 }
 
-const char* hullModeName(HullMode mode) {
-    switch (mode) {
-        case HullMode::Full:
-            return "full";
-        case HullMode::Simplified:
-            return "simplified";
-        case HullMode::Planes:
-            return "planes";
-    }
-    return "full";
-}
-
 const char* engineName(Engine engine) {
     switch (engine) {
         case Engine::None:

@@ -13,18 +13,6 @@
 namespace proxycook {
 namespace {
 
-const char* modeName(HullMode mode) {
-    switch (mode) {
-        case HullMode::Full:
-            return "full";
-        case HullMode::Simplified:
-            return "simplified";
-        case HullMode::Planes:
-            return "planes";
-    }
-    return "?";
-}
-
 Result<ConvexHull> buildOnce(std::span<const Vec3> points, HullMode mode, int budget, const HullSettings& settings,
                              double& quantize_outside) {
     Result<ConvexHull> hull = mode == HullMode::Full         ? buildFullHull(points)
@@ -35,6 +23,18 @@ Result<ConvexHull> buildOnce(std::span<const Vec3> points, HullMode mode, int bu
 }
 
 }  // namespace
+
+const char* hullModeName(HullMode mode) {
+    switch (mode) {
+        case HullMode::Full:
+            return "full";
+        case HullMode::Simplified:
+            return "simplified";
+        case HullMode::Planes:
+            return "planes";
+    }
+    return "full";
+}
 
 Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& settings, std::vector<Warning>& warnings,
                              HullReport& report) {
@@ -89,7 +89,7 @@ Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& s
         if (cap >= next - 1 && next > 10) cap = std::min(cap, next * 9 / 10);
         if (cap < 4)
             return makeError(ErrorKind::Processing, {}, {},
-                             "no " + std::string(modeName(mode)) + " hull of at least 4 vertices meets the " +
+                             "no " + std::string(hullModeName(mode)) + " hull of at least 4 vertices meets the " +
                                  limits.name + " limits: " + violation,
                              "engine-limit");
         budget = cap;
@@ -97,15 +97,15 @@ Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& s
         hull = buildOnce(points, mode, budget, settings, quantize_outside);
     }
     if (!first_violation.empty()) {
-        warnings.push_back({"engine-limit", first_violation + ": built a " + modeName(mode) + " hull with at most " +
-                                                std::to_string(budget) +
+        warnings.push_back({"engine-limit", first_violation + ": built a " + hullModeName(mode) +
+                                                " hull with at most " + std::to_string(budget) +
                                                 (mode == HullMode::Planes ? " planes" : " vertices") + " instead"});
     }
 
     report.check_tolerance = detail::hullCheckTolerance(points);
     if (Status check = checkHull(*hull, report.check_tolerance); !check) {
         Error e = check.error();
-        e.what = "the " + std::string(modeName(mode)) + " hull failed its checks: " + e.what;
+        e.what = "the " + std::string(hullModeName(mode)) + " hull failed its checks: " + e.what;
         e.kind = ErrorKind::Processing;
         e.code = "invalid-hull";
         return e;

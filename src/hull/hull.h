@@ -28,6 +28,9 @@ enum class HullMode {
 
 enum class Engine { None, PhysX, PhysXGpu, Jolt, Bullet, Unity };
 
+// "full", "simplified", "planes": the --hull names.
+const char* hullModeName(HullMode mode);
+
 struct HullSettings {
     HullMode mode = HullMode::Full;
     int max_vertices = 32;   // Simplified
