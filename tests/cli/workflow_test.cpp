@@ -265,7 +265,8 @@ TEST(WorkflowValidate, EveryPlaneBudgetCooksAndValidates) {
                                         "planes", "--max-planes", std::to_string(planes)});
         EXPECT_EQ(r.exit_code, 0) << "--max-planes " << planes << "\n" << r.err;
         if (r.exit_code != 0) continue;
-        for (const Json& body : readJson(out).at("bodies")) {
+        const Json cooked = readJson(out);  // a named object: the loop below must not outlive it
+        for (const Json& body : cooked.at("bodies")) {
             EXPECT_LE(faceCount(body), static_cast<size_t>(planes)) << planes << " " << body.at("name");
             EXPECT_EQ(body.at("quality").at("pointsOutside"), 0) << planes << " " << body.at("name");
         }
