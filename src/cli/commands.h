@@ -34,6 +34,9 @@ public:
 
 std::vector<std::unique_ptr<Command>> makeCommands();
 
+// One RFC 6901 reference token: '~' -> "~0", '/' -> "~1".
+std::string escapePointerToken(const std::string& key);
+
 // Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a failure or a kill
 // leaves the old file or none, never a partial one. Error kind Io.
 Status writeFileAtomically(const std::string& path, const std::string& bytes);

@@ -2,6 +2,8 @@
 // Precedence: command line > per-joint override > config file > defaults.
 #include "cli/config.h"
 
+#include "cli/commands.h"
+
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -22,19 +24,8 @@ struct ConfigError {
 
 [[noreturn]] void fail(const std::string& pointer, const std::string& what) { throw ConfigError{pointer, what}; }
 
-// RFC 6901: '~' -> "~0", '/' -> "~1" inside one reference token.
-std::string token(const std::string& key) {
-    std::string out;
-    for (char c : key) {
-        if (c == '~')
-            out += "~0";
-        else if (c == '/')
-            out += "~1";
-        else
-            out += c;
-    }
-    return "/" + out;
-}
+// "/" + the key as one RFC 6901 reference token.
+std::string token(const std::string& key) { return "/" + escapePointerToken(key); }
 
 std::string getString(const Json& v, const std::string& p, std::initializer_list<const char*> allowed = {}) {
     if (!v.is_string()) fail(p, "expected a string");

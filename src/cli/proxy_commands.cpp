@@ -60,19 +60,6 @@ private:
     Reporter reporter_;
 };
 
-std::string escapePointerToken(const std::string& key) {
-    std::string out;
-    for (char c : key) {
-        if (c == '~')
-            out += "~0";
-        else if (c == '/')
-            out += "~1";
-        else
-            out += c;
-    }
-    return out;
-}
-
 std::string show(const Json* value) { return value ? value->dump() : std::string("(missing)"); }
 
 class DiffCommand final : public Command {

@@ -104,10 +104,11 @@ BodyResult cookBody(const BonePoints& body, const CookSettings& settings) {
         return result;
     }
     result.mass = *mass;
-    if (hull_settings.mode == HullMode::Full) {
+    if (report.mode_used == HullMode::Full) {
         result.full_hull_volume = mass->volume;
     } else {
-        auto full = buildFullHull(body.points);
+        // Budgeted modes hand back the full hull they checked; an engine limit that coarsened a full hull did not.
+        auto full = report.full_hull ? Result<ConvexHull>(*report.full_hull) : buildFullHull(body.points);
         if (!full) {
             result.error = full.error();
             return result;

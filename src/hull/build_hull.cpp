@@ -55,7 +55,9 @@ Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& s
     // rounding, numeric range): a simplified or plane hull of a set with no valid full hull would be a shape the
     // exact polytope does not bound.
     if (settings.mode != HullMode::Full) {
-        if (Result<ConvexHull> full = buildFullHull(points); !full) return full.error();
+        Result<ConvexHull> full = buildFullHull(points);
+        if (!full) return full.error();
+        report.full_hull = std::move(full).value();
     }
     const EngineLimits limits = engineLimits(settings.engine);
     HullMode mode = settings.mode;

@@ -5,6 +5,7 @@
 // the .cpp files of this stage.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -33,10 +34,10 @@ const char* hullModeName(HullMode mode);
 
 struct HullSettings {
     HullMode mode = HullMode::Full;
-    int max_vertices = 32;   // Simplified
-    int max_planes = 16;     // Planes
-    double tolerance = 0;    // Simplified/Planes: stop when the next step changes the hull by less (relative to size)
-    int quantize_planes = 0; // > 0: snap plane coefficients so |s·p| <= K are integers ("quantum planes")
+    int max_vertices = 32;    // Simplified
+    int max_planes = 16;      // Planes
+    double tolerance = 0;     // Simplified/Planes: stop when the next step changes the hull by less (relative to size)
+    int quantize_planes = 0;  // > 0: snap plane coefficients so |s·p| <= K are integers ("quantum planes")
     Engine engine = Engine::None;
 };
 
@@ -63,6 +64,9 @@ struct HullReport {
     HullContainment containment;      // the input points against the returned hull (check tolerance)
     double quantize_max_outside = 0;  // largest extra distance any input point moved outside by snapping
     double check_tolerance = 0;       // the tolerance checkHull and `containment` used
+    // The exact full hull when buildHull built one besides the returned hull (budgeted modes check it first),
+    // so callers that need its volume need not build it again.
+    std::optional<ConvexHull> full_hull;
 };
 
 // buildHull that also fills `report`.
