@@ -22,6 +22,11 @@ foreach(lib proxycook_common proxycook_io proxycook_skin proxycook_hull proxycoo
                          -Wno-unused-command-line-argument -Wno-ignored-optimization-argument
                          # the top level passes GCC's -Wno-restrict, unknown to clang
                          -Wno-unknown-warning-option)
+  # The geometry stages are loops over doubles and integer counts: comparison tracing there (a third of all run time
+  # in fuzz_hull, mostly in CGAL's and our numeric loops) buys the mutator nothing that edge coverage does not.
+  if(lib STREQUAL "proxycook_hull" OR lib STREQUAL "proxycook_mass")
+    target_compile_options(${lib} PRIVATE -fno-sanitize-coverage=trace-cmp)
+  endif()
 endforeach()
 
 # fuzz_NAME from NAME.cpp, linked with libFuzzer's main.

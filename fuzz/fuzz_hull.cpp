@@ -1,17 +1,26 @@
 // fuzz_hull: bytes -> settings + a point set (raw doubles with NaN/Inf, float32 or a small integer lattice full of
 // coplanar and collinear runs) -> buildFullHull, then buildHull in Full, Simplified and Planes mode.
 //
-// Invariants (abort = finding): no crash or UB; when buildFullHull succeeds, buildHull(Full) does too, the hull
-// passes checkHull and no input point lies outside it (the audit tolerance of HullReport); a simplified hull
+// Invariants (abort = finding): no crash or UB; when buildFullHull succeeds, the hull passes checkHull and no input
+// point lies outside it (the audit tolerance of HullReport), and buildHull(Full) succeeds too; a simplified hull
 // passes checkHull and its vertices lie inside the full hull; a plane hull passes checkHull and contains every
 // input point.
+//
+// Which budgeted builders run is chosen by flag bits 0x08 and 0x80 (both clear: all of them, as every input did
+// before the split; 0x08: the audited full hull only; 0x80: simplified; both: planes). buildFullHull always runs as
+// the reference. One builder per input instead of four makes an execution about three times cheaper, which is what
+// lets a 10-million-execution campaign fit; the saved regressions keep reproducing because the full hull, where
+// their bugs were, is built and checked in every mode.
 #include <fuzzer/FuzzedDataProvider.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
 
 #include "fuzz_support.h"
+#include "hull/budget_hulls.h"  // detail::hullCheckTolerance, the tolerance buildHull audits with
 #include "hull/hull.h"
 
 namespace {
@@ -20,7 +29,9 @@ using proxycook::HullMode;
 using proxycook::Vec3;
 using proxycook::fuzz::failInvariant;
 
-constexpr size_t kMaxPoints = 256;  // enough for rich combinatorics, small enough for thousands of runs a second
+// Enough for rich combinatorics (every saved regression has at most 60 points), small enough for thousands of runs a
+// second.
+constexpr size_t kMaxPoints = 96;
 
 double readCoordinate(FuzzedDataProvider& in, int encoding, double scale, Vec3 offset, int axis) {
     switch (encoding) {
@@ -71,20 +82,38 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         points.push_back(p);
     }
 
+    // PROXYCOOK_FUZZ_DUMP=1 prints the decoded point set (hex floats, exact) and mode, to turn a finding into a test.
+    static const bool dump = std::getenv("PROXYCOOK_FUZZ_DUMP") != nullptr;
+    if (dump) {
+        std::fprintf(stderr, "flags 0x%02x max_vertices %d max_planes %d tolerance %a quantize %d, %zu points:\n", flags,
+                    max_vertices, max_planes, tolerance, quantize, points.size());
+        for (const Vec3& p : points)
+            std::fprintf(stderr, "{%a, %a, %a},\n", p.x, p.y, p.z);
+    }
+
+    const int selection = ((flags >> 3) & 1) | ((flags >> 6) & 2);
+    const bool run_audited_full = selection == 0 || selection == 1;
+    const bool run_simplified = selection == 0 || selection == 2;
+    const bool run_planes = selection == 0 || selection == 3;
+
     auto full = proxycook::buildFullHull(points);
-    double check_tolerance = 0;
+    const double check_tolerance = proxycook::detail::hullCheckTolerance(points);
     if (full) {
-        std::vector<proxycook::Warning> warnings;
-        proxycook::HullReport report;
-        auto audited = proxycook::buildHull(points, proxycook::HullSettings{}, warnings, report);
-        if (!audited) failInvariant("buildFullHull succeeded but buildHull(Full) failed: " + audited.error().message());
-        check_tolerance = report.check_tolerance;
         if (auto s = proxycook::checkHull(*full, check_tolerance); !s)
             failInvariant("full hull fails checkHull: " + s.error().message());
         requireInside(*full, points, check_tolerance, "full hull");
+        if (run_audited_full) {
+            std::vector<proxycook::Warning> warnings;
+            proxycook::HullReport report;
+            auto audited = proxycook::buildHull(points, proxycook::HullSettings{}, warnings, report);
+            if (!audited)
+                failInvariant("buildFullHull succeeded but buildHull(Full) failed: " + audited.error().message());
+            if (report.check_tolerance != check_tolerance) failInvariant("buildHull(Full) used another tolerance");
+        }
     }
 
     for (HullMode mode : {HullMode::Simplified, HullMode::Planes}) {
+        if (!(mode == HullMode::Simplified ? run_simplified : run_planes)) continue;
         proxycook::HullSettings settings;
         settings.mode = mode;
         settings.max_vertices = max_vertices;

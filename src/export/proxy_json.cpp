@@ -203,7 +203,7 @@ Json buildTree(TreeBuilder& builder, const ProxyDocument& document) {
         else if (const int64_t* i = std::get_if<int64_t>(&value))
             v = *i;
         else if (const double* d = std::get_if<double>(&value))
-            v = builder.number(*d, [&name] { return "settings '" + name + "'"; });
+            v = builder.number(*d, [&settingName = name] { return "settings '" + settingName + "'"; });
         else
             v = std::get<std::string>(value);
         settings[name] = std::move(v);

@@ -54,6 +54,7 @@ struct Face {
     Vec3 origin;                    // the point v[0]
     double nx = 0, ny = 0, nz = 0;  // cross(v1 - v0, v2 - v0), evaluated exactly as orient3d does
     double px = 0, py = 0, pz = 0;  // the matching permanent terms for the error bound
+    bool filterable = false;        // no product of the normal underflowed: the error bound holds for this face
     int furthest = kNone;           // conflict point with the largest (floating) height, ties to the lower index
     double furthest_height = 0;
     std::uint32_t visit = 0;  // stamp of the last point addition that classified this face
@@ -105,7 +106,7 @@ private:
         const double det = wx * f.nx + wy * f.ny + wz * f.nz;
         const double permanent = std::fabs(wx) * f.px + std::fabs(wy) * f.py + std::fabs(wz) * f.pz;
         height = det;
-        if (permanent >= detail::kOrient3dMinPermanent && permanent < HUGE_VAL) {
+        if (f.filterable && permanent >= detail::kOrient3dMinPermanent && permanent < HUGE_VAL) {
             const double bound = detail::kOrient3dErrBound * permanent;
             if (det > bound) return 1;
             if (-det > bound) return -1;
@@ -159,6 +160,7 @@ int Quickhull::allocateFace(int a, int b, int c) {
     f.px = std::fabs(uyvz) + std::fabs(uzvy);
     f.py = std::fabs(uzvx) + std::fabs(uxvz);
     f.pz = std::fabs(uxvy) + std::fabs(uyvx);
+    f.filterable = detail::crossProductsFilterable(ux, uy, uz, vx, vy, vz);
     f.furthest = kNone;
     f.furthest_height = 0;
     f.visit = 0;

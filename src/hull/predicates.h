@@ -39,6 +39,19 @@ inline constexpr double kOrient3dErrBound = (7.0 + 56.0 * 0x1p-53) * 0x1p-53;
 // Below this permanent the products may be subnormal and the relative bound no longer holds; go exact.
 inline constexpr double kOrient3dMinPermanent = 0x1p-900;
 
+// The bound also assumes the six products of the cross product carry only relative rounding. One that underflowed
+// (x * y below 2^-1022 with x, y != 0) carries an ABSOLUTE error of up to 2^-1075, which the third factor can scale
+// far above the bound: with differences of 2^-500 and 2^400 in one set, the permanent passes the guard above and
+// the sign is still wrong. So the filter is trusted only when each product is 0 because a factor is, or normal.
+inline bool productIsExactOrNormal(double x, double y, double xy) {
+    return x == 0 || y == 0 || std::fabs(xy) >= 0x1p-1022;
+}
+inline bool crossProductsFilterable(double ux, double uy, double uz, double vx, double vy, double vz) {
+    return productIsExactOrNormal(uy, vz, uy * vz) && productIsExactOrNormal(uz, vy, uz * vy) &&
+           productIsExactOrNormal(uz, vx, uz * vx) && productIsExactOrNormal(ux, vz, ux * vz) &&
+           productIsExactOrNormal(ux, vy, ux * vy) && productIsExactOrNormal(uy, vx, uy * vx);
+}
+
 int orient3dSlow(Vec3 a, Vec3 b, Vec3 c, Vec3 d);
 
 }  // namespace detail
@@ -57,7 +70,8 @@ inline int orient3d(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
                              (std::fabs(uxvy) + std::fabs(uyvx)) * std::fabs(wz);
     const double bound = detail::kOrient3dErrBound * permanent;
     // Written so that NaN (overflowed products) falls through to the exact path.
-    if (permanent >= detail::kOrient3dMinPermanent && permanent < HUGE_VAL) {
+    if (permanent >= detail::kOrient3dMinPermanent && permanent < HUGE_VAL &&
+        detail::crossProductsFilterable(ux, uy, uz, vx, vy, vz)) {
         if (det > bound) return 1;
         if (-det > bound) return -1;
     }

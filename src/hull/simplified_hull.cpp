@@ -37,6 +37,7 @@ struct Face {
     // products, decides the exact sign by orient3d's error bound, and gives the distance for ranking for free.
     Vec3 cross_uv;
     Vec3 abs_products;
+    bool filterable = false;  // no product of cross_uv underflowed (predicates.h): the error bound holds
     double inverse_length = 0;  // 1 / |u x w|, 0 for a face within rounding of degenerate
     std::vector<int> conflict;
     int best = -1;  // conflict point farthest above, lowest index on ties
@@ -85,7 +86,7 @@ private:
         const double permanent =
             f.abs_products.x * std::fabs(w.x) + f.abs_products.y * std::fabs(w.y) + f.abs_products.z * std::fabs(w.z);
         distance = det * f.inverse_length;
-        if (permanent >= detail::kOrient3dMinPermanent && permanent < HUGE_VAL) {
+        if (f.filterable && permanent >= detail::kOrient3dMinPermanent && permanent < HUGE_VAL) {
             const double bound = detail::kOrient3dErrBound * permanent;
             if (det > bound) return 1;
             if (-det > bound) return -1;
@@ -143,6 +144,7 @@ int GreedyBuilder::makeFace(int a, int b, int c) {
     f.cross_uv = {uyvz - uzvy, uzvx - uxvz, uxvy - uyvx};
     f.abs_products = {std::fabs(uyvz) + std::fabs(uzvy), std::fabs(uzvx) + std::fabs(uxvz),
                       std::fabs(uxvy) + std::fabs(uyvx)};
+    f.filterable = detail::crossProductsFilterable(u.x, u.y, u.z, v.x, v.y, v.z);
     const double len = length(f.cross_uv);
     // A new face is never degenerate exactly (its apex is strictly above the old face); a zero-length double
     // normal only means the three points are within rounding of collinear, and the face then ranks nothing.

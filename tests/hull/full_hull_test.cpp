@@ -230,6 +230,16 @@ void expectError(const Cloud& points, const std::string& code) {
     EXPECT_FALSE(result.error().what.empty());
 }
 
+TEST(Orient3d, FilterDistrustsUnderflowedProducts) {
+    // u x v = (0, -2^-40, 2^-1080): the last product underflows to 0 in double. With w = (0, 2^-800, 2^600),
+    // det = -2^-840 + 2^-480 > 0, yet the floating determinant is -2^-840 and the permanent (2^-840) passes the
+    // subnormal guard: the unguarded filter answered -1.
+    const Vec3 a{0, 0, 0}, b{0x1p-540, 0, 0}, c{0, 0x1p-540, 0x1p500}, d{0, 0x1p-800, 0x1p600};
+    EXPECT_EQ(orient3dExact(a, b, c, d), 1);
+    EXPECT_EQ(orient3d(a, b, c, d), 1);
+    EXPECT_EQ(orient3d(a, c, b, d), -1);
+}
+
 // ---------------------------------------------------------------------------------------------------------------
 // The predicate
 
@@ -623,6 +633,37 @@ TEST(FullHullFuzz, SpanIndexOverflowExtract) {
                        {0x0p+0, 0x1.000b43fp+993, 0x0.000080000003fp-1022},
                        {0x1.4p-1012, 0x0p+0, 0x0p+0}};
     expectValidOrRefused(points, "span_index_overflow_extract");
+}
+
+TEST(FullHullFuzz, UnderflowedProductFilterSign) {
+    // coordinates from 2^-1074 to 2^406: a face normal's product underflowed, the filter then gave a wrong sign, the
+    // horizon was not one cycle and a face index of -1 was followed (UBSan pointer overflow).
+    const Cloud points{{0x1.02d0000000c08p-415, 0x1.c08080c080c0cp-959, 0x1.40c2e0c0c0c0cp-831},
+                       {0x1.40c0c0c04040cp-959, 0x1.c0c0c00003fp-959, -0x1.408000401p-191},
+                       {0x0p+0, 0x1.09a0000000048p-399, 0x0p+0},
+                       {0x0.00000000c0c59p-1022, 0x1.9595940595959p+406, 0x1.959595959a6a6p+406},
+                       {-0x1.6a6a6a2a75959p-405, 0x1.95159590cce04p+406, 0x1.c0c04040c0c0cp-831},
+                       {0x1.40c040c0c0c08p-959, 0x1.c080c0c0c040cp-895, 0x1.c0c0c0c04040cp-287},
+                       {0x1.c04040c040c0cp-831, 0x1.0003f00b40408p-831, 0x0.401p-1022},
+                       {0x0.000000027009ap-1022, 0x0.0000048p-1022, 0x0p+0},
+                       {0x0.8000401p-1022, 0x0.0000000000027p-1022, 0x1.a0000000048p-1014},
+                       {0x0p+0, 0x0.000000c0c5959p-1022, 0x1.9594059595959p+406},
+                       {0x1.9595959a6a6a6p+406, -0x1.6a6a2a7595959p-405, 0x1.159590cce040cp+406},
+                       {0x1.c04040c0c0c04p-831, 0x1.c040c0c0c0808p-959, 0x1.80c0c0c040c2ep-831},
+                       {0x1.c0c0c04040c0cp-831, 0x1.4040c040c0c0cp-831, 0x0.03f00b40408p-1022},
+                       {0x1.1p-959, 0x0.0000027009ap-1022, 0x0.00048p-1022},
+                       {0x0p+0, 0x0.c0c5959595959p-1022, 0x1.9595959595959p+6},
+                       {0x1p+401, 0x1.9a6a6a6a6a6a6p-970, -0x1.7595959595159p-405},
+                       {0x1.cce040c0c0c04p+401, 0x1.c0c0c00003fp-959, -0x1.408000401p-191},
+                       {0x0p+0, 0x1.09a0000000048p-399, 0x0p+0},
+                       {0x0.00000000c0c59p-1022, 0x1.9595940595959p+406, 0x1.959595959a6a6p+406},
+                       {-0x1.6a6a6a6a75959p-405, 0x1.00c0c59595959p+401, 0x1.0595959595959p+405},
+                       {0x1.9p+406, 0x0.359a6a6a6a6a6p-1022, -0x1.6a75959595951p-405},
+                       {0x1.90cce040c0c0cp+406, 0x1.40c0c0c00003fp-959, 0x1.40408000401p-1012},
+                       {0x0p+0, 0x1.7009ap-1021, 0x1p+129},
+                       {0x0.0000000000c0cp-1022, 0x1.9595959405959p+406, 0x1.95959595959a6p+406},
+                       {-0x1.6a6a6a6a6a759p-405, 0x1.959515959080cp+406, 0x0.0000000000c0cp-1022}};
+    expectValidOrRefused(points, "underflowed_product_filter_sign");
 }
 
 TEST(FullHullFuzz, SubnormalPointsNanPlane) {
