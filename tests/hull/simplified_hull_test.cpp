@@ -80,12 +80,9 @@ TEST(SimplifiedHull, BudgetKeptAndInsideFullHullOnRandomClouds) {
         SCOPED_TRACE(name);
         const Result<ConvexHull> full = buildFullHull(points);
         ASSERT_TRUE(full.ok()) << full.error().message();
-        const std::set<std::array<double, 3>> inputs = [&] {
-            std::set<std::array<double, 3>> s;
-            for (const Vec3& p : points)
-                s.insert({p.x, p.y, p.z});
-            return s;
-        }();
+        std::set<std::array<double, 3>> inputs;
+        for (const Vec3& p : points)
+            inputs.insert({p.x, p.y, p.z});
         double previous_volume = 0;
         for (int n : {4, 5, 8, 16, 32, 64}) {
             SCOPED_TRACE(n);

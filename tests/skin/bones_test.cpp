@@ -52,9 +52,9 @@ ScenePrimitive skinnedPrimitive(const std::vector<Influence>& vertices) {
     return p;
 }
 
-// Node indices of the test rig.
-constexpr int kRoot = 0, kHips = 1, kSpine = 2, kHead = 3, kSocket = 4, kHat = 5, kBody = 6, kFace = 7, kTail = 8,
-              kProp = 9;
+// Node indices of the test rig (all of them, also those no test names, so the tree below reads as a table).
+[[maybe_unused]] constexpr int kRoot = 0, kHips = 1, kSpine = 2, kHead = 3, kSocket = 4, kHat = 5, kBody = 6, kFace = 7,
+                               kTail = 8, kProp = 9;
 
 // root ── hips ─┬─ spine ── head ── socket ── hat (rigid mesh 1, TRS)
 //               └─ tail (joint, no points)
