@@ -8,7 +8,12 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "PROXYCOOK_FUZZ needs clang (configure with CC=clang CXX=clang++); found ${CMAKE_CXX_COMPILER_ID}")
 endif()
 
-set(proxycook_fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+# The sanitizers of the fuzz build. address,undefined is the default and what tools/test builds; the long campaigns
+# (tools/fuzz with PROXYCOOK_FUZZ_FAST=1) also run a build with `undefined` only plus libstdc++'s bounds assertions
+# (-D_GLIBCXX_ASSERTIONS), about twice the executions per second, and replay their corpus under ASan afterwards.
+set(PROXYCOOK_FUZZ_SANITIZERS "address,undefined" CACHE STRING "-fsanitize= list of the fuzz targets and libraries")
+set(proxycook_fuzz_sanitizers -fsanitize=${PROXYCOOK_FUZZ_SANITIZERS} -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
 foreach(lib proxycook_common proxycook_io proxycook_skin proxycook_hull proxycook_mass proxycook_tinygltf)
   if(NOT TARGET ${lib})
     continue()
@@ -28,6 +33,9 @@ foreach(lib proxycook_common proxycook_io proxycook_skin proxycook_hull proxycoo
     target_compile_options(${lib} PRIVATE -fno-sanitize-coverage=trace-cmp)
   endif()
 endforeach()
+# Likewise SHA-256 (the source record's hash of every input): a sixth of fuzz_gltf_load's time with tracing.
+set_source_files_properties("${CMAKE_SOURCE_DIR}/src/io/sha256.cpp" DIRECTORY "${CMAKE_SOURCE_DIR}"
+                            PROPERTIES COMPILE_OPTIONS -fno-sanitize-coverage=trace-cmp)
 
 # fuzz_NAME from NAME.cpp, linked with libFuzzer's main.
 function(proxycook_fuzz_target name)

@@ -92,6 +92,12 @@ Result<ConvexHull> buildPlaneHull(std::span<const Vec3> points, int max_planes, 
         if (!(hi > 0))
             return makeError(ErrorKind::Processing, {}, {},
                              "the hull is too flat to find a strictly interior point for its planes", "degenerate");
+        // Dual points beyond 1e150 (a plane within 1e-150 of the centre: a sliver thinner than any asset) would
+        // overflow the greedy hull's products, as coordinates beyond 1e150 would the full hull's.
+        if (hi < 1e-150)
+            return makeError(ErrorKind::Processing, {}, {},
+                             "the hull is too thin for a plane hull: a plane lies within 1e-150 of its centre",
+                             "numeric-range");
         h[i] = hi;
         dual[i] = normals[i] / hi;
     }

@@ -244,7 +244,8 @@ Status GreedyBuilder::chooseTetrahedron(std::array<int, 4>& tet) {
             if (orient2dProjected(points_[tet[0]], points_[tet[1]], points_[i], ax) != 0) return false;
         return true;
     };
-    if (collinear(tet[2])) {
+    // tet[2] < 0: every distance was NaN (products overflowed to infinities of both signs); search exactly.
+    if (tet[2] < 0 || collinear(tet[2])) {
         tet[2] = -1;
         for (int i = 0; i < n && tet[2] < 0; ++i)
             if (!collinear(i)) tet[2] = i;
@@ -260,7 +261,7 @@ Status GreedyBuilder::chooseTetrahedron(std::array<int, 4>& tet) {
         if (l > best) best = l, tet[3] = i;
     }
     auto coplanar = [&](int i) { return orient3d(points_[tet[0]], points_[tet[1]], points_[tet[2]], points_[i]) == 0; };
-    if (coplanar(tet[3])) {
+    if (tet[3] < 0 || coplanar(tet[3])) {
         tet[3] = -1;
         for (int i = 0; i < n && tet[3] < 0; ++i)
             if (!coplanar(i)) tet[3] = i;

@@ -171,6 +171,23 @@ TEST(PlaneHull, ToleranceUsesFewerPlanes) {
     EXPECT_EQ(measureContainment(*loose, sphere, 1e-9).points_outside, 0);
 }
 
+TEST(PlaneHull, SliverThinnerThanTheRangeIsRefused) {
+    // fuzz_hull/plane_hull_sliver_dual_overflow: 8 long, under 1e-300 thick. Its planes' distances from the centre
+    // underflow, the dual points overflowed the greedy hull's products, every distance was NaN and the simplex
+    // search indexed point -1. The full hull is fine; the plane hull must refuse with a named error.
+    const Cloud points{{0x1p+2, 0, 0},
+                       {-0x1.0000000003p+2, 0, 0},
+                       {0, 0x1.01p-1019, 0},
+                       {0, 0x1.01p-1011, 0},
+                       {0, 0x0.0000000000008p-1022, 0x1.01p-1019},
+                       {0, 0, 0x0.00000000dp-1022},
+                       {0, 0, 0}};
+    ASSERT_TRUE(buildFullHull(points));
+    const Result<ConvexHull> hull = buildPlaneHull(points, 8, 0x1p-4);
+    ASSERT_FALSE(hull);
+    EXPECT_EQ(hull.error().code, "numeric-range") << hull.error().message();
+}
+
 TEST(PlaneHull, BadBudget) {
     const auto clouds = makeClouds(100);
     const Result<ConvexHull> r = buildPlaneHull(clouds[0].second, 3, 0);
