@@ -36,6 +36,12 @@ endforeach()
 # Likewise SHA-256 (the source record's hash of every input): a sixth of fuzz_gltf_load's time with tracing.
 set_source_files_properties("${CMAKE_SOURCE_DIR}/src/io/sha256.cpp" DIRECTORY "${CMAKE_SOURCE_DIR}"
                             PROPERTIES COMPILE_OPTIONS -fno-sanitize-coverage=trace-cmp)
+# The one CGAL translation unit (the exact fallback of the predicates) gets no coverage at all: the edges inside
+# CGAL's multiprecision arithmetic are not ours to explore, and with them every run carried thousands of extra
+# features through libFuzzer's bookkeeping. Its callers' edges still see which exact branch was taken.
+set_source_files_properties("${CMAKE_SOURCE_DIR}/src/hull/predicates.cpp" DIRECTORY "${CMAKE_SOURCE_DIR}"
+                            PROPERTIES COMPILE_OPTIONS
+                            "-fno-sanitize-coverage=inline-8bit-counters,indirect-calls,trace-cmp,pc-table")
 
 # fuzz_NAME from NAME.cpp, linked with libFuzzer's main.
 function(proxycook_fuzz_target name)
