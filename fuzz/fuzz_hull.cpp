@@ -85,8 +85,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // PROXYCOOK_FUZZ_DUMP=1 prints the decoded point set (hex floats, exact) and mode, to turn a finding into a test.
     static const bool dump = std::getenv("PROXYCOOK_FUZZ_DUMP") != nullptr;
     if (dump) {
-        std::fprintf(stderr, "flags 0x%02x max_vertices %d max_planes %d tolerance %a quantize %d, %zu points:\n", flags,
-                    max_vertices, max_planes, tolerance, quantize, points.size());
+        std::fprintf(stderr, "flags 0x%02x max_vertices %d max_planes %d tolerance %a quantize %d, %zu points:\n",
+                     flags, max_vertices, max_planes, tolerance, quantize, points.size());
         for (const Vec3& p : points)
             std::fprintf(stderr, "{%a, %a, %a},\n", p.x, p.y, p.z);
     }

@@ -37,7 +37,7 @@ struct Face {
     // products, decides the exact sign by orient3d's error bound, and gives the distance for ranking for free.
     Vec3 cross_uv;
     Vec3 abs_products;
-    bool filterable = false;  // no product of cross_uv underflowed (predicates.h): the error bound holds
+    bool filterable = false;    // no product of cross_uv underflowed (predicates.h): the error bound holds
     double inverse_length = 0;  // 1 / |u x w|, 0 for a face within rounding of degenerate
     std::vector<int> conflict;
     int best = -1;  // conflict point farthest above, lowest index on ties
