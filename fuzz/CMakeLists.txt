@@ -55,7 +55,8 @@ endfunction()
 
 proxycook_fuzz_target(fuzz_gltf_load proxycook_io proxycook_skin proxycook_hull)
 proxycook_fuzz_target(fuzz_draco proxycook_io proxycook_skin)
-target_sources(fuzz_draco PRIVATE draco_glb.cpp)
+target_sources(fuzz_draco PRIVATE draco_glb.cpp scene_checks.cpp)
+target_sources(fuzz_gltf_load PRIVATE scene_checks.cpp)
 proxycook_fuzz_target(fuzz_hull proxycook_hull)
 proxycook_fuzz_target(fuzz_mass proxycook_mass proxycook_hull)
 

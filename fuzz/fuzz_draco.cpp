@@ -1,7 +1,7 @@
 // fuzz_draco: byte 0 picks a variant of a fixed valid glTF (draco_glb.h), the rest is the Draco payload of its one
 // KHR_draco_mesh_compression primitive -> loadScene (and, for the rigid-attachment variant, partitionBones).
 //
-// Invariants: no crash, leak or UB; a primitive that loads has indices < positions and finite positions.
+// Invariants: no crash, leak or UB; a scene that loads passes checkScene (scene_checks.h).
 #include <cmath>
 #include <string>
 #include <string_view>
@@ -9,6 +9,7 @@
 #include "draco_glb.h"
 #include "fuzz_support.h"
 #include "io/scene.h"
+#include "scene_checks.h"
 #include "skin/bones.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -21,14 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 
     auto scene = proxycook::loadScene(path.string());
     if (!scene) return 0;
-    for (const proxycook::SceneMesh& mesh : scene->meshes)
-        for (const proxycook::ScenePrimitive& prim : mesh.primitives) {
-            if (prim.indices.size() % 3 != 0) failInvariant("a Draco primitive's index count is not a multiple of 3");
-            for (uint32_t i : prim.indices)
-                if (i >= prim.positions.size()) failInvariant("a Draco primitive index is out of range");
-            for (const proxycook::Vec3& p : prim.positions)
-                if (!proxycook::isFinite(p)) failInvariant("a Draco position is not finite");
-        }
+    proxycook::fuzz::checkScene(*scene);
     if (!scene->skins.empty()) {
         auto partition = proxycook::partitionBones(*scene, proxycook::PartitionSettings{});
         (void)partition;  // any result is fine; only crashes and UB are findings

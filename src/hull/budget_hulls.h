@@ -55,6 +55,12 @@ void setNewellPlanes(ConvexHull& hull);
 // Volume enclosed by a GreedyHull's triangles (signed tetrahedra about `center`).
 double greedyVolume(std::span<const Vec3> points, const GreedyHull& hull, Vec3 center);
 
+// buildPlaneHull on a full hull of `points` already built (and checked) by the caller: buildHull builds it once
+// for the budgeted modes, so neither the plane hull nor the engine-limit retries build it again. `points` are
+// still needed for the containment audit.
+Result<ConvexHull> buildPlaneHullOfFullHull(std::span<const Vec3> points, const ConvexHull& full, int max_planes,
+                                            double tolerance);
+
 // Tolerance for checkHull/measureContainment on a hull built from `points`: relative to size, plus rounding of
 // the coordinates' magnitude (far-from-origin data).
 double hullCheckTolerance(std::span<const Vec3> points);

@@ -13,11 +13,14 @@
 namespace proxycook {
 namespace {
 
+// `full`: the full hull of `points`, which buildHull builds first for every budgeted mode (so it is set whenever
+// `mode` is Planes, the only mode that starts from it).
 Result<ConvexHull> buildOnce(std::span<const Vec3> points, HullMode mode, int budget, const HullSettings& settings,
-                             double& quantize_outside) {
-    Result<ConvexHull> hull = mode == HullMode::Full         ? buildFullHull(points)
-                              : mode == HullMode::Simplified ? buildSimplifiedHull(points, budget, settings.tolerance)
-                                                             : buildPlaneHull(points, budget, settings.tolerance);
+                             const std::optional<ConvexHull>& full, double& quantize_outside) {
+    Result<ConvexHull> hull = mode == HullMode::Full ? buildFullHull(points)
+                              : mode == HullMode::Simplified
+                                  ? buildSimplifiedHull(points, budget, settings.tolerance)
+                                  : detail::buildPlaneHullOfFullHull(points, *full, budget, settings.tolerance);
     if (!hull || settings.quantize_planes <= 0) return hull;
     return quantizePlanes(*hull, settings.quantize_planes, points, &quantize_outside);
 }
@@ -38,6 +41,7 @@ const char* hullModeName(HullMode mode) {
 
 Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& settings, std::vector<Warning>& warnings,
                              HullReport& report) {
+    report = HullReport{};  // an output: nothing of an earlier call (a stale full_hull above all) may survive
     if (settings.mode == HullMode::Simplified && settings.max_vertices < 4)
         return makeError(ErrorKind::Usage, {}, {},
                          "max-vertices must be at least 4 (got " + std::to_string(settings.max_vertices) + ")",
@@ -66,7 +70,7 @@ Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& s
                                               : 0;
     std::string first_violation;
     double quantize_outside = 0;
-    Result<ConvexHull> hull = buildOnce(points, mode, budget, settings, quantize_outside);
+    Result<ConvexHull> hull = buildOnce(points, mode, budget, settings, report.full_hull, quantize_outside);
     for (;;) {
         if (!hull) return hull.error();
         const std::string violation = describeLimitViolation(*hull, limits);
@@ -96,7 +100,7 @@ Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& s
                              "engine-limit");
         budget = cap;
         quantize_outside = 0;
-        hull = buildOnce(points, mode, budget, settings, quantize_outside);
+        hull = buildOnce(points, mode, budget, settings, report.full_hull, quantize_outside);
     }
     if (!first_violation.empty()) {
         warnings.push_back({"engine-limit", first_violation + ": built a " + hullModeName(mode) +

@@ -63,19 +63,31 @@ Vec3 intersectPlanes(const std::vector<int>& planes, const std::vector<Vec3>& no
     return {static_cast<double>(y.x), static_cast<double>(y.y), static_cast<double>(y.z)};
 }
 
-}  // namespace
-
-Result<ConvexHull> buildPlaneHull(std::span<const Vec3> points, int max_planes, double tolerance) {
+Status checkPlaneBudget(int max_planes, double tolerance) {
     if (max_planes < 4)
         return makeError(ErrorKind::Usage, {}, {},
                          "max-planes must be at least 4 (got " + std::to_string(max_planes) + ")", "bad-budget");
     if (!(tolerance >= 0) || !std::isfinite(tolerance))
         return makeError(ErrorKind::Usage, {}, {}, "tolerance must be a finite number >= 0", "bad-budget");
-    Result<ConvexHull> full_result = buildFullHull(points);
-    if (!full_result) return full_result.error();
-    const ConvexHull& full = *full_result;
+    return Ok{};
+}
+
+}  // namespace
+
+Result<ConvexHull> buildPlaneHull(std::span<const Vec3> points, int max_planes, double tolerance) {
+    if (Status budget = checkPlaneBudget(max_planes, tolerance); !budget) return budget.error();
+    Result<ConvexHull> full = buildFullHull(points);
+    if (!full) return full.error();
+    return detail::buildPlaneHullOfFullHull(points, *full, max_planes, tolerance);
+}
+
+namespace detail {
+
+Result<ConvexHull> buildPlaneHullOfFullHull(std::span<const Vec3> points, const ConvexHull& full, int max_planes,
+                                            double tolerance) {
+    if (Status budget = checkPlaneBudget(max_planes, tolerance); !budget) return budget.error();
     const int plane_count = static_cast<int>(full.planes.size());
-    if (plane_count <= max_planes && tolerance == 0) return full_result;
+    if (plane_count <= max_planes && tolerance == 0) return full;
 
     Vec3 origin;
     for (const Vec3& v : full.vertices)
@@ -180,5 +192,7 @@ Result<ConvexHull> buildPlaneHull(std::span<const Vec3> points, int max_planes, 
     }
     return hull;
 }
+
+}  // namespace detail
 
 }  // namespace proxycook
