@@ -3,6 +3,7 @@
 #include "cli/config.h"
 
 #include "cli/commands.h"
+#include "common/json_nesting.h"
 
 #include <cmath>
 #include <fstream>
@@ -176,6 +177,10 @@ Status applyConfigFile(const std::string& path, CookSettings& settings,
     if (!in) return makeError(ErrorKind::Io, path, "", "cannot open the config file");
     std::ostringstream text;
     text << in.rdbuf();
+    if (!jsonNestingAllowed(text.str()))
+        return makeError(
+            ErrorKind::InvalidInput, path, "",
+            "the config file nests arrays and objects more than " + std::to_string(kMaxJsonNesting) + " levels deep");
     const Json root = Json::parse(text.str(), nullptr, false);
     if (root.is_discarded()) return makeError(ErrorKind::InvalidInput, path, "", "the config file is not valid JSON");
     try {

@@ -468,6 +468,8 @@ private:
                 if (error.file.empty()) error.file = input;
                 return finish(error);
             }
+            for (const Warning& w : gltf->summary.warnings)
+                outcome.warnings.push_back(input + ": " + w.message);
             // Side files (buffers) first, the main file last: a reader never sees a main file without its buffers.
             for (size_t k = gltf->files.size(); k-- > 0;) {
                 auto written = writeFileAtomically(gltf->files[k].path.string(), gltf->files[k].bytes);

@@ -18,8 +18,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/json_nesting.h"
 #include "export/gltf_container.h"
 #include "export/gltf_physics.h"
+#include "export/previous_cook.h"
 
 namespace proxycook {
 
@@ -234,6 +236,10 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
 
     auto container = splitGltfContainer(input_bytes, file);
     if (!container) return container.error();
+    if (!jsonNestingAllowed(container->json))
+        return makeError(ErrorKind::InvalidInput, file, "JSON",
+                         "arrays and objects are nested more than " + std::to_string(kMaxJsonNesting) + " levels deep",
+                         "json-nesting");
     Json root;
     try {
         root = Json::parse(container->json);
@@ -242,6 +248,10 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
     }
     if (!root.is_object())
         return makeError(ErrorKind::InvalidInput, file, "JSON", "the root is not an object", "bad-json");
+    // A cooked file cooked again: its earlier bodies go first, so it gets one set (the new one), not two.
+    PreviousCookRemoval previous = removePreviousCook(root);
+    if (previous.buffer0_length && container->bin && *previous.buffer0_length <= container->bin->size())
+        container->bin->resize(*previous.buffer0_length);
 
     // The top-level members we change are moved out into locals and put back at the end: references into an
     // ordered_json object do not survive inserting a key into it (its storage is a vector).
@@ -614,6 +624,8 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
     for (GltfOutputFile& f : side_files)
         result.files.push_back(std::move(f));
 
+    result.summary.previous_bodies_removed = previous.bodies_removed;
+    result.summary.warnings = std::move(previous.warnings);
     result.summary.bodies_written = static_cast<int>(body_count);
     result.summary.first_new_node = static_cast<int>(first_node);
     result.summary.first_new_mesh = static_cast<int>(first_mesh);

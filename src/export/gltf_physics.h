@@ -2,11 +2,12 @@
 // (KHR_physics_rigid_bodies, OMI_physics_body + OMI_physics_shape), plus the bind-pose overlap search that feeds
 // the disabled collision pairs.
 //
-// The input is kept whole. Its JSON is parsed as an ordered tree and only appended to: new accessors,
-// bufferViews, meshes, nodes and (for .gltf output) one new buffer; each joint node's `children` gains its
-// collider node; document-level extension objects gain entries; `extensionsUsed` gains the names we add (never
-// `extensionsRequired`, which Blender refuses for physics). Every existing index, key order, extension and extra
-// passes through unchanged; input Draco meshes keep their compressed bufferViews.
+// The input is kept whole, except for what an earlier proxycook cook of it added (previous_cook.h): those bodies
+// are replaced, so cooking a cooked file gives the same bytes as cooking the original. Its JSON is parsed as an ordered
+// tree and only appended to: new accessors, bufferViews, meshes, nodes and (for .gltf output) one new buffer; each
+// joint node's `children` gains its collider node; document-level extension objects gain entries; `extensionsUsed`
+// gains the names we add (never `extensionsRequired`, which Blender refuses for physics). Every existing index, key
+// order, extension and extra passes through unchanged; input Draco meshes keep their compressed bufferViews.
 //
 // Buffers:
 //   .glb output: one BIN chunk = the bytes of buffers[0] (the input's BIN chunk, a data: URI decoded, or the
@@ -104,6 +105,8 @@ struct GltfPhysicsSummary {
     int first_new_mesh = 0;     // hull mesh of body b is first_new_mesh + b
     int collision_filters = 0;  // filters added
     std::vector<std::string> extensions_added;  // names appended to extensionsUsed
+    int previous_bodies_removed = 0;            // bodies of an earlier proxycook cook of this file that were replaced
+    std::vector<Warning> warnings;              // "previous-cook-replaced", "physics-kept" (bodies the input keeps)
 };
 
 struct GltfPhysicsOutput {

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/json_nesting.h"
 #include "export/gltf_container.h"
 #include "export/gltf_physics.h"
 
@@ -214,6 +215,9 @@ Result<PhysicsReadback> readGltfPhysics(const std::filesystem::path& path, const
     auto container = splitGltfContainer(bytes, reader.file);
     if (!container) return container.error();
     reader.bin = container->bin;
+    if (!jsonNestingAllowed(container->json))
+        return reader.bad(
+            "JSON", "arrays and objects are nested more than " + std::to_string(kMaxJsonNesting) + " levels deep");
     try {
         reader.root = Json::parse(container->json);
     } catch (const Json::exception& e) {

@@ -2,6 +2,7 @@
 // JSON pointer of the first problem.
 #include <nlohmann/json.hpp>
 
+#include "common/json_nesting.h"
 #include "export/proxy.h"
 
 namespace proxycook {
@@ -190,6 +191,10 @@ ProxyDocument readDocument(const Json& root) {
 }  // namespace
 
 Result<ProxyDocument> parseProxyJson(const std::string& json_text, const std::string& file) {
+    if (!jsonNestingAllowed(json_text))
+        return makeError(ErrorKind::InvalidInput, file, "",
+                         "arrays and objects are nested more than " + std::to_string(kMaxJsonNesting) + " levels deep",
+                         "json-nesting");
     Json root = Json::parse(json_text, nullptr, false);
     if (root.is_discarded()) return makeError(ErrorKind::InvalidInput, file, "", "not valid JSON", "not-json");
     try {

@@ -9,6 +9,12 @@
 #include <memory>
 
 #include <draco/compression/decode.h>
+#include <draco/compression/point_cloud/point_cloud_decoder.h>
+#include <draco/core/varint_decoding.h>
+#include <draco/metadata/geometry_metadata.h>
+#include <draco/metadata/metadata_decoder.h>
+
+#include "common/json_nesting.h"
 
 namespace proxycook {
 namespace {
@@ -252,8 +258,16 @@ int componentsOfAccessorType(const std::string& type) {
 
 // tinygltf's Draco decoder (ParseDracoExtension) indexes bufferViews, buffers and accessors from these fields
 // without bounds checks and sizes buffers from the accessors' componentType: validate all of them first.
+// The decode limit for Draco streams and what the file's streams declared so far.
+struct DracoBudget {
+    uint64_t limit = 0;
+    std::string origin;
+    uint64_t declared = 0;
+};
+
 Status checkDracoPrimitive(const std::string& file, const std::string& where, const json& root, const json& primitive,
-                           const json& draco, const GlbView& glb, const fs::path& base_dir, ConfinedFiles& files) {
+                           const json& draco, const GlbView& glb, const fs::path& base_dir, ConfinedFiles& files,
+                           DracoBudget& budget) {
     auto fail = [&](const std::string& what) {
         return makeError(ErrorKind::InvalidInput, file, where, "KHR_draco_mesh_compression: " + what);
     };
@@ -306,8 +320,26 @@ Status checkDracoPrimitive(const std::string& file, const std::string& where, co
     if (offset > bytes.size() || length > bytes.size() - offset)
         return fail("bufferView " + std::to_string(view_it->get<size_t>()) + " runs past the end of its buffer's " +
                     std::to_string(bytes.size()) + " bytes of data");
+    const std::string_view data(reinterpret_cast<const char*>(bytes.data() + offset), size_t(length));
+    DracoDeclaredSize declared;
+    std::string why;
+    if (!readDracoDeclaredSize(data, declared, why))
+        return fail("the Draco data of bufferView " + std::to_string(view_it->get<size_t>()) +
+                    " could not be decoded: " + why);
+    const uint64_t estimate = declared.estimatedBytes();
+    if (estimate > budget.limit - std::min(budget.limit, budget.declared))
+        return makeError(
+            ErrorKind::InvalidInput, file, where,
+            "KHR_draco_mesh_compression: the Draco data of bufferView " + std::to_string(view_it->get<size_t>()) +
+                " declares " + std::to_string(declared.faces) + " faces and " + std::to_string(declared.points) +
+                " points; decoding it would exceed the limit of " + std::to_string(budget.limit) +
+                " bytes (it needs about " + std::to_string(estimate) + ", " + std::to_string(budget.declared) +
+                " declared by earlier streams" + (budget.origin.empty() ? std::string() : "; " + budget.origin) +
+                "; --max-decoded-bytes raises it)",
+            "decode-limit");
+    budget.declared += estimate;
     draco::DecoderBuffer stream;
-    stream.Init(reinterpret_cast<const char*>(bytes.data() + offset), size_t(length));
+    stream.Init(data.data(), data.size());
     draco::Decoder decoder;
     auto decoded = decoder.DecodeMeshFromBuffer(&stream);
     if (!decoded.ok())
@@ -667,6 +699,11 @@ std::string rebuildInput(const GlbView& glb, const json& root) {
 }
 
 Result<nlohmann::json> parseGltfJson(const std::string& file, std::string_view text) {
+    // tinygltf copies extras and extensions recursively (a stack frame per level): see json_nesting.h.
+    if (!jsonNestingAllowed(text))
+        return makeError(ErrorKind::InvalidInput, file, "JSON",
+                         "arrays and objects are nested more than " + std::to_string(kMaxJsonNesting) + " levels deep",
+                         "json-nesting");
     try {
         json root = json::parse(text.begin(), text.end());
         if (!root.is_object()) return makeError(ErrorKind::InvalidInput, file, "", "the glTF JSON is not an object");
@@ -809,8 +846,79 @@ uint64_t countTriangleVertices(const json& root) {
     return total;
 }
 
+uint64_t decodeLimitBytes(uint64_t option, uint64_t bytes_read, std::string* origin) {
+    // 64 bytes of decoded doubles per byte read (decoding a float VEC3 grows it 2x, u8 indices or JOINTS 8x; Draco
+    // streams more), never below 16 MiB. Peak memory is a small multiple of it (decoded doubles plus the Scene's
+    // copies), so a 2 kB file stays far below 100 MB. Bytes held in memory are far below 2^58: no overflow.
+    constexpr uint64_t kMinimum = uint64_t(16) << 20;
+    constexpr uint64_t kPerFileByte = 64;
+    if (origin) origin->clear();
+    if (option != 0) return option;
+    if (origin)
+        *origin = "the default limit is " + std::to_string(kPerFileByte) + " x the " + std::to_string(bytes_read) +
+                  " bytes of the input and its buffers, at least " + std::to_string(kMinimum >> 20) + " MiB";
+    return std::max(kMinimum, kPerFileByte * bytes_read);
+}
+
+bool readDracoDeclaredSize(std::string_view data, DracoDeclaredSize& size, std::string& why) {
+    size = {};
+    draco::DecoderBuffer buffer;
+    buffer.Init(data.data(), data.size());
+    draco::DracoHeader header;
+    if (!draco::PointCloudDecoder::DecodeHeader(&buffer, &header).ok()) {
+        why = "no Draco header";
+        return false;
+    }
+    if (header.encoder_type != draco::TRIANGULAR_MESH) {
+        why = "the stream is not a triangle mesh (encoder type " + std::to_string(int(header.encoder_type)) + ")";
+        return false;
+    }
+    const uint16_t version = DRACO_BITSTREAM_VERSION(header.version_major, header.version_minor);
+    if (header.version_major < 1 || version > DRACO_BITSTREAM_VERSION(2, 2)) {
+        why = "unknown Draco bitstream version " + std::to_string(int(header.version_major)) + "." +
+              std::to_string(int(header.version_minor)) + " (1.0 to 2.2 are read)";
+        return false;
+    }
+    buffer.set_bitstream_version(version);
+    if (version >= DRACO_BITSTREAM_VERSION(1, 3) && (header.flags & METADATA_FLAG_MASK)) {
+        draco::GeometryMetadata metadata;  // read only to reach the connectivity header
+        draco::MetadataDecoder decoder;
+        if (!decoder.DecodeGeometryMetadata(&buffer, &metadata)) {
+            why = "its metadata cannot be read";
+            return false;
+        }
+    }
+    // Counts are fixed 32-bit before bitstream 2.0 and varints from then on (sequential: before 2.2).
+    auto count = [&buffer](bool fixed, uint64_t& out) {
+        uint32_t value = 0;
+        const bool ok = fixed ? buffer.Decode(&value) : draco::DecodeVarint(&value, &buffer);
+        out = value;
+        return ok;
+    };
+    const bool before_2_0 = version < DRACO_BITSTREAM_VERSION(2, 0);
+    const bool before_2_2 = version < DRACO_BITSTREAM_VERSION(2, 2);
+    bool ok = false;
+    if (header.encoder_method == draco::MESH_SEQUENTIAL_ENCODING) {
+        ok = count(before_2_2, size.faces) && count(before_2_2, size.points);
+    } else if (header.encoder_method == draco::MESH_EDGEBREAKER_ENCODING) {
+        uint8_t traversal = 0, attribute_data = 0;
+        uint64_t new_vertices = 0, vertices = 0, symbols = 0, split_symbols = 0;
+        ok = buffer.Decode(&traversal) && (!before_2_2 || count(before_2_0, new_vertices)) &&
+             count(before_2_0, vertices) && count(before_2_0, size.faces) && buffer.Decode(&attribute_data) &&
+             count(before_2_0, symbols) && count(before_2_0, split_symbols);
+        size.points = vertices + split_symbols;
+        size.attribute_data = attribute_data;
+    } else {
+        why = "unknown Draco mesh encoding method " + std::to_string(int(header.encoder_method));
+        return false;
+    }
+    if (!ok) why = "its connectivity header is cut short";
+    return ok;
+}
+
 Status precheckGltfJson(const std::string& file, const json& root, const GlbView& glb, const fs::path& base_dir,
-                        ConfinedFiles& files, uint64_t max_vertices_total) {
+                        ConfinedFiles& files, uint64_t max_vertices_total, uint64_t max_decoded_bytes,
+                        uint64_t input_bytes) {
     const std::vector<fs::path>& roots = files.roots;
     if (auto it = root.find("extensionsRequired"); it != root.end() && it->is_array())
         for (const json& name : *it)
@@ -842,6 +950,8 @@ Status precheckGltfJson(const std::string& file, const json& root, const GlbView
         }
     }
     if (auto s = checkBufferSources(file, root, glb, base_dir, files); !s) return s;
+    DracoBudget draco_budget;
+    draco_budget.limit = decodeLimitBytes(max_decoded_bytes, input_bytes + files.bytes_read, &draco_budget.origin);
     if (auto meshes = root.find("meshes"); meshes != root.end() && meshes->is_array()) {
         for (size_t m = 0; m < meshes->size(); ++m) {
             const json& mesh = (*meshes)[m];
@@ -854,7 +964,7 @@ Status precheckGltfJson(const std::string& file, const json& root, const GlbView
                 if (!extensions.is_object() || !extensions.contains("KHR_draco_mesh_compression")) continue;
                 const std::string where = describeIndex("mesh", m, mesh) + " primitive " + std::to_string(p);
                 if (auto s = checkDracoPrimitive(file, where, root, primitive, extensions["KHR_draco_mesh_compression"],
-                                                 glb, base_dir, files);
+                                                 glb, base_dir, files, draco_budget);
                     !s)
                     return s;
             }

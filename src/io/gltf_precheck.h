@@ -62,14 +62,38 @@ Status checkGltfStructure(const std::string& file, const nlohmann::json& root);
 // at UINT64_MAX; primitives whose POSITION is not a valid accessor reference count 0.
 uint64_t countTriangleVertices(const nlohmann::json& root);
 
+// The loader's decode limit in bytes (LoadOptions::max_decoded_bytes): `option` when non-zero, else 64 x
+// `bytes_read` (the input and its external buffers), at least 16 MiB. `origin`, when given, gets how the default
+// was chosen ("" for an explicit option), for refusal messages.
+uint64_t decodeLimitBytes(uint64_t option, uint64_t bytes_read, std::string* origin);
+
+// The sizes a Draco mesh stream declares in its connectivity header, read without decoding it (the layouts of
+// bitstreams 1.0 to 2.2, as Draco 1.5's decoders read them). Draco allocates from these before it reads the data
+// they describe (the edgebreaker decoder reserves per face and sizes its corner tables from them), so they are
+// charged against the decode limit first. Returns false with `why` when the header cannot be read.
+struct DracoDeclaredSize {
+    uint64_t faces = 0;
+    uint64_t points = 0;          // sequential: num_points; edgebreaker: encoded vertices + split symbols
+    uint64_t attribute_data = 0;  // edgebreaker: attribute connectivities, each one more corner table
+    // About what Draco allocates to decode it: per face 3 corner-to-vertex and 3 opposite-corner int32s plus two
+    // per-face reservations (32 bytes), 24 more per attribute connectivity, and 3 float32s per point. At most
+    // 2^32 x 6152 + 2^33 x 12 < 2^46: no overflow.
+    uint64_t estimatedBytes() const { return faces * (32 + 24 * attribute_data) + 12 * points; }
+};
+bool readDracoDeclaredSize(std::string_view stream, DracoDeclaredSize& size, std::string& why);
+
 // In order: extensionsRequired (Unsupported), checkGltfStructure, the vertex cap (`max_vertices_total`, 0 = none;
 // InvalidInput), buffer/image URIs (InvalidInput), every buffer's data present with at least its byteLength (GLB BIN
 // chunk, data: URI, external file size), Draco references and streams (InvalidInput: every
 // KHR_draco_mesh_compression stream is decoded once here, because tinygltf's decoder dereferences a missing
 // attribute id, overruns a 4-value array for attributes of more than 4 components, loads DT_BOOL data as C++ bool
 // and reads face 0 of a mesh without faces; every mapped attribute must also be numeric, have as many components as
-// its accessor's type and every value must convert to the accessor's componentType).
+// its accessor's type and every value must convert to the accessor's componentType). Before a stream is decoded,
+// the sizes it declares (readDracoDeclaredSize), summed over the file's streams, must stay within the decode limit
+// (decodeLimitBytes(max_decoded_bytes, input_bytes + the external files read)): a 300-byte stream declaring 2^30
+// faces is refused before Draco allocates gigabytes for it.
 Status precheckGltfJson(const std::string& file, const nlohmann::json& root, const GlbView& glb,
-                        const std::filesystem::path& base_dir, ConfinedFiles& files, uint64_t max_vertices_total = 0);
+                        const std::filesystem::path& base_dir, ConfinedFiles& files, uint64_t max_vertices_total = 0,
+                        uint64_t max_decoded_bytes = 0, uint64_t input_bytes = 0);
 
 }  // namespace proxycook

@@ -23,11 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Default decode budget, in bytes of decoded doubles: 64 per byte read (decoding a float VEC3 grows it 2x, u8
-// indices or JOINTS 8x; Draco streams more), never below 16 MiB. Peak memory is a small multiple of it (decoded
-// doubles plus the Scene's copies), so a 2 kB file stays far below 100 MB.
-constexpr uint64_t kMinDefaultDecodeBudget = uint64_t(16) << 20;
-constexpr uint64_t kDecodeBudgetPerFileByte = 64;
 constexpr double kWeightSumTolerance = 1e-4;
 constexpr double kAffineRowTolerance = 1e-6;
 
@@ -181,7 +176,29 @@ private:
             for (int c : chain)
                 state[size_t(c)] = 2;
         }
+        markCollisionGeometry();
         return Ok{};
+    }
+
+    // Nodes whose mesh is collision geometry (SceneNode::collision_geometry). Only the presence of a collider or
+    // trigger member matters; the extension's content is not validated here (we never use it as geometry).
+    void markCollisionGeometry() {
+        const size_t count = model_.nodes.size();
+        for (size_t n = 0; n < count; ++n) {
+            const tinygltf::ExtensionMap& extensions = model_.nodes[n].extensions;
+            for (const char* name : {"KHR_physics_rigid_bodies", "OMI_physics_body"}) {
+                const auto it = extensions.find(name);
+                if (it == extensions.end() || !it->second.IsObject()) continue;
+                for (const char* part : {"collider", "trigger"}) {
+                    if (!it->second.Has(part)) continue;
+                    scene_.nodes[n].collision_geometry = true;
+                    const tinygltf::Value& geometry = it->second.Get(part).Get("geometry");
+                    if (!geometry.IsObject() || !geometry.Has("node") || !geometry.Get("node").IsInt()) continue;
+                    const int g = geometry.Get("node").GetNumberAsInt();
+                    if (g >= 0 && size_t(g) < count) scene_.nodes[size_t(g)].collision_geometry = true;
+                }
+            }
+        }
     }
 
     Status buildLocalTransform(const tinygltf::Node& src, const std::string& where, Mat4& local) const {
@@ -581,7 +598,9 @@ Result<Scene> loadScene(const std::string& path, const LoadOptions& options) {
     ConfinedFiles fs_ctx;
     fs_ctx.roots = resolveAllowedRoots(path, options.allowed_dirs);
     fs_ctx.files_read = &scene.files_read;
-    if (auto s = precheckGltfJson(path, *json, *glb, base_dir, fs_ctx, options.max_vertices_total); !s)
+    if (auto s = precheckGltfJson(path, *json, *glb, base_dir, fs_ctx, options.max_vertices_total,
+                                  options.max_decoded_bytes, bytes->size());
+        !s)
         return s.error();
     // Only when the JSON needed a patch does tinygltf get other bytes than the file's.
     const std::string patched_input = patchJsonForTinygltf(*json) ? rebuildInput(*glb, *json) : std::string();
@@ -611,16 +630,8 @@ Result<Scene> loadScene(const std::string& path, const LoadOptions& options) {
     if (!loaded || !err.empty()) return translateLoaderError(path, *json, joinLines(err));
 
     DecodeBudget budget;
-    if (options.max_decoded_bytes != 0) {
-        budget.limit = options.max_decoded_bytes;
-    } else {
-        // Bytes held in memory, far below 2^58: the product cannot overflow.
-        const uint64_t read = uint64_t(bytes->size()) + fs_ctx.bytes_read;
-        budget.limit = std::max(kMinDefaultDecodeBudget, kDecodeBudgetPerFileByte * read);
-        budget.limit_origin = "the default limit is " + std::to_string(kDecodeBudgetPerFileByte) + " x the " +
-                              std::to_string(read) + " bytes of the input and its buffers, at least " +
-                              std::to_string(kMinDefaultDecodeBudget >> 20) + " MiB";
-    }
+    budget.limit =
+        decodeLimitBytes(options.max_decoded_bytes, uint64_t(bytes->size()) + fs_ctx.bytes_read, &budget.limit_origin);
     SceneBuilder builder(model, scene, budget, int(json_buffer_views));
     if (auto s = builder.build(); !s) return s.error();
     return scene;

@@ -20,6 +20,10 @@ struct SceneNode {
     Mat4 local;                 // from TRS (T*R*S) or matrix; parent-relative
     int mesh = -1;              // index into Scene::meshes, -1 if none
     int skin = -1;              // index into Scene::skins, -1 if none
+    // The node carries a physics collider or trigger (KHR_physics_rigid_bodies, OMI_physics_body), or is the node
+    // a KHR collider's geometry names: its mesh is collision geometry (e.g. the hulls of an earlier cook), not part
+    // of the character's surface.
+    bool collision_geometry = false;
 };
 
 // One TRIANGLES primitive (strips and fans converted; other modes are skipped with a warning and not listed).

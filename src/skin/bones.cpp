@@ -321,9 +321,16 @@ Result<Partition> partitionBones(const Scene& scene, const PartitionSettings& se
 
     // Points, node by node (so a mesh instanced by several nodes contributes once per instance).
     VertexCounts unweighted, unassigned;
+    std::vector<int> collision_nodes;  // nodes whose mesh is collision geometry, skipped
     for (size_t n = 0; n < node_count; ++n) {
         const SceneNode& node = scene.nodes[n];
         if (node.mesh < 0) continue;
+        // A collider's mesh (an earlier cook's hulls, a hand-made proxy) is not the character's surface: taking it
+        // in would grow every re-cooked hull by the old one.
+        if (node.collision_geometry) {
+            collision_nodes.push_back(static_cast<int>(n));
+            continue;
+        }
         const SceneMesh& mesh = scene.meshes[static_cast<size_t>(node.mesh)];
         if (node.skin >= 0) {
             Status status = gatherSkinnedPoints(scene, static_cast<int>(n), candidate_of_node, settings, candidates,
@@ -351,6 +358,20 @@ Result<Partition> partitionBones(const Scene& scene, const PartitionSettings& se
             for (const Vec3& p : primitive.positions)
                 c.points.push_back(transformPoint(to_joint, p));
         }
+    }
+    if (!collision_nodes.empty()) {
+        std::string named;
+        for (size_t k = 0; k < collision_nodes.size() && k < 3; ++k) {
+            const int n = collision_nodes[k];
+            named +=
+                (k ? ", node " : "node ") + std::to_string(n) + " " + quoted(scene.nodes[static_cast<size_t>(n)].name);
+        }
+        if (collision_nodes.size() > 3) named += " and " + std::to_string(collision_nodes.size() - 3) + " more";
+        partition.warnings.push_back(
+            {"collision-mesh-ignored", std::to_string(collision_nodes.size()) +
+                                           (collision_nodes.size() == 1 ? " node with a physics collider mesh ("
+                                                                        : " nodes with physics collider meshes (") +
+                                           named + ") ignored: collision geometry, not the character's surface"});
     }
     if (unweighted.count > 0) {
         partition.warnings.push_back({"unweighted-vertices", std::to_string(unweighted.count) +

@@ -38,8 +38,8 @@ void cookAndCheck(const fs::path& input, const fs::path& dir, const std::vector<
             runProcess({"node", (sourceDir() / "tools/validate-physics.mjs").string(), out.string()});
         EXPECT_EQ(physics.exit_code, 0) << out << "\n" << physics.out << physics.err;
         // Read back with our own reader: one body per proxy body, same masses (written as doubles in JSON).
-        ProcessResult inspect = runProxycook({"inspect", out.string(), "--json", "--allow-path",
-                                              input.parent_path().string()});
+        ProcessResult inspect =
+            runProxycook({"inspect", out.string(), "--json", "--allow-path", input.parent_path().string()});
         ASSERT_EQ(inspect.exit_code, 0) << out << inspect.err;
         const Json bodies = Json::parse(inspect.out)["physicsBodies"];
         ASSERT_EQ(bodies.size(), expected["bodies"].size()) << out;
@@ -72,6 +72,53 @@ TEST(GltfOutput, EveryCorpusSkinnedModelCooksToValidGltf) {
         ASSERT_EQ(info.exit_code, 0) << input;
         if (Json::parse(info.out)["skins"].empty()) continue;
         cookAndCheck(input, makeTempDir("gltf-corpus"), {});
+        ++cooked;
+    }
+    EXPECT_GE(cooked, 15);
+}
+
+// Cooking a cooked .glb gives the bytes of the first cook: the earlier bodies are replaced, their hull meshes are
+// not taken for the character's surface. The proxy JSON of the cooked file has the original's bodies.
+void expectRecookIdentical(const fs::path& input, const std::vector<std::string>& options) {
+    const fs::path dir = makeTempDir("gltf-recook");
+    auto cook = [&](const fs::path& from, const fs::path& to) {
+        // The cooked file refers to the input's images (and .gltf buffers) in the input's folder.
+        std::vector<std::string> args{"cook",      from.string(),  "-o",
+                                      to.string(), "--allow-path", input.parent_path().string()};
+        args.insert(args.end(), options.begin(), options.end());
+        return runProxycook(args);
+    };
+    ProcessResult first = cook(input, dir / "first.glb");
+    ASSERT_EQ(first.exit_code, 0) << input << first.err;
+    ProcessResult second = cook(dir / "first.glb", dir / "second.glb");
+    ASSERT_EQ(second.exit_code, 0) << input << second.err;
+    EXPECT_TRUE(readFile(dir / "first.glb") == readFile(dir / "second.glb")) << input << " re-cooked differs";
+    EXPECT_NE(second.err.find("physics bodies an earlier proxycook cook wrote"), std::string::npos) << second.err;
+    EXPECT_NE(second.err.find("ignored: collision geometry"), std::string::npos) << second.err;
+    ASSERT_EQ(cook(input, dir / "original.json").exit_code, 0);
+    ASSERT_EQ(cook(dir / "first.glb", dir / "cooked.json").exit_code, 0);
+    EXPECT_EQ(Json::parse(readFile(dir / "original.json"))["bodies"],
+              Json::parse(readFile(dir / "cooked.json"))["bodies"])
+        << input;
+}
+
+TEST(GltfOutput, RecookingACookedFileReplacesItsBodies) {
+    for (const char* name : {"boxman.glb", "boxman.gltf", "layouts.gltf", "boxman_offset.glb"}) {
+        expectRecookIdentical(testdataDir() / name, {});
+        expectRecookIdentical(testdataDir() / name, {"--gltf-physics", "both", "--collider-ref", "node", "--draco"});
+    }
+}
+
+TEST(GltfOutput, RecookingCorpusModelsReplacesTheirBodies) {
+    PROXYCOOK_REQUIRE_CORPUS();
+    int cooked = 0;
+    for (const auto& entry : fs::recursive_directory_iterator(corpusDir())) {
+        const fs::path input = entry.path();
+        if (input.extension() != ".gltf" && input.extension() != ".glb") continue;
+        ProcessResult info = runProxycook({"inspect", input.string(), "--json"});
+        ASSERT_EQ(info.exit_code, 0) << input;
+        if (Json::parse(info.out)["skins"].empty()) continue;
+        expectRecookIdentical(input, {});
         ++cooked;
     }
     EXPECT_GE(cooked, 15);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <set>
 #include <span>
 #include <string>
@@ -587,6 +588,151 @@ TEST(GltfPhysics, DeterministicBytes) {
     auto b = writeGltfPhysics(doc, f.in_glb, f.glb_bytes, f.dir / "a.glb", {});
     ASSERT_TRUE(a.ok() && b.ok());
     EXPECT_EQ(a->files[0].bytes, b->files[0].bytes);
+}
+
+// --- cooking a cooked file -----------------------------------------------------------------------------------
+
+struct RecookVariant {
+    const char* name;
+    GltfPhysicsSettings settings;
+};
+
+std::vector<RecookVariant> recookVariants() {
+    std::vector<RecookVariant> variants(4);
+    variants[0].name = "khr";
+    variants[1].name = "both_node_dynamic";
+    variants[1].settings.flavor = PhysicsFlavor::Both;
+    variants[1].settings.collider_ref = ColliderRef::Node;
+    variants[1].settings.motion = BodyMotion::Dynamic;
+    variants[2].name = "omi";
+    variants[2].settings.flavor = PhysicsFlavor::Omi;
+    variants[3].name = "khr_no_mesh_on_node";
+    variants[3].settings.mesh_on_collider_node = false;
+    for (RecookVariant& v : variants)
+        v.settings.generator = "proxycook 9.9.9";
+    return variants;
+}
+
+Result<GltfPhysicsOutput> writeFromFile(const ProxyDocument& doc, const fs::path& input, const fs::path& output,
+                                        const GltfPhysicsSettings& settings) {
+    return writeGltfPhysics(doc, input, test::readFile(input), output, settings);
+}
+
+// Every file of `a` equals the same file of `b` (same paths, same bytes).
+void expectSameFiles(const GltfPhysicsOutput& a, const GltfPhysicsOutput& b, const std::string& label) {
+    ASSERT_EQ(a.files.size(), b.files.size()) << label;
+    for (size_t k = 0; k < a.files.size(); ++k) {
+        EXPECT_EQ(a.files[k].path, b.files[k].path) << label;
+        EXPECT_TRUE(a.files[k].bytes == b.files[k].bytes) << label << ": " << a.files[k].path << " differs";
+    }
+}
+
+// Writing onto an earlier output replaces its bodies: the bytes are those of writing onto the original, for every
+// pair of settings (first cook with one, re-cook with another) and for .glb -> .glb, .gltf -> .glb, .gltf -> .gltf.
+TEST(GltfPhysicsRecook, SameBytesAsCookingTheOriginal) {
+    Fixture f = makeFixture("gltf-recook");
+    const ProxyDocument doc = makeDocument(true);
+    const std::vector<RecookVariant> variants = recookVariants();
+    struct Route {
+        const char* name;
+        fs::path input;
+        const char* ext;
+    };
+    const std::vector<Route> routes = {
+        {"glb_glb", f.in_glb, ".glb"}, {"gltf_glb", f.in_gltf, ".glb"}, {"gltf_gltf", f.in_gltf, ".gltf"}};
+    for (const Route& route : routes)
+        for (const RecookVariant& first : variants)
+            for (const RecookVariant& second : variants) {
+                const std::string label = std::string(route.name) + " " + first.name + " -> " + second.name;
+                const fs::path base = f.dir / route.name / (std::string(first.name) + "_" + second.name);
+                const fs::path cooked = base / "first" / (std::string("hero") + route.ext);
+                auto once = writeFromFile(doc, route.input, cooked, first.settings);
+                ASSERT_TRUE(once.ok()) << label << ": " << once.error().message();
+                writeAll(*once);
+                const fs::path out = base / "second" / (std::string("hero") + route.ext);
+                auto again = writeFromFile(doc, cooked, out, second.settings);
+                ASSERT_TRUE(again.ok()) << label << ": " << again.error().message();
+                auto direct = writeFromFile(doc, route.input, out, second.settings);
+                ASSERT_TRUE(direct.ok()) << label;
+                expectSameFiles(*again, *direct, label);
+                EXPECT_EQ(again->summary.previous_bodies_removed, 3) << label;
+                ASSERT_EQ(again->summary.warnings.size(), 1u) << label;
+                EXPECT_EQ(again->summary.warnings[0].code, "previous-cook-replaced");
+                EXPECT_EQ(again->summary.warnings[0].message,
+                          "replaced the 3 physics bodies an earlier proxycook cook wrote");
+                EXPECT_EQ(direct->summary.previous_bodies_removed, 0);
+                EXPECT_TRUE(direct->summary.warnings.empty());
+            }
+}
+
+// A hand-made body stays (and is named in a warning) while the earlier cook's bodies are replaced.
+TEST(GltfPhysicsRecook, HandMadeBodyIsKept) {
+    Fixture f = makeFixture("gltf-recook-hand");
+    const ProxyDocument doc = makeDocument();
+    json hand = f.in_json;
+    hand["nodes"][0]["extensions"]["KHR_physics_rigid_bodies"] = {
+        {"collider", {{"geometry", {{"mesh", 0}, {"convexHull", true}}}}}};
+    hand["extensionsUsed"].push_back("KHR_physics_rigid_bodies");
+    const fs::path input = f.dir / "in" / "hand.gltf";
+    test::writeFile(input, hand.dump());
+    GltfPhysicsSettings settings = recookVariants()[0].settings;
+    auto once = writeFromFile(doc, input, f.dir / "first" / "hero.glb", settings);
+    ASSERT_TRUE(once.ok()) << once.error().message();
+    writeAll(*once);
+    EXPECT_EQ(once->summary.warnings.size(), 1u);  // the hand-made body, kept
+    auto again = writeFromFile(doc, f.dir / "first" / "hero.glb", f.dir / "second" / "hero.glb", settings);
+    auto direct = writeFromFile(doc, input, f.dir / "second" / "hero.glb", settings);
+    ASSERT_TRUE(again.ok() && direct.ok());
+    expectSameFiles(*again, *direct, "hand-made body");
+    ASSERT_EQ(again->summary.warnings.size(), 2u);
+    EXPECT_EQ(again->summary.warnings[1].code, "physics-kept");
+    EXPECT_EQ(again->summary.warnings[1].message,
+              "the input's other 1 physics body (node 0 'hip') are kept beside the new ones");
+    EXPECT_EQ(direct->summary.warnings[0].message,
+              "the input already has 1 physics body (node 0 'hip'), kept beside the new ones: it was not written by "
+              "proxycook");
+}
+
+// What the writer cannot prove is only its own earlier output stays in place, and the new bodies are added.
+TEST(GltfPhysicsRecook, AnythingElseIsKept) {
+    Fixture f = makeFixture("gltf-recook-kept");
+    const ProxyDocument doc = makeDocument();
+    GltfPhysicsSettings settings = recookVariants()[0].settings;
+    auto once = writeGltfPhysics(doc, f.in_glb, f.glb_bytes, f.dir / "first.glb", settings);
+    ASSERT_TRUE(once.ok());
+    const json cooked = parseGltfJson(once->files[0].bytes);
+    auto container = gltf_detail::splitGltfContainer(once->files[0].bytes, "first");
+    ASSERT_TRUE(container.ok());
+    struct Edit {
+        const char* reason;
+        std::function<void(json&)> apply;
+        std::string generator = "proxycook 9.9.9";
+    };
+    const std::vector<Edit> edits = {
+        {"no collider nodes of ours at the end of the node list",
+         [](json& j) {
+             j["nodes"].push_back({{"name", "added later"}});
+         }},
+        {"an animation targets node 4", [](json& j) { j["animations"][0]["channels"][0]["target"]["node"] = 4; }},
+        {"node 1 draws one of its hull meshes", [](json& j) { j["nodes"][1]["mesh"] = 2; }},
+        {"it was not written by proxycook", [](json&) {}, "somebody else"},
+        {"collider node 3 is not a child of a joint", [](json& j) { j["nodes"][0]["children"] = {1}; }},
+    };
+    for (const Edit& edit : edits) {
+        json edited = cooked;
+        edit.apply(edited);
+        edited["asset"]["generator"] = edit.generator;
+        const std::string bytes = gltf_detail::joinGlb(edited.dump(), container->bin);
+        auto again = writeGltfPhysics(doc, f.dir / "edited.glb", bytes, f.dir / "second.glb", settings);
+        ASSERT_TRUE(again.ok()) << edit.reason << ": " << again.error().message();
+        EXPECT_EQ(again->summary.previous_bodies_removed, 0) << edit.reason;
+        ASSERT_EQ(again->summary.warnings.size(), 1u) << edit.reason;
+        EXPECT_EQ(again->summary.warnings[0].code, "physics-kept");
+        EXPECT_NE(again->summary.warnings[0].message.find(edit.reason), std::string::npos)
+            << again->summary.warnings[0].message;
+        const json out = parseGltfJson(again->files[0].bytes);
+        EXPECT_EQ(out["nodes"].size(), edited["nodes"].size() + 2) << edit.reason;  // everything kept, 2 added
+    }
 }
 
 TEST(GltfContainer, UriRebasing) {

@@ -373,6 +373,16 @@ TEST(ProxyJson, RoundTripsEveryValueExactly) {
     expectRoundTrip(doc, renderOrFail(doc));
 }
 
+// A proxy file nested deeper than the JSON limit is refused before parsing (diff and validate recurse per level).
+TEST(ProxyJson, DeepNestingIsRefusedBeforeParsing) {
+    const std::string deep = "{\"extra\": " + std::string(100000, '[') + std::string(100000, ']') + "}";
+    Result<ProxyDocument> parsed = parseProxyJson(deep, "deep.json");
+    ASSERT_FALSE(parsed.ok());
+    EXPECT_EQ(parsed.error().kind, ErrorKind::InvalidInput);
+    EXPECT_EQ(parsed.error().code, "json-nesting");
+    EXPECT_EQ(parsed.error().file, "deep.json");
+}
+
 // The stage's own reader (parseProxyJson) gets back a document that renders to the same values. (Compared as
 // values, not bytes: parseProxyJson currently reads "settings" into a sorted map, so their order is not kept.)
 TEST(ProxyJson, ReaderAndWriterAgree) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "io/draco_encode.h"
+#include "io/gltf_precheck.h"
 
 namespace proxycook {
 namespace {
@@ -132,6 +133,68 @@ TEST(DracoEncode, Errors) {
     auto r = encodeDracoTriangles(m.positions, m.indices, 16);
     ASSERT_TRUE(r.ok());
     EXPECT_EQ(decodeDracoTriangles(r->bytes, 77).error().kind, ErrorKind::InvalidInput);
+}
+
+// The connectivity header read without decoding gives the counts the stream decodes to, in every layout Draco 1.5
+// reads, and a stream cut anywhere inside the header is refused (never read past its end).
+TEST(DracoDeclaredSize, MatchesTheDecodedMesh) {
+    const Mesh m = ellipsoid(3);
+    auto r = encodeDracoTriangles(m.positions, m.indices, 14);
+    ASSERT_TRUE(r.ok()) << r.error().message();
+    DracoDeclaredSize size;
+    std::string why;
+    ASSERT_TRUE(readDracoDeclaredSize(r->bytes, size, why)) << why;
+    EXPECT_EQ(size.faces, r->indices.size() / 3);
+    // Edgebreaker declares its encoded vertices plus one per split symbol (a few for a sphere's traversal).
+    EXPECT_GE(size.points, r->positions.size() / 3);
+    EXPECT_LE(size.points, r->positions.size() / 3 + 4);
+    EXPECT_EQ(size.attribute_data, 0u);
+    EXPECT_EQ(size.estimatedBytes(), size.faces * 32 + size.points * 12);
+    // Every prefix shorter than the connectivity header (11 header bytes, the traversal byte, four varints and the
+    // attribute byte) is refused; the first long enough one reads the same counts.
+    size_t first = 0;
+    DracoDeclaredSize prefix;
+    while (first <= r->bytes.size() && !readDracoDeclaredSize(std::string_view(r->bytes).substr(0, first), prefix, why))
+        ++first;
+    EXPECT_GE(first, 17u);
+    EXPECT_LE(first, 12u + 4 * 5 + 1);
+    EXPECT_EQ(prefix.faces, size.faces);
+    EXPECT_EQ(prefix.points, size.points);
+}
+
+TEST(DracoDeclaredSize, SequentialAndOldLayouts) {
+    auto header = [](char major, char minor, char method) {
+        return std::string("DRACO") + major + minor + '\x01' + method + std::string("\x00\x00", 2);
+    };
+    DracoDeclaredSize size;
+    std::string why;
+    // 2.2 sequential: varint faces (300 = 0xac 0x02), varint points (5).
+    ASSERT_TRUE(readDracoDeclaredSize(header(2, 2, 0) + "\xac\x02\x05", size, why)) << why;
+    EXPECT_EQ(size.faces, 300u);
+    EXPECT_EQ(size.points, 5u);
+    // 2.1 sequential: fixed little-endian u32 counts.
+    ASSERT_TRUE(readDracoDeclaredSize(header(2, 1, 0) + std::string("\x00\x00\x01\x00\x07\x00\x00\x00", 8), size, why))
+        << why;
+    EXPECT_EQ(size.faces, 65536u);
+    EXPECT_EQ(size.points, 7u);
+    // 1.2 edgebreaker: traversal byte, then fixed u32 new vertices, vertices, faces, attribute byte, symbols, splits.
+    std::string old = header(1, 2, 1) + '\x00';
+    for (uint32_t v : {0u, 10u, 16u})
+        old += std::string(reinterpret_cast<const char*>(&v), 4);
+    old += '\x02';
+    for (uint32_t v : {16u, 1u})
+        old += std::string(reinterpret_cast<const char*>(&v), 4);
+    ASSERT_TRUE(readDracoDeclaredSize(old, size, why)) << why;
+    EXPECT_EQ(size.faces, 16u);
+    EXPECT_EQ(size.points, 11u);
+    EXPECT_EQ(size.attribute_data, 2u);
+    // Refused: not Draco, a point cloud, a bitstream newer than 2.2, an unknown method.
+    EXPECT_FALSE(readDracoDeclaredSize("DRACU\x02\x02\x01\x01\x00\x00", size, why));
+    std::string cloud = header(2, 2, 0);
+    cloud[7] = '\0';
+    EXPECT_FALSE(readDracoDeclaredSize(cloud + "\x01\x01", size, why));
+    EXPECT_FALSE(readDracoDeclaredSize(header(2, 3, 0) + "\x01\x01", size, why));
+    EXPECT_FALSE(readDracoDeclaredSize(header(2, 2, 7) + "\x01\x01", size, why));
 }
 
 }  // namespace

@@ -50,6 +50,44 @@ void expectError(const Result<Scene>& r, ErrorKind kind, const std::string& wher
     EXPECT_FALSE(r.error().file.empty());
 }
 
+// Nesting is counted outside strings only: 256 levels of extras load, 257 are refused before tinygltf (which copies
+// extras recursively) sees them; brackets inside a string do not count; a node's collider extension marks it.
+TEST(LoadScene, JsonNestingLimitAndColliderMarks) {
+    auto nested = [](int depth) {
+        json value = json::array();
+        for (int k = 1; k < depth; ++k)
+            value = json::array({value});
+        return value;
+    };
+    GltfBuilder b = makeTriangleScene();
+    b.doc["nodes"][0]["name"] = std::string(5000, '[') + "\\\"{";
+    b.doc["extras"] = nested(255);  // + the root object = 256 levels
+    for (GltfFormat format : kAllFormats) {
+        auto ok = loadBuilt(b, "io-nesting-ok", format);
+        ASSERT_TRUE(ok.ok()) << ok.error().message();
+        EXPECT_FALSE(ok->nodes[0].collision_geometry);
+    }
+    b.doc["extras"] = nested(256);
+    for (GltfFormat format : kAllFormats)
+        expectError(loadBuilt(b, "io-nesting-deep", format), ErrorKind::InvalidInput, "JSON",
+                    "nested more than 256 levels");
+
+    GltfBuilder c = makeTriangleScene();
+    c.addNode({{"name", "hull"}, {"mesh", 0}});
+    c.addNode({{"name", "body"},
+               {"extensions", {{"KHR_physics_rigid_bodies", {{"collider", {{"geometry", {{"node", 1}}}}}}}}}});
+    c.addNode({{"name", "omi"}, {"mesh", 0}, {"extensions", {{"OMI_physics_body", {{"trigger", {{"shape", 0}}}}}}}});
+    c.addNode({{"name", "motion only"},
+               {"mesh", 0},
+               {"extensions", {{"KHR_physics_rigid_bodies", {{"motion", json::object()}}}}}});
+    auto marked = loadBuilt(c, "io-collider-marks");
+    ASSERT_TRUE(marked.ok()) << marked.error().message();
+    std::vector<bool> flags;
+    for (const SceneNode& node : marked->nodes)
+        flags.push_back(node.collision_geometry);
+    EXPECT_EQ(flags, (std::vector<bool>{false, true, true, true, false}));
+}
+
 TEST(LoadScene, AllThreeFormatsGiveTheSameSceneAndRecordFiles) {
     GltfBuilder b = makeTriangleScene();
     const fs::path dir = test::makeTempDir("io-formats");

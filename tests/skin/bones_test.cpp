@@ -396,6 +396,32 @@ TEST(BonesTest, InstancedMeshContributesPerInstance) {
               "'body_copy': 1)");
 }
 
+// A collider's mesh under a joint (an earlier cook's hull, a hand-made proxy) adds no points; the skinned collider
+// case too (a collider on a skinned node is still collision geometry). One warning names them.
+TEST(BonesTest, CollisionGeometryAddsNoPoints) {
+    Scene scene = makeRig();
+    const int collider = addNode(scene, "hips_collider", kHips, {}, /*mesh=*/1);
+    scene.nodes[static_cast<size_t>(collider)].collision_geometry = true;
+    const int skinned = addNode(scene, "body_collider", -1, {}, /*mesh=*/0, /*skin=*/0);
+    scene.nodes[static_cast<size_t>(skinned)].collision_geometry = true;
+    auto result = partitionBones(scene, noMerging());
+    ASSERT_TRUE(result.ok()) << result.error().message();
+    ASSERT_EQ(result->bodies.size(), 3u);
+    expectPoints(result->bodies[0].points, kHipsDominant, 0.0);
+    expectPoints(result->bodies[1].points, kSpineDominant, 0.0);
+    expectPoints(result->bodies[2].points, kHeadPoints);
+    const Warning* w = findWarning(*result, "collision-mesh-ignored");
+    ASSERT_NE(w, nullptr);
+    EXPECT_EQ(w->message,
+              "2 nodes with physics collider meshes (node 10 'hips_collider', node 11 'body_collider') ignored: "
+              "collision geometry, not the character's surface");
+    // Without the flag the same node is a rigid attachment and its points join the hips.
+    scene.nodes[static_cast<size_t>(collider)].collision_geometry = false;
+    auto attached = partitionBones(scene, noMerging());
+    ASSERT_TRUE(attached.ok());
+    EXPECT_EQ(attached->bodies[0].points.size(), kHipsDominant.size() + 3);
+}
+
 TEST(BonesTest, RigidMeshOnJointItselfAndOrderingBySkinJoint) {
     // Skin lists joints out of node order: bodies follow (skin, joint), parents follow the node graph.
     Scene scene;

@@ -158,6 +158,13 @@ void addJsonCases(CaseList& list) {
     }
     list.raw("json_root_not_object.gltf", 3, {"not an object"}, "the JSON root is an array", "[]\n");
     {
+        // Valid JSON that tinygltf would copy with one stack frame per level (it crashed at ~16000 levels).
+        std::string json = dumpJson(makeBaseModel().doc);
+        json.replace(json.rfind('}'), 1, ",\"extras\":" + std::string(100000, '[') + std::string(100000, ']') + "}");
+        list.raw("json_nested_100000_deep.glb", 3, {"JSON", "nested more than 256 levels"},
+                 "root extras nested 100000 arrays deep", toGlb(json, makeBaseModel().bin));
+    }
+    {
         std::string bad = text;
         const std::string name = "\"root\"";
         bad.replace(bad.find(name), name.size(), "\"ro\xFFot\"");
@@ -445,6 +452,54 @@ void addFileCases(CaseList& list) {
              });
 }
 
+// Draco varint (LEB128, 7 bits per byte, low bits first).
+void appendVarint(std::string& out, uint64_t value) {
+    while (value >= 0x80) {
+        out.push_back(char(0x80 | (value & 0x7f)));
+        value >>= 7;
+    }
+    out.push_back(char(value));
+}
+
+// A Draco 2.2 edgebreaker mesh stream that is only a connectivity header: `faces` faces over `vertices` vertices,
+// as many symbols as faces, no attribute connectivity, and nothing after it. Draco reserves memory for every face
+// before it reads a single symbol.
+std::string dracoHeaderOnly(uint64_t vertices, uint64_t faces) {
+    std::string s = "DRACO";
+    s += std::string("\x02\x02\x01\x01", 4);  // bitstream 2.2, triangular mesh, edgebreaker
+    s += std::string("\x00\x00", 2);          // flags: no metadata
+    s.push_back('\0');                        // standard edgebreaker traversal
+    appendVarint(s, vertices);
+    appendVarint(s, faces);
+    s.push_back('\0');       // attribute connectivities
+    appendVarint(s, faces);  // symbols
+    appendVarint(s, 0);      // split symbols
+    return s;
+}
+
+void addDracoSizeCases(CaseList& list) {
+    // 2^29 faces over 2^16 vertices pass Draco's own consistency checks (3F/2 edges fit V(V-1)/2); decoding would
+    // reserve 4 GiB before failing on the missing symbols.
+    list.glb("ext_draco_declares_2pow29_faces", 3,
+             {"mesh 0", "primitive 0", "KHR_draco_mesh_compression", "536870912 faces", "limit"},
+             "a 24-byte Draco stream whose header declares 2^29 faces: refused from the header, before decoding",
+             [](Model& m) {
+                 m.doc["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+                 const int view = appendView(m, dracoHeaderOnly(uint64_t(1) << 16, uint64_t(1) << 29));
+                 m.doc["meshes"][0]["primitives"][0]["extensions"] = {
+                     {"KHR_draco_mesh_compression", {{"bufferView", view}, {"attributes", {{"POSITION", 0}}}}}};
+             });
+    list.glb("ext_draco_header_cut_short", 3, {"mesh 0", "primitive 0", "KHR_draco_mesh_compression", "cut short"},
+             "a Draco stream that ends inside its connectivity header", [](Model& m) {
+                 m.doc["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+                 std::string stream = dracoHeaderOnly(3, 1);
+                 stream.resize(stream.size() - 3);
+                 const int view = appendView(m, stream);
+                 m.doc["meshes"][0]["primitives"][0]["extensions"] = {
+                     {"KHR_draco_mesh_compression", {{"bufferView", view}, {"attributes", {{"POSITION", 0}}}}}};
+             });
+}
+
 void addPrimitiveCases(CaseList& list) {
     list.glb("prim_points_mode", 4, {"no body"}, "the only primitive is POINTS (skipped): nothing to hull",
              [](Model& m) {
@@ -517,6 +572,7 @@ std::vector<BadCase> makeBadCases() {
     addHierarchyCases(list);
     addFileCases(list);
     addPrimitiveCases(list);
+    addDracoSizeCases(list);
     return list.take();
 }
 
