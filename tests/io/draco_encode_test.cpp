@@ -133,6 +133,20 @@ TEST(DracoEncode, Errors) {
     auto r = encodeDracoTriangles(m.positions, m.indices, 16);
     ASSERT_TRUE(r.ok());
     EXPECT_EQ(decodeDracoTriangles(r->bytes, 77).error().kind, ErrorKind::InvalidInput);
+    // A header that declares 2^29 faces is refused from the header (Draco would reserve gigabytes first).
+    std::string huge = "DRACO" + std::string("\x02\x02\x01\x01\x00\x00\x00", 7);
+    for (uint64_t v : {uint64_t(1) << 16, uint64_t(1) << 29, uint64_t(0), uint64_t(1) << 29, uint64_t(0)}) {
+        if (v == 0) {
+            huge.push_back('\0');
+            continue;
+        }
+        for (; v >= 0x80; v >>= 7)
+            huge.push_back(char(0x80 | (v & 0x7f)));
+        huge.push_back(char(v));
+    }
+    auto refused = decodeDracoTriangles(huge, 0);
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.error().code, "decode-limit");
 }
 
 // The connectivity header read without decoding gives the counts the stream decodes to, in every layout Draco 1.5
