@@ -177,10 +177,7 @@ Status applyConfigFile(const std::string& path, CookSettings& settings,
     if (!in) return makeError(ErrorKind::Io, path, "", "cannot open the config file");
     std::ostringstream text;
     text << in.rdbuf();
-    if (!jsonNestingAllowed(text.str()))
-        return makeError(
-            ErrorKind::InvalidInput, path, "",
-            "the config file nests arrays and objects more than " + std::to_string(kMaxJsonNesting) + " levels deep");
+    if (Status nesting = checkJsonNesting(text.str(), path, ""); !nesting) return nesting.error();
     const Json root = Json::parse(text.str(), nullptr, false);
     if (root.is_discarded()) return makeError(ErrorKind::InvalidInput, path, "", "the config file is not valid JSON");
     try {

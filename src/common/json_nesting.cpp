@@ -26,4 +26,11 @@ size_t jsonNestingDepth(std::string_view text, size_t limit) {
     return deepest;
 }
 
+Status checkJsonNesting(std::string_view text, const std::string& file, const std::string& where) {
+    if (jsonNestingDepth(text) <= kMaxJsonNesting) return Ok{};
+    return makeError(ErrorKind::InvalidInput, file, where,
+                     "arrays and objects are nested more than " + std::to_string(kMaxJsonNesting) + " levels deep",
+                     "json-nesting");
+}
+
 }  // namespace proxycook

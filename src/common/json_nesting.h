@@ -4,7 +4,10 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <string_view>
+
+#include "common/result.h"
 
 namespace proxycook {
 
@@ -14,7 +17,8 @@ inline constexpr size_t kMaxJsonNesting = 256;
 // stops counting past `limit` + 1. For invalid JSON the count is approximate (the parser then reports the error).
 size_t jsonNestingDepth(std::string_view text, size_t limit = kMaxJsonNesting);
 
-// True when `text` nests no deeper than kMaxJsonNesting.
-inline bool jsonNestingAllowed(std::string_view text) { return jsonNestingDepth(text) <= kMaxJsonNesting; }
+// Ok when `text` nests no deeper than kMaxJsonNesting, else InvalidInput (code "json-nesting") naming `file` and
+// `where`. Every reader calls it before parsing.
+Status checkJsonNesting(std::string_view text, const std::string& file, const std::string& where);
 
 }  // namespace proxycook

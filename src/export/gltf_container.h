@@ -11,6 +11,13 @@
 
 namespace proxycook::gltf_detail {
 
+// The extensions the writer adds (and an earlier cook's removal looks for).
+inline constexpr const char* kKhrPhysics = "KHR_physics_rigid_bodies";
+inline constexpr const char* kOmiBody = "OMI_physics_body";
+inline constexpr const char* kOmiShape = "OMI_physics_shape";
+inline constexpr const char* kNodeVisibility = "KHR_node_visibility";
+inline constexpr const char* kDraco = "KHR_draco_mesh_compression";
+
 struct GltfContainer {
     bool glb = false;
     std::string json;                // the JSON text (GLB: the JSON chunk, trailing padding included)

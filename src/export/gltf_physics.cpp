@@ -39,12 +39,6 @@ constexpr int kArrayBuffer = 34962;
 constexpr int kElementArrayBuffer = 34963;
 constexpr int kTriangles = 4;
 
-constexpr const char* kKhrPhysics = "KHR_physics_rigid_bodies";
-constexpr const char* kOmiBody = "OMI_physics_body";
-constexpr const char* kOmiShape = "OMI_physics_shape";
-constexpr const char* kNodeVisibility = "KHR_node_visibility";
-constexpr const char* kDraco = "KHR_draco_mesh_compression";
-
 std::string lowerExtension(const std::filesystem::path& path) {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -236,10 +230,7 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
 
     auto container = splitGltfContainer(input_bytes, file);
     if (!container) return container.error();
-    if (!jsonNestingAllowed(container->json))
-        return makeError(ErrorKind::InvalidInput, file, "JSON",
-                         "arrays and objects are nested more than " + std::to_string(kMaxJsonNesting) + " levels deep",
-                         "json-nesting");
+    if (Status nesting = checkJsonNesting(container->json, file, "JSON"); !nesting) return nesting.error();
     Json root;
     try {
         root = Json::parse(container->json);

@@ -215,9 +215,7 @@ Result<PhysicsReadback> readGltfPhysics(const std::filesystem::path& path, const
     auto container = splitGltfContainer(bytes, reader.file);
     if (!container) return container.error();
     reader.bin = container->bin;
-    if (!jsonNestingAllowed(container->json))
-        return reader.bad(
-            "JSON", "arrays and objects are nested more than " + std::to_string(kMaxJsonNesting) + " levels deep");
+    if (Status nesting = checkJsonNesting(container->json, reader.file, "JSON"); !nesting) return nesting.error();
     try {
         reader.root = Json::parse(container->json);
     } catch (const Json::exception& e) {

@@ -7,17 +7,14 @@
 #include <string>
 #include <string_view>
 
+#include "export/gltf_container.h"
+
 namespace proxycook::gltf_detail {
 
 namespace {
 
 using Json = nlohmann::ordered_json;
 
-constexpr const char* kKhrPhysics = "KHR_physics_rigid_bodies";
-constexpr const char* kOmiBody = "OMI_physics_body";
-constexpr const char* kOmiShape = "OMI_physics_shape";
-constexpr const char* kNodeVisibility = "KHR_node_visibility";
-constexpr const char* kDraco = "KHR_draco_mesh_compression";
 constexpr std::string_view kOurBufferName = "proxycook physics";
 
 bool endsWith(std::string_view s, std::string_view suffix) {
@@ -190,11 +187,10 @@ std::string planRemoval(const Json& root, Plan& plan) {
     plan.first_node = start;
     auto in_run = [&](size_t n) { return n >= start && n < node_count; };
 
-    std::set<size_t> colliders, helpers, used_meshes, used_filters, used_shapes;
+    std::set<size_t> colliders, used_meshes, used_filters, used_shapes;
     for (size_t n = start; n < node_count; ++n) {
         if (!isOurColliderNode(nodes[n])) {
             if (!named_helpers.count(n)) return "node " + std::to_string(n) + " is not one of its hull nodes";
-            helpers.insert(n);
             used_meshes.insert(*indexMember(nodes[n], "mesh"));
             continue;
         }
@@ -267,8 +263,9 @@ std::string planRemoval(const Json& root, Plan& plan) {
         if (!plan.first_filter) return "its collision filters are not the last ones";
     }
     // Bodies that stay must not use the removed shapes, filters or meshes.
-    plan.first_mesh = meshes.size() - std::min(meshes.size(), used_meshes.size());
-    if (!tailStart(used_meshes, meshes.size())) return "its hull meshes are not the last meshes";
+    const auto first_mesh = tailStart(used_meshes, meshes.size());
+    if (!first_mesh) return "its hull meshes are not the last meshes";
+    plan.first_mesh = *first_mesh;
     for (size_t n = 0; n < start; ++n) {
         if (auto m = indexMember(nodes[n], "mesh"); m && *m >= plan.first_mesh)
             return "node " + std::to_string(n) + " draws one of its hull meshes";

@@ -191,10 +191,7 @@ ProxyDocument readDocument(const Json& root) {
 }  // namespace
 
 Result<ProxyDocument> parseProxyJson(const std::string& json_text, const std::string& file) {
-    if (!jsonNestingAllowed(json_text))
-        return makeError(ErrorKind::InvalidInput, file, "",
-                         "arrays and objects are nested more than " + std::to_string(kMaxJsonNesting) + " levels deep",
-                         "json-nesting");
+    if (Status nesting = checkJsonNesting(json_text, file, ""); !nesting) return nesting.error();
     Json root = Json::parse(json_text, nullptr, false);
     if (root.is_discarded()) return makeError(ErrorKind::InvalidInput, file, "", "not valid JSON", "not-json");
     try {

@@ -9,15 +9,9 @@
 #include <tiny_gltf.h>
 
 #include "common/result.h"
+#include "io/gltf_precheck.h"  // DecodeBudget
 
 namespace proxycook {
-
-// A running total of decoded bytes (8 per decoded double), checked before every allocation.
-struct DecodeBudget {
-    uint64_t limit = 0;        // bytes
-    uint64_t used = 0;         // bytes
-    std::string limit_origin;  // how the limit was chosen, for the refusal message ("the default: ..."), may be empty
-};
 
 struct AccessorContext {
     const std::string* file = nullptr;  // for Error::file

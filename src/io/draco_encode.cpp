@@ -14,18 +14,16 @@
 namespace proxycook {
 
 Result<DracoTriangleMesh> decodeDracoTriangles(std::string_view bytes, int position_attribute_id) {
-    // The loader's default decode limit for a file of these bytes, checked from the stream's header before Draco
+    // The loader's default decode limit for a file of these bytes, charged from the stream's header before Draco
     // allocates from it (gltf_precheck.h).
-    DracoDeclaredSize declared;
-    std::string why;
-    if (!readDracoDeclaredSize(bytes, declared, why))
-        return makeError(ErrorKind::InvalidInput, {}, "Draco", "cannot decode: " + why, "draco-decode");
-    if (const uint64_t limit = decodeLimitBytes(0, bytes.size(), nullptr); declared.estimatedBytes() > limit)
-        return makeError(ErrorKind::InvalidInput, {}, "Draco",
-                         "the stream declares " + std::to_string(declared.faces) + " faces and " +
-                             std::to_string(declared.points) + " points, more than " + std::to_string(limit) +
-                             " bytes to decode",
-                         "decode-limit");
+    DecodeBudget budget;
+    budget.limit = decodeLimitBytes(0, bytes.size(), &budget.limit_origin);
+    if (Status charged = chargeDracoStream(bytes, budget); !charged) {
+        Error error = charged.error();
+        error.where = "Draco";
+        error.what = "the stream " + error.what;
+        return error;
+    }
     draco::DecoderBuffer buffer;
     buffer.Init(bytes.data(), bytes.size());
     draco::Decoder decoder;

@@ -258,16 +258,10 @@ int componentsOfAccessorType(const std::string& type) {
 
 // tinygltf's Draco decoder (ParseDracoExtension) indexes bufferViews, buffers and accessors from these fields
 // without bounds checks and sizes buffers from the accessors' componentType: validate all of them first.
-// The decode limit for Draco streams and what the file's streams declared so far.
-struct DracoBudget {
-    uint64_t limit = 0;
-    std::string origin;
-    uint64_t declared = 0;
-};
-
+// `budget`: Draco's transient decoding memory, summed over the file's streams.
 Status checkDracoPrimitive(const std::string& file, const std::string& where, const json& root, const json& primitive,
                            const json& draco, const GlbView& glb, const fs::path& base_dir, ConfinedFiles& files,
-                           DracoBudget& budget) {
+                           DecodeBudget& budget) {
     auto fail = [&](const std::string& what) {
         return makeError(ErrorKind::InvalidInput, file, where, "KHR_draco_mesh_compression: " + what);
     };
@@ -321,23 +315,15 @@ Status checkDracoPrimitive(const std::string& file, const std::string& where, co
         return fail("bufferView " + std::to_string(view_it->get<size_t>()) + " runs past the end of its buffer's " +
                     std::to_string(bytes.size()) + " bytes of data");
     const std::string_view data(reinterpret_cast<const char*>(bytes.data() + offset), size_t(length));
-    DracoDeclaredSize declared;
-    std::string why;
-    if (!readDracoDeclaredSize(data, declared, why))
-        return fail("the Draco data of bufferView " + std::to_string(view_it->get<size_t>()) +
-                    " could not be decoded: " + why);
-    const uint64_t estimate = declared.estimatedBytes();
-    if (estimate > budget.limit - std::min(budget.limit, budget.declared))
-        return makeError(
-            ErrorKind::InvalidInput, file, where,
-            "KHR_draco_mesh_compression: the Draco data of bufferView " + std::to_string(view_it->get<size_t>()) +
-                " declares " + std::to_string(declared.faces) + " faces and " + std::to_string(declared.points) +
-                " points; decoding it would exceed the limit of " + std::to_string(budget.limit) +
-                " bytes (it needs about " + std::to_string(estimate) + ", " + std::to_string(budget.declared) +
-                " declared by earlier streams" + (budget.origin.empty() ? std::string() : "; " + budget.origin) +
-                "; --max-decoded-bytes raises it)",
-            "decode-limit");
-    budget.declared += estimate;
+    if (Status charged = chargeDracoStream(data, budget); !charged) {
+        Error error = charged.error();
+        error.file = file;
+        error.where = where;
+        error.what = "KHR_draco_mesh_compression: the Draco data of bufferView " +
+                     std::to_string(view_it->get<size_t>()) + " " + error.what;
+        if (error.code == "decode-limit") error.what += "; --max-decoded-bytes raises it";
+        return error;
+    }
     draco::DecoderBuffer stream;
     stream.Init(data.data(), data.size());
     draco::Decoder decoder;
@@ -700,10 +686,7 @@ std::string rebuildInput(const GlbView& glb, const json& root) {
 
 Result<nlohmann::json> parseGltfJson(const std::string& file, std::string_view text) {
     // tinygltf copies extras and extensions recursively (a stack frame per level): see json_nesting.h.
-    if (!jsonNestingAllowed(text))
-        return makeError(ErrorKind::InvalidInput, file, "JSON",
-                         "arrays and objects are nested more than " + std::to_string(kMaxJsonNesting) + " levels deep",
-                         "json-nesting");
+    if (Status nesting = checkJsonNesting(text, file, "JSON"); !nesting) return nesting.error();
     try {
         json root = json::parse(text.begin(), text.end());
         if (!root.is_object()) return makeError(ErrorKind::InvalidInput, file, "", "the glTF JSON is not an object");
@@ -916,6 +899,24 @@ bool readDracoDeclaredSize(std::string_view data, DracoDeclaredSize& size, std::
     return ok;
 }
 
+Status chargeDracoStream(std::string_view stream, DecodeBudget& budget) {
+    DracoDeclaredSize declared;
+    std::string why;
+    if (!readDracoDeclaredSize(stream, declared, why))
+        return makeError(ErrorKind::InvalidInput, {}, {}, "could not be decoded: " + why, "draco-decode");
+    const uint64_t estimate = declared.estimatedBytes();
+    if (estimate > budget.limit - std::min(budget.limit, budget.used))
+        return makeError(ErrorKind::InvalidInput, {}, {},
+                         "declares " + std::to_string(declared.faces) + " faces and " +
+                             std::to_string(declared.points) + " points; decoding it would exceed the limit of " +
+                             std::to_string(budget.limit) + " bytes (it needs about " + std::to_string(estimate) +
+                             ", " + std::to_string(budget.used) + " declared by earlier streams" +
+                             (budget.limit_origin.empty() ? std::string() : "; " + budget.limit_origin) + ")",
+                         "decode-limit");
+    budget.used += estimate;
+    return Ok{};
+}
+
 Status precheckGltfJson(const std::string& file, const json& root, const GlbView& glb, const fs::path& base_dir,
                         ConfinedFiles& files, uint64_t max_vertices_total, uint64_t max_decoded_bytes,
                         uint64_t input_bytes) {
@@ -950,8 +951,9 @@ Status precheckGltfJson(const std::string& file, const json& root, const GlbView
         }
     }
     if (auto s = checkBufferSources(file, root, glb, base_dir, files); !s) return s;
-    DracoBudget draco_budget;
-    draco_budget.limit = decodeLimitBytes(max_decoded_bytes, input_bytes + files.bytes_read, &draco_budget.origin);
+    DecodeBudget draco_budget;
+    draco_budget.limit =
+        decodeLimitBytes(max_decoded_bytes, input_bytes + files.bytes_read, &draco_budget.limit_origin);
     if (auto meshes = root.find("meshes"); meshes != root.end() && meshes->is_array()) {
         for (size_t m = 0; m < meshes->size(); ++m) {
             const json& mesh = (*meshes)[m];

@@ -62,6 +62,14 @@ Status checkGltfStructure(const std::string& file, const nlohmann::json& root);
 // at UINT64_MAX; primitives whose POSITION is not a valid accessor reference count 0.
 uint64_t countTriangleVertices(const nlohmann::json& root);
 
+// A running total of decoded bytes checked before every allocation: 8 per decoded double for accessors, Draco's
+// own allocations (DracoDeclaredSize::estimatedBytes) for Draco streams.
+struct DecodeBudget {
+    uint64_t limit = 0;        // bytes
+    uint64_t used = 0;         // bytes
+    std::string limit_origin;  // how the limit was chosen, for the refusal message ("the default: ..."), may be empty
+};
+
 // The loader's decode limit in bytes (LoadOptions::max_decoded_bytes): `option` when non-zero, else 64 x
 // `bytes_read` (the input and its external buffers), at least 16 MiB. `origin`, when given, gets how the default
 // was chosen ("" for an explicit option), for refusal messages.
@@ -81,6 +89,11 @@ struct DracoDeclaredSize {
     uint64_t estimatedBytes() const { return faces * (32 + 24 * attribute_data) + 12 * points; }
 };
 bool readDracoDeclaredSize(std::string_view stream, DracoDeclaredSize& size, std::string& why);
+
+// Reads the stream's declared size and charges it to `budget` before anything decodes the stream. Errors
+// (InvalidInput, no file or place: the caller adds them): "draco-decode" when the header cannot be read,
+// "decode-limit" when the declared size does not fit what is left of the budget.
+Status chargeDracoStream(std::string_view stream, DecodeBudget& budget);
 
 // In order: extensionsRequired (Unsupported), checkGltfStructure, the vertex cap (`max_vertices_total`, 0 = none;
 // InvalidInput), buffer/image URIs (InvalidInput), every buffer's data present with at least its byteLength (GLB BIN

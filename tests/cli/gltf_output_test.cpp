@@ -3,8 +3,10 @@
 // extension schemas, and reading the output back gives the bodies and masses of the proxy JSON.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "support/test_env.h"
 
@@ -52,9 +54,26 @@ void cookAndCheck(const fs::path& input, const fs::path& dir, const std::vector<
     }
 }
 
+// The generated characters of testdata/ the glTF tests cook.
+const char* const kGeneratedCharacters[] = {"boxman.glb", "boxman.gltf", "layouts.gltf", "boxman_offset.glb"};
+
+// Every .gltf/.glb of the corpus with a skin (as `inspect` reports it), in path order.
+std::vector<fs::path> skinnedCorpusModels() {
+    std::vector<fs::path> models;
+    for (const auto& entry : fs::recursive_directory_iterator(corpusDir())) {
+        const fs::path input = entry.path();
+        if (input.extension() != ".gltf" && input.extension() != ".glb") continue;
+        ProcessResult info = runProxycook({"inspect", input.string(), "--json"});
+        EXPECT_EQ(info.exit_code, 0) << input;
+        if (info.exit_code == 0 && !Json::parse(info.out)["skins"].empty()) models.push_back(input);
+    }
+    std::sort(models.begin(), models.end());
+    return models;
+}
+
 TEST(GltfOutput, GeneratedCharactersCookToValidGltf) {
     if (nodeModulesDir().empty()) GTEST_SKIP() << "node_modules missing (run tools/setup)";
-    for (const char* name : {"boxman.glb", "boxman.gltf", "layouts.gltf", "boxman_offset.glb"}) {
+    for (const char* name : kGeneratedCharacters) {
         const fs::path dir = makeTempDir("gltf-out");
         cookAndCheck(testdataDir() / name, dir, {});
         cookAndCheck(testdataDir() / name, makeTempDir("gltf-out-draco"), {"--draco", "--gltf-physics", "both"});
@@ -64,17 +83,10 @@ TEST(GltfOutput, GeneratedCharactersCookToValidGltf) {
 TEST(GltfOutput, EveryCorpusSkinnedModelCooksToValidGltf) {
     PROXYCOOK_REQUIRE_CORPUS();
     if (nodeModulesDir().empty()) GTEST_SKIP() << "node_modules missing (run tools/setup)";
-    int cooked = 0;
-    for (const auto& entry : fs::recursive_directory_iterator(corpusDir())) {
-        const fs::path input = entry.path();
-        if (input.extension() != ".gltf" && input.extension() != ".glb") continue;
-        ProcessResult info = runProxycook({"inspect", input.string(), "--json"});
-        ASSERT_EQ(info.exit_code, 0) << input;
-        if (Json::parse(info.out)["skins"].empty()) continue;
+    const std::vector<fs::path> models = skinnedCorpusModels();
+    EXPECT_GE(models.size(), 15u);
+    for (const fs::path& input : models)
         cookAndCheck(input, makeTempDir("gltf-corpus"), {});
-        ++cooked;
-    }
-    EXPECT_GE(cooked, 15);
 }
 
 // Cooking a cooked .glb gives the bytes of the first cook: the earlier bodies are replaced, their hull meshes are
@@ -103,7 +115,7 @@ void expectRecookIdentical(const fs::path& input, const std::vector<std::string>
 }
 
 TEST(GltfOutput, RecookingACookedFileReplacesItsBodies) {
-    for (const char* name : {"boxman.glb", "boxman.gltf", "layouts.gltf", "boxman_offset.glb"}) {
+    for (const char* name : kGeneratedCharacters) {
         expectRecookIdentical(testdataDir() / name, {});
         expectRecookIdentical(testdataDir() / name, {"--gltf-physics", "both", "--collider-ref", "node", "--draco"});
     }
@@ -111,17 +123,10 @@ TEST(GltfOutput, RecookingACookedFileReplacesItsBodies) {
 
 TEST(GltfOutput, RecookingCorpusModelsReplacesTheirBodies) {
     PROXYCOOK_REQUIRE_CORPUS();
-    int cooked = 0;
-    for (const auto& entry : fs::recursive_directory_iterator(corpusDir())) {
-        const fs::path input = entry.path();
-        if (input.extension() != ".gltf" && input.extension() != ".glb") continue;
-        ProcessResult info = runProxycook({"inspect", input.string(), "--json"});
-        ASSERT_EQ(info.exit_code, 0) << input;
-        if (Json::parse(info.out)["skins"].empty()) continue;
+    const std::vector<fs::path> models = skinnedCorpusModels();
+    EXPECT_GE(models.size(), 15u);
+    for (const fs::path& input : models)
         expectRecookIdentical(input, {});
-        ++cooked;
-    }
-    EXPECT_GE(cooked, 15);
 }
 
 }  // namespace

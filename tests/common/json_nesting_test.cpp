@@ -21,9 +21,12 @@ TEST(JsonNesting, DepthOutsideStrings) {
 TEST(JsonNesting, LimitAndEarlyStop) {
     const std::string at_limit = std::string(kMaxJsonNesting, '[') + std::string(kMaxJsonNesting, ']');
     EXPECT_EQ(jsonNestingDepth(at_limit), kMaxJsonNesting);
-    EXPECT_TRUE(jsonNestingAllowed(at_limit));
+    EXPECT_TRUE(checkJsonNesting(at_limit, "f.json", "JSON").ok());
     const std::string over = "[" + at_limit + "]";
-    EXPECT_FALSE(jsonNestingAllowed(over));
+    Status refused = checkJsonNesting(over, "f.json", "JSON");
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.error().code, "json-nesting");
+    EXPECT_EQ(refused.error().message(), "f.json: JSON: arrays and objects are nested more than 256 levels deep");
     // A million levels: the scan stops one past the limit.
     EXPECT_EQ(jsonNestingDepth(std::string(1000000, '{')), kMaxJsonNesting + 1);
     EXPECT_EQ(jsonNestingDepth(std::string(10, '['), 3), 4u);
