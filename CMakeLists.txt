@@ -79,12 +79,11 @@ target_link_libraries(proxycook_tinygltf PUBLIC draco::draco nlohmann_json::nloh
 
 # OpenMesh's headers raise -Wmaybe-uninitialized at some optimisation levels (its Property.hh); only in the files
 # that instantiate its meshes.
-set_source_files_properties(src/export/mesh_writer.cpp src/io/mesh_files.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(src/export/mesh_writer.cpp PROPERTIES COMPILE_OPTIONS
                             "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 
 proxycook_stage(proxycook_common common)
-proxycook_stage(proxycook_io io proxycook_common PRIVATE proxycook_tinygltf draco::draco OpenMeshCore
-                nlohmann_json::nlohmann_json)
+proxycook_stage(proxycook_io io proxycook_common PRIVATE proxycook_tinygltf draco::draco nlohmann_json::nlohmann_json)
 proxycook_stage(proxycook_skin skin proxycook_common proxycook_io)
 proxycook_stage(proxycook_hull hull proxycook_common PRIVATE CGAL::CGAL)
 proxycook_stage(proxycook_mass mass proxycook_common proxycook_hull PRIVATE Eigen3::Eigen)

@@ -156,7 +156,10 @@ public:
         auto mesh = loadPlainMesh(input_, load_);
         if (!mesh) return reporter_.fail(mesh.error());
         std::vector<Warning> warnings;
-        auto hull = buildHull(mesh->vertices, settings_, warnings);
+        // The report's containment is what cook records for the same points (buildHull's check tolerance, against
+        // the hull as written), so `hull` and `cook` never disagree on pointsOutside.
+        HullReport report;
+        auto hull = buildHull(mesh->vertices, settings_, warnings, report);
         if (!hull) {
             Error error = hull.error();
             error.file = input_;
@@ -175,10 +178,7 @@ public:
         for (const Warning& w : warnings)
             reporter_.warning(input_ + ": " + w.message);
         auto mass = computeHullMass(*hull, density_);
-        Aabb box;
-        for (const Vec3& p : mesh->vertices)
-            box.add(p);
-        const HullContainment containment = measureContainment(*hull, mesh->vertices, 1e-9 * box.diagonal());
+        const HullContainment& containment = report.containment;
         if (json_) {
             Json out{{"file", input_},
                      {"output", output_},
@@ -186,7 +186,8 @@ public:
                      {"hullVertices", hull->vertices.size()},
                      {"hullFaces", hull->faces.size()},
                      {"pointsOutside", containment.points_outside},
-                     {"maxOutsideDistance", containment.max_outside_distance}};
+                     {"maxOutsideDistance", containment.max_outside_distance},
+                     {"checkTolerance", report.check_tolerance}};
             if (mass) out["mass"] = massJson(*mass);
             std::cout << out.dump(2) << "\n";
         } else {

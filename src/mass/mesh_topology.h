@@ -23,7 +23,10 @@ struct MeshTopology {
     bool closed() const { return boundary_edges == 0 && non_manifold_edges == 0 && inconsistent_edges == 0; }
 };
 
-// Welds identical positions and classifies every edge. Indices must be < vertices.size() (the loader checks).
+// Welds identical positions (exactly equal doubles; -0 welds with +0, NaN never welds) and classifies every edge.
+// Welded vertices are numbered in order of first appearance in `vertices`. O(V + T) expected time (hash welding,
+// then a counting sort of the edges by their lower vertex), about 40 bytes of scratch per triangle corner.
+// Indices must be < vertices.size() (the loaders check); a trailing partial triangle is ignored.
 MeshTopology analyzeMeshTopology(std::span<const Vec3> vertices, std::span<const uint32_t> triangles);
 
 }  // namespace proxycook
