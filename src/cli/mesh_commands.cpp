@@ -69,7 +69,7 @@ public:
     int run() override {
         auto mesh = loadPlainMesh(input_, load_);
         if (!mesh) return reporter_.fail(mesh.error());
-        const MeshTopology topology = analyzeMeshTopology(mesh->vertices, mesh->triangles);
+        const MeshTopology topology = analyzeMeshTopology(mesh->vertices, mesh->triangles, mesh->vertices_distinct);
         if (!topology.closed()) {
             return reporter_.fail(makeError(
                 ErrorKind::Processing, input_, "",

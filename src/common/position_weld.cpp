@@ -2,7 +2,13 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdlib>
 #include <cstring>
+#include <new>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace proxycook {
 
@@ -16,40 +22,43 @@ uint64_t bitsOf(double v) {
     return bits;
 }
 
-uint64_t mix(uint64_t h) {
-    h ^= h >> 32;
-    h *= 0xd6e8feb86659fd93ull;
-    h ^= h >> 32;
-    return h;
-}
-
 size_t capacityFor(size_t count) { return std::bit_ceil(std::max<size_t>(16, 2 * count)); }
 
+constexpr size_t kHugePage = size_t(2) << 20;
+
+__extension__ typedef unsigned __int128 Uint128;  // GCC and clang; __extension__ keeps -Wpedantic quiet
+
 }  // namespace
+
+void PositionWelder::FreeSlots::operator()(Slot* slots) const { std::free(slots); }
 
 PositionWelder::PositionWelder(size_t expected_distinct) {
     positions_.reserve(expected_distinct);
     rehash(capacityFor(expected_distinct));
 }
 
+// The high and low halves of a 128-bit product, folded (as in wyhash): two multiplications, and every input bit
+// reaches every output bit (doubles converted from float32 have 29 zero low bits, which a plain multiply keeps).
 uint64_t PositionWelder::hashOf(const Vec3& p) {
-    uint64_t h = mix(bitsOf(p.x) * 0x9e3779b97f4a7c15ull);
-    h = mix(h ^ bitsOf(p.y));
-    return mix((h ^ bitsOf(p.z)) * 0x9e3779b97f4a7c15ull);
+    auto fold = [](uint64_t a, uint64_t b) {
+        const Uint128 product = static_cast<Uint128>(a) * b;
+        return static_cast<uint64_t>(product) ^ static_cast<uint64_t>(product >> 64);
+    };
+    const uint64_t h = fold(bitsOf(p.x) ^ 0x9e3779b97f4a7c15ull, bitsOf(p.y) ^ 0xc2b2ae3d27d4eb4full);
+    return fold(h ^ bitsOf(p.z), 0x165667b19e3779f9ull);
 }
 
-void PositionWelder::prefetch(const Vec3& p) const { __builtin_prefetch(&slots_[hashOf(p) & mask_]); }
+void PositionWelder::prefetch(uint64_t hash) const { __builtin_prefetch(slots_.get() + (hash >> shift_)); }
 
-uint32_t PositionWelder::add(const Vec3& p) {
-    const uint64_t h = hashOf(p);
-    const auto tag = static_cast<uint32_t>(h >> 32);
-    for (size_t i = h & mask_;; i = (i + 1) & mask_) {
+uint32_t PositionWelder::add(const Vec3& p, uint64_t hash) {
+    const auto tag = static_cast<uint32_t>(hash);
+    for (size_t i = hash >> shift_;; i = (i + 1) & mask_) {
         Slot& slot = slots_[i];
         if (slot.index == kEmpty) {
             const auto index = static_cast<uint32_t>(positions_.size());
             slot = {index, tag};
             positions_.push_back(p);
-            if (2 * positions_.size() > slots_.size()) rehash(2 * slots_.size());
+            if (2 * positions_.size() > capacity_) rehash(2 * capacity_);
             return index;
         }
         if (slot.tag == tag && positions_[slot.index] == p) return slot.index;
@@ -57,14 +66,25 @@ uint32_t PositionWelder::add(const Vec3& p) {
 }
 
 void PositionWelder::rehash(size_t capacity) {
-    slots_.assign(capacity, Slot{});
+    const size_t bytes = capacity * sizeof(Slot);
+    const bool huge = bytes >= kHugePage;
+    // aligned_alloc wants a size that is a multiple of the alignment: capacity is a power of two, so it is.
+    void* memory = huge ? std::aligned_alloc(kHugePage, bytes) : std::malloc(bytes);
+    if (memory == nullptr) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    if (huge) ::madvise(memory, bytes, MADV_HUGEPAGE);  // a hint: without it the table works the same, slower
+#endif
+    slots_.reset(static_cast<Slot*>(memory));
+    std::fill(slots_.get(), slots_.get() + capacity, Slot{});
+    capacity_ = capacity;
     mask_ = capacity - 1;
+    shift_ = 64 - std::countr_zero(capacity);
     for (size_t k = 0; k < positions_.size(); ++k) {
         const uint64_t h = hashOf(positions_[k]);
-        size_t i = h & mask_;
+        size_t i = h >> shift_;
         while (slots_[i].index != kEmpty)
             i = (i + 1) & mask_;
-        slots_[i] = {static_cast<uint32_t>(k), static_cast<uint32_t>(h >> 32)};
+        slots_[i] = {static_cast<uint32_t>(k), static_cast<uint32_t>(h)};
     }
 }
 

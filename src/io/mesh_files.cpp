@@ -852,21 +852,32 @@ Result<PlainMesh> parseBinaryStl(std::string_view bytes, uint64_t count, const s
     // A closed surface has about half as many vertices as triangles.
     PositionWelder welder(static_cast<size_t>(count / 2 + 4));
     mesh.triangles.resize(static_cast<size_t>(3 * count));
-    constexpr uint64_t kAhead = 4;  // triangles whose table slots are fetched ahead of use
+    // Hashes are computed kAhead triangles early, so their table slots are fetched while earlier ones are added.
+    constexpr uint64_t kAhead = 8;
+    uint64_t hashes[kAhead][3];
+    for (uint64_t u = 0; u < std::min(kAhead, count); ++u)
+        for (int k = 0; k < 3; ++k) {
+            hashes[u][k] = PositionWelder::hashOf(corner(u, k));
+            welder.prefetch(hashes[u][k]);
+        }
     for (uint64_t t = 0; t < count; ++t) {
-        if (t + kAhead < count)
-            for (int k = 0; k < 3; ++k)
-                welder.prefetch(corner(t + kAhead, k));
+        uint64_t* hash = hashes[t % kAhead];
         for (int k = 0; k < 3; ++k) {
             const Vec3 p = corner(t, k);
             if (!isFinite(p))
                 return invalid(file, "triangle " + std::to_string(t),
                                "corner " + std::to_string(k) + " has a coordinate that is NaN or infinite",
                                "non-finite");
-            mesh.triangles[static_cast<size_t>(3 * t + k)] = welder.add(p);
+            mesh.triangles[static_cast<size_t>(3 * t + k)] = welder.add(p, hash[k]);
         }
+        if (t + kAhead < count)
+            for (int k = 0; k < 3; ++k) {
+                hash[k] = PositionWelder::hashOf(corner(t + kAhead, k));
+                welder.prefetch(hash[k]);
+            }
     }
     mesh.vertices = welder.takePositions();
+    mesh.vertices_distinct = true;
     return mesh;
 }
 
@@ -928,6 +939,7 @@ Result<PlainMesh> parseAsciiStl(std::string_view bytes, const std::string& file)
     // A missing final endsolid is common and harmless; a facet cut short is not.
     if (in_facet) return invalid(file, lineWhere(lines.line), "the file ends inside a facet", "truncated");
     mesh.vertices = welder.takePositions();
+    mesh.vertices_distinct = true;
     return mesh;
 }
 

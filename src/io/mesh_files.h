@@ -40,6 +40,7 @@ struct PlainMesh {
     std::vector<Vec3> vertices;       // as read (OBJ/PLY/OFF: the file's vertices in order; STL: welded)
     std::vector<uint32_t> triangles;  // 3 per triangle, polygons fanned from their first vertex
     std::vector<Warning> warnings;
+    bool vertices_distinct = false;  // no two vertices are equal (STL: the reader welded them)
 };
 
 enum class PlainMeshFormat { Obj, Off, Ply, Stl };

@@ -27,6 +27,9 @@ struct MeshTopology {
 // Welded vertices are numbered in order of first appearance in `vertices`. O(V + T) expected time (hash welding,
 // then a counting sort of the edges by their lower vertex), about 40 bytes of scratch per triangle corner.
 // Indices must be < vertices.size() (the loaders check); a trailing partial triangle is ignored.
-MeshTopology analyzeMeshTopology(std::span<const Vec3> vertices, std::span<const uint32_t> triangles);
+// `vertices_distinct`: the caller guarantees no two vertices compare equal (a reader that welded them, as the STL
+// reader does); the weld is skipped and welded_positions is a copy of `vertices`. Same result either way.
+MeshTopology analyzeMeshTopology(std::span<const Vec3> vertices, std::span<const uint32_t> triangles,
+                                 bool vertices_distinct = false);
 
 }  // namespace proxycook
