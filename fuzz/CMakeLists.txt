@@ -59,6 +59,7 @@ target_sources(fuzz_draco PRIVATE draco_glb.cpp scene_checks.cpp)
 target_sources(fuzz_gltf_load PRIVATE scene_checks.cpp)
 proxycook_fuzz_target(fuzz_hull proxycook_hull)
 proxycook_fuzz_target(fuzz_mass proxycook_mass proxycook_hull)
+proxycook_fuzz_target(fuzz_mesh_files proxycook_io proxycook_mass)
 
 # Writes the Draco seed inputs of fuzz/corpus/fuzz_draco with our own encoder (tools/fuzz adds fresh ones each run).
 add_executable(fuzz_draco_seeds draco_seeds.cpp draco_glb.cpp)
@@ -71,7 +72,7 @@ target_link_libraries(fuzz_draco_seeds PRIVATE proxycook_io)
 # Replays: each target runs its seed corpus and every saved finding in fuzz/regressions/TARGET once (libFuzzer
 # given files runs each and exits non-zero on a crash). `ctest --test-dir build-fuzz/fuzz`.
 enable_testing()
-foreach(target fuzz_gltf_load fuzz_draco fuzz_hull fuzz_mass)
+foreach(target fuzz_gltf_load fuzz_draco fuzz_hull fuzz_mass fuzz_mesh_files)
   file(GLOB replay_inputs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}/*"
        "${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target}/*")
   if(target STREQUAL "fuzz_gltf_load")  # its seeds: the committed glTF test inputs, good and bad
