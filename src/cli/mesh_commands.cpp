@@ -69,7 +69,9 @@ public:
     int run() override {
         auto mesh = loadPlainMesh(input_, load_);
         if (!mesh) return reporter_.fail(mesh.error());
-        const MeshTopology topology = analyzeMeshTopology(mesh->vertices, mesh->triangles, mesh->vertices_distinct);
+        // The mesh's arrays move into the analysis (a big STL is not copied); only `topology` is used below.
+        const MeshTopology topology =
+            analyzeMeshTopology(std::move(mesh->vertices), std::move(mesh->triangles), mesh->vertices_distinct);
         if (!topology.closed()) {
             return reporter_.fail(makeError(
                 ErrorKind::Processing, input_, "",

@@ -54,37 +54,40 @@ uint32_t PositionWelder::add(const Vec3& p, uint64_t hash) {
     const auto tag = static_cast<uint32_t>(hash);
     for (size_t i = hash >> shift_;; i = (i + 1) & mask_) {
         Slot& slot = slots_[i];
-        if (slot.index == kEmpty) {
+        if (slot.index_plus_one == 0) {
             const auto index = static_cast<uint32_t>(positions_.size());
-            slot = {index, tag};
+            slot = {index + 1, tag};
             positions_.push_back(p);
             if (2 * positions_.size() > capacity_) rehash(2 * capacity_);
             return index;
         }
-        if (slot.tag == tag && positions_[slot.index] == p) return slot.index;
+        if (slot.tag == tag && positions_[slot.index_plus_one - 1] == p) return slot.index_plus_one - 1;
     }
 }
 
 void PositionWelder::rehash(size_t capacity) {
-    const size_t bytes = capacity * sizeof(Slot);
-    const bool huge = bytes >= kHugePage;
-    // aligned_alloc wants a size that is a multiple of the alignment: capacity is a power of two, so it is.
-    void* memory = huge ? std::aligned_alloc(kHugePage, bytes) : std::malloc(bytes);
+    // calloc: a large block comes fresh from the kernel already zeroed (an empty table) and is not written here.
+    void* memory = std::calloc(capacity, sizeof(Slot));
     if (memory == nullptr) throw std::bad_alloc();
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (huge) ::madvise(memory, bytes, MADV_HUGEPAGE);  // a hint: without it the table works the same, slower
+    // A hint for the 2 MiB-aligned part of the block, given before any page of it is touched.
+    const size_t bytes = capacity * sizeof(Slot);
+    const auto begin = reinterpret_cast<uintptr_t>(memory);
+    const uintptr_t aligned = (begin + kHugePage - 1) & ~uintptr_t(kHugePage - 1);
+    if (bytes >= 2 * kHugePage && aligned + kHugePage <= begin + bytes)
+        ::madvise(reinterpret_cast<void*>(aligned), (begin + bytes - aligned) & ~uintptr_t(kHugePage - 1),
+                  MADV_HUGEPAGE);
 #endif
     slots_.reset(static_cast<Slot*>(memory));
-    std::fill(slots_.get(), slots_.get() + capacity, Slot{});
     capacity_ = capacity;
     mask_ = capacity - 1;
     shift_ = 64 - std::countr_zero(capacity);
     for (size_t k = 0; k < positions_.size(); ++k) {
         const uint64_t h = hashOf(positions_[k]);
         size_t i = h >> shift_;
-        while (slots_[i].index != kEmpty)
+        while (slots_[i].index_plus_one != 0)
             i = (i + 1) & mask_;
-        slots_[i] = {static_cast<uint32_t>(k), static_cast<uint32_t>(h)};
+        slots_[i] = {static_cast<uint32_t>(k + 1), static_cast<uint32_t>(h)};
     }
 }
 

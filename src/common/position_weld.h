@@ -20,7 +20,7 @@ public:
     explicit PositionWelder(size_t expected_distinct = 0);
 
     // The number of `p` among the distinct positions seen so far (a new number when it is new).
-    // At most 2^32 - 1 distinct positions (the index type of the meshes); the caller bounds its input.
+    // At most 2^32 - 2 distinct positions (the index type of the meshes); the caller bounds its input.
     uint32_t add(const Vec3& p) { return add(p, hashOf(p)); }
     // The same with `hash` = hashOf(p), for callers that computed it ahead (to prefetch).
     uint32_t add(const Vec3& p, uint64_t hash);
@@ -35,10 +35,9 @@ public:
     std::vector<Vec3> takePositions();
 
 private:
-    static constexpr uint32_t kEmpty = 0xffffffffu;
     struct Slot {
-        uint32_t index = kEmpty;  // into positions_
-        uint32_t tag = 0;         // low bits of the hash, so most mismatches need no position load
+        uint32_t index_plus_one;  // into positions_, + 1; 0 = empty (so a zeroed block is an empty table)
+        uint32_t tag;             // low bits of the hash, so most mismatches need no position load
     };
     struct FreeSlots {
         void operator()(Slot* slots) const;

@@ -851,7 +851,7 @@ Result<PlainMesh> parseBinaryStl(std::string_view bytes, uint64_t count, const s
     };
     // A closed surface has about half as many vertices as triangles.
     PositionWelder welder(static_cast<size_t>(count / 2 + 4));
-    mesh.triangles.resize(static_cast<size_t>(3 * count));
+    mesh.triangles.reserve(static_cast<size_t>(3 * count));
     // Hashes are computed kAhead triangles early, so their table slots are fetched while earlier ones are added.
     constexpr uint64_t kAhead = 8;
     uint64_t hashes[kAhead][3];
@@ -868,7 +868,7 @@ Result<PlainMesh> parseBinaryStl(std::string_view bytes, uint64_t count, const s
                 return invalid(file, "triangle " + std::to_string(t),
                                "corner " + std::to_string(k) + " has a coordinate that is NaN or infinite",
                                "non-finite");
-            mesh.triangles[static_cast<size_t>(3 * t + k)] = welder.add(p, hash[k]);
+            mesh.triangles.push_back(welder.add(p, hash[k]));
         }
         if (t + kAhead < count)
             for (int k = 0; k < 3; ++k) {
@@ -1003,6 +1003,9 @@ Result<PlainMesh> loadGltfMesh(const std::string& path, const LoadOptions& optio
 }  // namespace
 
 Result<PlainMesh> parsePlainMesh(std::string_view bytes, PlainMeshFormat format, const std::string& file) {
+    // A UTF-8 byte order mark before text would hide the first statement (an OBJ's first vertex, shifting every
+    // index after it); binary STL and PLY headers never start with one.
+    if (format != PlainMeshFormat::Stl && bytes.starts_with("\xEF\xBB\xBF")) bytes.remove_prefix(3);
     switch (format) {
         case PlainMeshFormat::Obj:
             return parseObj(bytes, file);

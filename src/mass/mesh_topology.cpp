@@ -73,6 +73,17 @@ void classifyEdges(const std::vector<uint32_t>& tris, size_t vertex_count, MeshT
     }
 }
 
+// 32-bit scratch (half the memory traffic) whenever the counts allow it, which is every file we can read.
+void classifyEdges(MeshTopology& topology) {
+    const size_t vertex_count = topology.welded_vertices;
+    const std::vector<uint32_t>& tris = topology.welded_triangles;
+    if (tris.size() < (uint64_t(1) << 32) && vertex_count < (uint64_t(1) << 31)) {
+        classifyEdges<uint32_t>(tris, vertex_count, topology);
+    } else {
+        classifyEdges<uint64_t>(tris, vertex_count, topology);
+    }
+}
+
 }  // namespace
 
 MeshTopology analyzeMeshTopology(std::span<const Vec3> vertices, std::span<const uint32_t> triangles,
@@ -120,14 +131,33 @@ MeshTopology analyzeMeshTopology(std::span<const Vec3> vertices, std::span<const
     topology.triangles = topology.welded_triangles.size() / 3;
     std::vector<uint32_t>().swap(remap);
 
-    const size_t vertex_count = topology.welded_vertices;
-    const std::vector<uint32_t>& tris = topology.welded_triangles;
-    // 32-bit scratch (half the memory traffic) whenever the counts allow it, which is every file we can read.
-    if (tris.size() < (uint64_t(1) << 32) && vertex_count < (uint64_t(1) << 31)) {
-        classifyEdges<uint32_t>(tris, vertex_count, topology);
-    } else {
-        classifyEdges<uint64_t>(tris, vertex_count, topology);
+    classifyEdges(topology);
+    return topology;
+}
+
+MeshTopology analyzeMeshTopology(std::vector<Vec3>&& vertices, std::vector<uint32_t>&& triangles,
+                                 bool vertices_distinct) {
+    if (!vertices_distinct) return analyzeMeshTopology(std::span<const Vec3>(vertices), triangles, false);
+    MeshTopology topology;
+    topology.input_vertices = vertices.size();
+    topology.welded_vertices = vertices.size();
+    topology.welded_positions = std::move(vertices);
+    // Compact in place: the write position never passes the read position.
+    size_t kept = 0;
+    for (size_t t = 0; t + 2 < triangles.size(); t += 3) {
+        const uint32_t a = triangles[t], b = triangles[t + 1], c = triangles[t + 2];
+        if (a == b || b == c || c == a) {
+            ++topology.degenerate_triangles;
+            continue;
+        }
+        triangles[kept++] = a;
+        triangles[kept++] = b;
+        triangles[kept++] = c;
     }
+    triangles.resize(kept);
+    topology.welded_triangles = std::move(triangles);
+    topology.triangles = kept / 3;
+    classifyEdges(topology);
     return topology;
 }
 

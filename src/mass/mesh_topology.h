@@ -31,5 +31,9 @@ struct MeshTopology {
 // reader does); the weld is skipped and welded_positions is a copy of `vertices`. Same result either way.
 MeshTopology analyzeMeshTopology(std::span<const Vec3> vertices, std::span<const uint32_t> triangles,
                                  bool vertices_distinct = false);
+// The same result, taking the caller's arrays: with `vertices_distinct` they become welded_positions and (compacted
+// in place) welded_triangles, so a big mesh is not copied. Otherwise as above.
+MeshTopology analyzeMeshTopology(std::vector<Vec3>&& vertices, std::vector<uint32_t>&& triangles,
+                                 bool vertices_distinct);
 
 }  // namespace proxycook

@@ -189,6 +189,11 @@ TEST(PlainMeshFiles, ObjRefusals) {
     expectRefused("v 0 0 0\nf 1 x 1\n", obj, bad, "line 2", "face corner 'x' is not a vertex index", "bad-index");
     expectRefused("v 0 0 0\nf 1 -9223372036854775808 1\n", obj, bad, "line 2", "reaches before the first vertex");
     expectRefused("v 0 0 0\nf 1 99999999999999999999 1\n", obj, bad, "line 2", "is not a vertex index");
+    // A byte order mark does not hide the first vertex.
+    auto bom = parse("\xEF\xBB\xBFv 1 2 3\nv 0 0 0\nv 0 1 0\nf 1 2 3\n", obj);
+    ASSERT_TRUE(bom) << bom.error().message();
+    ASSERT_EQ(bom->vertices.size(), 3u);
+    EXPECT_EQ(bom->vertices[0].z, 3.0);
     // Tiny numbers are not errors: they round to the nearest double.
     auto tiny = parse("v 1e-400 0 0\n", obj);
     ASSERT_TRUE(tiny) << tiny.error().message();

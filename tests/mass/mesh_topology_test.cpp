@@ -109,6 +109,17 @@ TEST(MeshTopology, ClosedSurfacesAndTheDistinctShortcut) {
     const MeshTopology shortcut = analyzeMeshTopology(distinct, distinct_triangles, true);
     expectSame(shortcut, analyzeMeshTopology(distinct, distinct_triangles, false), "vertices_distinct");
     EXPECT_TRUE(shortcut.closed());
+    // The overload that takes the arrays over gives the same, degenerate triangles dropped in place.
+    std::vector<uint32_t> with_degenerate = distinct_triangles;
+    with_degenerate.insert(with_degenerate.begin() + 3, {4, 4, 2});
+    const MeshTopology reference_result = analyzeMeshTopology(distinct, with_degenerate, false);
+    EXPECT_EQ(reference_result.degenerate_triangles, 1u);
+    for (const bool flag : {true, false}) {
+        std::vector<Vec3> vertices_copy = distinct;
+        std::vector<uint32_t> triangles_copy = with_degenerate;
+        expectSame(analyzeMeshTopology(std::move(vertices_copy), std::move(triangles_copy), flag), reference_result,
+                   flag ? "moved, distinct" : "moved");
+    }
 
     // Flip one face: its three edges become inconsistent.
     std::swap(distinct_triangles[1], distinct_triangles[2]);
