@@ -11,6 +11,7 @@ namespace {
 // Sorts a short run in place (the edges of one vertex: about six on a closed surface).
 template <typename Word>
 void insertionSort(Word* first, Word* last) {
+    if (last - first < 2) return;  // also keeps first + 1 off a null pointer (an empty vector's data())
     for (Word* i = first + 1; i < last; ++i) {
         const Word value = *i;
         Word* j = i;
