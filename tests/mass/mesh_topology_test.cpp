@@ -136,5 +136,16 @@ TEST(MeshTopology, NanNeverWeldsAndNeverLoops) {
     EXPECT_EQ(t.boundary_edges, 3u);
 }
 
+// fuzz_mesh_files' first finding: points and no triangles (empty edge buckets over an empty array) under UBSan.
+TEST(MeshTopology, PointsWithoutTriangles) {
+    const std::vector<Vec3> points{{0, 0, 0}, {1, 0, 0}, {1, 0, 0}};
+    for (const bool distinct : {false, true}) {
+        const MeshTopology t = analyzeMeshTopology(points, std::vector<uint32_t>{}, distinct);
+        EXPECT_EQ(t.triangles, 0u);
+        EXPECT_EQ(t.welded_vertices, distinct ? 3u : 2u);
+        EXPECT_EQ(t.boundary_edges + t.non_manifold_edges + t.inconsistent_edges, 0u);
+    }
+}
+
 }  // namespace
 }  // namespace proxycook
