@@ -61,6 +61,7 @@ public:
             ->check(CLI::PositiveNumber)
             ->default_val(density_);
         sub_->add_flag("--json", json_, "Print the result as JSON");
+        sub_->add_flag("-q,--quiet", reporter_.quiet, "No warnings on stderr");
         sub_->add_option("--allow-path", load_.allowed_dirs, "Also let glTF buffer URIs resolve into this folder");
     }
 
@@ -69,6 +70,8 @@ public:
     int run() override {
         auto mesh = loadPlainMesh(input_, load_);
         if (!mesh) return reporter_.fail(mesh.error());
+        for (const Warning& w : mesh->warnings)  // e.g. faces-skipped: what the reader left out is never silent
+            reporter_.warning(w.message);
         // The mesh's arrays move into the analysis (a big STL is not copied); only `topology` is used below.
         const MeshTopology topology =
             analyzeMeshTopology(std::move(mesh->vertices), std::move(mesh->triangles), mesh->vertices_distinct);

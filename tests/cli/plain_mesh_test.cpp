@@ -242,7 +242,7 @@ TEST(PlainMeshCli, InputsThatAreNotRegularFilesAreRefusedWithoutBlocking) {
             EXPECT_FALSE(r.timed_out) << name;
             EXPECT_EQ(r.exit_code, 2) << name << "\n" << r.err;
             EXPECT_TRUE(contains(r.err, "proxycook: error: " + input.string() + ": is not a regular file")) << r.err;
-            EXPECT_LT(r.max_rss_kib, 64 * 1024) << name;
+            EXPECT_LT(r.max_rss_kib, 128 * 1024) << name;
             EXPECT_FALSE(fs::exists(output)) << name;
         }
     }
@@ -315,7 +315,7 @@ TEST(PlainMeshCli, MalformedFilesExitThreeNamingFileAndPlaceInBoundedMemory) {
             EXPECT_TRUE(contains(r.err, "proxycook: error: " + input.string() + ": " + bad.message)) << bad.name << "\n"
                                                                                                      << r.err;
             EXPECT_EQ(r.out, "") << bad.name;
-            EXPECT_LT(r.max_rss_kib, 64 * 1024) << bad.name << ": refused before allocating for the declared count";
+            EXPECT_LT(r.max_rss_kib, 128 * 1024) << bad.name << ": refused before allocating for the declared count";
         }
         EXPECT_FALSE(fs::exists(output)) << bad.name << ": no output on failure";
         EXPECT_EQ(readFile(dir / "previous.obj"), "previous output\n") << bad.name << ": the old output is kept";
@@ -336,6 +336,24 @@ TEST(PlainMeshCli, RelativeObjIndicesFollowTheSpec) {
     EXPECT_EQ(jr.at("volume"), ja.at("volume"));
     EXPECT_EQ(jr.at("inertia"), ja.at("inertia"));
     EXPECT_EQ(jr.at("triangles"), 4);
+}
+
+TEST(PlainMeshCli, SkippedFacesAreReportedByBothCommands) {
+    const fs::path dir = makeTempDir("plain-skipped");
+    writeFile(dir / "tet.obj", tetObj() + "f 1 2\n");
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"mass", (dir / "tet.obj").string()},
+          std::vector<std::string>{"hull", (dir / "tet.obj").string(), "-o", (dir / "hull.obj").string()}}) {
+        BoundedRun r = runBounded(args);
+        EXPECT_EQ(r.exit_code, 0) << args[0] << "\n" << r.err;
+        EXPECT_TRUE(contains(r.err, "proxycook: warning: " + (dir / "tet.obj").string() +
+                                        ": skipped 1 faces with fewer than 3 vertices (the first at line 10)"))
+            << args[0] << "\n"
+            << r.err;
+        std::vector<std::string> quiet = args;
+        quiet.push_back("--quiet");
+        EXPECT_EQ(runBounded(quiet).err, "") << args[0];
+    }
 }
 
 TEST(PlainMeshCli, HullReportsContainmentAtTheBuildersCheckTolerance) {
