@@ -944,6 +944,8 @@ Result<PlainMesh> parseAsciiStl(std::string_view bytes, const std::string& file)
 }
 
 Result<PlainMesh> parseStl(std::string_view bytes, const std::string& file) {
+    // A byte order mark before an ascii "solid" (a binary header may start with anything: it is left alone).
+    if (bytes.starts_with("\xEF\xBB\xBF") && bytes.substr(3, 5) == "solid") bytes.remove_prefix(3);
     size_t start = 0;
     while (start < bytes.size() && (isSpace(bytes[start]) || bytes[start] == '\n'))
         ++start;
@@ -1004,7 +1006,7 @@ Result<PlainMesh> loadGltfMesh(const std::string& path, const LoadOptions& optio
 
 Result<PlainMesh> parsePlainMesh(std::string_view bytes, PlainMeshFormat format, const std::string& file) {
     // A UTF-8 byte order mark before text would hide the first statement (an OBJ's first vertex, shifting every
-    // index after it); binary STL and PLY headers never start with one.
+    // index after it). STL decides for itself (a binary header may begin with those bytes).
     if (format != PlainMeshFormat::Stl && bytes.starts_with("\xEF\xBB\xBF")) bytes.remove_prefix(3);
     switch (format) {
         case PlainMeshFormat::Obj:

@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <limits>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -322,6 +322,9 @@ TEST(PlainMeshFiles, AsciiStlRefusals) {
     auto ok = parse("solid a\n" + facet + "endloop\nendfacet\n", f);
     ASSERT_TRUE(ok) << ok.error().message();
     EXPECT_EQ(ok->triangles.size(), 3u);
+    auto bom = parse("\xEF\xBB\xBFsolid a\n" + facet + "endloop\nendfacet\nendsolid a\n", f);
+    ASSERT_TRUE(bom) << bom.error().message();
+    EXPECT_EQ(bom->vertices.size(), 3u);
     expectRefused("solid a\n" + facet + "vertex 1 1 1\nendloop\nendfacet\nendsolid\n", f, bad, "line 7",
                   "facet 0 has more than 3 vertices");
     expectRefused("solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\n", f, bad,
