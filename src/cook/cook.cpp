@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -88,8 +89,9 @@ bool thickenFlatPoints(std::vector<Vec3>& points, double relative_thickness) {
     return true;
 }
 
-// Hull, full-hull volume and mass of one body. Never throws; failures land in result.error.
-BodyResult cookBody(const BonePoints& body, const CookSettings& settings) {
+// Hull, full-hull volume and mass of one body (mass and inertia through its metric stretch: kg, kg·m²). Never
+// throws; failures land in result.error.
+BodyResult cookBody(const BonePoints& body, const CookSettings& settings, const Mat3& stretch) {
     BodyResult result;
     const HullSettings hull_settings = hullSettingsForJoint(settings, body.name);
     HullReport report;
@@ -98,7 +100,7 @@ BodyResult cookBody(const BonePoints& body, const CookSettings& settings) {
         result.error = hull.error();
         return result;
     }
-    auto mass = computeHullMass(*hull, settings.density);
+    auto mass = computeHullMassMetric(*hull, settings.density, stretch);
     if (!mass) {
         result.error = mass.error();
         return result;
@@ -129,13 +131,14 @@ BodyResult cookBody(const BonePoints& body, const CookSettings& settings) {
 // Runs cookBody over `indices` on `jobs` threads; each result goes to its own slot, so the order of completion
 // never reaches the output.
 void cookBodies(const Partition& partition, const std::vector<int>& indices, const CookSettings& settings,
-                std::map<int, BodyResult>& results_by_node) {
+                const std::map<int, MetricFrame>& frames, std::map<int, BodyResult>& results_by_node) {
     std::vector<BodyResult> slots(indices.size());
     std::atomic<size_t> next{0};
     auto worker = [&] {
         for (size_t i = next++; i < indices.size(); i = next++) {
             try {
-                slots[i] = cookBody(partition.bodies[static_cast<size_t>(indices[i])], settings);
+                const BonePoints& body = partition.bodies[static_cast<size_t>(indices[i])];
+                slots[i] = cookBody(body, settings, frames.at(body.node).stretch);
             } catch (const std::exception& e) {
                 slots[i].error = makeError(ErrorKind::Processing, "", "", std::string("internal error: ") + e.what());
             }
@@ -225,6 +228,101 @@ void mergeChildrenBodies(const Scene& scene, const CookSettings& settings, Parti
     }
 }
 
+// One metric frame per body node: the node's world transform at the rest pose (scene hierarchy, TRS or matrix, no
+// animation). That is the transform an engine applies to the collider node we hang under the joint, so it maps the
+// collider's joint-local units to metres whatever the inverse bind matrices say: they only define the joint-local
+// coordinates of the skinned points, and the part of the mesh a joint skins renders at world(J)·IBM(J)·p, exactly
+// where the collider's world(J)·(IBM(J)·p) lies, even when the rest pose is not the bind pose.
+Result<std::map<int, MetricFrame>> metricFrames(const Scene& scene, const Partition& partition) {
+    const std::vector<Mat4> world = computeWorldTransforms(scene);
+    std::map<int, MetricFrame> frames;
+    for (const BonePoints& body : partition.bodies) {
+        if (body.node < 0 || static_cast<size_t>(body.node) >= world.size()) {
+            return makeError(ErrorKind::InvalidInput, scene.file, describeBody(body), "joint node out of range",
+                             "invalid-skin");
+        }
+        auto frame = computeMetricFrame(world[static_cast<size_t>(body.node)]);
+        if (!frame) {
+            Error error = frame.error();
+            error.file = scene.file;
+            error.where = describeBody(body);
+            return error;
+        }
+        frames[body.node] = *frame;
+    }
+    return frames;
+}
+
+// Refuses densities and total masses no real body has (config files reach here without the CLI's checks).
+Status checkMassSettings(const CookSettings& settings, const std::string& file) {
+    char text[64];
+    if (settings.total_mass != 0) {
+        if (!(settings.total_mass >= 1e-9 && settings.total_mass <= 1e12)) {
+            std::snprintf(text, sizeof text, "%.17g", settings.total_mass);
+            return makeError(ErrorKind::Usage, file, "totalMass",
+                             std::string("total mass ") + text + " kg is outside [1e-9, 1e12] kg", "bad-total-mass");
+        }
+        return Ok{};
+    }
+    if (!(settings.density >= kMinDensity && settings.density <= kMaxDensity)) {
+        std::snprintf(text, sizeof text, "%.17g", settings.density);
+        return makeError(ErrorKind::Usage, file, "density",
+                         std::string("density ") + text +
+                             " kg/m³ is outside [1e-06, 1e+06] kg/m³ (real materials lie "
+                             "between about 1 and 22,590)",
+                         "bad-density");
+    }
+    return Ok{};
+}
+
+// One warning per file when some hull breaks a common engine's convex-shape limit and no --engine was given: the
+// engine then refuses the hull or, like Jolt, silently keeps 256 of its points (and loses mass). Names the three
+// largest such bodies (most vertices, ties by body order) and counts the rest.
+void warnEngineLimits(const ProxyDocument& document, std::vector<Warning>& warnings) {
+    struct Over {
+        size_t vertices;
+        size_t index;
+        std::string text;
+    };
+    std::vector<Over> over_hard;  // over the Jolt, PhysX or Unity limits
+    int over_gpu = 0;
+    for (size_t b = 0; b < document.bodies.size(); ++b) {
+        const ProxyBody& body = document.bodies[b];
+        if (body.shapes.empty()) continue;
+        const ConvexHull& hull = body.shapes[0];
+        std::string broken;
+        for (Engine engine : {Engine::Jolt, Engine::PhysX, Engine::Unity}) {
+            const EngineLimits limits = engineLimits(engine);
+            if (!describeLimitViolation(hull, limits).empty())
+                broken += std::string(broken.empty() ? "" : ", ") + limits.name;
+        }
+        if (!describeLimitViolation(hull, engineLimits(Engine::PhysXGpu)).empty()) ++over_gpu;
+        if (broken.empty()) continue;
+        over_hard.push_back({hull.vertices.size(), b,
+                             "'" + body.name + "' (node " + std::to_string(body.node) + ", " +
+                                 std::to_string(hull.vertices.size()) + " vertices, " +
+                                 std::to_string(hull.faces.size()) + " polygons: over " + broken + ")"});
+    }
+    if (over_hard.empty() && over_gpu == 0) return;
+    std::stable_sort(over_hard.begin(), over_hard.end(),
+                     [](const Over& a, const Over& b) { return a.vertices > b.vertices; });
+    std::string message;
+    if (!over_hard.empty()) {
+        message = std::to_string(over_hard.size()) + (over_hard.size() == 1 ? " hull exceeds" : " hulls exceed") +
+                  " a common engine's limit: ";
+        for (size_t k = 0; k < over_hard.size() && k < 3; ++k)
+            message += (k ? ", " : "") + over_hard[k].text;
+        if (over_hard.size() > 3) message += " and " + std::to_string(over_hard.size() - 3) + " more";
+        message += "; ";
+    }
+    message += std::to_string(over_gpu) + " of " + std::to_string(document.bodies.size()) +
+               " exceed PhysX GPU's. Limits: Jolt 256 vertices (it silently drops the rest, losing mass), PhysX 255 "
+               "vertices and 255 polygons, Unity 255 vertices, polygons and triangles, PhysX GPU 64 vertices, 64 "
+               "polygons and 32 vertices per polygon, Bullet none. Cook with --engine jolt|physx|unity|physx-gpu to "
+               "fit one, or with --hull simplified|planes";
+    warnings.push_back({"engine-limit-exceeded", message});
+}
+
 }  // namespace
 
 bool matchesGlob(const std::string& pattern, const std::string& name) {
@@ -283,6 +381,7 @@ SettingsList describeSettings(const CookSettings& settings) {
 }
 
 Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings) {
+    if (Status checked = checkMassSettings(settings, scene.file); !checked) return checked.error();
     // Config excludes join --exclude as anchored alternatives.
     PartitionSettings partition_settings = settings.partition;
     for (const JointOverride& o : settings.joint_overrides) {
@@ -299,6 +398,9 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
     }
     Partition partition = std::move(partitioned).value();
     mergeChildrenBodies(scene, settings, partition);
+    auto frames_found = metricFrames(scene, partition);
+    if (!frames_found) return frames_found.error();
+    const std::map<int, MetricFrame> frames = std::move(frames_found).value();
 
     // Hull every body; a body too small or flat for a solid merges into its nearest ancestor body (or is dropped
     // when it has none), and the ancestor is cooked again. Each round removes at least one body, so this ends.
@@ -309,7 +411,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
     std::vector<Warning> cook_warnings;
     std::vector<int> thickened_nodes;
     while (!pending.empty()) {
-        cookBodies(partition, pending, settings, results_by_node);
+        cookBodies(partition, pending, settings, frames, results_by_node);
         pending.clear();
         // Deepest failures first: walk bodies from the back, whose order (skin, joint) puts children after
         // parents in every well-formed skin; a failed body's re-cooked parent is handled in the next round.
@@ -377,7 +479,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
     if (settings.total_mass > 0) {
         double total_volume = 0;
         for (const BonePoints& body : partition.bodies)
-            total_volume += results_by_node[body.node].mass.volume;
+            total_volume += results_by_node[body.node].mass.volume_m3;
         mass_scale = settings.total_mass / (total_volume * settings.density);
     }
 
@@ -400,8 +502,18 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
         body.parent = bone.parent_body;
         body.merged_nodes = bone.merged_nodes;
         if (!invertAffine(bone.inverse_bind, body.bind_pose)) body.bind_pose = Mat4{};
+        body.metric = frames.at(bone.node);
         body.mass = r.mass;
         if (mass_scale != 1) scaleMass(body.mass, mass_scale);
+        // kg and kg·m² that underflow or overflow (a body of 1e-200 m³, a huge scale) are refused, never written.
+        const Vec3& moments = body.mass.principal_moments;
+        auto positive = [](double v) { return std::isnormal(v) && v > 0; };
+        if (!positive(body.mass.mass) || !positive(moments.x) || !positive(moments.y) || !positive(moments.z)) {
+            return makeError(ErrorKind::Processing, scene.file, describeBody(bone),
+                             "mass " + std::to_string(body.mass.mass) + " kg or a principal moment of inertia (" +
+                                 std::to_string(moments.x) + " kg·m²) is not a positive normal number",
+                             "mass-out-of-range");
+        }
         body.quality.points = static_cast<int64_t>(bone.points.size());
         body.quality.hull_volume = r.mass.volume;
         body.quality.full_hull_volume = r.full_hull_volume;
@@ -424,6 +536,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
     std::sort(document.disabled_collisions.begin(), document.disabled_collisions.end());
     // Bodies whose hulls already touch in the bind pose would fight from the first simulation step: disable
     // those pairs too (exact separating-axis test after an AABB broad phase, in model space).
+    if (settings.hull.engine == Engine::None) warnEngineLimits(document, document.warnings);
     const BodyOverlapReport overlap = findOverlappingBodies(document);
     document.disabled_collisions = mergeBodyPairs(document.disabled_collisions, overlap.overlapping);
     document.overlap_pairs_tested = overlap.pairs_tested;

@@ -28,8 +28,9 @@ struct JointOverride {
 struct CookSettings {
     PartitionSettings partition;
     HullSettings hull;
-    double density = 1000;  // kg per model unit^3
-    double total_mass = 0;  // > 0: distribute this mass over the bodies by volume (overrides density)
+    double density = 1000;  // kg/m^3, applied to each body's hull mapped to metres (mass/mass.h MetricFrame);
+                            // cookScene refuses values outside [kMinDensity, kMaxDensity] (Usage, "bad-density")
+    double total_mass = 0;  // != 0: distribute this mass (kg, in [1e-9, 1e12]) over the bodies by metric volume
     // A flat or linear body with no ancestor to merge into is thickened by this much relative to its size
     // (0 = drop it instead), with a warning.
     double flat_thickness = 0.01;
@@ -37,14 +38,18 @@ struct CookSettings {
     LoadOptions load;
     std::vector<JointOverride> joint_overrides;
     bool keep_points = false;  // copy each body's points into ProxyBody::points (for --report)
-    std::string config_file;  // recorded in the output's settings (file name only); empty when none
+    std::string config_file;   // recorded in the output's settings (file name only); empty when none
 };
 
 // The hull settings for one joint: settings.hull with every matching override applied.
 HullSettings hullSettingsForJoint(const CookSettings& settings, const std::string& joint_name);
 bool matchesGlob(const std::string& pattern, const std::string& name);
 
-// Cooks one input into a proxy document (not yet rendered). Errors carry the input file name.
+// Cooks one input into a proxy document (not yet rendered). Errors carry the input file name. Besides the stages'
+// errors: Usage ("bad-density", "bad-total-mass"), InvalidInput ("singular-joint-transform": a body's joint has a
+// zero or collapsed world scale at the rest pose), Processing ("mass-out-of-range": a mass or moment that is not a
+// positive normal number). Adds one "engine-limit-exceeded" warning when no engine is set and some hull breaks a
+// common engine's convex-hull limit.
 Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings);
 
 // The settings as written under "settings" in the proxy file.
@@ -59,7 +64,10 @@ struct ValidationProblem {
 };
 
 // The invariants every proxy file keeps: each shape passes checkHull (convex, planar faces, unit outward planes,
-// closed), its mass recomputed from the shape equals the stored one (volume, centre, inertia; relative 1e-9),
+// closed), metricStretch is symmetric positive definite with metresPerUnit = det^(1/3), every mass is the recorded
+// density (settings.density, or settings.totalMass spread over the bodies' volumeM3) × volumeM3, the mass recomputed
+// from the shape mapped by metricStretch at that density equals the stored one (volumeUnits3, volumeM3, centre,
+// inertia; relative 1e-9),
 // principal moments ascending and consistent with the orientation, parents acyclic, disabled pairs valid.
 std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& document);
 

@@ -1,5 +1,8 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <functional>
+#include <optional>
 
 #include "cook/cook.h"
 #include "mass/mass.h"
@@ -38,12 +41,73 @@ Mat3 inertiaFromPrincipal(const Quat& q, Vec3 d) {
     return out;
 }
 
+std::optional<double> numericSetting(const ProxyDocument& document, const std::string& name) {
+    for (const auto& [key, value] : document.settings) {
+        if (key != name) continue;
+        if (const double* d = std::get_if<double>(&value)) return *d;
+        if (const int64_t* i = std::get_if<int64_t>(&value)) return static_cast<double>(*i);
+        return std::nullopt;
+    }
+    return std::nullopt;
+}
+
+// The metric frame as written: metricStretch symmetric positive definite, metresPerUnit its |det|^(1/3).
+void checkMetricFrame(const MetricFrame& metric, const std::string& where,
+                      const std::function<void(std::string, std::string)>& report) {
+    const auto& s = metric.stretch.m;
+    bool finite = std::isfinite(metric.metres_per_unit);
+    for (const auto& row : s)
+        for (double v : row)
+            finite = finite && std::isfinite(v);
+    if (!finite) {
+        report(where + "/metricStretch", "not finite");
+        return;
+    }
+    if (s[0][1] != s[1][0] || s[0][2] != s[2][0] || s[1][2] != s[2][1]) {
+        report(where + "/metricStretch", "not symmetric");
+    }
+    const double m2 = s[0][0] * s[1][1] - s[0][1] * s[1][0];
+    const double det = s[0][0] * (s[1][1] * s[2][2] - s[1][2] * s[2][1]) -
+                       s[0][1] * (s[1][0] * s[2][2] - s[1][2] * s[2][0]) +
+                       s[0][2] * (s[1][0] * s[2][1] - s[1][1] * s[2][0]);
+    if (!(s[0][0] > 0 && m2 > 0 && det > 0)) {
+        report(where + "/metricStretch", "not positive definite");
+        return;
+    }
+    if (!close(metric.metres_per_unit, std::cbrt(det), 1e-12 * std::cbrt(det))) {
+        report(where + "/metresPerUnit",
+               "stored " + num(metric.metres_per_unit) + ", metricStretch gives " + num(std::cbrt(det)));
+    }
+}
+
 }  // namespace
 
 std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& document) {
     std::vector<ValidationProblem> problems;
     auto report = [&](std::string where, std::string what) { problems.push_back({std::move(where), std::move(what)}); };
     const int body_count = static_cast<int>(document.bodies.size());
+    // Every mass is density × volumeM3 with the density the cook recorded: settings.density (kg/m³), or for a
+    // --total-mass cook the one density that spreads settings.totalMass over the bodies' metric volumes. Deriving
+    // it from each body's own mass/volume would accept a file whose masses were all multiplied by 10.
+    // 0 = unknown (reported); a plain double, since GCC's -Wmaybe-uninitialized misreads an optional here.
+    double density = numericSetting(document, "density").value_or(0.0);
+    const std::optional<double> total_mass = numericSetting(document, "totalMass");
+    if (total_mass) {
+        double total_volume = 0;
+        for (const ProxyBody& body : document.bodies)
+            total_volume += body.mass.volume_m3;
+        if (!(*total_mass > 0 && std::isfinite(*total_mass))) {
+            report("/settings/totalMass", "not a positive finite mass");
+            density = 0;
+        } else {
+            density = total_volume > 0 && std::isfinite(total_volume) ? *total_mass / total_volume : 0.0;
+        }
+    } else if (!numericSetting(document, "density")) {
+        report("/settings", "records neither density nor totalMass, so the masses cannot be checked");
+    } else if (!(density >= kMinDensity && density <= kMaxDensity)) {
+        report("/settings/density", "density " + num(density) + " kg/m³ is outside [1e-06, 1e+06]");
+        density = 0;
+    }
     for (int i = 0; i < body_count; ++i) {
         const ProxyBody& body = document.bodies[static_cast<size_t>(i)];
         const std::string where = "/bodies/" + std::to_string(i);
@@ -67,23 +131,35 @@ std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& docume
             body.quality.hull_faces != static_cast<int64_t>(hull.faces.size())) {
             report(where + "/quality", "hullVertices/hullFaces do not match the shape");
         }
+        checkMetricFrame(body.metric, where, report);
         const MassProperties& stored = body.mass;
-        if (!(stored.volume > 0) || !(stored.mass > 0)) {
-            report(where + "/mass", "volume and mass must be positive");
+        if (!(stored.volume > 0) || !(stored.volume_m3 > 0) || !(stored.mass > 0)) {
+            report(where + "/mass", "volumeUnits3, volumeM3 and mass must be positive");
             continue;
         }
-        auto recomputed = computeHullMass(hull, stored.mass / stored.volume);
+        if (density > 0 && !close(stored.mass, density * stored.volume_m3, 1e-9 * stored.mass)) {
+            report(where + "/mass/mass", "stored " + num(stored.mass) + " kg, density " + num(density) +
+                                             " kg/m³ × volumeM3 gives " + num(density * stored.volume_m3));
+        }
+        // Without a recorded density (already reported) the shape is still checked at the body's own density.
+        const double body_density = density > 0 ? density : stored.mass / stored.volume_m3;
+        auto recomputed = computeHullMassMetric(hull, body_density, body.metric.stretch);
         if (!recomputed) {
             report(where + "/mass", "cannot recompute the mass of the shape: " + recomputed.error().what);
             continue;
         }
         const double kRel = 1e-9;
         if (!close(recomputed->volume, stored.volume, kRel * stored.volume)) {
-            report(where + "/mass/volume",
+            report(where + "/mass/volumeUnits3",
                    "stored " + num(stored.volume) + ", the shape gives " + num(recomputed->volume));
         }
+        if (!close(recomputed->volume_m3, stored.volume_m3, kRel * stored.volume_m3)) {
+            report(where + "/mass/volumeM3", "stored " + num(stored.volume_m3) +
+                                                 ", the shape mapped by metricStretch gives " +
+                                                 num(recomputed->volume_m3));
+        }
         if (!close(body.quality.hull_volume, stored.volume, kRel * stored.volume)) {
-            report(where + "/quality/hullVolume", "differs from mass.volume");
+            report(where + "/quality/hullVolume", "differs from mass.volumeUnits3");
         }
         for (int k = 0; k < 3; ++k) {
             if (!close(recomputed->center_of_mass[k], stored.center_of_mass[k], kRel * size)) {

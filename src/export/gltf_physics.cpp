@@ -192,6 +192,14 @@ std::vector<std::string> systemNames(const ProxyDocument& document) {
     return names;
 }
 
+// The stem of a body's collider and hull names: the joint's name, or for an unnamed joint "joint<J>" from its
+// index in the skin ("skin<S>_joint<J>" for skins after the first), so no node is called just "_collider".
+std::string nodeBaseName(const ProxyBody& body) {
+    if (!body.name.empty()) return body.name;
+    return (body.skin > 0 ? "skin" + std::to_string(body.skin) + "_" : std::string()) + "joint" +
+           std::to_string(body.joint);
+}
+
 // The motion object's mass fields, only when they satisfy the schema (mass and moments > 0, all finite); an engine
 // computes them otherwise.
 void addMassFields(Json& motion, const MassProperties& mass) {
@@ -480,7 +488,7 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
             primitive["extensions"] = Json::object({{kDraco, std::move(ext)}});
         }
         Json mesh = Json::object();
-        mesh["name"] = document.bodies[b].name + "_hull";
+        mesh["name"] = nodeBaseName(document.bodies[b]) + "_hull";
         mesh["primitives"] = Json::array({std::move(primitive)});
         meshes.push_back(std::move(mesh));
     }
@@ -490,6 +498,11 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
     const bool any_pairs = !document.disabled_collisions.empty();
     int first_filter = 0;
     int filters_added = 0;
+    if (want_khr) {
+        // The root object is always written, even with no filters: the reference Blender add-on finds no bodies in
+        // a file without it.
+        objectMember(top.object("extensions"), kKhrPhysics);
+    }
     if (want_khr && any_pairs) {
         Json& khr = objectMember(top.object("extensions"), kKhrPhysics);
         Json& filters = arrayMember(khr, "collisionFilters");
@@ -528,7 +541,7 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
         const ProxyBody& body = document.bodies[b];
         const size_t mesh_index = first_mesh + b;
         Json node = Json::object();
-        node["name"] = body.name + "_collider";
+        node["name"] = nodeBaseName(body) + "_collider";
         if (settings.mesh_on_collider_node) node["mesh"] = mesh_index;
         Json extensions = Json::object();
         if (want_khr) {
@@ -565,7 +578,7 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
     if (helper_nodes) {
         for (size_t b = 0; b < body_count; ++b) {
             Json node = Json::object();
-            node["name"] = document.bodies[b].name + "_hull";
+            node["name"] = nodeBaseName(document.bodies[b]) + "_hull";
             node["mesh"] = first_mesh + b;
             nodes.push_back(std::move(node));
         }

@@ -468,8 +468,9 @@ PreviousCookRemoval removePreviousCook(Json& root) {
         Json& extensions = root["extensions"];
         if (plan.first_filter && extensions.contains(kKhrPhysics)) {
             eraseTail(extensions[kKhrPhysics], "collisionFilters", *plan.first_filter);
-            eraseIfEmpty(extensions, kKhrPhysics);
         }
+        // Our cooks always write the root KHR object (empty without filters); an empty one goes with our bodies.
+        if (extensions.contains(kKhrPhysics)) eraseIfEmpty(extensions, kKhrPhysics);
         if (plan.first_shape && extensions.contains(kOmiShape)) {
             eraseTail(extensions[kOmiShape], "shapes", *plan.first_shape);
             eraseIfEmpty(extensions, kOmiShape);

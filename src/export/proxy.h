@@ -41,10 +41,13 @@ struct ProxyBody {
     int parent = -1;  // index into bodies, or -1 (written as null)
     std::vector<int> merged_nodes;
     Mat4 bind_pose;  // joint bind frame -> skinned-mesh (model) space: inverse(inverseBindMatrix); not written
+    // Joint-local units -> metres (the joint's world transform at the rest pose, mass/mass.h): written as
+    // "metresPerUnit" and "metricStretch"; `mirrored` is not written (mass does not depend on it).
+    MetricFrame metric;
     std::vector<ConvexHull> shapes;  // convex shapes in the joint frame
     std::vector<Vec3> points;        // the points the shape was built from (joint frame), when the cook kept them
                                      // for a report; not written
-    MassProperties mass;
+    MassProperties mass;  // volume joint-local units^3, volume_m3, mass kg, centre joint-local, inertia kg·m^2
     BodyQuality quality;
 };
 
@@ -62,13 +65,17 @@ struct ProxyDocument {
 inline constexpr const char* kProxySchemaId =
     "https://proxycook.dev/schemas/collision-proxy.schema.json";  // written as "$schema"
 inline constexpr const char* kProxyFormat = "proxycook.collision-proxy";
-inline constexpr int kProxyFormatVersion = 1;
+// Version 2: mass and inertia in kg and kg·m² from each body's metric frame ("metresPerUnit", "metricStretch",
+// "volumeUnits3", "volumeM3"). Version 1 files (mass in joint-local units, "volume") are refused by the reader
+// with a message saying to cook them again: their numbers are wrong for any rig whose joints are scaled.
+inline constexpr int kProxyFormatVersion = 2;
 
 // The proxy JSON text. Error (Processing, code "non-finite") if any number is NaN/Inf.
 Result<std::string> renderProxyJson(const ProxyDocument& document);
 
-// Reads a proxy JSON back. Error kind InvalidInput (code "not-json" or "not-a-proxy") with `where` the JSON
-// pointer of the first problem. Settings come back as scalars; ProxyBody::bind_pose is not stored (identity).
+// Reads a proxy JSON back. Error kind InvalidInput (code "not-json" or "not-a-proxy"; "old-proxy-version" for a
+// version 1 file) with `where` the JSON pointer of the first problem. Settings come back as scalars;
+// ProxyBody::bind_pose is not stored (identity).
 Result<ProxyDocument> parseProxyJson(const std::string& text, const std::string& file);
 
 }  // namespace proxycook

@@ -114,6 +114,15 @@ Json buildBody(TreeBuilder& builder, size_t index, const ProxyBody& body) {
         merged.push_back(node);
     b["mergedNodes"] = std::move(merged);
     b["frame"] = "joint";
+    b["metresPerUnit"] = builder.number(body.metric.metres_per_unit, field("metresPerUnit"));
+    Json stretch = Json::array();
+    for (const auto& row : body.metric.stretch.m) {
+        Json r = Json::array();
+        for (double v : row)
+            r.push_back(builder.number(v, field("metricStretch")));
+        stretch.push_back(std::move(r));
+    }
+    b["metricStretch"] = std::move(stretch);
     Json shapes = Json::array();
     for (size_t s = 0; s < body.shapes.size(); ++s)
         shapes.push_back(buildShape(builder, body.shapes[s], prefix + " shapes[" + std::to_string(s) + "]"));
@@ -121,7 +130,8 @@ Json buildBody(TreeBuilder& builder, size_t index, const ProxyBody& body) {
 
     const MassProperties& m = body.mass;
     Json mass;
-    mass["volume"] = builder.number(m.volume, field("mass.volume"));
+    mass["volumeUnits3"] = builder.number(m.volume, field("mass.volumeUnits3"));
+    mass["volumeM3"] = builder.number(m.volume_m3, field("mass.volumeM3"));
     mass["mass"] = builder.number(m.mass, field("mass.mass"));
     mass["centerOfMass"] = builder.vec3(m.center_of_mass, field("mass.centerOfMass"));
     Json inertia = Json::array();

@@ -17,6 +17,9 @@ struct ReadFailure {
     std::string what;
 };
 
+// A version 1 file: readable JSON, but its masses are in joint-local units; refused with its own message.
+struct OldVersion {};
+
 [[noreturn]] void fail(const std::string& pointer, const std::string& what) { throw ReadFailure{pointer, what}; }
 
 const Json& member(const Json& object, const std::string& pointer, const char* key) {
@@ -90,7 +93,8 @@ ConvexHull readShape(const Json& shape, const std::string& p) {
 
 MassProperties readMass(const Json& m, const std::string& p) {
     MassProperties mass;
-    mass.volume = number(member(m, p, "volume"), p + "/volume");
+    mass.volume = number(member(m, p, "volumeUnits3"), p + "/volumeUnits3");
+    mass.volume_m3 = number(member(m, p, "volumeM3"), p + "/volumeM3");
     mass.mass = number(member(m, p, "mass"), p + "/mass");
     mass.center_of_mass = vec3(member(m, p, "centerOfMass"), p + "/centerOfMass");
     const Json& inertia = array(member(m, p, "inertia"), p + "/inertia", 3);
@@ -111,7 +115,11 @@ ProxyDocument readDocument(const Json& root) {
     if (text(member(root, "", "format"), "/format") != kProxyFormat) {
         fail("/format", std::string("expected \"") + kProxyFormat + "\"");
     }
-    if (integer(member(root, "", "version"), "/version") != kProxyFormatVersion) {
+    const int64_t version = integer(member(root, "", "version"), "/version");
+    if (version == 1) {
+        throw OldVersion{};
+    }
+    if (version != kProxyFormatVersion) {
         fail("/version", "expected version " + std::to_string(kProxyFormatVersion));
     }
     ProxyDocument doc;
@@ -152,6 +160,17 @@ ProxyDocument readDocument(const Json& root) {
             body.merged_nodes.push_back(index(merged[k], p + "/mergedNodes/" + std::to_string(k)));
         }
         if (text(member(b, p, "frame"), p + "/frame") != "joint") fail(p + "/frame", "expected \"joint\"");
+        body.metric.metres_per_unit = number(member(b, p, "metresPerUnit"), p + "/metresPerUnit");
+        const Json& stretch = array(member(b, p, "metricStretch"), p + "/metricStretch", 3);
+        for (int r = 0; r < 3; ++r) {
+            const Vec3 row = vec3(stretch[static_cast<size_t>(r)], p + "/metricStretch/" + std::to_string(r));
+            for (int c = 0; c < 3; ++c)
+                body.metric.stretch.m[static_cast<size_t>(r)][static_cast<size_t>(c)] = row[c];
+        }
+        const auto& st = body.metric.stretch.m;
+        body.metric.uniform = st[0][1] == 0 && st[0][2] == 0 && st[1][0] == 0 && st[1][2] == 0 && st[2][0] == 0 &&
+                              st[2][1] == 0 && st[0][0] == body.metric.metres_per_unit &&
+                              st[1][1] == body.metric.metres_per_unit && st[2][2] == body.metric.metres_per_unit;
         const Json& shapes = array(member(b, p, "shapes"), p + "/shapes");
         if (shapes.empty()) fail(p + "/shapes", "a body needs a shape");
         for (size_t s = 0; s < shapes.size(); ++s) {
@@ -196,6 +215,12 @@ Result<ProxyDocument> parseProxyJson(const std::string& json_text, const std::st
     if (root.is_discarded()) return makeError(ErrorKind::InvalidInput, file, "", "not valid JSON", "not-json");
     try {
         return readDocument(root);
+    } catch (const OldVersion&) {
+        return makeError(ErrorKind::InvalidInput, file, "/version",
+                         "version 1 collision-proxy file: its masses and inertias are in joint-local units, wrong for "
+                         "any rig whose joints are scaled (e.g. Mixamo's 0.01); cook the source again for version " +
+                             std::to_string(kProxyFormatVersion) + " (kg and kg·m² from each joint's metric frame)",
+                         "old-proxy-version");
     } catch (const ReadFailure& failure) {
         return makeError(ErrorKind::InvalidInput, file, failure.pointer.empty() ? "/" : failure.pointer,
                          failure.what + " (not a collision-proxy file)", "not-a-proxy");

@@ -13,6 +13,7 @@
 #include "mass/mass.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -170,6 +171,7 @@ Result<MassProperties> computeMeshMass(std::span<const Vec3> vertices, std::span
 
     MassProperties mass;
     mass.volume = volume;
+    mass.volume_m3 = volume;
     mass.mass = volume * density;
     mass.center_of_mass = r + d;
     // inertia = density (trace(C') I − C').
@@ -206,6 +208,81 @@ Result<MassProperties> computeHullMass(const ConvexHull& hull, double density) {
         }
     }
     return computeMeshMass(hull.vertices, triangles, density);
+}
+
+Result<MetricFrame> computeMetricFrame(const Mat4& world) {
+    auto singular = [](const std::string& why) {
+        return makeError(ErrorKind::InvalidInput, {}, {},
+                         "the joint's world transform at the rest pose " + why +
+                             ": a collider under it would have no size in metres (zero or collapsed scale)",
+                         "singular-joint-transform");
+    };
+    Eigen::Matrix3d l;
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) {
+            l(r, c) = world.at(r, c);
+            if (!std::isfinite(l(r, c))) return singular("is not finite");
+        }
+    }
+    const double det = l.determinant();
+    if (!std::isnormal(det)) return singular("has determinant " + std::to_string(det));
+    // L = W Σ Vᵀ  =>  U = W Vᵀ (orthogonal), P = V Σ Vᵀ. U and P are unique for a non-singular L even where Σ
+    // repeats (uniform scale), and the SVD is deterministic for the same input.
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(l, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Eigen::Vector3d sigma = svd.singularValues();  // descending
+    if (!(sigma(2) > 1e-12 * sigma(0)))
+        return singular("is nearly singular (singular values down to " + std::to_string(sigma(2) / sigma(0)) +
+                        " of the largest)");
+    const Eigen::Matrix3d v = svd.matrixV();
+    Eigen::Matrix3d p = v * sigma.asDiagonal() * v.transpose();
+    p = (0.5 * (p + p.transpose())).eval();  // eval: p.transpose() aliases p
+    MetricFrame frame;
+    frame.mirrored = det < 0;
+    double m = std::cbrt(std::fabs(det));
+    const double mean = p.trace() / 3;
+    double off = 0;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            off = std::fmax(off, std::fabs(p(r, c) - (r == c ? mean : 0.0)));
+    frame.uniform = off <= 1e-12 * mean;
+    if (frame.uniform) {
+        m = std::fabs(mean - 1) <= 1e-12 ? 1.0 : mean;
+        p = m * Eigen::Matrix3d::Identity();
+    }
+    frame.metres_per_unit = m;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            frame.stretch.m[static_cast<size_t>(r)][static_cast<size_t>(c)] = p(r, c);
+    return frame;
+}
+
+Result<MassProperties> computeHullMassMetric(const ConvexHull& hull, double density, const Mat3& stretch) {
+    auto local = computeHullMass(hull, density);
+    if (!local || stretch == Mat3::identity()) return local;
+    const auto& s = stretch.m;
+    // Positive definite (leading minors), so P keeps the faces' outward winding and the mapped volume positive.
+    const double m1 = s[0][0], m2 = s[0][0] * s[1][1] - s[0][1] * s[1][0];
+    const double m3 = s[0][0] * (s[1][1] * s[2][2] - s[1][2] * s[2][1]) -
+                      s[0][1] * (s[1][0] * s[2][2] - s[1][2] * s[2][0]) +
+                      s[0][2] * (s[1][0] * s[2][1] - s[1][1] * s[2][0]);
+    if (!(m1 > 0 && m2 > 0 && m3 > 0) || s[0][1] != s[1][0] || s[0][2] != s[2][0] || s[1][2] != s[2][1]) {
+        return makeError(ErrorKind::Processing, {}, {}, "the metric stretch is not symmetric positive definite",
+                         "bad-metric-stretch");
+    }
+    ConvexHull mapped;
+    mapped.faces = hull.faces;
+    mapped.vertices.reserve(hull.vertices.size());
+    for (const Vec3& v : hull.vertices) {
+        mapped.vertices.push_back({s[0][0] * v.x + s[0][1] * v.y + s[0][2] * v.z,
+                                   s[1][0] * v.x + s[1][1] * v.y + s[1][2] * v.z,
+                                   s[2][0] * v.x + s[2][1] * v.y + s[2][2] * v.z});
+    }
+    auto metric = computeHullMass(mapped, density);
+    if (!metric) return metric;
+    MassProperties out = *metric;
+    out.volume = local->volume;
+    out.center_of_mass = local->center_of_mass;
+    return out;
 }
 
 void scaleMass(MassProperties& mass, double factor) {

@@ -16,10 +16,11 @@
 namespace proxycook {
 
 struct MassProperties {
-    double volume = 0;           // model units^3 (m^3 for glTF)
-    double mass = 0;             // kg: volume * density
-    Vec3 center_of_mass;         // same frame as the input surface, model units
-    Mat3 inertia;                // about center_of_mass, input axes, kg·units^2; symmetric
+    double volume = 0;           // of the surface as given: input units^3 (a body's joint-local units^3)
+    double volume_m3 = 0;        // of the surface mapped to metres (computeHullMassMetric); = volume otherwise
+    double mass = 0;             // kg: volume_m3 * density
+    Vec3 center_of_mass;         // same frame and units as the input surface (joint-local units for a body)
+    Mat3 inertia;                // about center_of_mass, kg·m^2 (the mapped surface's); input axes; symmetric
     Vec3 principal_moments;      // eigenvalues of inertia, ascending
     Quat principal_orientation;  // unit, right-handed rotation: principal axes -> input frame
                                  // (column k of its matrix is the axis of principal_moments[k]); w >= 0
@@ -36,6 +37,37 @@ Result<MassProperties> computeHullMass(const ConvexHull& hull, double density);
 // `vertices` (unused ones included), so translating the input shifts the centre and nothing else.
 Result<MassProperties> computeMeshMass(std::span<const Vec3> vertices, std::span<const uint32_t> triangles,
                                        double density);
+
+// Density bounds every cook accepts, kg/m^3: far below aerogel (~1) and far above osmium (22,590), so a typo, a
+// unit slip or a denormal such as 5e-324 (mass 0) is refused rather than cooked.
+inline constexpr double kMinDensity = 1e-6;
+inline constexpr double kMaxDensity = 1e6;
+
+// The metric frame of a body: L, the linear part of its joint node's world transform at the file's rest pose (the
+// nodes' own TRS/matrix, no animation), which is what an engine applies to a collider node hanging under the joint,
+// so it maps joint-local units to metres. Polar decomposition L = U·P (U orthogonal, P symmetric positive
+// definite). P is the stretch: P·p is a joint-local point in metres along the joint's own (rotated) axes, the axes
+// R = ±U (the sign that makes R a proper rotation: -U for a mirrored joint, det L < 0). Mass and inertia are those of
+// the hull mapped by P; the inertia tensor has the same components in the U and -U axes, so mirroring needs no
+// special case, and a non-uniform or sheared L is exact (the points are mapped, not a scalar applied).
+struct MetricFrame {
+    Mat3 stretch = Mat3::identity();  // P, symmetric positive definite; exactly m·I when L is uniform (1e-12)
+    double metres_per_unit = 1;       // |det L|^(1/3); exactly m when uniform
+    bool mirrored = false;            // det L < 0
+    bool uniform = true;              // P == metres_per_unit · I
+};
+
+// Polar decomposition of `world`'s upper 3x3 (see MetricFrame). A stretch within 1e-12 (relative) of m·I is snapped
+// to m·I, and m within 1e-12 of 1 to exactly 1, so unscaled rigs keep exactly their joint-local numbers.
+// Error (InvalidInput, code "singular-joint-transform"): L not finite, or |det L| not a positive normal number, or
+// a singular value below 1e-12 of the largest (a zero or collapsed world scale: the collider would have no size).
+Result<MetricFrame> computeMetricFrame(const Mat4& world);
+
+// Mass of a convex hull in joint-local units whose metric frame has the stretch P: volume and centre of mass of
+// `hull` as given (local units), volume_m3, mass (= density × volume_m3), inertia (kg·m², about the centre, joint
+// axes) and principal frame of the hull mapped by P (P = identity: exactly computeHullMass). Same errors as
+// computeHullMass; also Processing (code "bad-metric-stretch") when P is not symmetric positive definite.
+Result<MassProperties> computeHullMassMetric(const ConvexHull& hull, double density, const Mat3& stretch);
 
 // Multiplies mass, inertia and principal_moments by `factor` (used to distribute --total-mass by volume); volume,
 // centre and orientation are unchanged. `factor` > 0.
