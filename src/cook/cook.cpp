@@ -105,6 +105,21 @@ BodyResult cookBody(const BonePoints& body, const CookSettings& settings, const 
         result.error = mass.error();
         return result;
     }
+    // A hull thinner than about 3e-6 of its size (volume below 1e-6 × diagonal³) is flat for every consumer: its
+    // thickness is within a few float32 ulps of the vertices an engine reads, and Jolt, for one, builds a
+    // different hull from it. It is treated like any other flat body (merged into its parent, else thickened).
+    Aabb box;
+    for (const Vec3& v : hull->vertices)
+        box.add(v);
+    const double diagonal = box.diagonal();
+    if (!(mass->volume >= 1e-6 * diagonal * diagonal * diagonal)) {
+        result.error =
+            makeError(ErrorKind::Processing, {}, {},
+                      "the hull is flat (volume " + std::to_string(mass->volume / (diagonal * diagonal * diagonal)) +
+                          " × its diagonal³)",
+                      "degenerate");
+        return result;
+    }
     result.mass = *mass;
     if (report.mode_used == HullMode::Full) {
         result.full_hull_volume = mass->volume;

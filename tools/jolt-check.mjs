@@ -1,0 +1,205 @@
+#!/usr/bin/env node
+// Checks a cooked .glb against a real engine: every KHR_physics_rigid_bodies collider is built as a Jolt
+// ConvexHullShape (jolt-physics, JoltPhysics compiled to WebAssembly; convex radius 0, hull tolerance 1e-6 m) from
+// its hull mesh mapped to metres, and Jolt's mass, centre of mass and inertia are compared with the node's `motion`.
+//   node tools/jolt-check.mjs FILE.glb [--density KG_PER_M3] [--tolerance REL]
+// density defaults to 1000 (proxycook's default), tolerance to 1e-5 (Jolt computes in float32).
+//
+// The metric scale is worked out here from the file alone, independently of proxycook: the collider node's world
+// transform at the rest pose (parent chain of TRS / matrix), its linear part L split by polar decomposition
+// L = U·P (Newton's iteration U <- (U + U^-T)/2), and the hull's vertices p (float32, joint-local units) mapped to
+// P·p, metres along the joint's axes. Compared, per body:
+//   mass     |m_jolt - motion.mass| / motion.mass
+//   centre   |c_jolt - P·motion.centerOfMass| / (diagonal of the mapped hull's bounding box)
+//   inertia  max |I_jolt - R diag(inertiaDiagonal) R^T| / max |I| (R from inertiaOrientation), about the centre.
+// Prints JSON { file, bodies, rejected, worst: { mass, centerOfMass, inertia }, failures: [...], perBody: [...] }.
+// Exit: 0 every hull accepted and every body within tolerance; 1 otherwise; 2 usage, I/O or format error.
+import { readFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+
+const here = dirname(fileURLToPath(import.meta.url));
+function fail(message) {
+  process.stderr.write(`jolt-check: ${message}\n`);
+  process.exit(2);
+}
+
+const args = process.argv.slice(2);
+let density = 1000;
+let tolerance = 1e-5;
+const positional = [];
+for (let i = 0; i < args.length; ++i) {
+  if (args[i] === '--density') density = Number(args[++i]);
+  else if (args[i] === '--tolerance') tolerance = Number(args[++i]);
+  else if (args[i].startsWith('-')) fail(`unknown option ${args[i]}`);
+  else positional.push(args[i]);
+}
+if (positional.length !== 1 || !(density > 0) || !(tolerance > 0))
+  fail('usage: node tools/jolt-check.mjs FILE.glb [--density KG_PER_M3] [--tolerance REL]');
+
+// --- the file ------------------------------------------------------------------------------------------------
+let bytes;
+try {
+  bytes = readFileSync(resolve(positional[0]));
+} catch (e) {
+  fail(`cannot read ${positional[0]}: ${e.message}`);
+}
+if (bytes.length < 20 || bytes.readUInt32LE(0) !== 0x46546c67) fail(`${positional[0]}: not a GLB file`);
+const jsonLength = bytes.readUInt32LE(12);
+const gltf = JSON.parse(bytes.subarray(20, 20 + jsonLength).toString('utf8'));
+const binStart = 20 + jsonLength;
+if (binStart + 8 > bytes.length || bytes.readUInt32LE(binStart + 4) !== 0x004e4942) fail('no BIN chunk');
+const bin = bytes.subarray(binStart + 8, binStart + 8 + bytes.readUInt32LE(binStart));
+
+function positions(meshIndex) {
+  const primitive = gltf.meshes[meshIndex].primitives[0];
+  if (primitive.extensions && primitive.extensions.KHR_draco_mesh_compression)
+    fail(`mesh ${meshIndex}: Draco-compressed hulls are not supported here`);
+  const accessor = gltf.accessors[primitive.attributes.POSITION];
+  if (accessor.componentType !== 5126 || accessor.type !== 'VEC3') fail(`mesh ${meshIndex}: POSITION is not float VEC3`);
+  const view = gltf.bufferViews[accessor.bufferView];
+  if ((view.buffer ?? 0) !== 0) fail(`mesh ${meshIndex}: POSITION is not in the BIN chunk`);
+  const stride = view.byteStride ?? 12;
+  const base = (view.byteOffset ?? 0) + (accessor.byteOffset ?? 0);
+  const out = [];
+  for (let i = 0; i < accessor.count; ++i) {
+    const o = base + i * stride;
+    out.push([bin.readFloatLE(o), bin.readFloatLE(o + 4), bin.readFloatLE(o + 8)]);
+  }
+  return out;
+}
+
+// --- small 3x3 algebra (row-major arrays of rows) ------------------------------------------------------------
+const mul = (a, b) => a.map((row) => [0, 1, 2].map((c) => row[0] * b[0][c] + row[1] * b[1][c] + row[2] * b[2][c]));
+const transpose = (a) => [0, 1, 2].map((r) => [0, 1, 2].map((c) => a[c][r]));
+const apply = (a, v) => a.map((row) => row[0] * v[0] + row[1] * v[1] + row[2] * v[2]);
+function det(a) {
+  return (
+    a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+    a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+    a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+  );
+}
+function inverse(a) {
+  const d = det(a);
+  const c = (r0, r1, c0, c1) => a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0];
+  return [
+    [c(1, 2, 1, 2) / d, -c(0, 2, 1, 2) / d, c(0, 1, 1, 2) / d],
+    [-c(1, 2, 0, 2) / d, c(0, 2, 0, 2) / d, -c(0, 1, 0, 2) / d],
+    [c(1, 2, 0, 1) / d, -c(0, 2, 0, 1) / d, c(0, 1, 0, 1) / d],
+  ];
+}
+// P of L = U·P: Newton's iteration for the orthogonal factor, then P = U^T L, symmetrised.
+function stretchOf(l) {
+  let u = l;
+  for (let k = 0; k < 100; ++k) {
+    const next = u.map((row, r) => row.map((v, c) => 0.5 * (v + transpose(inverse(u))[r][c])));
+    const change = Math.max(...next.flat().map((v, i) => Math.abs(v - u.flat()[i])));
+    u = next;
+    if (change < 1e-15) break;
+  }
+  const p = mul(transpose(u), l);
+  return p.map((row, r) => row.map((v, c) => 0.5 * (v + p[c][r])));
+}
+
+// --- node world transforms (rest pose) -----------------------------------------------------------------------
+function localMatrix(node) {
+  // Column-major 4x4 -> the 3x3 linear part as rows, and the translation.
+  if (node.matrix) {
+    const m = node.matrix;
+    return { linear: [[m[0], m[4], m[8]], [m[1], m[5], m[9]], [m[2], m[6], m[10]]] };
+  }
+  const [x, y, z, w] = node.rotation ?? [0, 0, 0, 1];
+  const s = node.scale ?? [1, 1, 1];
+  const r = [
+    [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+    [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+    [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+  ];
+  return { linear: r.map((row) => row.map((v, c) => v * s[c])) };
+}
+const nodes = gltf.nodes ?? [];
+const parent = new Array(nodes.length).fill(-1);
+nodes.forEach((n, i) => (n.children ?? []).forEach((c) => (parent[c] = i)));
+function worldLinear(index) {
+  let l = localMatrix(nodes[index]).linear;
+  for (let p = parent[index]; p >= 0; p = parent[p]) l = mul(localMatrix(nodes[p]).linear, l);
+  return l;
+}
+
+// --- Jolt ----------------------------------------------------------------------------------------------------
+const require = createRequire(join(here, '..', 'node_modules', 'placeholder.js'));
+let Jolt;
+try {
+  const entry = require.resolve('jolt-physics/wasm-compat');
+  Jolt = await (await import(pathToFileURL(entry).href)).default();
+} catch (e) {
+  fail(`cannot load jolt-physics from node_modules (run tools/setup): ${e.message}`);
+}
+
+const report = { file: positional[0], bodies: 0, rejected: 0, worst: { mass: 0, centerOfMass: 0, inertia: 0 }, failures: [], perBody: [] };
+nodes.forEach((node, index) => {
+  const khr = node.extensions && node.extensions.KHR_physics_rigid_bodies;
+  if (!khr || !khr.collider || !khr.motion || khr.motion.mass === undefined) return;
+  const geometry = khr.collider.geometry;
+  const meshIndex = geometry.mesh ?? (geometry.node !== undefined ? nodes[geometry.node].mesh : undefined);
+  if (meshIndex === undefined || !geometry.convexHull) return;
+  ++report.bodies;
+  const p = stretchOf(worldLinear(index));
+  const points = positions(meshIndex).map((v) => apply(p, v));
+
+  const settings = new Jolt.ConvexHullShapeSettings();
+  for (const q of points) {
+    const v = new Jolt.Vec3(q[0], q[1], q[2]);
+    settings.mPoints.push_back(v);
+    Jolt.destroy(v);
+  }
+  settings.mMaxConvexRadius = 0;
+  settings.mHullTolerance = 1e-6;
+  settings.mDensity = density;
+  const result = settings.Create();
+  if (!result.IsValid()) {
+    ++report.rejected;
+    report.failures.push({ node: index, name: node.name, why: `Jolt refused the hull: ${result.HasError() ? result.GetError().c_str() : 'invalid'}` });
+    Jolt.destroy(settings);
+    return;
+  }
+  const shape = result.Get();
+  const props = shape.GetMassProperties();
+  const com = shape.GetCenterOfMass();
+  const joltCom = [com.GetX(), com.GetY(), com.GetZ()];
+  const axes = [props.mInertia.GetAxisX(), props.mInertia.GetAxisY(), props.mInertia.GetAxisZ()];
+  const joltInertia = [0, 1, 2].map((r) => axes.map((a) => [a.GetX(), a.GetY(), a.GetZ()][r]));
+
+  const m = khr.motion;
+  const [qx, qy, qz, qw] = m.inertiaOrientation ?? [0, 0, 0, 1];
+  const rot = [
+    [1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw)],
+    [2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw)],
+    [2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)],
+  ];
+  const d = m.inertiaDiagonal;
+  const fileInertia = mul(mul(rot, [[d[0], 0, 0], [0, d[1], 0], [0, 0, d[2]]]), transpose(rot));
+  const fileCom = apply(p, m.centerOfMass ?? [0, 0, 0]);
+
+  const lo = [0, 1, 2].map((k) => Math.min(...points.map((q) => q[k])));
+  const hi = [0, 1, 2].map((k) => Math.max(...points.map((q) => q[k])));
+  const size = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+  const scale = Math.max(...fileInertia.flat().map(Math.abs));
+  const errors = {
+    mass: Math.abs(props.mMass - m.mass) / m.mass,
+    centerOfMass: Math.hypot(...joltCom.map((v, k) => v - fileCom[k])) / size,
+    inertia: Math.max(...joltInertia.flat().map((v, i) => Math.abs(v - fileInertia.flat()[i]))) / scale,
+  };
+  for (const key of Object.keys(errors)) {
+    report.worst[key] = Math.max(report.worst[key], errors[key]);
+    if (!(errors[key] <= tolerance))
+      report.failures.push({ node: index, name: node.name, why: `${key} differs by ${errors[key]} relative (tolerance ${tolerance})` });
+  }
+  report.perBody.push({ node: index, name: node.name, points: points.length, mass: m.mass, joltMass: props.mMass, errors });
+  Jolt.destroy(settings);
+});
+if (report.bodies === 0) report.failures.push({ why: 'no KHR_physics_rigid_bodies collider with a motion and a convex hull' });
+process.stdout.write(JSON.stringify(report, null, 1) + '\n');
+process.exit(report.failures.length === 0 && report.rejected === 0 ? 0 : 1);
