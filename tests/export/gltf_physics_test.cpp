@@ -438,10 +438,33 @@ TEST(GltfPhysics, NoMeshOnColliderNodeAndNoPairs) {
     EXPECT_FALSE(o["nodes"][3].contains("mesh"));
     EXPECT_FALSE(o["nodes"][3]["extensions"].contains("KHR_node_visibility"));
     EXPECT_FALSE(o["nodes"][3]["extensions"]["KHR_physics_rigid_bodies"]["collider"].contains("collisionFilter"));
-    EXPECT_FALSE(o.contains("extensions"));  // no filters: no document-level object at all
+    // No filters, but the document-level object is still there (empty): the reference Blender add-on finds no
+    // bodies in a file without it.
+    ASSERT_TRUE(o.contains("extensions"));
+    EXPECT_EQ(o["extensions"]["KHR_physics_rigid_bodies"], json::object());
     std::set<std::string> used(o["extensionsUsed"].begin(), o["extensionsUsed"].end());
     EXPECT_EQ(used, (std::set<std::string>{"EXT_proxycook_test_unknown", "KHR_physics_rigid_bodies"}));
     expectReadBack(out_path, doc);
+}
+
+// An unnamed joint's collider and hull are named from its joint index, never just "_collider" / "_hull".
+TEST(GltfPhysics, UnnamedJointsAreNamedFromTheirIndex) {
+    Fixture f = makeFixture("gltf-unnamed");
+    ProxyDocument doc = makeDocument();
+    doc.bodies[1].name.clear();
+    GltfPhysicsSettings settings;
+    settings.collider_ref = ColliderRef::Node;
+    auto out = writeGltfPhysics(doc, f.in_glb, f.glb_bytes, f.dir / "hero.glb", settings);
+    ASSERT_TRUE(out.ok()) << out.error().message();
+    json o = parseGltfJson(out->files[0].bytes);
+    const std::string stem = "joint" + std::to_string(doc.bodies[1].joint);
+    const int collider = out->summary.first_new_node + 1;
+    EXPECT_EQ(o["nodes"][collider]["name"], stem + "_collider");
+    EXPECT_EQ(o["meshes"][out->summary.first_new_mesh + 1]["name"], stem + "_hull");
+    const int helper = o["nodes"][collider]["extensions"]["KHR_physics_rigid_bodies"]["collider"]["geometry"]["node"];
+    EXPECT_EQ(o["nodes"][helper]["name"], stem + "_hull");
+    for (const auto& node : o["nodes"])
+        EXPECT_NE(node.value("name", "x").front(), '_') << node.dump();
 }
 
 // The Draco plumbing with a stand-in codec (this test binary does not link Draco; tests/io covers the real codec):

@@ -60,6 +60,7 @@ ProxyDocument makeDocument() {
     root.parent = -1;
     root.shapes = {makeCube()};
     root.mass.volume = 1;
+    root.mass.volume_m3 = 1;
     root.mass.mass = 1000;
     root.mass.center_of_mass = {0, 0, 0};
     const double ic = 1000.0 / 6;
@@ -77,6 +78,7 @@ ProxyDocument makeDocument() {
     child.merged_nodes = {3, 4};
     child.shapes = {makeTetrahedron()};
     child.mass.volume = 1.0 / 6;
+    child.mass.volume_m3 = 1.0 / 6;
     child.mass.mass = 1000.0 / 6;
     child.mass.center_of_mass = {0.25, 0.25, 0.25};
     const double a = 1000.0 / 80, b = 1000.0 / 480;
@@ -95,7 +97,7 @@ ProxyDocument makeDocument() {
 const char* const kGolden = R"({
   "$schema": "https://proxycook.dev/schemas/collision-proxy.schema.json",
   "format": "proxycook.collision-proxy",
-  "version": 1,
+  "version": 2,
   "generator": "proxycook 0.1.0",
   "source": {
     "file": "two-bodies.glb",
@@ -118,6 +120,12 @@ const char* const kGolden = R"({
       "parent": null,
       "mergedNodes": [],
       "frame": "joint",
+      "metresPerUnit": 1.0,
+      "metricStretch": [
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0]
+      ],
       "shapes": [
         {
           "type": "convex",
@@ -150,7 +158,8 @@ const char* const kGolden = R"({
         }
       ],
       "mass": {
-        "volume": 1.0,
+        "volumeUnits3": 1.0,
+        "volumeM3": 1.0,
         "mass": 1000.0,
         "centerOfMass": [0.0, 0.0, 0.0],
         "inertia": [
@@ -179,6 +188,12 @@ const char* const kGolden = R"({
       "parent": 0,
       "mergedNodes": [3, 4],
       "frame": "joint",
+      "metresPerUnit": 1.0,
+      "metricStretch": [
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0]
+      ],
       "shapes": [
         {
           "type": "convex",
@@ -203,7 +218,8 @@ const char* const kGolden = R"({
         }
       ],
       "mass": {
-        "volume": 0.16666666666666666,
+        "volumeUnits3": 0.16666666666666666,
+        "volumeM3": 0.16666666666666666,
         "mass": 166.66666666666666,
         "centerOfMass": [0.25, 0.25, 0.25],
         "inertia": [
@@ -324,7 +340,9 @@ void expectRoundTrip(const ProxyDocument& doc, const std::string& text) {
         }
         const MassProperties& m = body.mass;
         const json& jm = jb["mass"];
-        expectSameDouble(jm["volume"], m.volume, at + " volume");
+        expectSameDouble(jm["volumeUnits3"], m.volume, at + " volumeUnits3");
+        expectSameDouble(jm["volumeM3"], m.volume_m3, at + " volumeM3");
+        expectSameDouble(jb["metresPerUnit"], body.metric.metres_per_unit, at + " metresPerUnit");
         expectSameDouble(jm["mass"], m.mass, at + " mass");
         const Vec3 com = m.center_of_mass;
         expectSameVec3(jm["centerOfMass"], {plus_zero(com.x), plus_zero(com.y), plus_zero(com.z)}, at + " com");
@@ -392,6 +410,28 @@ TEST(ProxyJson, ReaderAndWriterAgree) {
     EXPECT_EQ(json::parse(renderOrFail(*parsed)), json::parse(text));
 }
 
+// A version 1 file (masses in joint-local units) is refused with its own code and a message saying to cook again,
+// not read as if its numbers were kilograms; the metric frame of a scaled body survives a round trip.
+TEST(ProxyJson, VersionOneIsRefusedAndMetricFrameRoundTrips) {
+    json old = json::parse(renderOrFail(makeDocument()));
+    old["version"] = 1;
+    Result<ProxyDocument> refused = parseProxyJson(old.dump(), "old.json");
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.error().code, "old-proxy-version");
+    EXPECT_EQ(refused.error().where, "/version");
+    EXPECT_NE(refused.error().what.find("cook the source again"), std::string::npos) << refused.error().what;
+
+    ProxyDocument doc = makeDocument();
+    doc.bodies[1].metric.metres_per_unit = 0.01;
+    doc.bodies[1].metric.stretch = Mat3{{{{0.01, 0, 0}, {0, 0.01, 0}, {0, 0, 0.01}}}};
+    Result<ProxyDocument> parsed = parseProxyJson(renderOrFail(doc), "scaled.json");
+    ASSERT_TRUE(parsed.ok()) << parsed.error().message();
+    EXPECT_EQ(parsed->bodies[1].metric.metres_per_unit, 0.01);
+    EXPECT_EQ(parsed->bodies[1].metric.stretch, doc.bodies[1].metric.stretch);
+    EXPECT_TRUE(parsed->bodies[1].metric.uniform);
+    EXPECT_EQ(parsed->bodies[1].mass.volume_m3, 1.0 / 6);
+}
+
 TEST(ProxyJson, KeysAppearInContractOrder) {
     const std::string text = renderOrFail(makeDocument());
     nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
@@ -407,11 +447,11 @@ TEST(ProxyJson, KeysAppearInContractOrder) {
     EXPECT_EQ(keys(j["source"]), (Keys{"file", "sha256"}));
     EXPECT_EQ(keys(j["settings"]), (Keys{"hull", "maxVertices", "tolerance", "density", "include", "quiet"}));
     const auto& body = j["bodies"][1];
-    EXPECT_EQ(keys(body),
-              (Keys{"name", "node", "skin", "joint", "parent", "mergedNodes", "frame", "shapes", "mass", "quality"}));
+    EXPECT_EQ(keys(body), (Keys{"name", "node", "skin", "joint", "parent", "mergedNodes", "frame", "metresPerUnit",
+                                "metricStretch", "shapes", "mass", "quality"}));
     EXPECT_EQ(keys(body["shapes"][0]), (Keys{"type", "vertices", "faces", "planes"}));
-    EXPECT_EQ(keys(body["mass"]),
-              (Keys{"volume", "mass", "centerOfMass", "inertia", "inertiaDiagonal", "inertiaOrientation"}));
+    EXPECT_EQ(keys(body["mass"]), (Keys{"volumeUnits3", "volumeM3", "mass", "centerOfMass", "inertia",
+                                        "inertiaDiagonal", "inertiaOrientation"}));
     EXPECT_EQ(keys(body["quality"]), (Keys{"points", "hullVolume", "fullHullVolume", "pointsOutside",
                                            "maxOutsideDistance", "hullVertices", "hullFaces"}));
     EXPECT_EQ(keys(j["warnings"][0]), (Keys{"code", "message"}));
@@ -596,7 +636,7 @@ TEST(ProxyJson, EmptyDocumentIsCompact) {
     EXPECT_EQ(renderOrFail(doc), R"({
   "$schema": "https://proxycook.dev/schemas/collision-proxy.schema.json",
   "format": "proxycook.collision-proxy",
-  "version": 1,
+  "version": 2,
   "generator": "proxycook 0.1.0",
   "source": {
     "file": "",
@@ -655,9 +695,13 @@ TEST(ProxySchema, RejectsBrokenDocuments) {
              j["bodies"][0]["shapes"][0]["faces"][0] = {0, 1};
          },
          "/bodies/0/shapes/0/faces/0"},
-        {"zero-volume", [](json& j) { j["bodies"][1]["mass"]["volume"] = 0.0; }, "/bodies/1/mass/volume"},
+        {"zero-volume", [](json& j) { j["bodies"][1]["mass"]["volumeM3"] = 0.0; }, "/bodies/1/mass/volumeM3"},
+        {"old-volume-key", [](json& j) { j["bodies"][1]["mass"]["volume"] = 1.0; },
+         "/bodies/1/mass: must NOT have additional properties"},
+        {"no-metric-scale", [](json& j) { j["bodies"][0].erase("metresPerUnit"); },
+         "/bodies/0: must have required property 'metresPerUnit'"},
         {"bad-sha", [](json& j) { j["source"]["sha256"] = "ABC"; }, "/source/sha256"},
-        {"version-2", [](json& j) { j["version"] = 2; }, "/version"},
+        {"version-1", [](json& j) { j["version"] = 1; }, "/version"},
         {"negative-parent", [](json& j) { j["bodies"][1]["parent"] = -1; }, "/bodies/1/parent"},
         {"object-setting", [](json& j) { j["settings"]["nested"] = json::object(); }, "/settings/nested"},
         {"warning-code", [](json& j) { j["warnings"][0]["code"] = "Bone Merged"; }, "/warnings/0/code"},
