@@ -217,7 +217,7 @@ TEST(Cli, EveryCorpusSkinnedModelCooksAndValidates) {
         const Json doc = Json::parse(readFile(out));
         EXPECT_FALSE(doc["bodies"].empty()) << input;
         for (const Json& body : doc["bodies"]) {
-            EXPECT_GT(body["mass"]["volume"].get<double>(), 0) << input << " " << body["name"];
+            EXPECT_GT(body["mass"]["volumeM3"].get<double>(), 0) << input << " " << body["name"];
             EXPECT_EQ(body["quality"]["pointsOutside"], 0) << input << " " << body["name"];
         }
         const std::string verdict = validateProxy(out);

@@ -63,7 +63,7 @@ void compareWithExpectation(const fs::path& input, const fs::path& expectation) 
         expectSameVertexSet(e["hullVertices"], shape["vertices"], 1e-12, what);
         EXPECT_EQ(shape["faces"].size(), e["hullFaces"].get<size_t>()) << what;
         const double volume = e["volume"].get<double>();
-        EXPECT_NEAR(a["mass"]["volume"].get<double>(), volume, 1e-12 * volume) << what;
+        EXPECT_NEAR(a["mass"]["volumeUnits3"].get<double>(), volume, 1e-12 * volume) << what;
         EXPECT_NEAR(a["mass"]["mass"].get<double>(), e["mass"].get<double>(), 1e-12 * e["mass"].get<double>())
             << what;
         for (int k = 0; k < 3; ++k) {

@@ -286,10 +286,11 @@ ProcessResult validateTampered(const std::string& label, const std::function<voi
 
 TEST(WorkflowValidate, TamperedMassNamesThePointer) {
     ProcessResult volume = validateTampered("volume", [](OrderedJson& d) {
-        d["bodies"][2]["mass"]["volume"] = d["bodies"][2]["mass"]["volume"].get<double>() * 1.001;
+        auto& v = d["bodies"][2]["mass"]["volumeUnits3"];
+        v = v.get<double>() * 1.001;
     });
     EXPECT_EQ(volume.exit_code, 4) << volume.err;
-    EXPECT_TRUE(contains(volume.err, ": /bodies/2/mass/volume: ")) << volume.err;
+    EXPECT_TRUE(contains(volume.err, ": /bodies/2/mass/volumeUnits3: ")) << volume.err;
 
     // A different mass for the same shape means another density: the inertia no longer matches it.
     ProcessResult mass = validateTampered("mass", [](OrderedJson& d) {
@@ -596,7 +597,8 @@ TEST(WorkflowConfig, PrecedenceCommandLineOverJointOverFileOverDefaults) {
     EXPECT_EQ(f.at("settings").at("config"), "simplified.json");
     for (const Json& body : f.at("bodies")) {
         EXPECT_LE(vertexCount(body), 6u) << body.at("name");
-        EXPECT_NEAR(body.at("mass").at("mass").get<double>(), 500 * body.at("mass").at("volume").get<double>(), 1e-12);
+        EXPECT_NEAR(body.at("mass").at("mass").get<double>(), 500 * body.at("mass").at("volumeM3").get<double>(),
+                    1e-12);
     }
 
     // The command line beats the file, option by option.
@@ -609,7 +611,7 @@ TEST(WorkflowConfig, PrecedenceCommandLineOverJointOverFileOverDefaults) {
     EXPECT_EQ(c.at("settings").at("density"), 2000);
     // Boxes need all 8 corners: with a budget of 8 they are exact again.
     EXPECT_EQ(vertexCount(*findBody(c, "hips")), 8u);
-    EXPECT_NEAR(findBody(c, "hips")->at("mass").at("volume").get<double>(), 0.010986328125, 1e-15);
+    EXPECT_NEAR(findBody(c, "hips")->at("mass").at("volumeUnits3").get<double>(), 0.010986328125, 1e-15);
     // --total-mass on the command line beats the file's density (they exclude each other).
     const fs::path total = dir / "total.json";
     cookOrFail(testdata("boxman.glb"), total, {"--config", config.string(), "--total-mass", "70"});
@@ -653,8 +655,8 @@ TEST(WorkflowConfig, PerJointPlaneBudgetOnArmsOnly) {
         if (contains(name, "arm")) {
             EXPECT_LE(faceCount(body), 6u) << name;
             // A plane hull contains every point: never smaller than the full hull.
-            EXPECT_GE(body.at("mass").at("volume").get<double>(),
-                      before.at("mass").at("volume").get<double>() * (1 - 1e-12))
+            EXPECT_GE(body.at("mass").at("volumeUnits3").get<double>(),
+                      before.at("mass").at("volumeUnits3").get<double>() * (1 - 1e-12))
                 << name;
             EXPECT_EQ(body.at("quality").at("pointsOutside"), 0) << name;
         } else {
@@ -664,8 +666,8 @@ TEST(WorkflowConfig, PerJointPlaneBudgetOnArmsOnly) {
     // forearm_r's full hull (box + sword prismatoid) has more than 6 faces; 6 planes (its box's) now bound box and
     // sword, so the budget really changed it.
     EXPECT_GT(faceCount(*findBody(defaults, "forearm_r")), 6u);
-    EXPECT_GT(findBody(arms, "forearm_r")->at("mass").at("volume").get<double>(),
-              findBody(defaults, "forearm_r")->at("mass").at("volume").get<double>());
+    EXPECT_GT(findBody(arms, "forearm_r")->at("mass").at("volumeUnits3").get<double>(),
+              findBody(defaults, "forearm_r")->at("mass").at("volumeUnits3").get<double>());
 
     // --hull on the command line beats the per-joint hull: every body is the default full hull again.
     const fs::path cli = dir / "cli.json";
@@ -757,7 +759,7 @@ TEST(WorkflowConfig, ExcludeAndMergeChildren) {
     EXPECT_EQ(chest.at("quality").at("points").get<int>(),
               findBody(defaults, "chest")->at("quality").at("points").get<int>() +
                   findBody(defaults, "head")->at("quality").at("points").get<int>());
-    EXPECT_GT(chest.at("mass").at("volume").get<double>(), 0.0205078125);
+    EXPECT_GT(chest.at("mass").at("volumeUnits3").get<double>(), 0.0205078125);
 
     // mergeChildren: each upper arm swallows its forearm (and the right one the finger and sword).
     const fs::path merge_config =

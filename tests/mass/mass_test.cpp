@@ -465,5 +465,119 @@ TEST(MassTest, ScaleMassScalesMassAndInertiaOnly) {
             EXPECT_EQ(scaled.inertia.m[i][j], mass->inertia.m[i][j] * 0.5);
 }
 
+// --- metric frames: joint-local units -> metres -----------------------------------------------------------------
+
+Mat4 linearToMat4(const Mat3& l) {
+    Mat4 m;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            m.at(r, c) = l.m[r][c];
+    m.at(0, 3) = 7;  // translation never matters
+    return m;
+}
+
+// A Mixamo-style uniform 0.01 under a rotation: stretch exactly 0.01·I, a 2 m × 1 m × 0.5 m box (200 × 100 × 50
+// units) weighs density × 1 m³ and has the closed-form inertia m(b² + c²)/12 in metres, while volume and centre stay
+// in joint-local units.
+TEST(MetricMass, UniformScaleGivesKilogramsAndKgM2) {
+    const Mat3 r = rotationFromQuat(0.3, -0.2, 0.5, 0.8);
+    Mat3 l = r;
+    for (auto& row : l.m)
+        for (double& v : row)
+            v *= 0.01;
+    auto frame = computeMetricFrame(linearToMat4(l));
+    ASSERT_TRUE(frame.ok()) << frame.error().message();
+    EXPECT_TRUE(frame->uniform);
+    EXPECT_FALSE(frame->mirrored);
+    EXPECT_NEAR(frame->metres_per_unit, 0.01, 1e-17);
+    EXPECT_EQ(frame->stretch.m[0][1], 0.0);
+    EXPECT_EQ(frame->stretch.m[0][0], frame->metres_per_unit);
+
+    const ConvexHull box = makeBox(200, 100, 50, {10, 20, 30});
+    auto m = computeHullMassMetric(box, 1000, frame->stretch);
+    ASSERT_TRUE(m.ok()) << m.error().message();
+    EXPECT_NEAR(m->volume, 1e6, 1e-6);
+    EXPECT_NEAR(m->volume_m3, 1.0, 1e-12);
+    EXPECT_NEAR(m->mass, 1000.0, 1e-9);
+    expectVecNear(m->center_of_mass, {10, 20, 30}, 1e-9);
+    const double mass = 1000;
+    expectVecNear({m->inertia.m[0][0], m->inertia.m[1][1], m->inertia.m[2][2]},
+                  {mass * (1 + 0.25) / 12, mass * (4 + 0.25) / 12, mass * (4 + 1) / 12}, 1e-9);
+    expectProperFrame(*m, 1e-9);
+}
+
+// Non-uniform scale along the joint's axes: the box maps exactly to a box of the scaled sides.
+TEST(MetricMass, NonUniformAndShearedScaleAreExact) {
+    const Mat3 s = diag({2, 0.5, 3});
+    auto frame = computeMetricFrame(linearToMat4(s));
+    ASSERT_TRUE(frame.ok());
+    EXPECT_FALSE(frame->uniform);
+    EXPECT_NEAR(frame->metres_per_unit, std::cbrt(3.0), 1e-15);
+    expectMatNear(frame->stretch, s, 1e-14);
+    const ConvexHull box = makeBox(1, 2, 1);
+    auto m = computeHullMassMetric(box, 10, frame->stretch);
+    ASSERT_TRUE(m.ok());
+    // Mapped box: 2 × 1 × 3 m.
+    EXPECT_NEAR(m->volume_m3, 6, 1e-12);
+    EXPECT_NEAR(m->volume, 2, 1e-12);
+    EXPECT_NEAR(m->mass, 60, 1e-10);
+    expectVecNear({m->inertia.m[0][0], m->inertia.m[1][1], m->inertia.m[2][2]},
+                  {60 * (1 + 9) / 12.0, 60 * (4 + 9) / 12.0, 60 * (4 + 1) / 12.0}, 1e-9);
+
+    // A sheared L = Q·P (Q a rotation): the stretch comes back as P, and the mass as the P-mapped hull's, which has
+    // volume det(P) × the local volume whatever the shear.
+    const Mat3 p{{{{1.5, 0.4, 0.1}, {0.4, 0.8, -0.2}, {0.1, -0.2, 1.1}}}};
+    const Mat3 q = rotationFromQuat(-0.1, 0.7, 0.2, 0.6);
+    auto sheared = computeMetricFrame(linearToMat4(mul(q, p)));
+    ASSERT_TRUE(sheared.ok());
+    expectMatNear(sheared->stretch, p, 1e-13);
+    auto ms = computeHullMassMetric(makeUnitTetrahedron(), 1000, sheared->stretch);
+    ASSERT_TRUE(ms.ok());
+    EXPECT_NEAR(ms->volume_m3, det(p) / 6, 1e-13);
+    EXPECT_NEAR(ms->mass, 1000 * det(p) / 6, 1e-10);
+    // The tetrahedron's vertices mapped by P, computed as a plain hull, give the same tensor.
+    ConvexHull mapped = makeUnitTetrahedron();
+    for (Vec3& v : mapped.vertices)
+        v = apply(p, v);
+    fillPlanes(mapped);
+    auto direct = computeHullMass(mapped, 1000);
+    ASSERT_TRUE(direct.ok());
+    expectMatNear(ms->inertia, direct->inertia, 1e-10);
+    expectVecNear(ms->center_of_mass, {0.25, 0.25, 0.25}, 1e-15);  // joint-local
+}
+
+// A mirrored joint (negative scale) has the stretch of its mirror image: positive mass, the same inertia.
+TEST(MetricMass, MirroredScaleIsHandled) {
+    auto plain = computeMetricFrame(linearToMat4(diag({0.01, 0.01, 0.01})));
+    auto mirrored = computeMetricFrame(linearToMat4(diag({-0.01, 0.01, 0.01})));
+    ASSERT_TRUE(plain.ok() && mirrored.ok());
+    EXPECT_TRUE(mirrored->mirrored);
+    EXPECT_TRUE(mirrored->uniform);
+    EXPECT_EQ(mirrored->stretch, plain->stretch);
+    auto m = computeHullMassMetric(makeBox(100, 50, 20, {3, 0, 0}), 1000, mirrored->stretch);
+    ASSERT_TRUE(m.ok());
+    EXPECT_NEAR(m->mass, 1000 * 1.0 * 0.5 * 0.2, 1e-9);  // 1 m × 0.5 m × 0.2 m
+}
+
+// Zero or collapsed scale and non-finite transforms are refused with their own code, never cooked to mass 0.
+TEST(MetricMass, SingularTransformsAreRefused) {
+    for (const Mat3& l :
+         {diag({0, 1, 1}), diag({1e-200, 1e-200, 1e-200}), diag({1, 1, 1e-14}), diag({std::nan(""), 1, 1})}) {
+        auto frame = computeMetricFrame(linearToMat4(l));
+        ASSERT_FALSE(frame.ok());
+        EXPECT_EQ(frame.error().code, "singular-joint-transform");
+    }
+    // The identity is exact: unscaled rigs keep exactly their numbers.
+    auto identity = computeMetricFrame(Mat4{});
+    ASSERT_TRUE(identity.ok());
+    EXPECT_EQ(identity->stretch, Mat3::identity());
+    EXPECT_EQ(identity->metres_per_unit, 1.0);
+    auto a = computeHullMass(makeUnitTetrahedron({1, 2, 3}), 1000);
+    auto b = computeHullMassMetric(makeUnitTetrahedron({1, 2, 3}), 1000, identity->stretch);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(a->mass, b->mass);
+    EXPECT_EQ(a->inertia, b->inertia);
+}
+
 }  // namespace
 }  // namespace proxycook
