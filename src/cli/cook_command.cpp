@@ -147,7 +147,7 @@ public:
                          "to its size (0: drop it)")
             ->check(CLI::Range(0.0, 1.0))
             ->default_val(settings_.flat_thickness);
-        auto* density = sub_->add_option("--density", settings_.density, "Density in kg per model unit^3")
+        auto* density = sub_->add_option("--density", settings_.density, "Density in kg/m^3 (each hull mapped to metres by its joint's world scale)")
                             ->check(CLI::PositiveNumber)
                             ->default_val(settings_.density);
         sub_->add_option("--total-mass", settings_.total_mass, "Distribute this total mass (kg) by volume")
@@ -174,9 +174,9 @@ public:
             ->check(CLI::IsMember({"kinematic", "dynamic"}))
             ->default_str("kinematic");
         sub_->add_option("--collider-ref", collider_ref_,
-                         "glTF output: collider geometry by geometry.mesh (the 2026 draft; Babylon, Blender exporter) "
-                         "or geometry.node with an out-of-scene helper node (the published 2025 schema; Blender "
-                         "add-on importers up to 0.6)")
+                         "glTF output: collider geometry by geometry.mesh (the 2026 draft; the Blender add-on's "
+                         "exporter) or geometry.node with an out-of-scene helper node (the published 2025 schema; "
+                         "Blender add-on revisions before 0.6.0)")
             ->check(CLI::IsMember({"mesh", "node"}))
             ->default_str("mesh");
         sub_->add_option("--gltf-physics", gltf_physics_,

@@ -39,8 +39,12 @@
 // centerOfMass (joint frame = collider frame), inertiaDiagonal (principal moments) and inertiaOrientation
 // (x, y, z, w: principal axes -> joint frame) only when mass and all moments are finite and > 0 (the schema's
 // exclusiveMinimum), otherwise left to the engine.
-// Blender (reference add-on 0.6.0) reads geometry.node, not geometry.mesh: ColliderRef::Node is the setting for
-// files meant for Blender; the default follows the 2026 draft (Babylon, the add-on's exporter).
+// Readers, as checked: the Blender add-on's 0.6.0 release reads neither geometry.mesh nor geometry.node (revisions
+// before it read geometry.node); the published @babylonjs/loaders (9.33.1) has no KHR_physics_rigid_bodies support.
+// The default follows the 2026 draft (what the add-on's exporter writes). Mass is kg, inertia kg·m² (a loader for a
+// per-unit-mass API divides by mass); centerOfMass is in the collider node's space (joint-local units). The
+// document-level KHR_physics_rigid_bodies object is always written (the add-on finds no bodies without it); an
+// unnamed joint's nodes are "joint<J>_collider" / "joint<J>_hull" ("skin<S>_joint<J>_…" for skins after the first).
 // Collision filters (KHR only, written when some pair is disabled): every body gets a filter with its own
 // collision system (the body name, or "<name>#<index>" when names repeat or are empty; "#<index>" for all if that
 // still collides) and notCollideWithSystems

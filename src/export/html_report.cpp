@@ -448,10 +448,10 @@ Result<std::string> renderHtmlReport(const ProxyDocument& document, const std::v
     html +=
         "<th class=\"n\">#</th><th>body</th><th class=\"n\">points</th>"
         "<th class=\"n\">hull<div class=\"sub\">vertices / faces</div></th>"
-        "<th class=\"n\">volume<div class=\"sub\">u&sup3;</div></th>"
+        "<th class=\"n\">volume<div class=\"sub\">joint units&sup3;</div></th>"
         "<th class=\"n\">mass<div class=\"sub\">kg</div></th>"
         "<th class=\"v\">centre of mass<div class=\"sub\">u, joint frame</div></th>"
-        "<th class=\"v\">principal moments<div class=\"sub\">kg&middot;u&sup2;, ascending</div></th>"
+        "<th class=\"v\">principal moments<div class=\"sub\">kg&middot;m&sup2;, ascending</div></th>"
         "<th class=\"n\">outside<div class=\"sub\">points</div></th><th>warnings</th></tr></thead>\n<tbody>\n";
     for (size_t i = 0; i < body_count; ++i) {
         const ProxyBody& body = document.bodies[i];
