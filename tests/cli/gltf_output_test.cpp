@@ -46,7 +46,12 @@ void cookAndCheck(const fs::path& input, const fs::path& dir, const std::vector<
         const Json bodies = Json::parse(inspect.out)["physicsBodies"];
         ASSERT_EQ(bodies.size(), expected["bodies"].size()) << out;
         for (size_t i = 0; i < bodies.size(); ++i) {
-            EXPECT_EQ(bodies[i]["name"], expected["bodies"][i]["name"].get<std::string>() + "_collider");
+            // An unnamed joint's collider is named from its joint index (these corpus models use one skin).
+            const Json& body = expected["bodies"][i];
+            const std::string stem = body["name"].get<std::string>().empty()
+                                         ? "joint" + std::to_string(body["joint"].get<int>())
+                                         : body["name"].get<std::string>();
+            EXPECT_EQ(bodies[i]["name"], stem + "_collider");
             EXPECT_EQ(bodies[i]["parentNode"], expected["bodies"][i]["node"]);
             EXPECT_EQ(bodies[i]["mass"].get<double>(), expected["bodies"][i]["mass"]["mass"].get<double>());
             EXPECT_TRUE(bodies[i]["convexHull"].get<bool>());
