@@ -2,8 +2,9 @@
 // Checks a cooked .glb against a real engine: every KHR_physics_rigid_bodies collider is built as a Jolt
 // ConvexHullShape (jolt-physics, JoltPhysics compiled to WebAssembly; convex radius 0, hull tolerance 1e-6 m) from
 // its hull mesh mapped to metres, and Jolt's mass, centre of mass and inertia are compared with the node's `motion`.
-//   node tools/jolt-check.mjs FILE.glb [--density KG_PER_M3] [--tolerance REL]
-// density defaults to 1000 (proxycook's default), tolerance to 1e-5 (Jolt computes in float32).
+//   node tools/jolt-check.mjs FILE.glb [--density KG_PER_M3] [--tolerance REL] [--hull-tolerance METRES]
+// density defaults to 1000 (proxycook's default), tolerance to 1e-5 (Jolt computes in float32), the Jolt hull
+// tolerance to 1e-6 m (other values only for diagnosis).
 //
 // The metric scale is worked out here from the file alone, independently of proxycook: the collider node's world
 // transform at the rest pose (parent chain of TRS / matrix), its linear part L split by polar decomposition
@@ -28,15 +29,17 @@ function fail(message) {
 const args = process.argv.slice(2);
 let density = 1000;
 let tolerance = 1e-5;
+let hullTolerance = 1e-6;
 const positional = [];
 for (let i = 0; i < args.length; ++i) {
   if (args[i] === '--density') density = Number(args[++i]);
   else if (args[i] === '--tolerance') tolerance = Number(args[++i]);
+  else if (args[i] === '--hull-tolerance') hullTolerance = Number(args[++i]);
   else if (args[i].startsWith('-')) fail(`unknown option ${args[i]}`);
   else positional.push(args[i]);
 }
-if (positional.length !== 1 || !(density > 0) || !(tolerance > 0))
-  fail('usage: node tools/jolt-check.mjs FILE.glb [--density KG_PER_M3] [--tolerance REL]');
+if (positional.length !== 1 || !(density > 0) || !(tolerance > 0) || !(hullTolerance > 0))
+  fail('usage: node tools/jolt-check.mjs FILE.glb [--density KG_PER_M3] [--tolerance REL] [--hull-tolerance METRES]');
 
 // --- the file ------------------------------------------------------------------------------------------------
 let bytes;
@@ -156,7 +159,7 @@ nodes.forEach((node, index) => {
     Jolt.destroy(v);
   }
   settings.mMaxConvexRadius = 0;
-  settings.mHullTolerance = 1e-6;
+  settings.mHullTolerance = hullTolerance;
   settings.mDensity = density;
   const result = settings.Create();
   if (!result.IsValid()) {
