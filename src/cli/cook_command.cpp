@@ -147,7 +147,7 @@ public:
                          "to its size (0: drop it)")
             ->check(CLI::Range(0.0, 1.0))
             ->default_val(settings_.flat_thickness);
-        auto* density = sub_->add_option("--density", settings_.density, "Density in kg/m^3 (each hull mapped to metres by its joint's world scale)")
+        auto* density = sub_->add_option("--density", settings_.density, "Density in kg/m^3 (hulls mapped to metres)")
                             ->check(CLI::PositiveNumber)
                             ->default_val(settings_.density);
         sub_->add_option("--total-mass", settings_.total_mass, "Distribute this total mass (kg) by volume")
