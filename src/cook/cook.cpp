@@ -273,14 +273,14 @@ Status checkMassSettings(const CookSettings& settings, const std::string& file) 
     char text[64];
     if (settings.total_mass != 0) {
         if (!(settings.total_mass >= 1e-9 && settings.total_mass <= 1e12)) {
-            std::snprintf(text, sizeof text, "%.17g", settings.total_mass);
+            std::snprintf(text, sizeof text, "%.6g", settings.total_mass);
             return makeError(ErrorKind::Usage, file, "totalMass",
                              std::string("total mass ") + text + " kg is outside [1e-9, 1e12] kg", "bad-total-mass");
         }
         return Ok{};
     }
     if (!(settings.density >= kMinDensity && settings.density <= kMaxDensity)) {
-        std::snprintf(text, sizeof text, "%.17g", settings.density);
+        std::snprintf(text, sizeof text, "%.6g", settings.density);
         return makeError(ErrorKind::Usage, file, "density",
                          std::string("density ") + text +
                              " kg/m³ is outside [1e-06, 1e+06] kg/m³ (real materials lie "
