@@ -30,8 +30,11 @@ struct BodyResult {
     HullContainment containment;
 };
 
+// No solid hull (too few points, collinear, coplanar, flat within rounding): the body merges into its parent or is
+// thickened. Decided from the hull stage's status enum; "degenerate-mass" is the mass stage's own code.
 bool isDegenerateFailure(const Error& error) {
-    return error.code == "too-few-points" || error.code == "degenerate" || error.code == "degenerate-mass";
+    if (const std::optional<HullStatus> status = hullStatusOf(error)) return hullStatusIsDegenerate(*status);
+    return error.code == "degenerate-mass";
 }
 
 std::string describeBody(const BonePoints& body) {

@@ -110,8 +110,11 @@ Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& s
 
     report.check_tolerance = detail::hullCheckTolerance(points);
     if (Status check = checkHull(*hull, report.check_tolerance); !check) {
+        // Every builder returns only checked hulls, so this is a bug (quantising or a limit retry broke one): say
+        // so, and never blame the coordinates.
         Error e = check.error();
-        e.what = "the " + std::string(hullModeName(mode)) + " hull failed its checks: " + e.what;
+        e.what =
+            "internal error: the hull failed its own check: " + std::string(hullModeName(mode)) + " hull: " + e.what;
         e.kind = ErrorKind::Processing;
         e.code = "invalid-hull";
         return e;

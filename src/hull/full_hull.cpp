@@ -455,28 +455,50 @@ bool Quickhull::extract(bool tolerant, ConvexHull& hull) {
         const long double eps = std::min(kMergeUlps * std::max(maxAbs(plane.origin), maxAbs(p)), plane.size_cap);
         return std::fabs(distance) <= eps;
     };
+    // A triangle whose three corners are exactly collinear (a point exactly on a hull edge, seen from above, makes
+    // one) lies in every plane through its line: orient3d against it is 0 for any point, so it must never decide
+    // a merge. It joins the facet of a neighbour (it is coplanar with every facet along its line), and every test
+    // of a facet's growth is made against the facet's seed, which is never such a triangle. Seeds go in order of
+    // trust: well-shaped triangles first, then slivers, so a sliver is absorbed into a well-shaped neighbour's
+    // facet (when that is within rounding) instead of founding its own facet with a meaningless normal.
+    std::vector<char> collinear_corners(static_cast<size_t>(face_count), 0);
     for (int f = 0; f < face_count; ++f) {
-        if (!faces_[f].alive || facet_of[f] != kNone) continue;
-        const SeedPlane seed = seedPlane(f);
-        const int id = static_cast<int>(facet_start.size());
-        facet_start.push_back(static_cast<int>(facet_triangles.size()));
-        facet_of[f] = id;
-        facet_triangles.push_back(f);
-        for (size_t k = facet_start.back(); k < facet_triangles.size(); ++k) {  // BFS within the facet
-            const int t = facet_triangles[k];
-            for (int i = 0; i < 3; ++i) {
-                const int g = faces_[t].adj[i];
-                if (facet_of[g] != kNone) continue;
-                const int far = farVertex(t, i);
-                if (far == kNone) {  // not a proper neighbour (cannot happen on a closed hull): keep apart
-                    broken = true;
-                    continue;
-                }
-                if (side(faces_[t], far) == 0 ||
-                    (nearSeedPlane(seed, far) && nearSeedPlane(seed, faces_[g].v[0]) &&
-                     nearSeedPlane(seed, faces_[g].v[1]) && nearSeedPlane(seed, faces_[g].v[2]))) {
-                    facet_of[g] = id;
-                    facet_triangles.push_back(g);
+        if (!faces_[f].alive) continue;
+        const Vec3 &a = points_[faces_[f].v[0]], &b = points_[faces_[f].v[1]], &c = points_[faces_[f].v[2]];
+        collinear_corners[f] = orient2dProjected(a, b, c, 0) == 0 && orient2dProjected(a, b, c, 1) == 0 &&
+                               orient2dProjected(a, b, c, 2) == 0;
+    }
+    std::vector<int> seed_of_facet;
+    for (int pass = 0; pass < 3; ++pass) {
+        for (int f = 0; f < face_count; ++f) {
+            if (!faces_[f].alive || facet_of[f] != kNone) continue;
+            const SeedPlane seed = seedPlane(f);
+            if (pass == 0 && (collinear_corners[f] || !seed.trusted)) continue;
+            if (pass == 1 && collinear_corners[f]) continue;
+            if (pass == 2) broken = true;  // a collinear triangle no facet absorbed: cannot happen on a closed hull
+            const int id = static_cast<int>(facet_start.size());
+            facet_start.push_back(static_cast<int>(facet_triangles.size()));
+            seed_of_facet.push_back(f);
+            facet_of[f] = id;
+            facet_triangles.push_back(f);
+            for (size_t k = facet_start.back(); k < facet_triangles.size(); ++k) {  // BFS within the facet
+                const int t = facet_triangles[k];
+                for (int i = 0; i < 3; ++i) {
+                    const int g = faces_[t].adj[i];
+                    if (facet_of[g] != kNone) continue;
+                    const int far = farVertex(t, i);
+                    if (far == kNone) {  // not a proper neighbour (cannot happen on a closed hull): keep apart
+                        broken = true;
+                        continue;
+                    }
+                    // g shares two corners with t, which lie on the seed's plane (exactly, or within the tolerance
+                    // for a tolerant merge), so g is coplanar when its third corner is.
+                    if (side(faces_[f], far) == 0 ||
+                        (nearSeedPlane(seed, far) && nearSeedPlane(seed, faces_[g].v[0]) &&
+                         nearSeedPlane(seed, faces_[g].v[1]) && nearSeedPlane(seed, faces_[g].v[2]))) {
+                        facet_of[g] = id;
+                        facet_triangles.push_back(g);
+                    }
                 }
             }
         }
@@ -502,10 +524,11 @@ bool Quickhull::extract(bool tolerant, ConvexHull& hull) {
             for (int i = 0; i < 3; ++i) {
                 if (facet_of[faces_[t].adj[i]] == id) continue;
                 next_on_boundary[faces_[t].v[i]] = faces_[t].v[(i + 1) % 3];
-                if (first == kNone) {
-                    first = faces_[t].v[i];
-                    off = farVertex(t, i);  // across the facet's boundary, so strictly below its plane
-                }
+                if (first == kNone) first = faces_[t].v[i];
+                // A corner across the facet's boundary that is strictly below the seed's plane (a collinear
+                // triangle across the boundary offers only a corner on the boundary's line).
+                const int across = farVertex(t, i);
+                if (off == kNone && across != kNone && side(faces_[seed_of_facet[id]], across) < 0) off = across;
                 ++edges;
             }
         }
@@ -645,41 +668,42 @@ Result<ConvexHull> buildFullHull(std::span<const Vec3> points) {
             return makeError(ErrorKind::Processing, {}, {}, "a hull needs 4 distinct points, got " + counts,
                              "too-few-points");
         }
-        return makeError(ErrorKind::Processing, {}, {}, "all " + counts + " are " + quickhull.degeneracy(),
-                         "degenerate");
+        const std::string why = quickhull.degeneracy() == "collinear" ? "collinear" : "coplanar";
+        return makeError(ErrorKind::Processing, {}, {}, "all " + counts + " are " + why, why);
     }
     quickhull.build();
-    // Tolerant extraction first. Flat within rounding (every triangle coplanar with one seed within the input's
-    // rounding: a sliver of zero-ish volume that the exact arithmetic saw) means no solid; say so like an exactly
-    // coplanar set. If its polyhedron is not a valid hull (a merge that left holes, two-polygon vertices or bad
-    // planes), take the exact-only extraction, whose facets are those of the exact polytope; if even that fails
-    // the audit, the magnitudes defeat the floating-point planes.
-    const auto flat = [&](const ConvexHull& h) { return h.faces.size() < 4 || h.vertices.size() < 4; };
+    // Tolerant extraction first (triangles coplanar within the input's rounding merge into one polygon); if its
+    // polyhedron is not a valid hull (a merge that left holes, two-polygon vertices or planes its vertices are not
+    // within the check tolerance of), take the exact-only extraction, whose facets are those of the exact
+    // polytope. Either way the result is then judged flat or not by the one definition (hullIsFlat): a sliver
+    // that exact arithmetic sees as a solid (points coplanar to 1e-16 of their size) is not written as a body.
     const auto flatError = [&] {
-        return makeError(
-            ErrorKind::Processing, {}, {},
-            "all " + std::to_string(points.size()) + " points are coplanar within rounding (the hull is flat)",
-            "degenerate");
+        return makeError(ErrorKind::Processing, {}, {},
+                         "all " + std::to_string(points.size()) +
+                             " points are coplanar within rounding (the hull is thinner than " +
+                             std::to_string(kFlatRelativeThickness) + " of its size)",
+                         "flat");
     };
     const double tolerance = detail::hullCheckTolerance(points);
     ConvexHull hull;
     const bool merged = quickhull.extract(true, hull);
-    if (merged && flat(hull)) return flatError();
+    if (merged && (hull.faces.size() < 4 || hull.vertices.size() < 4)) return flatError();
     // The tolerant pass drops vertices; the result must still contain the exact hull's vertices (so every point).
     if (!merged || !checkHull(hull, tolerance) ||
         measureContainment(hull, quickhull.exactVertices(), tolerance).points_outside != 0) {
-        if (!quickhull.extract(false, hull)) {
+        const bool closed = quickhull.extract(false, hull);
+        if (closed && (hull.faces.size() < 4 || hull.vertices.size() < 4 || hullIsFlat(hull))) return flatError();
+        Status check = closed ? checkHull(hull, tolerance)
+                              : Status(makeError(ErrorKind::Processing, {}, {},
+                                                 "the exact facets do not form closed polygons", "invalid-hull"));
+        if (!check) {
             return makeError(ErrorKind::Processing, {}, {},
-                             "coordinates too large or too small for a hull: the exact facets of " +
-                                 std::to_string(points.size()) + " points do not form closed polygons",
-                             "numeric-range");
-        }
-        if (flat(hull)) return flatError();
-        if (Status check = checkHull(hull, tolerance); !check) {
-            return makeError(ErrorKind::Processing, {}, {},
-                             "coordinates too large or too small for a hull: " + check.error().what, "numeric-range");
+                             "internal error: the hull failed its own check: full hull of " +
+                                 std::to_string(points.size()) + " points: " + check.error().what,
+                             "invalid-hull");
         }
     }
+    if (hullIsFlat(hull)) return flatError();
     return hull;
 }
 

@@ -41,6 +41,63 @@ struct HullSettings {
     Engine engine = Engine::None;
 };
 
+// Every failure the hull stage returns, as Error::code = hullStatusCode(status). The stage never returns another
+// code (tests/hull/hull_status_test.cpp checks this list against every code in src/hull). Callers branch on
+// hullStatusOf(error), never on the text.
+//   TooFewPoints  "too-few-points"   Processing: fewer than 4 distinct points.
+//   Collinear     "collinear"        Processing: all points on one line, exactly.
+//   Coplanar      "coplanar"         Processing: all points on one plane, exactly.
+//   Flat          "flat"             Processing: a solid exactly, but thinner than kFlatRelativeThickness times its
+//                                    size (hullIsFlat): the sliver a float32 plane becomes after rounding. Not a
+//                                    shape any engine can use; cook merges or thickens it like a coplanar set.
+//   NonFinite     "non-finite"       Processing: a NaN or infinite coordinate.
+//   NumericRange  "numeric-range"    Processing: a coordinate beyond 1e150, or the points span less than 1e-150.
+//   TooManyPoints "too-many-points"  Processing: more points than int indices address.
+//   BadBudget     "bad-budget"       Usage: max_vertices/max_planes < 4, or a negative/non-finite tolerance.
+//   BadQuantize   "bad-quantize"     Usage: quantize_planes outside 0..32768.
+//   EngineLimit   "engine-limit"     Processing: no hull of at least 4 vertices meets the engine's limits.
+//   InternalCheck "invalid-hull"     Processing: a built hull failed checkHull. A bug, never the input's fault: the
+//                                    message starts "internal error: the hull failed its own check".
+// The degenerate outcomes (a body with no solid hull, which cook merges into its parent or thickens) are exactly
+// TooFewPoints, Collinear, Coplanar and Flat: hullStatusIsDegenerate.
+enum class HullStatus {
+    TooFewPoints,
+    Collinear,
+    Coplanar,
+    Flat,
+    NonFinite,
+    NumericRange,
+    TooManyPoints,
+    BadBudget,
+    BadQuantize,
+    EngineLimit,
+    InternalCheck,
+};
+inline constexpr HullStatus kAllHullStatuses[] = {
+    HullStatus::TooFewPoints, HullStatus::Collinear,    HullStatus::Coplanar,      HullStatus::Flat,
+    HullStatus::NonFinite,    HullStatus::NumericRange, HullStatus::TooManyPoints, HullStatus::BadBudget,
+    HullStatus::BadQuantize,  HullStatus::EngineLimit,  HullStatus::InternalCheck};
+const char* hullStatusCode(HullStatus status);
+// The status an Error from this stage carries; empty for an error that did not come from the hull stage.
+std::optional<HullStatus> hullStatusOf(const Error& error);
+// TooFewPoints, Collinear, Coplanar, Flat: no solid hull exists (or none worth writing); not a failure of the tool.
+bool hullStatusIsDegenerate(HullStatus status);
+
+// Flatness, decided once for every builder, checkHull's callers and validate. A float32 coordinate of magnitude
+// |x| carries a rounding of up to 2^-24 |x|; a body thinner than 16 such roundings of its own size (2^-20, about
+// 9.5e-7, of its bounding-box diagonal) is a plane plus rounding noise, whatever exact arithmetic says about it.
+inline constexpr double kFlatRelativeThickness = 0x1p-20;
+// The hull's thickness (its smallest width between two parallel supporting planes, taken over the face normals:
+// an upper bound within a factor sqrt(3) of the true minimum width, and exact when the width is face-to-vertex)
+// divided by its vertices' bounding-box diagonal. O(faces * vertices). 0 for a hull without vertices.
+double hullRelativeThickness(const ConvexHull& hull);
+// hullRelativeThickness(hull) < kFlatRelativeThickness. A body inside a slab of width w and a ball of diameter D
+// has volume below w * pi D^2 / 4, so a volume of at least kFlatRelativeThickness * D^3 proves it is not flat in
+// O(faces); only near-slivers pay for the width scan.
+bool hullIsFlat(const ConvexHull& hull);
+// Volume enclosed by a closed hull with outward faces (signed tetrahedra about the vertices' box centre).
+double hullVolume(const ConvexHull& hull);
+
 // How well a hull covers the points it was built from. Distances in model units.
 struct HullContainment {
     int points_outside = 0;           // points farther than the tolerance above some plane

@@ -26,6 +26,90 @@ constexpr double kUnitTolerance = 1e-9;
 
 }  // namespace
 
+const char* hullStatusCode(HullStatus status) {
+    switch (status) {
+        case HullStatus::TooFewPoints:
+            return "too-few-points";
+        case HullStatus::Collinear:
+            return "collinear";
+        case HullStatus::Coplanar:
+            return "coplanar";
+        case HullStatus::Flat:
+            return "flat";
+        case HullStatus::NonFinite:
+            return "non-finite";
+        case HullStatus::NumericRange:
+            return "numeric-range";
+        case HullStatus::TooManyPoints:
+            return "too-many-points";
+        case HullStatus::BadBudget:
+            return "bad-budget";
+        case HullStatus::BadQuantize:
+            return "bad-quantize";
+        case HullStatus::EngineLimit:
+            return "engine-limit";
+        case HullStatus::InternalCheck:
+            return "invalid-hull";
+    }
+    return "invalid-hull";
+}
+
+std::optional<HullStatus> hullStatusOf(const Error& error) {
+    for (const HullStatus status : kAllHullStatuses) {
+        if (error.code == hullStatusCode(status)) return status;
+    }
+    return std::nullopt;
+}
+
+bool hullStatusIsDegenerate(HullStatus status) {
+    return status == HullStatus::TooFewPoints || status == HullStatus::Collinear || status == HullStatus::Coplanar ||
+           status == HullStatus::Flat;
+}
+
+double hullVolume(const ConvexHull& hull) {
+    Aabb box;
+    for (const Vec3& v : hull.vertices)
+        box.add(v);
+    const Vec3 c = box.center();
+    double volume = 0;
+    for (const auto& face : hull.faces) {
+        if (face.size() < 3) continue;
+        const Vec3 a = hull.vertices[static_cast<size_t>(face[0])] - c;
+        for (size_t k = 1; k + 1 < face.size(); ++k) {
+            const Vec3 b = hull.vertices[static_cast<size_t>(face[k])] - c;
+            const Vec3 d = hull.vertices[static_cast<size_t>(face[k + 1])] - c;
+            volume += dot(a, cross(b, d));
+        }
+    }
+    return volume / 6;
+}
+
+double hullRelativeThickness(const ConvexHull& hull) {
+    Aabb box;
+    for (const Vec3& v : hull.vertices)
+        box.add(v);
+    const double diagonal = box.diagonal();
+    if (hull.vertices.empty() || !(diagonal > 0)) return 0;
+    double thinnest = HUGE_VAL;
+    for (const Plane& plane : hull.planes) {
+        double deepest = 0;
+        for (const Vec3& v : hull.vertices)
+            deepest = std::max(deepest, -plane.distance(v));
+        thinnest = std::min(thinnest, deepest);
+    }
+    return hull.planes.empty() ? 0 : thinnest / diagonal;
+}
+
+bool hullIsFlat(const ConvexHull& hull) {
+    Aabb box;
+    for (const Vec3& v : hull.vertices)
+        box.add(v);
+    const double diagonal = box.diagonal();
+    if (hull.vertices.size() < 4 || hull.faces.size() < 4 || !(diagonal > 0)) return true;
+    if (hullVolume(hull) >= kFlatRelativeThickness * diagonal * diagonal * diagonal) return false;
+    return hullRelativeThickness(hull) < kFlatRelativeThickness;
+}
+
 HullContainment measureContainment(const ConvexHull& hull, std::span<const Vec3> points, double tolerance) {
     HullContainment result;
     for (const Vec3& p : points) {

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -81,6 +82,121 @@ Result<ConvexHull> buildPlaneHull(std::span<const Vec3> points, int max_planes, 
     return detail::buildPlaneHullOfFullHull(points, *full, max_planes, tolerance);
 }
 
+namespace {
+
+bool lessXyz(Vec3 a, Vec3 b) {
+    if (a.x != b.x) return a.x < b.x;
+    if (a.y != b.y) return a.y < b.y;
+    return a.z < b.z;
+}
+
+// The intersection of the half-spaces n_i·(x - origin) <= h_i (h_i > 0, normals unit), as a checked hull. The dual
+// polytope (the convex hull of the dual points n_i / h_i) comes from buildFullHull, so its polygons are planar by
+// construction and its near-concurrent planes (dual faces coplanar within rounding) already share one vertex;
+// each dual polygon is one primal vertex, the best-conditioned three of its planes intersected in long double, and
+// each dual vertex one primal face, the ring of dual polygons around it. Before the vertices are computed each
+// h_i is pushed out to the largest n_i·(p - origin) over `points` (as evaluated), so the result contains them.
+// Errors: whatever the dual full hull returns (flat, numeric range), or InternalCheck.
+Result<ConvexHull> intersectHalfSpaces(std::span<const Vec3> points, Vec3 origin, std::vector<Vec3> normals,
+                                       std::vector<double> h, double tolerance) {
+    const int count = static_cast<int>(normals.size());
+    for (int i = 0; i < count; ++i) {
+        for (const Vec3& p : points)
+            h[i] = std::max(h[i], dot(normals[i], p - origin));
+        if (!(h[i] > 0))
+            return makeError(ErrorKind::Processing, {}, {},
+                             "the hull is too flat to find a strictly interior point for its planes", "flat");
+    }
+    std::vector<Vec3> dual(static_cast<size_t>(count));
+    for (int i = 0; i < count; ++i)
+        dual[i] = normals[i] / h[i];
+    Result<ConvexHull> dual_hull = buildFullHull(dual);
+    if (!dual_hull) return dual_hull.error();
+    // Dual hull vertices are dual points copied exactly: back to plane indices (the first of equal planes).
+    std::vector<int> order(static_cast<size_t>(count));
+    for (int i = 0; i < count; ++i)
+        order[i] = i;
+    std::sort(order.begin(), order.end(), [&](int i, int j) {
+        if (dual[i] == dual[j]) return i < j;
+        return lessXyz(dual[i], dual[j]);
+    });
+    std::vector<int> plane_of(dual_hull->vertices.size());
+    for (size_t v = 0; v < dual_hull->vertices.size(); ++v) {
+        const Vec3 q = dual_hull->vertices[v];
+        const auto it = std::lower_bound(order.begin(), order.end(), q,
+                                         [&](int i, const Vec3& key) { return lessXyz(dual[i], key); });
+        plane_of[v] = *it;
+    }
+    const auto& polygons = dual_hull->faces;
+    std::map<std::pair<int, int>, int> polygon_of_edge;
+    std::vector<int> first_polygon(dual_hull->vertices.size(), -1);
+    for (int k = 0; k < static_cast<int>(polygons.size()); ++k) {
+        const auto& poly = polygons[k];
+        for (size_t j = 0; j < poly.size(); ++j) {
+            polygon_of_edge[{poly[j], poly[(j + 1) % poly.size()]}] = k;
+            if (first_polygon[poly[j]] < 0) first_polygon[poly[j]] = k;
+        }
+    }
+    ConvexHull hull;
+    for (const auto& poly : polygons) {
+        std::vector<int> planes;
+        for (const int v : poly)
+            planes.push_back(plane_of[v]);
+        hull.vertices.push_back(origin + intersectPlanes(planes, normals, h));
+    }
+    for (int v = 0; v < static_cast<int>(dual_hull->vertices.size()); ++v) {
+        std::vector<int> ring;
+        const int start = first_polygon[v];
+        int k = start;
+        do {
+            ring.push_back(k);
+            const auto& poly = polygons[k];
+            const size_t pos = std::find(poly.begin(), poly.end(), v) - poly.begin();
+            const int w = poly[(pos + 1) % poly.size()];
+            const auto it = polygon_of_edge.find({w, v});
+            if (it == polygon_of_edge.end()) break;
+            k = it->second;
+        } while (k != start && ring.size() <= polygons.size());
+        hull.faces.push_back(std::move(ring));
+    }
+    // The ring's direction around a dual vertex maps to one orientation of the primal face; make each face
+    // counter-clockwise about its plane's outward normal.
+    for (size_t f = 0; f < hull.faces.size(); ++f) {
+        auto& face = hull.faces[f];
+        const Vec3 n = normals[plane_of[f]];
+        Vec3 newell;
+        for (size_t k = 0; k < face.size(); ++k)
+            newell += cross(hull.vertices[face[k]] - origin, hull.vertices[face[(k + 1) % face.size()]] - origin);
+        if (dot(newell, n) < 0) std::reverse(face.begin(), face.end());
+    }
+    // Canonical form and planes of the vertices as written (Newell, as every builder).
+    std::vector<int> by_position(hull.vertices.size());
+    for (size_t v = 0; v < by_position.size(); ++v)
+        by_position[v] = static_cast<int>(v);
+    std::sort(by_position.begin(), by_position.end(), [&](int i, int j) {
+        if (hull.vertices[i] == hull.vertices[j]) return i < j;
+        return lessXyz(hull.vertices[i], hull.vertices[j]);
+    });
+    std::vector<int> number(hull.vertices.size());
+    std::vector<Vec3> sorted;
+    for (size_t k = 0; k < by_position.size(); ++k) {
+        number[by_position[k]] = static_cast<int>(k);
+        sorted.push_back(hull.vertices[by_position[k]]);
+    }
+    hull.vertices = std::move(sorted);
+    for (auto& face : hull.faces) {
+        for (int& v : face)
+            v = number[v];
+        std::rotate(face.begin(), std::min_element(face.begin(), face.end()), face.end());
+    }
+    std::sort(hull.faces.begin(), hull.faces.end());
+    detail::setNewellPlanes(hull);
+    if (Status check = checkHull(hull, tolerance); !check) return check.error();
+    return hull;
+}
+
+}  // namespace
+
 namespace detail {
 
 Result<ConvexHull> buildPlaneHullOfFullHull(std::span<const Vec3> points, const ConvexHull& full, int max_planes,
@@ -88,6 +204,7 @@ Result<ConvexHull> buildPlaneHullOfFullHull(std::span<const Vec3> points, const 
     if (Status budget = checkPlaneBudget(max_planes, tolerance); !budget) return budget.error();
     const int plane_count = static_cast<int>(full.planes.size());
     if (plane_count <= max_planes && tolerance == 0) return full;
+    const double check_tolerance = hullCheckTolerance(points);
 
     Vec3 origin;
     for (const Vec3& v : full.vertices)
@@ -103,7 +220,7 @@ Result<ConvexHull> buildPlaneHullOfFullHull(std::span<const Vec3> points, const 
             hi = std::max(hi, dot(normals[i], v - origin));
         if (!(hi > 0))
             return makeError(ErrorKind::Processing, {}, {},
-                             "the hull is too flat to find a strictly interior point for its planes", "degenerate");
+                             "the hull is too flat to find a strictly interior point for its planes", "flat");
         // Dual points beyond 1e150 (a plane within 1e-150 of the centre: a sliver thinner than any asset) would
         // overflow the greedy hull's products, as coordinates beyond 1e150 would the full hull's.
         if (hi < 1e-150)
@@ -114,6 +231,7 @@ Result<ConvexHull> buildPlaneHullOfFullHull(std::span<const Vec3> points, const 
         dual[i] = normals[i] / hi;
     }
 
+    // The hull's own planes, chosen greedily in the dual.
     Aabb dual_box;
     for (const Vec3& q : dual)
         dual_box.add(q);
@@ -123,74 +241,52 @@ Result<ConvexHull> buildPlaneHullOfFullHull(std::span<const Vec3> points, const 
     options.stop_distance = tolerance * dual_box.diagonal();
     options.must_contain = &zero;
     Result<detail::GreedyHull> greedy = detail::growGreedyHull(dual, options);
-    if (!greedy) return greedy.error();
-    if (!greedy->contains_target)
-        return makeError(ErrorKind::Processing, {}, {},
-                         "the hull's planes do not bound a region about its centroid (numerically degenerate hull)",
-                         "degenerate");
-    if (greedy->vertex_count > max_planes)
-        return makeError(ErrorKind::Processing, {}, {},
-                         "max-planes " + std::to_string(max_planes) + " cannot bound the hull with its own planes: " +
-                             std::to_string(greedy->vertex_count) + " are needed",
-                         "plane-budget");
-    const detail::PolygonMesh mesh = detail::mergeCoplanar(dual, *greedy);
-
-    // Dual polygons are primal vertices; each kept dual vertex is a primal face: the dual polygons around it.
-    std::map<std::pair<int, int>, int> polygon_of_edge;
-    std::map<int, int> first_polygon;  // dual vertex -> a polygon containing it
-    for (int k = 0; k < static_cast<int>(mesh.polygons.size()); ++k) {
-        const auto& poly = mesh.polygons[k];
-        for (size_t j = 0; j < poly.size(); ++j) {
-            polygon_of_edge[{poly[j], poly[(j + 1) % poly.size()]}] = k;
-            first_polygon.emplace(poly[j], k);
-        }
-    }
-    std::vector<int> kept_planes;
-    std::vector<std::vector<int>> faces;
-    for (const auto& [v, start] : first_polygon) {
-        std::vector<int> ring;
-        int k = start;
-        do {
-            ring.push_back(k);
-            const auto& poly = mesh.polygons[k];
-            const size_t pos = std::find(poly.begin(), poly.end(), v) - poly.begin();
-            const int w = poly[(pos + 1) % poly.size()];
-            k = polygon_of_edge.at({w, v});
-        } while (k != start && ring.size() <= mesh.polygons.size());
-        kept_planes.push_back(v);
-        faces.push_back(std::move(ring));
+    std::optional<Error> first_error;
+    if (greedy && greedy->contains_target && greedy->vertex_count <= max_planes) {
+        std::vector<char> seen(static_cast<size_t>(plane_count), 0);
+        std::vector<Vec3> chosen_normals;
+        std::vector<double> chosen_h;
+        for (const auto& t : greedy->triangles)
+            for (const int v : t)
+                if (!seen[static_cast<size_t>(v)]) {
+                    seen[static_cast<size_t>(v)] = 1;
+                    chosen_normals.push_back(normals[v]);
+                    chosen_h.push_back(h[v]);
+                }
+        Result<ConvexHull> hull = intersectHalfSpaces(points, origin, chosen_normals, chosen_h, check_tolerance);
+        if (hull && static_cast<int>(hull->planes.size()) <= max_planes) return hull;
+        if (!hull) first_error = hull.error();
+    } else if (!greedy) {
+        first_error = greedy.error();
     }
 
-    // Audit and vertices: push out any plane an input point exceeds (rounding only), then intersect.
-    ConvexHull hull;
-    for (int pass = 0; pass < 2; ++pass) {
-        hull.vertices.clear();
-        for (const auto& poly : mesh.polygons)
-            hull.vertices.push_back(origin + intersectPlanes(poly, normals, h));
-        hull.planes.clear();
-        for (int i : kept_planes)
-            hull.planes.push_back({normals[i], -(h[i] + dot(normals[i], origin))});
-        bool pushed = false;
-        for (size_t f = 0; f < kept_planes.size(); ++f) {
-            double worst = 0;
-            for (const Vec3& p : points)
-                worst = std::max(worst, hull.planes[f].distance(p));
-            if (worst > 0) h[kept_planes[f]] += worst, pushed = true;
+    // The hull's own planes cannot bound it within the budget (a box needs all 6), or their intersection did not
+    // survive rounding: bound the points by the face planes of a simplified hull with at most max_planes faces
+    // (V vertices give at most 2V - 4), each pushed out to the points. These planes bound a region (they are a
+    // polytope's), so the result always exists; it is larger than a hull of the points' own planes would be.
+    for (int vertices = std::max(4, (max_planes + 4) / 2); vertices >= 4;
+         vertices = vertices > 10 ? vertices * 3 / 4 : vertices - 1) {
+        Result<ConvexHull> inner = buildSimplifiedHull(full.vertices, vertices, 0);
+        if (!inner) {
+            if (!first_error) first_error = inner.error();
+            continue;
         }
-        if (!pushed) break;
+        std::vector<Vec3> inner_normals;
+        std::vector<double> inner_h;
+        for (const Plane& plane : inner->planes) {
+            inner_normals.push_back(plane.normal);
+            inner_h.push_back(-(plane.d + dot(plane.normal, origin)));
+        }
+        Result<ConvexHull> hull = intersectHalfSpaces(points, origin, inner_normals, inner_h, check_tolerance);
+        if (hull && static_cast<int>(hull->planes.size()) <= max_planes) return hull;
+        if (!hull && !first_error) first_error = hull.error();
     }
-    hull.faces = std::move(faces);
-    // The ring's direction around a dual vertex maps to one orientation of the primal face; make each face
-    // counter-clockwise about its outward normal.
-    for (size_t f = 0; f < hull.faces.size(); ++f) {
-        auto& face = hull.faces[f];
-        Vec3 newell;
-        for (size_t k = 0; k < face.size(); ++k)
-            newell += cross(hull.vertices[face[k]] - origin, hull.vertices[face[(k + 1) % face.size()]] - origin);
-        if (dot(newell, hull.planes[f].normal) < 0) std::reverse(face.begin(), face.end());
-        std::rotate(face.begin(), std::min_element(face.begin(), face.end()), face.end());
-    }
-    return hull;
+    Error error = first_error
+                      ? *first_error
+                      : makeError(ErrorKind::Processing, {}, {}, "no plane hull within the budget", "invalid-hull");
+    if (error.code == "invalid-hull" && error.what.rfind("internal error", 0) != 0)
+        error.what = "internal error: the hull failed its own check: plane hull: " + error.what;
+    return error;
 }
 
 }  // namespace detail

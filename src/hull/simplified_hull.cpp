@@ -249,7 +249,7 @@ Status GreedyBuilder::chooseTetrahedron(std::array<int, 4>& tet) {
         tet[2] = -1;
         for (int i = 0; i < n && tet[2] < 0; ++i)
             if (!collinear(i)) tet[2] = i;
-        if (tet[2] < 0) return degenerateError("all points are collinear", "degenerate");
+        if (tet[2] < 0) return degenerateError("all points are collinear", "collinear");
     }
 
     // Farthest from the plane of the first three.
@@ -265,7 +265,7 @@ Status GreedyBuilder::chooseTetrahedron(std::array<int, 4>& tet) {
         tet[3] = -1;
         for (int i = 0; i < n && tet[3] < 0; ++i)
             if (!coplanar(i)) tet[3] = i;
-        if (tet[3] < 0) return degenerateError("all points are coplanar", "degenerate");
+        if (tet[3] < 0) return degenerateError("all points are coplanar", "coplanar");
     }
     if (options_.start == 2) enlargeTetrahedron(tet);
     if (options_.start == 3) melaxTetrahedron(tet);
@@ -702,7 +702,18 @@ Result<ConvexHull> buildSimplifiedHull(std::span<const Vec3> points, int max_ver
             }
         }
     }
-    return detail::toConvexHull(points, detail::mergeCoplanar(points, *greedy));
+    // The greedy hull is the convex hull of the points it chose. Its polygons come from the full hull of those
+    // points, so the simplified hull is planar by construction exactly as the full hull is (degenerate and sliver
+    // triangles never decide a merge; polygons are verified against the planes written): merging the greedy's
+    // own triangles by orient3d would join every neighbour of a zero-area triangle.
+    std::vector<Vec3> chosen;
+    {
+        std::vector<char> seen(points.size(), 0);
+        for (const auto& t : greedy->triangles)
+            for (const int v : t)
+                if (!seen[static_cast<size_t>(v)]) seen[static_cast<size_t>(v)] = 1, chosen.push_back(points[v]);
+    }
+    return buildFullHull(chosen);
 }
 
 }  // namespace proxycook
