@@ -60,9 +60,14 @@ bool thickenFlatPoints(std::vector<Vec3>& points, double relative_thickness) {
         const double d = length(p - a);
         if (d > best) best = d, b = p;
     }
-    const double size = length(b - a);
-    if (!(size > 0)) return false;
-    const Vec3 axis = (b - a) / size;
+    const double span = length(b - a);
+    if (!(span > 0)) return false;
+    const Vec3 axis = (b - a) / span;
+    // "T times its size": the size is the body's own bounding-box diagonal (as --min-size), not the frame's span.
+    Aabb box;
+    for (const Vec3& p : points)
+        box.add(p);
+    const double size = box.diagonal();
     Vec3 normal;
     double widest = 0;
     for (const Vec3& p : points) {
@@ -333,6 +338,9 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
         std::vector<int> reprocess_nodes;
         for (auto it = failed.rbegin(); it != failed.rend(); ++it) {
             const BonePoints body = partition.bodies[static_cast<size_t>(*it)];
+            // A child merged into this body in this round: its error is about its old points; cook it again
+            // with all of them before deciding to thicken or drop it.
+            if (std::find(reprocess_nodes.begin(), reprocess_nodes.end(), body.node) != reprocess_nodes.end()) continue;
             const std::string why = results_by_node[body.node].error->what;
             const int parent = body.parent_body;
             const int parent_node = parent >= 0 ? partition.bodies[static_cast<size_t>(parent)].node : -1;
@@ -346,7 +354,8 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
                        thickenFlatPoints(failed_body.points, settings.flat_thickness)) {
                 thickened_nodes.push_back(body.node);
                 reprocess_nodes.push_back(body.node);
-                cook_warnings.push_back({"body-thickened", describeBody(body) + ": no solid hull (" + why +
+                cook_warnings.push_back({"body-thickened", describeBody(body) + ": no solid hull from its " +
+                                                               std::to_string(body.points.size()) + " points (" + why +
                                                                ") and no ancestor body to merge into; given a "
                                                                "thickness of " +
                                                                std::to_string(settings.flat_thickness) +

@@ -680,8 +680,7 @@ Result<ConvexHull> buildFullHull(std::span<const Vec3> points) {
     const auto flatError = [&] {
         return makeError(ErrorKind::Processing, {}, {},
                          "all " + std::to_string(points.size()) +
-                             " points are coplanar within rounding (the hull is thinner than " +
-                             std::to_string(kFlatRelativeThickness) + " of its size)",
+                             " points are coplanar within rounding (the hull is thinner than 2^-20 of its size)",
                          "flat");
     };
     const double tolerance = detail::hullCheckTolerance(points);
