@@ -77,6 +77,8 @@ public:
     // degeneracy() then says why: "identical", "collinear" or "coplanar" (the caller counts distinct points).
     bool findSimplex();
     void build();
+    // Removes exactly collinear triangles (see the definition); returns false if some remain.
+    bool flipCollinearTriangles();
     // The hull's polygons and planes. `tolerant` also merges triangles coplanar within the input's rounding and
     // drops the vertices that leaves on only two polygons; exact-only extraction (false) is the polytope of the
     // exact combinatorics. Returns false when the tolerant merge produced a facet whose boundary is not one
@@ -305,6 +307,84 @@ void Quickhull::build() {
         work_.pop_back();
         if (faces_[f].alive && !faces_[f].conflicts.empty()) addPoint(f);
     }
+    flipCollinearTriangles();
+}
+
+// A point strictly above a face but exactly on the line of a horizon edge makes a new triangle (M, A, B) whose
+// corners are collinear: zero area, in every plane through its line, so it would let a facet grow across it into
+// any neighbour, and its normal is meaningless. Its middle corner M lies strictly between A and B (B or A would
+// otherwise not be extreme... M is the corner between the other two along the line). Flipping the long edge A-B
+// with the triangle (B, A, Q) across it gives (M, A, Q) and (M, Q, B): the same surface (M is on segment A-B,
+// which lies in that neighbour's plane), both in a supporting plane and both of positive area. A neighbour that
+// is collinear too is handled in a later round, once its own neighbours changed.
+bool Quickhull::flipCollinearTriangles() {
+    const auto collinear = [&](const Face& f) {
+        const Vec3 &a = points_[f.v[0]], &b = points_[f.v[1]], &c = points_[f.v[2]];
+        return orient2dProjected(a, b, c, 0) == 0 && orient2dProjected(a, b, c, 1) == 0 &&
+               orient2dProjected(a, b, c, 2) == 0;
+    };
+    const auto between = [&](int m, int a, int b) {  // exactly collinear points: is m strictly inside segment ab?
+        for (int axis = 0; axis < 3; ++axis) {
+            const double x = points_[m][axis], lo = std::min(points_[a][axis], points_[b][axis]),
+                         hi = std::max(points_[a][axis], points_[b][axis]);
+            if (lo < hi) return lo < x && x < hi;
+        }
+        return false;
+    };
+    const auto reset = [&](int index) {  // the cached orient3d terms of allocateFace, for new corners
+        Face& f = faces_[index];
+        const Vec3 pa = points_[f.v[0]], pb = points_[f.v[1]], pc = points_[f.v[2]];
+        const double ux = pb.x - pa.x, uy = pb.y - pa.y, uz = pb.z - pa.z;
+        const double vx = pc.x - pa.x, vy = pc.y - pa.y, vz = pc.z - pa.z;
+        const double uyvz = uy * vz, uzvy = uz * vy, uzvx = uz * vx, uxvz = ux * vz, uxvy = ux * vy, uyvx = uy * vx;
+        f.origin = pa;
+        f.nx = uyvz - uzvy;
+        f.ny = uzvx - uxvz;
+        f.nz = uxvy - uyvx;
+        f.px = std::fabs(uyvz) + std::fabs(uzvy);
+        f.py = std::fabs(uzvx) + std::fabs(uxvz);
+        f.pz = std::fabs(uxvy) + std::fabs(uyvx);
+        f.filterable = detail::crossProductsFilterable(ux, uy, uz, vx, vy, vz);
+    };
+    const auto replaceAdj = [&](int face, int from, int to) {
+        for (int& a : faces_[face].adj)
+            if (a == from) a = to;
+    };
+    const int count = static_cast<int>(faces_.size());
+    bool remaining = false;
+    for (int round = 0; round < 64; ++round) {
+        bool flipped = false;
+        remaining = false;
+        for (int f = 0; f < count; ++f) {
+            if (!faces_[f].alive || !collinear(faces_[f])) continue;
+            remaining = true;
+            int m = -1;
+            for (int k = 0; k < 3; ++k)
+                if (between(faces_[f].v[k], faces_[f].v[(k + 1) % 3], faces_[f].v[(k + 2) % 3])) m = k;
+            if (m < 0) continue;
+            const int M = faces_[f].v[m], A = faces_[f].v[(m + 1) % 3], B = faces_[f].v[(m + 2) % 3];
+            const int g = faces_[f].adj[(m + 1) % 3];  // across A -> B
+            if (collinear(faces_[g])) continue;
+            int gi = -1;  // g's edge B -> A
+            for (int k = 0; k < 3; ++k)
+                if (faces_[g].v[k] == B && faces_[g].v[(k + 1) % 3] == A) gi = k;
+            if (gi < 0) continue;
+            const int Q = faces_[g].v[(gi + 2) % 3];
+            const int n_ma = faces_[f].adj[m], n_bm = faces_[f].adj[(m + 2) % 3];
+            const int n_aq = faces_[g].adj[(gi + 1) % 3], n_qb = faces_[g].adj[(gi + 2) % 3];
+            faces_[f].v = {M, A, Q};
+            faces_[f].adj = {n_ma, n_aq, g};
+            faces_[g].v = {M, Q, B};
+            faces_[g].adj = {f, n_qb, n_bm};
+            replaceAdj(n_aq, g, f);
+            replaceAdj(n_bm, f, g);
+            reset(f);
+            reset(g);
+            flipped = true;
+        }
+        if (!remaining || !flipped) break;
+    }
+    return !remaining;
 }
 
 void Quickhull::addPoint(int start) {
@@ -624,7 +704,9 @@ bool Quickhull::extract(bool tolerant, ConvexHull& hull) {
 
 }  // namespace
 
-Result<ConvexHull> buildFullHull(std::span<const Vec3> points) {
+namespace {
+
+Result<ConvexHull> buildFullHullOnce(std::span<const Vec3> points) {
     if (points.size() > static_cast<size_t>(std::numeric_limits<int>::max() / 4)) {  // indices are int
         return makeError(ErrorKind::Processing, {}, {},
                          std::to_string(points.size()) + " points are more than a hull can index", "too-many-points");
@@ -703,6 +785,41 @@ Result<ConvexHull> buildFullHull(std::span<const Vec3> points) {
         }
     }
     if (hullIsFlat(hull)) return flatError();
+    return hull;
+}
+
+}  // namespace
+
+Result<ConvexHull> buildFullHull(std::span<const Vec3> points) {
+    Result<ConvexHull> hull = buildFullHullOnce(points);
+    if (hull || hull.error().code != hullStatusCode(HullStatus::InternalCheck)) return hull;
+    // Neither extraction passed the check: the exact hull has vertices within rounding of the hull of the others
+    // (points within 1e-15 of a hull edge, which make slivers whose planes no floating point can place). Keep
+    // only the points that matter at the check tolerance: the greedy hull with a stop distance of a fraction of
+    // it adds the farthest point first and never one that lies within that distance of the hull so far, so
+    // every input point is within the stop distance of the hull of the chosen ones. That set's full hull is the
+    // full hull up to the check tolerance: every vertex an input point, every input point inside within it.
+    const double tolerance = detail::hullCheckTolerance(points);
+    for (const double fraction : {0.25, 0.5}) {
+        detail::GreedyOptions options;
+        options.max_vertices = static_cast<int>(points.size());
+        options.stop_distance = fraction * tolerance;
+        Result<detail::GreedyHull> greedy = detail::growGreedyHull(points, options);
+        if (!greedy) break;
+        std::vector<char> seen(points.size(), 0);
+        std::vector<Vec3> chosen;
+        for (const auto& t : greedy->triangles)
+            for (const int v : t)
+                if (!seen[static_cast<size_t>(v)]) seen[static_cast<size_t>(v)] = 1, chosen.push_back(points[v]);
+        if (chosen.size() >= points.size()) break;
+        Result<ConvexHull> reduced = buildFullHullOnce(chosen);
+        if (!reduced) {
+            if (reduced.error().code == hullStatusCode(HullStatus::InternalCheck)) continue;
+            return reduced;
+        }
+        if (checkHull(*reduced, tolerance) && measureContainment(*reduced, points, tolerance).points_outside == 0)
+            return reduced;
+    }
     return hull;
 }
 

@@ -254,33 +254,84 @@ Result<ConvexHull> buildPlaneHullOfFullHull(std::span<const Vec3> points, const 
                     chosen_h.push_back(h[v]);
                 }
         Result<ConvexHull> hull = intersectHalfSpaces(points, origin, chosen_normals, chosen_h, check_tolerance);
-        if (hull && static_cast<int>(hull->planes.size()) <= max_planes) return hull;
+        if (hull && static_cast<int>(hull->planes.size()) <= max_planes && !hullIsFlat(*hull)) return hull;
         if (!hull) first_error = hull.error();
     } else if (!greedy) {
         first_error = greedy.error();
     }
 
     // The hull's own planes cannot bound it within the budget (a box needs all 6), or their intersection did not
-    // survive rounding: bound the points by the face planes of a simplified hull with at most max_planes faces
-    // (V vertices give at most 2V - 4), each pushed out to the points. These planes bound a region (they are a
-    // polytope's), so the result always exists; it is larger than a hull of the points' own planes would be.
-    for (int vertices = std::max(4, (max_planes + 4) / 2); vertices >= 4;
-         vertices = vertices > 10 ? vertices * 3 / 4 : vertices - 1) {
+    // survive rounding. Then the smallest (by volume) of these bounding polytopes, each plane pushed out to the
+    // points: the face planes of a simplified hull with at most max_planes faces (V vertices give at most
+    // 2V - 4); a tetrahedron with normals (+-1/ex, +-1/ey, +-1/ez) for the box extents e; with 5 planes a
+    // triangular prism along each axis; with 6 the bounding box. The fixed shapes are always well-conditioned
+    // (a simplified hull of a thin set can have near-parallel planes whose pushed-out intersection is a huge
+    // sliver), so a result always exists.
+    Aabb box;
+    for (const Vec3& v : full.vertices)
+        box.add(v);
+    const Vec3 e = box.extent();
+    const double ex = std::max(e.x, 1e-300), ey = std::max(e.y, 1e-300), ez = std::max(e.z, 1e-300);
+    std::vector<std::vector<Vec3>> candidates;
+    for (int vertices = std::max(4, (max_planes + 4) / 2), tries = 0;
+         vertices >= 4 && tries<3; vertices = vertices> 10 ? vertices * 3 / 4 : vertices - 1, ++tries) {
         Result<ConvexHull> inner = buildSimplifiedHull(full.vertices, vertices, 0);
         if (!inner) {
             if (!first_error) first_error = inner.error();
             continue;
         }
-        std::vector<Vec3> inner_normals;
-        std::vector<double> inner_h;
-        for (const Plane& plane : inner->planes) {
-            inner_normals.push_back(plane.normal);
-            inner_h.push_back(-(plane.d + dot(plane.normal, origin)));
-        }
-        Result<ConvexHull> hull = intersectHalfSpaces(points, origin, inner_normals, inner_h, check_tolerance);
-        if (hull && static_cast<int>(hull->planes.size()) <= max_planes) return hull;
-        if (!hull && !first_error) first_error = hull.error();
+        std::vector<Vec3> n;
+        for (const Plane& plane : inner->planes)
+            n.push_back(plane.normal);
+        candidates.push_back(std::move(n));
     }
+    {
+        std::vector<Vec3> tetra;
+        for (const Vec3 s : {Vec3{1, 1, 1}, Vec3{1, -1, -1}, Vec3{-1, 1, -1}, Vec3{-1, -1, 1}}) {
+            const Vec3 t = Vec3{s.x / ex, s.y / ey, s.z / ez};
+            tetra.push_back(t / length(t));
+        }
+        candidates.push_back(std::move(tetra));
+    }
+    if (max_planes >= 5) {
+        const double pi = 3.14159265358979323846;
+        for (int axis = 0; axis < 3; ++axis) {
+            std::vector<Vec3> prism;
+            Vec3 along, u, w;
+            along[axis] = 1;
+            u[(axis + 1) % 3] = 1;
+            w[(axis + 2) % 3] = 1;
+            const double eu = std::max(e[(axis + 1) % 3], 1e-300), ew = std::max(e[(axis + 2) % 3], 1e-300);
+            prism.push_back(along);
+            prism.push_back(-along);
+            for (int k = 0; k < 3; ++k) {
+                const double t = 2 * pi * k / 3;
+                {
+                    const Vec3 dir = u * (std::cos(t) / eu) + w * (std::sin(t) / ew);
+                    prism.push_back(dir / length(dir));
+                }
+            }
+            candidates.push_back(std::move(prism));
+        }
+    }
+    if (max_planes >= 6) candidates.push_back({{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}});
+    std::optional<ConvexHull> best;
+    double best_volume = HUGE_VAL;
+    for (const auto& n : candidates) {
+        std::vector<double> start_h(n.size(), -HUGE_VAL);
+        for (size_t i = 0; i < n.size(); ++i)
+            for (const Vec3& v : full.vertices)
+                start_h[i] = std::max(start_h[i], dot(n[i], v - origin));
+        Result<ConvexHull> hull = intersectHalfSpaces(points, origin, n, start_h, check_tolerance);
+        if (!hull) {
+            if (!first_error) first_error = hull.error();
+            continue;
+        }
+        if (static_cast<int>(hull->planes.size()) > max_planes || hullIsFlat(*hull)) continue;
+        const double volume = hullVolume(*hull);
+        if (volume < best_volume) best_volume = volume, best = std::move(hull).value();
+    }
+    if (best) return *best;
     Error error = first_error
                       ? *first_error
                       : makeError(ErrorKind::Processing, {}, {}, "no plane hull within the budget", "invalid-hull");
