@@ -104,8 +104,12 @@ struct HullContainment {
     double max_outside_distance = 0;  // largest n·p + d over all points and planes, clamped at 0
 };
 
-// Exact full hull. Errors (kind Processing): code "too-few-points" (< 4 distinct points), "degenerate" (all points
-// collinear or coplanar, exactly), "non-finite" (a NaN/Inf coordinate).
+// Exact full hull. Facets are planar by construction: exactly collinear triangles are flipped away, a facet grows
+// only by triangles coplanar with its (well-shaped) seed, exactly or within the input's double rounding, and the
+// result is checked against the planes written; when that fails (slivers from points within 1e-15 of a hull edge),
+// the hull of the points that matter at the check tolerance is returned instead (every vertex an input point,
+// every input point inside within the tolerance). Errors (HullStatus): "too-few-points", "collinear",
+// "coplanar", "flat" (hullIsFlat), "non-finite", "numeric-range", "too-many-points", "invalid-hull" (a bug).
 Result<ConvexHull> buildFullHull(std::span<const Vec3> points);
 
 // The hull that `settings` asks for; warnings (e.g. an engine limit forced a coarser hull) are appended.
@@ -134,15 +138,18 @@ Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& s
 // largest volume gain), until `max_vertices` vertices or until that distance is below tolerance * (bounding-box
 // diagonal). Every vertex is an input point (copied exactly) and the hull lies inside the full hull; points may
 // stick out by up to the last rejected distance. With max_vertices >= the full hull's count and tolerance 0 the
-// result is the full hull. Errors: Usage "bad-budget" (max_vertices < 4, tolerance < 0 or not finite), and the
-// full hull's "too-few-points", "degenerate", "non-finite".
+// result is the full hull. Its polygons are those of the full hull of the chosen points (planar by construction).
+// Errors: Usage "bad-budget" (max_vertices < 4, tolerance < 0 or not finite), and the full hull's errors.
 Result<ConvexHull> buildSimplifiedHull(std::span<const Vec3> points, int max_vertices, double tolerance);
 
 // The seed talk's plane minimisation: at most `max_planes` of the full hull's planes, chosen greedily in the dual
 // (about the centroid of the full hull's vertices), so the result contains every input point. N planes give at
-// most 2N - 4 vertices. Planes that end up redundant are dropped. Errors: Usage "bad-budget" (max_planes < 4 or
-// a bad tolerance); Processing "plane-budget" when the full hull's own planes need more than max_planes to bound
-// a region (a box needs all 6); the full hull's errors.
+// most 2N - 4 vertices. Planes that end up redundant are dropped. When the full hull's own planes need more than
+// max_planes to bound a region (a box needs all 6) or their intersection does not survive rounding, the result is
+// the smallest of a few well-conditioned bounding polytopes of at most max_planes planes pushed out to the points
+// (a simplified hull's face planes, a tetrahedron, triangular prisms, the bounding box). The half-spaces are
+// intersected through a checked dual full hull, so the result passes checkHull and is never flat. Errors: Usage
+// "bad-budget" (max_planes < 4 or a bad tolerance); the full hull's errors.
 Result<ConvexHull> buildPlaneHull(std::span<const Vec3> points, int max_planes, double tolerance);
 
 // "Quantum planes": every plane n·x + d = 0 of `hull` is snapped, in a grid frame about the hull's bounding-box

@@ -189,7 +189,21 @@ Result<ConvexHull> intersectHalfSpaces(std::span<const Vec3> points, Vec3 origin
             v = number[v];
         std::rotate(face.begin(), std::min_element(face.begin(), face.end()), face.end());
     }
-    std::sort(hull.faces.begin(), hull.faces.end());
+    // Faces in sorted order, each with the plane it came from. The chosen planes are written as they are when
+    // the computed vertices lie within the check tolerance of them (they are the full hull's own planes, so equal
+    // inputs give equal planes); otherwise every plane is refitted to its face's vertices as written (Newell).
+    std::vector<int> face_order(hull.faces.size());
+    for (size_t f = 0; f < face_order.size(); ++f)
+        face_order[f] = static_cast<int>(f);
+    std::sort(face_order.begin(), face_order.end(), [&](int a, int b) { return hull.faces[a] < hull.faces[b]; });
+    std::vector<std::vector<int>> faces;
+    for (const int f : face_order) {
+        faces.push_back(std::move(hull.faces[f]));
+        const int i = plane_of[f];
+        hull.planes.push_back({normals[i], -(h[i] + dot(normals[i], origin))});
+    }
+    hull.faces = std::move(faces);
+    if (checkHull(hull, tolerance)) return hull;
     detail::setNewellPlanes(hull);
     if (Status check = checkHull(hull, tolerance); !check) return check.error();
     return hull;

@@ -250,7 +250,7 @@ TEST(BuildHull, DegenerateInputIsProcessingError) {
     const Result<ConvexHull> r = buildHull(flat, s, warnings);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().kind, ErrorKind::Processing);
-    EXPECT_EQ(r.error().code, "degenerate");
+    EXPECT_EQ(r.error().code, "coplanar");
 }
 
 }  // namespace

@@ -285,19 +285,19 @@ TEST(FullHull, TooFewPoints) {
 }
 
 TEST(FullHull, Degenerate) {
-    expectError({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}, "degenerate");  // 4 coplanar
+    expectError({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}, "coplanar");  // 4 coplanar
     Cloud line;
     // Exactly collinear (binary fractions). (0.1 i, 0.2 i, 3 - 0.3 i) would not be: it is only exactly coplanar.
     for (int i = 0; i < 50; ++i)
         line.push_back({i * 0.5, i * 1.0, 3 - i * 0.25});
-    expectError(line, "degenerate");
+    expectError(line, "collinear");
     const Result<ConvexHull> r = buildFullHull(line);
     ASSERT_FALSE(r.ok());
     EXPECT_NE(r.error().what.find("collinear"), std::string::npos) << r.error().what;
     // A plane far from the origin, in general position inside it (exactly coplanar: z = 0 for all).
     std::mt19937 rng(0x1ee7c0de);
     Cloud plane = slab(1000, rng, 0);
-    expectError(translated(plane, {1e7, -1e7, 0}), "degenerate");
+    expectError(translated(plane, {1e7, -1e7, 0}), "coplanar");
     const Result<ConvexHull> rp = buildFullHull(plane);
     ASSERT_FALSE(rp.ok());
     EXPECT_NE(rp.error().what.find("coplanar"), std::string::npos) << rp.error().what;
@@ -430,7 +430,7 @@ std::vector<CloudCase> randomClouds() {
     cases.push_back({"ball", uniformBall(5000, rng)});
     cases.push_back({"sphere", onSphere(1500, rng)});
     cases.push_back({"gaussian", gaussian(5000, rng)});
-    cases.push_back({"slab 1e-9", slab(3000, rng, 1e-9)});
+    cases.push_back({"slab 1e-5", slab(3000, rng, 1e-5)});
     cases.push_back({"duplicates", withDuplicates(5000, rng)});
     cases.push_back({"small", uniformBall(12, rng)});
     return cases;
@@ -456,7 +456,9 @@ TEST(FullHull, SmallLatticeCloudsFullOfCoplanarity) {
             p = {0.5 * coord(rng), 0.5 * coord(rng), 0.5 * coord(rng)};
         const Result<ConvexHull> r = buildFullHull(c);
         if (!r.ok()) {
-            EXPECT_TRUE(r.error().code == "degenerate" || r.error().code == "too-few-points") << r.error().message();
+            EXPECT_TRUE(r.error().code == "collinear" || r.error().code == "coplanar" || r.error().code == "flat" ||
+                        r.error().code == "too-few-points")
+                << r.error().message();
             continue;
         }
         ++built;
@@ -608,7 +610,9 @@ void expectValidOrRefused(const Cloud& points, const std::string& name) {
             EXPECT_TRUE(std::isfinite(plane.d) && isFinite(plane.normal));
     } else {
         const std::string code = full.error().code;
-        EXPECT_TRUE(code == "degenerate" || code == "too-few-points" || code == "numeric-range") << code;
+        EXPECT_TRUE(code == "collinear" || code == "coplanar" || code == "flat" || code == "too-few-points" ||
+                    code == "numeric-range")
+            << code;
     }
     for (const HullMode mode : {HullMode::Simplified, HullMode::Planes}) {
         HullSettings settings;

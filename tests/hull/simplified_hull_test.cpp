@@ -34,7 +34,7 @@ std::vector<std::pair<std::string, Cloud>> makeClouds(int n) {
         const Vec3 p{gauss(rng), gauss(rng), gauss(rng)};
         sphere.push_back(p / length(p));
         gaussian.push_back({gauss(rng), 0.5 * gauss(rng), 2 * gauss(rng)});
-        flat.push_back({uni(rng), uni(rng), 1e-7 * uni(rng)});  // near-coplanar: a slab 1e-7 thick
+        flat.push_back({uni(rng), uni(rng), 1e-5 * uni(rng)});  // near-coplanar: a slab 1e-5 thick (1e-7 is flat)
     }
     for (int i = 0; i < n / 4; ++i) {
         const Vec3 p{uni(rng), uni(rng), uni(rng)};
@@ -212,10 +212,11 @@ TEST(SimplifiedHull, ErrorLadder) {
         plane.push_back({i * 0.1, (i * i % 7) * 0.2, 5.0});
     r = buildSimplifiedHull(line, 8, 0);
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.error().code, "degenerate");
+    // (0.1 i, 0.2 i, 0.3 i) rounds off its line but stays exactly coplanar.
+    EXPECT_TRUE(r.error().code == "collinear" || r.error().code == "coplanar") << r.error().code;
     r = buildSimplifiedHull(plane, 8, 0);
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.error().code, "degenerate");
+    EXPECT_EQ(r.error().code, "coplanar");
     Cloud nan = makeClouds(40)[0].second;
     nan[7].y = std::nan("");
     r = buildSimplifiedHull(nan, 8, 0);
