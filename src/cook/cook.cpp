@@ -31,8 +31,11 @@ struct BodyResult {
     HullContainment containment;
 };
 
+// No solid hull (too few points, collinear, coplanar, flat within rounding): the body merges into its parent or is
+// thickened. Decided from the hull stage's status enum; "degenerate-mass" is the mass stage's own code.
 bool isDegenerateFailure(const Error& error) {
-    return error.code == "too-few-points" || error.code == "degenerate" || error.code == "degenerate-mass";
+    if (const std::optional<HullStatus> status = hullStatusOf(error)) return hullStatusIsDegenerate(*status);
+    return error.code == "degenerate-mass";
 }
 
 std::string describeBody(const BonePoints& body) {
@@ -58,9 +61,14 @@ bool thickenFlatPoints(std::vector<Vec3>& points, double relative_thickness) {
         const double d = length(p - a);
         if (d > best) best = d, b = p;
     }
-    const double size = length(b - a);
-    if (!(size > 0)) return false;
-    const Vec3 axis = (b - a) / size;
+    const double span = length(b - a);
+    if (!(span > 0)) return false;
+    const Vec3 axis = (b - a) / span;
+    // "T times its size": the size is the body's own bounding-box diagonal (as --min-size), not the frame's span.
+    Aabb box;
+    for (const Vec3& p : points)
+        box.add(p);
+    const double size = box.diagonal();
     Vec3 normal;
     double widest = 0;
     for (const Vec3& p : points) {
@@ -447,6 +455,9 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
         std::vector<int> reprocess_nodes;
         for (auto it = failed.rbegin(); it != failed.rend(); ++it) {
             const BonePoints body = partition.bodies[static_cast<size_t>(*it)];
+            // A child merged into this body in this round: its error is about its old points; cook it again
+            // with all of them before deciding to thicken or drop it.
+            if (std::find(reprocess_nodes.begin(), reprocess_nodes.end(), body.node) != reprocess_nodes.end()) continue;
             const std::string why = results_by_node[body.node].error->what;
             const int parent = body.parent_body;
             const int parent_node = parent >= 0 ? partition.bodies[static_cast<size_t>(parent)].node : -1;
@@ -460,7 +471,8 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
                        thickenFlatPoints(failed_body.points, settings.flat_thickness)) {
                 thickened_nodes.push_back(body.node);
                 reprocess_nodes.push_back(body.node);
-                cook_warnings.push_back({"body-thickened", describeBody(body) + ": no solid hull (" + why +
+                cook_warnings.push_back({"body-thickened", describeBody(body) + ": no solid hull from its " +
+                                                               std::to_string(body.points.size()) + " points (" + why +
                                                                ") and no ancestor body to merge into; given a "
                                                                "thickness of " +
                                                                std::to_string(settings.flat_thickness) +

@@ -77,6 +77,8 @@ public:
     // degeneracy() then says why: "identical", "collinear" or "coplanar" (the caller counts distinct points).
     bool findSimplex();
     void build();
+    // Removes exactly collinear triangles (see the definition); returns false if some remain.
+    bool flipCollinearTriangles();
     // The hull's polygons and planes. `tolerant` also merges triangles coplanar within the input's rounding and
     // drops the vertices that leaves on only two polygons; exact-only extraction (false) is the polytope of the
     // exact combinatorics. Returns false when the tolerant merge produced a facet whose boundary is not one
@@ -305,6 +307,84 @@ void Quickhull::build() {
         work_.pop_back();
         if (faces_[f].alive && !faces_[f].conflicts.empty()) addPoint(f);
     }
+    flipCollinearTriangles();
+}
+
+// A point strictly above a face but exactly on the line of a horizon edge makes a new triangle (M, A, B) whose
+// corners are collinear: zero area, in every plane through its line, so it would let a facet grow across it into
+// any neighbour, and its normal is meaningless. Its middle corner M lies strictly between A and B (B or A would
+// otherwise not be extreme... M is the corner between the other two along the line). Flipping the long edge A-B
+// with the triangle (B, A, Q) across it gives (M, A, Q) and (M, Q, B): the same surface (M is on segment A-B,
+// which lies in that neighbour's plane), both in a supporting plane and both of positive area. A neighbour that
+// is collinear too is handled in a later round, once its own neighbours changed.
+bool Quickhull::flipCollinearTriangles() {
+    const auto collinear = [&](const Face& f) {
+        const Vec3 &a = points_[f.v[0]], &b = points_[f.v[1]], &c = points_[f.v[2]];
+        return orient2dProjected(a, b, c, 0) == 0 && orient2dProjected(a, b, c, 1) == 0 &&
+               orient2dProjected(a, b, c, 2) == 0;
+    };
+    const auto between = [&](int m, int a, int b) {  // exactly collinear points: is m strictly inside segment ab?
+        for (int axis = 0; axis < 3; ++axis) {
+            const double x = points_[m][axis], lo = std::min(points_[a][axis], points_[b][axis]),
+                         hi = std::max(points_[a][axis], points_[b][axis]);
+            if (lo < hi) return lo < x && x < hi;
+        }
+        return false;
+    };
+    const auto reset = [&](int index) {  // the cached orient3d terms of allocateFace, for new corners
+        Face& f = faces_[index];
+        const Vec3 pa = points_[f.v[0]], pb = points_[f.v[1]], pc = points_[f.v[2]];
+        const double ux = pb.x - pa.x, uy = pb.y - pa.y, uz = pb.z - pa.z;
+        const double vx = pc.x - pa.x, vy = pc.y - pa.y, vz = pc.z - pa.z;
+        const double uyvz = uy * vz, uzvy = uz * vy, uzvx = uz * vx, uxvz = ux * vz, uxvy = ux * vy, uyvx = uy * vx;
+        f.origin = pa;
+        f.nx = uyvz - uzvy;
+        f.ny = uzvx - uxvz;
+        f.nz = uxvy - uyvx;
+        f.px = std::fabs(uyvz) + std::fabs(uzvy);
+        f.py = std::fabs(uzvx) + std::fabs(uxvz);
+        f.pz = std::fabs(uxvy) + std::fabs(uyvx);
+        f.filterable = detail::crossProductsFilterable(ux, uy, uz, vx, vy, vz);
+    };
+    const auto replaceAdj = [&](int face, int from, int to) {
+        for (int& a : faces_[face].adj)
+            if (a == from) a = to;
+    };
+    const int count = static_cast<int>(faces_.size());
+    bool remaining = false;
+    for (int round = 0; round < 64; ++round) {
+        bool flipped = false;
+        remaining = false;
+        for (int f = 0; f < count; ++f) {
+            if (!faces_[f].alive || !collinear(faces_[f])) continue;
+            remaining = true;
+            int m = -1;
+            for (int k = 0; k < 3; ++k)
+                if (between(faces_[f].v[k], faces_[f].v[(k + 1) % 3], faces_[f].v[(k + 2) % 3])) m = k;
+            if (m < 0) continue;
+            const int M = faces_[f].v[m], A = faces_[f].v[(m + 1) % 3], B = faces_[f].v[(m + 2) % 3];
+            const int g = faces_[f].adj[(m + 1) % 3];  // across A -> B
+            if (collinear(faces_[g])) continue;
+            int gi = -1;  // g's edge B -> A
+            for (int k = 0; k < 3; ++k)
+                if (faces_[g].v[k] == B && faces_[g].v[(k + 1) % 3] == A) gi = k;
+            if (gi < 0) continue;
+            const int Q = faces_[g].v[(gi + 2) % 3];
+            const int n_ma = faces_[f].adj[m], n_bm = faces_[f].adj[(m + 2) % 3];
+            const int n_aq = faces_[g].adj[(gi + 1) % 3], n_qb = faces_[g].adj[(gi + 2) % 3];
+            faces_[f].v = {M, A, Q};
+            faces_[f].adj = {n_ma, n_aq, g};
+            faces_[g].v = {M, Q, B};
+            faces_[g].adj = {f, n_qb, n_bm};
+            replaceAdj(n_aq, g, f);
+            replaceAdj(n_bm, f, g);
+            reset(f);
+            reset(g);
+            flipped = true;
+        }
+        if (!remaining || !flipped) break;
+    }
+    return !remaining;
 }
 
 void Quickhull::addPoint(int start) {
@@ -455,28 +535,50 @@ bool Quickhull::extract(bool tolerant, ConvexHull& hull) {
         const long double eps = std::min(kMergeUlps * std::max(maxAbs(plane.origin), maxAbs(p)), plane.size_cap);
         return std::fabs(distance) <= eps;
     };
+    // A triangle whose three corners are exactly collinear (a point exactly on a hull edge, seen from above, makes
+    // one) lies in every plane through its line: orient3d against it is 0 for any point, so it must never decide
+    // a merge. It joins the facet of a neighbour (it is coplanar with every facet along its line), and every test
+    // of a facet's growth is made against the facet's seed, which is never such a triangle. Seeds go in order of
+    // trust: well-shaped triangles first, then slivers, so a sliver is absorbed into a well-shaped neighbour's
+    // facet (when that is within rounding) instead of founding its own facet with a meaningless normal.
+    std::vector<char> collinear_corners(static_cast<size_t>(face_count), 0);
     for (int f = 0; f < face_count; ++f) {
-        if (!faces_[f].alive || facet_of[f] != kNone) continue;
-        const SeedPlane seed = seedPlane(f);
-        const int id = static_cast<int>(facet_start.size());
-        facet_start.push_back(static_cast<int>(facet_triangles.size()));
-        facet_of[f] = id;
-        facet_triangles.push_back(f);
-        for (size_t k = facet_start.back(); k < facet_triangles.size(); ++k) {  // BFS within the facet
-            const int t = facet_triangles[k];
-            for (int i = 0; i < 3; ++i) {
-                const int g = faces_[t].adj[i];
-                if (facet_of[g] != kNone) continue;
-                const int far = farVertex(t, i);
-                if (far == kNone) {  // not a proper neighbour (cannot happen on a closed hull): keep apart
-                    broken = true;
-                    continue;
-                }
-                if (side(faces_[t], far) == 0 ||
-                    (nearSeedPlane(seed, far) && nearSeedPlane(seed, faces_[g].v[0]) &&
-                     nearSeedPlane(seed, faces_[g].v[1]) && nearSeedPlane(seed, faces_[g].v[2]))) {
-                    facet_of[g] = id;
-                    facet_triangles.push_back(g);
+        if (!faces_[f].alive) continue;
+        const Vec3 &a = points_[faces_[f].v[0]], &b = points_[faces_[f].v[1]], &c = points_[faces_[f].v[2]];
+        collinear_corners[f] = orient2dProjected(a, b, c, 0) == 0 && orient2dProjected(a, b, c, 1) == 0 &&
+                               orient2dProjected(a, b, c, 2) == 0;
+    }
+    std::vector<int> seed_of_facet;
+    for (int pass = 0; pass < 3; ++pass) {
+        for (int f = 0; f < face_count; ++f) {
+            if (!faces_[f].alive || facet_of[f] != kNone) continue;
+            const SeedPlane seed = seedPlane(f);
+            if (pass == 0 && (collinear_corners[f] || !seed.trusted)) continue;
+            if (pass == 1 && collinear_corners[f]) continue;
+            if (pass == 2) broken = true;  // a collinear triangle no facet absorbed: cannot happen on a closed hull
+            const int id = static_cast<int>(facet_start.size());
+            facet_start.push_back(static_cast<int>(facet_triangles.size()));
+            seed_of_facet.push_back(f);
+            facet_of[f] = id;
+            facet_triangles.push_back(f);
+            for (size_t k = facet_start.back(); k < facet_triangles.size(); ++k) {  // BFS within the facet
+                const int t = facet_triangles[k];
+                for (int i = 0; i < 3; ++i) {
+                    const int g = faces_[t].adj[i];
+                    if (facet_of[g] != kNone) continue;
+                    const int far = farVertex(t, i);
+                    if (far == kNone) {  // not a proper neighbour (cannot happen on a closed hull): keep apart
+                        broken = true;
+                        continue;
+                    }
+                    // g shares two corners with t, which lie on the seed's plane (exactly, or within the tolerance
+                    // for a tolerant merge), so g is coplanar when its third corner is.
+                    if (side(faces_[f], far) == 0 ||
+                        (nearSeedPlane(seed, far) && nearSeedPlane(seed, faces_[g].v[0]) &&
+                         nearSeedPlane(seed, faces_[g].v[1]) && nearSeedPlane(seed, faces_[g].v[2]))) {
+                        facet_of[g] = id;
+                        facet_triangles.push_back(g);
+                    }
                 }
             }
         }
@@ -502,10 +604,11 @@ bool Quickhull::extract(bool tolerant, ConvexHull& hull) {
             for (int i = 0; i < 3; ++i) {
                 if (facet_of[faces_[t].adj[i]] == id) continue;
                 next_on_boundary[faces_[t].v[i]] = faces_[t].v[(i + 1) % 3];
-                if (first == kNone) {
-                    first = faces_[t].v[i];
-                    off = farVertex(t, i);  // across the facet's boundary, so strictly below its plane
-                }
+                if (first == kNone) first = faces_[t].v[i];
+                // A corner across the facet's boundary that is strictly below the seed's plane (a collinear
+                // triangle across the boundary offers only a corner on the boundary's line).
+                const int across = farVertex(t, i);
+                if (off == kNone && across != kNone && side(faces_[seed_of_facet[id]], across) < 0) off = across;
                 ++edges;
             }
         }
@@ -601,7 +704,9 @@ bool Quickhull::extract(bool tolerant, ConvexHull& hull) {
 
 }  // namespace
 
-Result<ConvexHull> buildFullHull(std::span<const Vec3> points) {
+namespace {
+
+Result<ConvexHull> buildFullHullOnce(std::span<const Vec3> points) {
     if (points.size() > static_cast<size_t>(std::numeric_limits<int>::max() / 4)) {  // indices are int
         return makeError(ErrorKind::Processing, {}, {},
                          std::to_string(points.size()) + " points are more than a hull can index", "too-many-points");
@@ -645,40 +750,75 @@ Result<ConvexHull> buildFullHull(std::span<const Vec3> points) {
             return makeError(ErrorKind::Processing, {}, {}, "a hull needs 4 distinct points, got " + counts,
                              "too-few-points");
         }
-        return makeError(ErrorKind::Processing, {}, {}, "all " + counts + " are " + quickhull.degeneracy(),
-                         "degenerate");
+        const std::string why = quickhull.degeneracy() == "collinear" ? "collinear" : "coplanar";
+        return makeError(ErrorKind::Processing, {}, {}, "all " + counts + " are " + why, why);
     }
     quickhull.build();
-    // Tolerant extraction first. Flat within rounding (every triangle coplanar with one seed within the input's
-    // rounding: a sliver of zero-ish volume that the exact arithmetic saw) means no solid; say so like an exactly
-    // coplanar set. If its polyhedron is not a valid hull (a merge that left holes, two-polygon vertices or bad
-    // planes), take the exact-only extraction, whose facets are those of the exact polytope; if even that fails
-    // the audit, the magnitudes defeat the floating-point planes.
-    const auto flat = [&](const ConvexHull& h) { return h.faces.size() < 4 || h.vertices.size() < 4; };
+    // Tolerant extraction first (triangles coplanar within the input's rounding merge into one polygon); if its
+    // polyhedron is not a valid hull (a merge that left holes, two-polygon vertices or planes its vertices are not
+    // within the check tolerance of), take the exact-only extraction, whose facets are those of the exact
+    // polytope. Either way the result is then judged flat or not by the one definition (hullIsFlat): a sliver
+    // that exact arithmetic sees as a solid (points coplanar to 1e-16 of their size) is not written as a body.
     const auto flatError = [&] {
-        return makeError(
-            ErrorKind::Processing, {}, {},
-            "all " + std::to_string(points.size()) + " points are coplanar within rounding (the hull is flat)",
-            "degenerate");
+        return makeError(ErrorKind::Processing, {}, {},
+                         "all " + std::to_string(points.size()) +
+                             " points are coplanar within rounding (the hull is thinner than 2^-20 of its size)",
+                         "flat");
     };
     const double tolerance = detail::hullCheckTolerance(points);
     ConvexHull hull;
     const bool merged = quickhull.extract(true, hull);
-    if (merged && flat(hull)) return flatError();
+    if (merged && (hull.faces.size() < 4 || hull.vertices.size() < 4)) return flatError();
     // The tolerant pass drops vertices; the result must still contain the exact hull's vertices (so every point).
     if (!merged || !checkHull(hull, tolerance) ||
         measureContainment(hull, quickhull.exactVertices(), tolerance).points_outside != 0) {
-        if (!quickhull.extract(false, hull)) {
+        const bool closed = quickhull.extract(false, hull);
+        if (closed && (hull.faces.size() < 4 || hull.vertices.size() < 4 || hullIsFlat(hull))) return flatError();
+        Status check = closed ? checkHull(hull, tolerance)
+                              : Status(makeError(ErrorKind::Processing, {}, {},
+                                                 "the exact facets do not form closed polygons", "invalid-hull"));
+        if (!check) {
             return makeError(ErrorKind::Processing, {}, {},
-                             "coordinates too large or too small for a hull: the exact facets of " +
-                                 std::to_string(points.size()) + " points do not form closed polygons",
-                             "numeric-range");
+                             "internal error: the hull failed its own check: full hull of " +
+                                 std::to_string(points.size()) + " points: " + check.error().what,
+                             "invalid-hull");
         }
-        if (flat(hull)) return flatError();
-        if (Status check = checkHull(hull, tolerance); !check) {
-            return makeError(ErrorKind::Processing, {}, {},
-                             "coordinates too large or too small for a hull: " + check.error().what, "numeric-range");
+    }
+    if (hullIsFlat(hull)) return flatError();
+    return hull;
+}
+
+}  // namespace
+
+Result<ConvexHull> buildFullHull(std::span<const Vec3> points) {
+    Result<ConvexHull> hull = buildFullHullOnce(points);
+    if (hull || hull.error().code != hullStatusCode(HullStatus::InternalCheck)) return hull;
+    // Neither extraction passed the check: the exact hull has vertices within rounding of the hull of the others
+    // (points within 1e-15 of a hull edge, which make slivers whose planes no floating point can place). Keep
+    // only the points that matter at the check tolerance: the greedy hull with a stop distance of a fraction of
+    // it adds the farthest point first and never one that lies within that distance of the hull so far, so
+    // every input point is within the stop distance of the hull of the chosen ones. That set's full hull is the
+    // full hull up to the check tolerance: every vertex an input point, every input point inside within it.
+    const double tolerance = detail::hullCheckTolerance(points);
+    for (const double fraction : {0.25, 0.5}) {
+        detail::GreedyOptions options;
+        options.max_vertices = static_cast<int>(points.size());
+        options.stop_distance = fraction * tolerance;
+        Result<detail::GreedyHull> greedy = detail::growGreedyHull(points, options);
+        if (!greedy) break;
+        std::vector<char> seen(points.size(), 0);
+        std::vector<Vec3> chosen;
+        for (const auto& t : greedy->triangles)
+            for (const int v : t)
+                if (!seen[static_cast<size_t>(v)]) seen[static_cast<size_t>(v)] = 1, chosen.push_back(points[v]);
+        if (chosen.size() >= points.size()) break;
+        Result<ConvexHull> reduced = buildFullHullOnce(chosen);
+        if (!reduced) {
+            if (reduced.error().code == hullStatusCode(HullStatus::InternalCheck)) continue;
+            return reduced;
         }
+        if (checkHull(*reduced, tolerance) && measureContainment(*reduced, points, tolerance).points_outside == 0)
+            return reduced;
     }
     return hull;
 }
