@@ -1,0 +1,777 @@
+// Primitive fits: sphere (CGAL minimal ball), box (hull-face frames + local rotation search), capsule and tapered
+// capsule (axis search over a closed-form per-axis fit). See primitives.h for the guarantees.
+//
+// Only the convex hull's vertices matter to a convex shape containing the points, so every search runs over them
+// (the exact full hull's vertices, or all points when the set is flat or collinear); the final shape is then grown
+// to contain ALL points, which is what makes every fit conservative whatever the searches found.
+#include <CGAL/Min_sphere_of_spheres_d.h>
+#include <CGAL/Min_sphere_of_spheres_d_traits_2.h>
+#include <CGAL/Min_sphere_of_spheres_d_traits_3.h>
+#include <CGAL/Simple_cartesian.h>
+
+#include <algorithm>
+#include <array>
+#include <cfloat>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "hull/hull.h"
+#include "hull/primitives.h"
+
+namespace proxycook {
+namespace {
+
+using K = CGAL::Simple_cartesian<double>;
+using Traits3 = CGAL::Min_sphere_of_spheres_d_traits_3<K, double, CGAL::Tag_true, CGAL::LP_algorithm>;
+using Traits2 = CGAL::Min_sphere_of_spheres_d_traits_2<K, double, CGAL::Tag_true, CGAL::LP_algorithm>;
+using MinBall3 = CGAL::Min_sphere_of_spheres_d<Traits3>;
+using MinBall2 = CGAL::Min_sphere_of_spheres_d<Traits2>;
+
+constexpr double kPi = std::numbers::pi;
+
+Vec3 normalized(Vec3 v) {
+    const double l = length(v);
+    return l > 0 ? v / l : Vec3{};
+}
+
+Vec3 column(const Mat3& r, int c) { return {r.m[0][c], r.m[1][c], r.m[2][c]}; }
+Mat3 fromColumns(Vec3 a, Vec3 b, Vec3 c) {
+    Mat3 r;
+    for (int i = 0; i < 3; ++i) {
+        r.m[i][0] = a[i];
+        r.m[i][1] = b[i];
+        r.m[i][2] = c[i];
+    }
+    return r;
+}
+
+// Two unit vectors completing `u` (unit) to a right-handed frame (e1, u, e2): e1 x u = e2 ... chosen from the
+// coordinate axis least aligned with u (lowest index on ties), so the frame is a deterministic function of u.
+void completeFrame(Vec3 u, Vec3& e1, Vec3& e2) {
+    int k = 0;
+    for (int i = 1; i < 3; ++i)
+        if (std::fabs(u[i]) < std::fabs(u[k])) k = i;
+    Vec3 a;
+    a[k] = 1;
+    e1 = normalized(cross(u, a));
+    e2 = cross(e1, u);  // (e1, u, e2) right-handed: e1 x u = e2
+}
+
+// Eigenvectors of a symmetric 3x3 (cyclic Jacobi, deterministic), as columns sorted by descending eigenvalue
+// (stable). Right-handed.
+Mat3 principalAxes(Mat3 a) {
+    Mat3 v = Mat3::identity();
+    for (int sweep = 0; sweep < 64; ++sweep) {
+        double off = 0, scale = 0;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                (i == j ? scale : off) += a.m[i][j] * a.m[i][j];
+        if (off <= 1e-30 * scale || off == 0) break;
+        for (int p = 0; p < 2; ++p)
+            for (int q = p + 1; q < 3; ++q) {
+                if (a.m[p][q] == 0) continue;
+                const double theta = (a.m[q][q] - a.m[p][p]) / (2 * a.m[p][q]);
+                const double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1));
+                const double c = 1 / std::sqrt(t * t + 1), s = t * c;
+                for (int k = 0; k < 3; ++k) {  // a = a * J
+                    const double akp = a.m[k][p], akq = a.m[k][q];
+                    a.m[k][p] = c * akp - s * akq;
+                    a.m[k][q] = s * akp + c * akq;
+                }
+                for (int k = 0; k < 3; ++k) {  // a = J^T * a
+                    const double apk = a.m[p][k], aqk = a.m[q][k];
+                    a.m[p][k] = c * apk - s * aqk;
+                    a.m[q][k] = s * apk + c * aqk;
+                }
+                for (int k = 0; k < 3; ++k) {
+                    const double vkp = v.m[k][p], vkq = v.m[k][q];
+                    v.m[k][p] = c * vkp - s * vkq;
+                    v.m[k][q] = s * vkp + c * vkq;
+                }
+            }
+    }
+    std::array<int, 3> order{0, 1, 2};
+    std::stable_sort(order.begin(), order.end(), [&](int i, int j) { return a.m[i][i] > a.m[j][j]; });
+    Vec3 c0 = column(v, order[0]), c1 = column(v, order[1]);
+    Vec3 c2 = cross(c0, c1);
+    return fromColumns(c0, c1, c2);
+}
+
+Mat3 covariance(std::span<const Vec3> pts) {
+    Vec3 mean;
+    for (Vec3 p : pts)
+        mean += p;
+    mean = mean / static_cast<double>(pts.size());
+    Mat3 c;
+    for (Vec3 p : pts) {
+        const Vec3 d = p - mean;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                c.m[i][j] += d[i] * d[j];
+    }
+    return c;
+}
+
+// Rotation of `r` by angle `a` about its own local axis k (right-multiplied), re-orthonormalised.
+Mat3 rotateLocal(const Mat3& r, int k, double a) {
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    const Vec3 ci = column(r, i), cj = column(r, j);
+    const double c = std::cos(a), s = std::sin(a);
+    Vec3 cols[3] = {column(r, 0), column(r, 1), column(r, 2)};
+    cols[i] = ci * c + cj * s;
+    cols[j] = cj * c - ci * s;
+    const Vec3 x = normalized(cols[0]);
+    const Vec3 y = normalized(cols[1] - x * dot(x, cols[1]));
+    return fromColumns(x, y, cross(x, y));
+}
+
+// ---- the prepared point set ---------------------------------------------------------------------------------
+
+struct Prepared {
+    Vec3 origin;                   // bounding-box centre of the input
+    std::vector<Vec3> local;       // every input point minus origin
+    std::vector<Vec3> candidates;  // hull vertices (local), or all local points when the hull is degenerate
+    std::vector<Plane> faces;      // hull planes (local); empty when degenerate
+    double size = 0;               // bounding-box diagonal
+    double margin = 0;             // rounding margin the final growth adds
+};
+
+Result<Prepared> prepare(std::span<const Vec3> points) {
+    if (points.empty())
+        return makeError(ErrorKind::Processing, "", "", "no points to fit a primitive to", "too-few-points");
+    Aabb box;
+    for (Vec3 p : points) {
+        if (!isFinite(p))
+            return makeError(ErrorKind::Processing, "", "", "a point coordinate is not finite", "non-finite");
+        box.add(p);
+    }
+    Prepared out;
+    out.origin = box.center();
+    out.size = box.diagonal();
+    out.local.reserve(points.size());
+    double max_abs = 0;
+    for (Vec3 p : points) {
+        out.local.push_back(p - out.origin);
+        max_abs = std::max(
+            {max_abs, std::fabs(out.local.back().x), std::fabs(out.local.back().y), std::fabs(out.local.back().z)});
+    }
+    out.margin = 8 * DBL_EPSILON * (max_abs + out.size);
+    Result<ConvexHull> hull = buildFullHull(out.local);
+    if (hull.ok()) {
+        out.candidates = hull->vertices;
+        out.faces = hull->planes;
+    } else {
+        out.candidates = out.local;
+    }
+    return out;
+}
+
+// ---- signed distances (local frames) ------------------------------------------------------------------------
+
+double boxDistanceLocal(Vec3 q, Vec3 h) {
+    const Vec3 d{std::fabs(q.x) - h.x, std::fabs(q.y) - h.y, std::fabs(q.z) - h.z};
+    const Vec3 outside{std::max(d.x, 0.0), std::max(d.y, 0.0), std::max(d.z, 0.0)};
+    return length(outside) + std::min(std::max({d.x, d.y, d.z}), 0.0);
+}
+
+// Hull of the disk (0, r1) and the disk (len, r2) on the axis of the meridian half-plane, point (t, rho).
+double roundConeDistance(double t, double rho, double len, double r1, double r2) {
+    if (len <= 0) return std::hypot(t, rho) - std::max(r1, r2);
+    const double s = (r1 - r2) / len;
+    if (s >= 1) return std::hypot(t, rho) - r1;  // the bottom ball holds the top one
+    if (s <= -1) return std::hypot(t - len, rho) - r2;
+    const double c = std::sqrt(1 - s * s);
+    const double k = -s * rho + c * t;  // coordinate along the tangent line
+    if (k < 0) return std::hypot(t, rho) - r1;
+    if (k > c * len) return std::hypot(t - len, rho) - r2;
+    return c * rho + s * t - r1;
+}
+
+// The shape's frame: points' frame -> local coordinates q = R^T (p - centre).
+Vec3 toLocal(Vec3 center, Quat rotation, Vec3 p) {
+    const Mat3 r = quatToMatrix(rotation);
+    const Vec3 d = p - center;
+    return {dot(column(r, 0), d), dot(column(r, 1), d), dot(column(r, 2), d)};
+}
+
+// ---- 2-D minimal enclosing circle ---------------------------------------------------------------------------
+
+struct Circle {
+    double x = 0, y = 0, r = 0;
+};
+
+Circle minCircle(const std::vector<std::array<double, 2>>& pts) {
+    std::vector<Traits2::Sphere> spheres;
+    spheres.reserve(pts.size());
+    for (const auto& p : pts)
+        spheres.emplace_back(K::Point_2(p[0], p[1]), 0.0);
+    MinBall2 ball(spheres.begin(), spheres.end());
+    Circle c;
+    auto it = ball.center_cartesian_begin();
+    c.x = *it++;
+    c.y = *it;
+    c.r = 0;
+    for (const auto& p : pts)
+        c.r = std::max(c.r, std::hypot(p[0] - c.x, p[1] - c.y));
+    return c;
+}
+
+// ---- capsule for a fixed axis -------------------------------------------------------------------------------
+
+struct AxisFit {
+    double volume = HUGE_VAL;
+    Vec3 axis, e1, e2;      // right-handed (e1, axis, e2)
+    double cx = 0, cy = 0;  // the axis line's offset along e1, e2
+    double lo = 0, hi = 0;  // the segment (capsule) or the two centres (tapered) along the axis
+    double r_lo = 0, r_hi = 0;
+};
+
+double capsuleVolume(double len, double r) { return kPi * r * r * len + 4.0 / 3.0 * kPi * r * r * r; }
+
+// Volume of the hull of the ball (0, r1) and the ball (len, r2); see shape_mass.cpp for the derivation.
+double taperedVolume(double len, double r1, double r2) {
+    if (len <= 0 || std::fabs(r1 - r2) >= len) {
+        const double r = std::max(r1, r2);
+        return 4.0 / 3.0 * kPi * r * r * r;
+    }
+    const double s = (r1 - r2) / len, c2 = 1 - s * s;
+    const double h1 = r1 * (1 + s), h2 = r2 * (1 - s);  // cap heights
+    const double cap1 = kPi * h1 * h1 * (3 * r1 - h1) / 3, cap2 = kPi * h2 * h2 * (3 * r2 - h2) / 3;
+    const double a = r1 * std::sqrt(c2), b = r2 * std::sqrt(c2), l = len * c2;
+    return cap1 + cap2 + kPi * l * (a * a + a * b + b * b) / 3;
+}
+
+// The meridian coordinates (t along the axis, rho from the line) of the candidates for an axis; the line passes
+// through the centre of the projection's minimal enclosing circle.
+struct Meridian {
+    std::vector<double> t, rho;
+    double r0 = 0;
+};
+
+Meridian meridian(std::span<const Vec3> pts, AxisFit& f) {
+    completeFrame(f.axis, f.e1, f.e2);
+    std::vector<std::array<double, 2>> proj(pts.size());
+    Meridian m;
+    m.t.resize(pts.size());
+    m.rho.resize(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) {
+        proj[i] = {dot(pts[i], f.e1), dot(pts[i], f.e2)};
+        m.t[i] = dot(pts[i], f.axis);
+    }
+    const Circle c = minCircle(proj);
+    f.cx = c.x;
+    f.cy = c.y;
+    m.r0 = c.r;
+    for (size_t i = 0; i < pts.size(); ++i)
+        m.rho[i] = std::hypot(proj[i][0] - c.x, proj[i][1] - c.y);
+    return m;
+}
+
+// The shortest segment [lo, hi] on the line whose radius-r balls cover every point (r >= every rho).
+void segmentFor(const Meridian& m, double r, double& lo, double& hi) {
+    double a = HUGE_VAL, b = -HUGE_VAL;
+    for (size_t i = 0; i < m.t.size(); ++i) {
+        const double h = std::sqrt(std::max(r * r - m.rho[i] * m.rho[i], 0.0));
+        a = std::min(a, m.t[i] + h);
+        b = std::max(b, m.t[i] - h);
+    }
+    if (a > b) a = b = 0.5 * (a + b);  // one ball suffices: any point of [b, a]; the middle
+    lo = a;
+    hi = b;
+}
+
+AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis) {
+    AxisFit f;
+    f.axis = normalized(axis);
+    const Meridian m = meridian(pts, f);
+    double tmin = HUGE_VAL, tmax = -HUGE_VAL;
+    for (double t : m.t)
+        tmin = std::min(tmin, t), tmax = std::max(tmax, t);
+    auto eval = [&](double r, double& lo, double& hi) {
+        segmentFor(m, r, lo, hi);
+        return capsuleVolume(hi - lo, r);
+    };
+    // The radius: r0 (the least possible), then larger radii when a shorter segment pays for them. At r_max the
+    // middle ball alone covers everything, so the search interval holds every useful radius.
+    const double r0 = m.r0;
+    const double r_max = std::hypot(r0, 0.5 * (tmax - tmin));
+    double best_r = r0, lo = 0, hi = 0;
+    double best_v = eval(r0, lo, hi);
+    constexpr int kSamples = 8;
+    int best_k = 0;
+    for (int k = 1; k <= kSamples; ++k) {
+        const double r = r0 + (r_max - r0) * k / kSamples;
+        double l2 = 0, h2 = 0;
+        const double v = eval(r, l2, h2);
+        if (v < best_v) best_v = v, best_r = r, best_k = k;
+    }
+    if (r_max > r0) {  // golden section in the bracket around the best sample
+        double a = r0 + (r_max - r0) * std::max(best_k - 1, 0) / kSamples;
+        double b = r0 + (r_max - r0) * std::min(best_k + 1, kSamples) / kSamples;
+        const double g = 0.5 * (std::sqrt(5.0) - 1);
+        for (int it = 0; it < 40 && b - a > 1e-15 * (r_max + 1e-300); ++it) {
+            const double x1 = b - g * (b - a), x2 = a + g * (b - a);
+            double l1 = 0, h1 = 0, l2 = 0, h2 = 0;
+            const double v1 = eval(x1, l1, h1), v2 = eval(x2, l2, h2);
+            if (v1 < best_v) best_v = v1, best_r = x1;
+            if (v2 < best_v) best_v = v2, best_r = x2;
+            if (v1 <= v2)
+                b = x2;
+            else
+                a = x1;
+        }
+    }
+    eval(best_r, lo, hi);
+    f.volume = best_v;
+    f.lo = lo;
+    f.hi = hi;
+    f.r_lo = f.r_hi = best_r;
+    return f;
+}
+
+// The least top radius r2 that makes the hull of the ball (0, r1) and the ball (len, r2) (meridian plane, after
+// shifting t by the bottom centre) contain the point (t, rho). The hull of two balls is the union of the balls
+// interpolated linearly between them, so r2 = min over lambda in (0, 1] of (|q - lambda e| - (1 - lambda) r1) /
+// lambda with q = (t, rho), e = (len, 0). With mu = 1 / lambda that is min over mu >= 1 of
+// |mu q - e| - r1 mu + r1: convex in mu, stationary at mu* = (q.e + r1 sqrt((|q|^2 |e|^2 - (q.e)^2) / (|q|^2 -
+// r1^2))) / |q|^2 (for |q| > r1), clamped to mu >= 1.
+double neededTopRadius(double t, double rho, double len, double r1) {
+    const double qq = t * t + rho * rho;
+    if (qq <= r1 * r1) return 0;  // inside the bottom ball
+    const double qe = t * len, ee = len * len;
+    const double disc = std::max(qq * ee - qe * qe, 0.0) / (qq - r1 * r1);
+    const double mu = std::max(1.0, (qe + r1 * std::sqrt(disc)) / qq);
+    return std::hypot(mu * t - len, mu * rho) - r1 * mu + r1;
+}
+
+// Tapered capsule on the fixed line of `f` (already a capsule for that axis): local search over the bottom
+// centre, the top centre and the bottom radius; the top radius is the least that covers every point.
+AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, double size) {
+    AxisFit f = capsuleForAxis(pts, axis);
+    Meridian m = meridian(pts, f);
+    auto eval = [&](const std::array<double, 3>& x, double& r2) {
+        const double c1 = x[0], c2 = x[1], r1 = x[2];
+        if (r1 < 0 || c2 < c1) return HUGE_VAL;
+        const double len = c2 - c1;
+        r2 = 0;
+        for (size_t i = 0; i < m.t.size(); ++i)
+            r2 = std::max(r2, neededTopRadius(m.t[i] - c1, m.rho[i], len, r1));
+        return taperedVolume(len, r1, r2);
+    };
+    std::array<double, 3> x{f.lo, f.hi, f.r_lo};
+    double r2 = 0;
+    double best = eval(x, r2);
+    // Compass search over the coordinate directions and their pairwise sums and differences (18 directions), so
+    // a kink of the max along a diagonal does not stall it.
+    std::vector<std::array<double, 3>> dirs;
+    for (int i = 0; i < 3; ++i)
+        for (double s : {1.0, -1.0}) {
+            std::array<double, 3> d{};
+            d[i] = s;
+            dirs.push_back(d);
+        }
+    for (int i = 0; i < 3; ++i)
+        for (int j = i + 1; j < 3; ++j)
+            for (double si : {1.0, -1.0})
+                for (double sj : {1.0, -1.0}) {
+                    std::array<double, 3> d{};
+                    d[i] = si;
+                    d[j] = sj;
+                    dirs.push_back(d);
+                }
+    const double s0 = std::max(size, 1e-300);
+    for (double step = 0.05 * s0; step > 1e-11 * s0;) {
+        bool improved = false;
+        for (const auto& d : dirs) {
+            std::array<double, 3> y{x[0] + step * d[0], x[1] + step * d[1], x[2] + step * d[2]};
+            double ry = 0;
+            const double v = eval(y, ry);
+            if (v < best) {
+                best = v, x = y, r2 = ry, improved = true;
+                break;
+            }
+        }
+        if (!improved) step *= 0.5;
+    }
+    f.volume = best;
+    f.lo = x[0];
+    f.hi = x[1];
+    f.r_lo = x[2];
+    f.r_hi = r2;
+    return f;
+}
+
+// Axis search: every start, then a compass search on the sphere of directions around the best two.
+template <typename FitAxis>
+AxisFit searchAxis(std::span<const Vec3> pts, const std::vector<Vec3>& starts, FitAxis fit) {
+    std::vector<AxisFit> fits;
+    for (Vec3 s : starts)
+        fits.push_back(fit(s));
+    std::vector<int> order(fits.size());
+    for (size_t i = 0; i < order.size(); ++i)
+        order[i] = static_cast<int>(i);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return fits[a].volume < fits[b].volume; });
+    AxisFit best = fits[order[0]];
+    for (size_t k = 0; k < std::min<size_t>(2, order.size()); ++k) {
+        AxisFit cur = fits[order[k]];
+        for (double step = 0.1; step > 1e-10;) {
+            bool improved = false;
+            for (int j = 0; j < 8 && !improved; ++j) {
+                const double a = kPi * j / 4;
+                const Vec3 u = normalized(cur.axis + (cur.e1 * std::cos(a) + cur.e2 * std::sin(a)) * step);
+                AxisFit f = fit(u);
+                if (f.volume < cur.volume) cur = f, improved = true;
+            }
+            if (!improved) step *= 0.5;
+        }
+        if (cur.volume < best.volume) best = cur;
+    }
+    (void)pts;
+    return best;
+}
+
+std::vector<Vec3> axisStarts(const Prepared& p, const PrimitiveFitOptions& options) {
+    std::vector<Vec3> starts;
+    if (options.preferred_axis && isFinite(*options.preferred_axis) && length(*options.preferred_axis) > 0)
+        starts.push_back(normalized(*options.preferred_axis));
+    const Mat3 axes = principalAxes(covariance(p.candidates));
+    for (int k = 0; k < 3; ++k)
+        starts.push_back(column(axes, k));
+    return starts;
+}
+
+// Shape frame with local Y = `axis`: columns (e1, axis, e2).
+Quat frameQuat(const AxisFit& f) { return matrixToQuat(fromColumns(f.e1, f.axis, f.e2)); }
+
+Vec3 lineCentre(const AxisFit& f, double t) { return f.e1 * f.cx + f.e2 * f.cy + f.axis * t; }
+
+// Grows `r` (by reference, all radii of a round shape) so every local point's distance is covered.
+double excess(std::span<const Vec3> local, const Primitive& shape) {
+    double worst = 0;
+    for (Vec3 q : local)
+        worst = std::max(worst, primitiveSignedDistance(shape, q));
+    return worst;
+}
+
+// ---- box ----------------------------------------------------------------------------------------------------
+
+double boxVolumeFor(std::span<const Vec3> pts, const Mat3& r) {
+    const Vec3 a0 = column(r, 0), a1 = column(r, 1), a2 = column(r, 2);
+    double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    for (Vec3 p : pts) {
+        const double d[3] = {dot(p, a0), dot(p, a1), dot(p, a2)};
+        for (int k = 0; k < 3; ++k)
+            lo[k] = std::min(lo[k], d[k]), hi[k] = std::max(hi[k], d[k]);
+    }
+    // A flat set: compare by area (the zero extent is exact only along the true normal, so volume alone would
+    // rank every in-plane frame alike).
+    const double e[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+    return e[0] * e[1] * e[2] + 1e-300 * (e[0] * e[1] + e[1] * e[2] + e[0] * e[2]);
+}
+
+// 2-D convex hull (Andrew's monotone chain), counter-clockwise, no collinear points.
+std::vector<std::array<double, 2>> hull2d(std::vector<std::array<double, 2>> p) {
+    std::sort(p.begin(), p.end());
+    p.erase(std::unique(p.begin(), p.end()), p.end());
+    if (p.size() < 3) return p;
+    auto turn = [](const std::array<double, 2>& o, const std::array<double, 2>& a, const std::array<double, 2>& b) {
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    };
+    std::vector<std::array<double, 2>> h(2 * p.size());
+    size_t k = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+        while (k >= 2 && turn(h[k - 2], h[k - 1], p[i]) <= 0)
+            --k;
+        h[k++] = p[i];
+    }
+    for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+        while (k >= t && turn(h[k - 2], h[k - 1], p[i - 1]) <= 0)
+            --k;
+        h[k++] = p[i - 1];
+    }
+    h.resize(k - 1);
+    return h;
+}
+
+// The frame whose third axis is `n` and whose first is the edge direction of the minimum-area rectangle of the
+// candidates projected onto the plane orthogonal to n.
+Mat3 bestFrameForNormal(std::span<const Vec3> pts, Vec3 n) {
+    Vec3 e1, e2;
+    completeFrame(n, e1, e2);
+    std::vector<std::array<double, 2>> proj(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i)
+        proj[i] = {dot(pts[i], e1), dot(pts[i], e2)};
+    const auto h = hull2d(std::move(proj));
+    double best_area = HUGE_VAL;
+    double best_cos = 1, best_sin = 0;
+    for (size_t i = 0; i < h.size(); ++i) {
+        const auto& a = h[i];
+        const auto& b = h[(i + 1) % h.size()];
+        double dx = b[0] - a[0], dy = b[1] - a[1];
+        const double l = std::hypot(dx, dy);
+        if (l == 0) continue;
+        dx /= l, dy /= l;
+        double u0 = HUGE_VAL, u1 = -HUGE_VAL, v0 = HUGE_VAL, v1 = -HUGE_VAL;
+        for (const auto& q : h) {
+            const double u = q[0] * dx + q[1] * dy, v = -q[0] * dy + q[1] * dx;
+            u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+        }
+        const double area = (u1 - u0) * (v1 - v0);
+        if (area < best_area) best_area = area, best_cos = dx, best_sin = dy;
+    }
+    const Vec3 x = normalized(e1 * best_cos + e2 * best_sin);
+    const Vec3 y = cross(n, x);
+    return fromColumns(x, y, n);
+}
+
+}  // namespace
+
+// ---- public -------------------------------------------------------------------------------------------------
+
+Mat3 quatToMatrix(Quat q) {
+    const double x = q.x, y = q.y, z = q.z, w = q.w;
+    Mat3 r;
+    r.m[0] = {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)};
+    r.m[1] = {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)};
+    r.m[2] = {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)};
+    return r;
+}
+
+Quat matrixToQuat(const Mat3& r) {
+    // Shepperd: pivot on the largest of w, x, y, z for accuracy.
+    const double tr = r.m[0][0] + r.m[1][1] + r.m[2][2];
+    Quat q;
+    if (tr >= r.m[0][0] && tr >= r.m[1][1] && tr >= r.m[2][2]) {
+        const double s = 2 * std::sqrt(std::max(1 + tr, 0.0));
+        q = {(r.m[2][1] - r.m[1][2]) / s, (r.m[0][2] - r.m[2][0]) / s, (r.m[1][0] - r.m[0][1]) / s, s / 4};
+    } else if (r.m[0][0] >= r.m[1][1] && r.m[0][0] >= r.m[2][2]) {
+        const double s = 2 * std::sqrt(std::max(1 + r.m[0][0] - r.m[1][1] - r.m[2][2], 0.0));
+        q = {s / 4, (r.m[0][1] + r.m[1][0]) / s, (r.m[0][2] + r.m[2][0]) / s, (r.m[2][1] - r.m[1][2]) / s};
+    } else if (r.m[1][1] >= r.m[2][2]) {
+        const double s = 2 * std::sqrt(std::max(1 - r.m[0][0] + r.m[1][1] - r.m[2][2], 0.0));
+        q = {(r.m[0][1] + r.m[1][0]) / s, s / 4, (r.m[1][2] + r.m[2][1]) / s, (r.m[0][2] - r.m[2][0]) / s};
+    } else {
+        const double s = 2 * std::sqrt(std::max(1 - r.m[0][0] - r.m[1][1] + r.m[2][2], 0.0));
+        q = {(r.m[0][2] + r.m[2][0]) / s, (r.m[1][2] + r.m[2][1]) / s, s / 4, (r.m[1][0] - r.m[0][1]) / s};
+    }
+    const double l = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+    q = {q.x / l, q.y / l, q.z / l, q.w / l};
+    if (q.w < 0) q = {-q.x, -q.y, -q.z, -q.w};
+    return q;
+}
+
+const char* primitiveTypeName(PrimitiveType type) {
+    switch (type) {
+        case PrimitiveType::Sphere:
+            return "sphere";
+        case PrimitiveType::Box:
+            return "box";
+        case PrimitiveType::Capsule:
+            return "capsule";
+        case PrimitiveType::TaperedCapsule:
+            return "tapered-capsule";
+    }
+    return "sphere";
+}
+
+PrimitiveType primitiveType(const Primitive& shape) { return static_cast<PrimitiveType>(shape.index()); }
+
+double primitiveVolume(const Primitive& shape) {
+    struct V {
+        double operator()(const SphereShape& s) const { return 4.0 / 3.0 * kPi * s.radius * s.radius * s.radius; }
+        double operator()(const BoxShape& b) const {
+            return 8 * b.half_extents.x * b.half_extents.y * b.half_extents.z;
+        }
+        double operator()(const CapsuleShape& c) const { return capsuleVolume(2 * c.half_height, c.radius); }
+        double operator()(const TaperedCapsuleShape& c) const {
+            return taperedVolume(2 * c.half_height, c.radius_bottom, c.radius_top);
+        }
+    };
+    return std::visit(V{}, shape);
+}
+
+double primitiveSignedDistance(const Primitive& shape, Vec3 p) {
+    struct D {
+        Vec3 p;
+        double operator()(const SphereShape& s) const { return length(p - s.center) - s.radius; }
+        double operator()(const BoxShape& b) const {
+            return boxDistanceLocal(toLocal(b.center, b.rotation, p), b.half_extents);
+        }
+        double operator()(const CapsuleShape& c) const {
+            const Vec3 q = toLocal(c.center, c.rotation, p);
+            const double y = std::clamp(q.y, -c.half_height, c.half_height);
+            return std::hypot(q.x, q.y - y, q.z) - c.radius;
+        }
+        double operator()(const TaperedCapsuleShape& c) const {
+            const Vec3 q = toLocal(c.center, c.rotation, p);
+            return roundConeDistance(q.y + c.half_height, std::hypot(q.x, q.z), 2 * c.half_height, c.radius_bottom,
+                                     c.radius_top);
+        }
+    };
+    return std::visit(D{p}, shape);
+}
+
+double primitiveContainmentTolerance(std::span<const Vec3> points) {
+    Aabb box;
+    double max_abs = 0;
+    for (Vec3 p : points) {
+        box.add(p);
+        max_abs = std::max({max_abs, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+    }
+    return 64 * DBL_EPSILON * (max_abs + box.diagonal());
+}
+
+PrimitiveContainment measurePrimitiveContainment(const Primitive& shape, std::span<const Vec3> points,
+                                                 double tolerance) {
+    PrimitiveContainment c;
+    for (Vec3 p : points) {
+        const double d = primitiveSignedDistance(shape, p);
+        if (d > tolerance) ++c.points_outside;
+        c.max_outside_distance = std::max(c.max_outside_distance, d);
+    }
+    return c;
+}
+
+Result<SphereShape> fitSphere(std::span<const Vec3> points) {
+    Result<Prepared> prep = prepare(points);
+    if (!prep) return prep.error();
+    const Prepared& p = *prep;
+    std::vector<Traits3::Sphere> spheres;
+    spheres.reserve(p.candidates.size());
+    for (Vec3 q : p.candidates)
+        spheres.emplace_back(K::Point_3(q.x, q.y, q.z), 0.0);
+    MinBall3 ball(spheres.begin(), spheres.end());
+    SphereShape local;
+    auto it = ball.center_cartesian_begin();
+    local.center.x = *it++;
+    local.center.y = *it++;
+    local.center.z = *it;
+    local.radius = 0;
+    for (Vec3 q : p.local)
+        local.radius = std::max(local.radius, length(q - local.center));
+    local.radius += p.margin;
+    return SphereShape{p.origin + local.center, local.radius};
+}
+
+Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
+    (void)options;
+    Result<Prepared> prep = prepare(points);
+    if (!prep) return prep.error();
+    const Prepared& p = *prep;
+    const std::span<const Vec3> pts = p.candidates;
+    std::vector<Mat3> frames{Mat3::identity(), principalAxes(covariance(pts))};
+    if (p.faces.empty()) {
+        frames.push_back(bestFrameForNormal(pts, column(frames[1], 2)));  // flat: the plane's normal
+    } else {
+        for (const Plane& f : p.faces)
+            frames.push_back(bestFrameForNormal(pts, f.normal));
+    }
+    Mat3 best = frames[0];
+    double best_v = boxVolumeFor(pts, best);
+    for (size_t i = 1; i < frames.size(); ++i) {
+        const double v = boxVolumeFor(pts, frames[i]);
+        if (v < best_v) best_v = v, best = frames[i];
+    }
+    // Local refinement: rotations about each of the box's own axes, halving the angle when nothing improves.
+    for (double step = 0.05; step > 1e-10;) {
+        bool improved = false;
+        for (int k = 0; k < 3 && !improved; ++k)
+            for (double s : {1.0, -1.0}) {
+                const Mat3 r = rotateLocal(best, k, s * step);
+                const double v = boxVolumeFor(pts, r);
+                if (v < best_v) {
+                    best_v = v, best = r, improved = true;
+                    break;
+                }
+            }
+        if (!improved) step *= 0.5;
+    }
+    // The box of ALL points in that frame.
+    const Vec3 a[3] = {column(best, 0), column(best, 1), column(best, 2)};
+    double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    for (Vec3 q : p.local)
+        for (int k = 0; k < 3; ++k)
+            lo[k] = std::min(lo[k], dot(q, a[k])), hi[k] = std::max(hi[k], dot(q, a[k]));
+    BoxShape box;
+    box.rotation = matrixToQuat(best);
+    Vec3 centre_local =
+        a[0] * (0.5 * (lo[0] + hi[0])) + a[1] * (0.5 * (lo[1] + hi[1])) + a[2] * (0.5 * (lo[2] + hi[2]));
+    box.half_extents = {0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1]), 0.5 * (hi[2] - lo[2])};
+    box.center = centre_local;
+    // The quaternion rounds the frame: measure the real excess in the written frame and grow by it.
+    const double grow = excess(p.local, Primitive{box}) + p.margin;
+    box.half_extents = box.half_extents + Vec3{grow, grow, grow};
+    box.center = p.origin + centre_local;
+    return box;
+}
+
+namespace {
+
+template <typename FitAxis>
+AxisFit fitRound(const Prepared& p, const PrimitiveFitOptions& options, FitAxis fit) {
+    return searchAxis(p.candidates, axisStarts(p, options), fit);
+}
+
+}  // namespace
+
+Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
+    Result<Prepared> prep = prepare(points);
+    if (!prep) return prep.error();
+    const Prepared& p = *prep;
+    const std::span<const Vec3> pts = p.candidates;
+    const AxisFit f = fitRound(p, options, [&](Vec3 u) { return capsuleForAxis(pts, u); });
+    CapsuleShape c;
+    c.rotation = frameQuat(f);
+    c.center = lineCentre(f, 0.5 * (f.lo + f.hi));
+    c.half_height = 0.5 * (f.hi - f.lo);
+    c.radius = f.r_lo;
+    c.radius += excess(p.local, Primitive{c}) + p.margin;
+    c.center = c.center + p.origin;
+    return c;
+}
+
+Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
+    Result<Prepared> prep = prepare(points);
+    if (!prep) return prep.error();
+    const Prepared& p = *prep;
+    const std::span<const Vec3> pts = p.candidates;
+    // The axis search starts from the capsule's best axis as well as the usual starts.
+    const AxisFit cap = fitRound(p, options, [&](Vec3 u) { return capsuleForAxis(pts, u); });
+    std::vector<Vec3> starts{cap.axis};
+    for (Vec3 s : axisStarts(p, options))
+        starts.push_back(s);
+    AxisFit f = searchAxis(pts, starts, [&](Vec3 u) { return taperedForAxis(pts, u, p.size); });
+    if (!(f.volume <= cap.volume)) f = cap;  // never worse than the capsule
+    TaperedCapsuleShape c;
+    c.rotation = frameQuat(f);
+    c.center = lineCentre(f, 0.5 * (f.lo + f.hi));
+    c.half_height = 0.5 * (f.hi - f.lo);
+    c.radius_bottom = f.r_lo;
+    c.radius_top = f.r_hi;
+    const double grow = excess(p.local, Primitive{c}) + p.margin;  // both radii: the Minkowski sum with a ball
+    c.radius_bottom += grow;
+    c.radius_top += grow;
+    c.center = c.center + p.origin;
+    return c;
+}
+
+Result<Primitive> fitPrimitive(PrimitiveType type, std::span<const Vec3> points, const PrimitiveFitOptions& options) {
+    auto wrap = [](auto r) -> Result<Primitive> {
+        if (!r) return r.error();
+        return Primitive{*r};
+    };
+    switch (type) {
+        case PrimitiveType::Sphere:
+            return wrap(fitSphere(points));
+        case PrimitiveType::Box:
+            return wrap(fitBox(points, options));
+        case PrimitiveType::Capsule:
+            return wrap(fitCapsule(points, options));
+        case PrimitiveType::TaperedCapsule:
+            return wrap(fitTaperedCapsule(points, options));
+    }
+    return wrap(fitSphere(points));
+}
+
+}  // namespace proxycook

@@ -1,0 +1,137 @@
+// hull/primitives: point set -> the smallest sphere, box, capsule or tapered capsule found that contains it.
+//
+// Every fit is CONSERVATIVE: the returned shape contains every input point; measured with
+// measurePrimitiveContainment, no point lies farther outside than primitiveContainmentTolerance(points) (a few
+// ulps of the coordinates: the fits grow the shape by its own worst excess plus a rounding margin at the end).
+// All arithmetic is double, relative to the points' bounding-box centre, so far-from-origin sets stay exact.
+// Deterministic: no randomness beyond CGAL's fixed-seed generator, searches in a fixed order, ties kept by the
+// earlier candidate. CGAL types stay in primitive_fit.cpp.
+//
+// Frames: every shape is given in the frame of the points it was fitted to (the joint frame for a body), model
+// units. `rotation` maps the shape's local axes into that frame (unit quaternion x y z w, w >= 0, right-handed);
+// a collider node at (center, rotation) carries the shape as KHR_implicit_shapes defines it, local Y being the
+// capsule axis (the top sphere at +half_height on local Y, the bottom one at -half_height).
+#pragma once
+
+#include <optional>
+#include <span>
+#include <variant>
+
+#include "common/geometry.h"
+#include "common/result.h"
+
+namespace proxycook {
+
+// Ball |x - center| <= radius. KHR_implicit_shapes sphere.radius = radius.
+struct SphereShape {
+    Vec3 center;
+    double radius = 0;
+    friend bool operator==(const SphereShape&, const SphereShape&) = default;
+};
+
+// |local_i| <= half_extents[i] in the local frame. KHR_implicit_shapes box.size = 2 * half_extents.
+struct BoxShape {
+    Vec3 center;
+    Quat rotation;
+    Vec3 half_extents;
+    friend bool operator==(const BoxShape&, const BoxShape&) = default;
+};
+
+// Points within `radius` of the segment from -half_height to +half_height on local Y.
+// KHR_implicit_shapes capsule: height = 2 * half_height (the distance between the sphere centres, caps NOT
+// included), radiusTop = radiusBottom = radius.
+struct CapsuleShape {
+    Vec3 center;
+    Quat rotation;
+    double half_height = 0;
+    double radius = 0;
+    friend bool operator==(const CapsuleShape&, const CapsuleShape&) = default;
+};
+
+// Convex hull of the ball (radius_top) at +half_height on local Y and the ball (radius_bottom) at -half_height:
+// two spherical caps joined by a conical frustum (Jolt's TaperedCapsuleShape). KHR_implicit_shapes capsule:
+// height = 2 * half_height, radiusTop, radiusBottom.
+struct TaperedCapsuleShape {
+    Vec3 center;
+    Quat rotation;
+    double half_height = 0;
+    double radius_top = 0;
+    double radius_bottom = 0;
+    friend bool operator==(const TaperedCapsuleShape&, const TaperedCapsuleShape&) = default;
+};
+
+enum class PrimitiveType { Sphere, Box, Capsule, TaperedCapsule };
+
+using Primitive = std::variant<SphereShape, BoxShape, CapsuleShape, TaperedCapsuleShape>;
+
+// "sphere", "box", "capsule", "tapered-capsule" (the --shape names).
+const char* primitiveTypeName(PrimitiveType type);
+PrimitiveType primitiveType(const Primitive& shape);
+
+struct PrimitiveFitOptions {
+    // A direction worth trying as the capsule axis (e.g. the bone direction), in the points' frame; need not be
+    // unit. Ignored when absent, zero or not finite. The box ignores it.
+    std::optional<Vec3> preferred_axis;
+};
+
+// Errors of every fit (kind Processing): code "too-few-points" (empty input), "non-finite" (a NaN/Inf coordinate).
+// Degenerate inputs are not errors; they give documented degenerate shapes, which KHR_implicit_shapes prohibits
+// (zero sizes), so a caller writing them must pad or choose another shape:
+//   one point (or all equal): radius / half extents / half height 0;
+//   collinear: sphere fine; box with two zero half extents; capsule of radius 0 along the line; tapered capsule
+//   likewise;
+//   coplanar: box with one zero half extent (the plane's normal); the round shapes are fine.
+
+// The exact minimal enclosing ball (CGAL Min_sphere_of_spheres_d, LP algorithm, in double), its radius then grown
+// to the largest distance from its centre to any point plus the rounding margin.
+Result<SphereShape> fitSphere(std::span<const Vec3> points);
+
+// A small oriented box: candidate frames from every face of the exact convex hull (the face's normal plus the
+// minimum-area rectangle of the hull projected onto that face), the hull vertices' principal axes and the input
+// axes, the best one refined by a local rotation search, then the box of ALL points in that frame. Contains every
+// point exactly; the minimum-volume box has a face flush with a hull face in most cases (O'Rourke: at least two
+// faces flush with hull edges), and the refinement covers part of the rest.
+Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions& options = {});
+
+// The smallest-volume enclosing capsule found: for a fixed axis direction the radius starts at the minimal
+// enclosing circle of the projection, the segment is the shortest whose end balls cover every point, and a 1-D
+// search over larger radii (a shorter segment may pay for a wider one) keeps the least volume; the axis is searched
+// over the preferred axis, the principal axes of the hull vertices, then a local search around the best two.
+Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options = {});
+
+// The smallest-volume enclosing tapered capsule found: for a fixed axis line (the capsule's), the two balls'
+// centres and the bottom radius are searched locally from the capsule, the top radius being the least that covers
+// every point (closed form per point). The axis is then searched locally as for the capsule. Never larger than
+// fitCapsule's capsule (which is a tapered capsule with equal radii). May return equal radii, or half_height 0
+// (a ball), when no taper helps.
+Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options = {});
+
+// fit* by type.
+Result<Primitive> fitPrimitive(PrimitiveType type, std::span<const Vec3> points,
+                               const PrimitiveFitOptions& options = {});
+
+// Volume in model units^3 (exact closed forms; a tapered capsule whose one ball holds the other is that ball).
+double primitiveVolume(const Primitive& shape);
+
+// Euclidean signed distance from `p` (points' frame) to the shape's surface: > 0 outside, < 0 inside (exact for
+// the sphere, capsule and tapered capsule everywhere, for the box outside and on its surface, inside the negated
+// distance to the nearest face).
+double primitiveSignedDistance(const Primitive& shape, Vec3 p);
+
+struct PrimitiveContainment {
+    int points_outside = 0;           // points with signed distance above the tolerance
+    double max_outside_distance = 0;  // largest signed distance, clamped at 0
+};
+
+// The rounding tolerance the fits guarantee: 64 * DBL_EPSILON * (largest |coordinate| + bounding-box diagonal).
+double primitiveContainmentTolerance(std::span<const Vec3> points);
+
+PrimitiveContainment measurePrimitiveContainment(const Primitive& shape, std::span<const Vec3> points,
+                                                 double tolerance);
+
+// Rotation matrix (row-major, columns = local axes in the points' frame) of a unit quaternion, and back (the
+// nearest unit quaternion with w >= 0 of an orthonormal right-handed matrix). Shared by the mass code and tests.
+Mat3 quatToMatrix(Quat q);
+Quat matrixToQuat(const Mat3& r);
+
+}  // namespace proxycook
