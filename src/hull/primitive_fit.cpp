@@ -29,6 +29,11 @@ using MinBall3 = CGAL::Min_sphere_of_spheres_d<Traits3>;
 using MinBall2 = CGAL::Min_sphere_of_spheres_d<Traits2>;
 
 constexpr double kPi = std::numbers::pi;
+// The local searches: a move counts only when it gains this much volume (relative), so rounding noise cannot keep
+// a search creeping at one step size; and each search stops after this many evaluations whatever happens (both
+// bound the time; the cap is far above what the tests' shapes need, ~300-600).
+constexpr double kMinGain = 1e-14;
+constexpr int kMaxEvaluations = 4000;
 
 Vec3 normalized(Vec3 v) {
     const double l = length(v);
@@ -265,7 +270,34 @@ Meridian meridian(std::span<const Vec3> pts, AxisFit& f) {
     m.r0 = c.r;
     for (size_t i = 0; i < pts.size(); ++i)
         m.rho[i] = std::hypot(proj[i][0] - c.x, proj[i][1] - c.y);
-    return m;
+    // Only the upper convex hull of the (t, rho) points matters: the shape's meridian section is convex and
+    // symmetric about the axis, so containing those vertices contains every (t, +-rho). Monotone chain over t.
+    std::vector<int> order(pts.size());
+    for (size_t i = 0; i < order.size(); ++i)
+        order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+        if (m.t[a] != m.t[b]) return m.t[a] < m.t[b];
+        if (m.rho[a] != m.rho[b]) return m.rho[a] > m.rho[b];
+        return a < b;
+    });
+    std::vector<int> chain;
+    for (int i : order) {
+        if (!chain.empty() && m.t[chain.back()] == m.t[i]) continue;  // same t, smaller rho
+        while (chain.size() >= 2) {
+            const int a = chain[chain.size() - 2], b = chain.back();
+            const double turn = (m.t[b] - m.t[a]) * (m.rho[i] - m.rho[a]) - (m.rho[b] - m.rho[a]) * (m.t[i] - m.t[a]);
+            if (turn < 0) break;  // b stays a strict right turn (upper chain)
+            chain.pop_back();
+        }
+        chain.push_back(i);
+    }
+    Meridian reduced;
+    reduced.r0 = m.r0;
+    for (int i : chain) {
+        reduced.t.push_back(m.t[i]);
+        reduced.rho.push_back(m.rho[i]);
+    }
+    return reduced;
 }
 
 // The shortest segment [lo, hi] on the line whose radius-r balls cover every point (r >= every rho).
@@ -281,10 +313,11 @@ void segmentFor(const Meridian& m, double r, double& lo, double& hi) {
     hi = b;
 }
 
-AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis) {
+AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_out = nullptr) {
     AxisFit f;
     f.axis = normalized(axis);
     const Meridian m = meridian(pts, f);
+    if (meridian_out) *meridian_out = m;
     double tmin = HUGE_VAL, tmax = -HUGE_VAL;
     for (double t : m.t)
         tmin = std::min(tmin, t), tmax = std::max(tmax, t);
@@ -330,75 +363,80 @@ AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis) {
     return f;
 }
 
-// The least top radius r2 that makes the hull of the ball (0, r1) and the ball (len, r2) (meridian plane, after
-// shifting t by the bottom centre) contain the point (t, rho). The hull of two balls is the union of the balls
-// interpolated linearly between them, so r2 = min over lambda in (0, 1] of (|q - lambda e| - (1 - lambda) r1) /
-// lambda with q = (t, rho), e = (len, 0). With mu = 1 / lambda that is min over mu >= 1 of
-// |mu q - e| - r1 mu + r1: convex in mu, stationary at mu* = (q.e + r1 sqrt((|q|^2 |e|^2 - (q.e)^2) / (|q|^2 -
-// r1^2))) / |q|^2 (for |q| > r1), clamped to mu >= 1.
-double neededTopRadius(double t, double rho, double len, double r1) {
-    const double qq = t * t + rho * rho;
-    if (qq <= r1 * r1) return 0;  // inside the bottom ball
-    const double qe = t * len, ee = len * len;
-    const double disc = std::max(qq * ee - qe * qe, 0.0) / (qq - r1 * r1);
-    const double mu = std::max(1.0, (qe + r1 * std::sqrt(disc)) / qq);
-    return std::hypot(mu * t - len, mu * rho) - r1 * mu + r1;
-}
-
-// Tapered capsule on the fixed line of `f` (already a capsule for that axis): local search over the bottom
-// centre, the top centre and the bottom radius; the top radius is the least that covers every point.
-AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, double size) {
-    AxisFit f = capsuleForAxis(pts, axis);
-    Meridian m = meridian(pts, f);
-    auto eval = [&](const std::array<double, 3>& x, double& r2) {
-        const double c1 = x[0], c2 = x[1], r1 = x[2];
-        if (r1 < 0 || c2 < c1) return HUGE_VAL;
-        const double len = c2 - c1;
-        r2 = 0;
-        for (size_t i = 0; i < m.t.size(); ++i)
-            r2 = std::max(r2, neededTopRadius(m.t[i] - c1, m.rho[i], len, r1));
-        return taperedVolume(len, r1, r2);
+// Tapered capsule on the fixed line of the capsule for `axis`. In the meridian half-plane (t along the axis, rho
+// from it) the shape is the hull of two disks centred on the axis, both tangent to one line rho = alpha + beta t
+// (the cone's side) and its mirror; the hull of two such inscribed disks is the union of every inscribed disk
+// between them. So for a fixed side line, point i is covered iff the interval of centres c whose inscribed disk
+// holds it, [lo_i, hi_i] (roots of (t_i - c)^2 + rho_i^2 = (alpha + beta c)^2 / (1 + beta^2)), meets [c1, c2]:
+// the shortest choice is c1 = min hi_i, c2 = max lo_i, exactly as for the capsule (beta = 0). The best side
+// line supports the points (a lower alpha shrinks every disk), so only its slope beta is searched: every edge
+// slope of the meridian upper hull, then a golden-section search on the slope intervals beside the best one.
+// The capsule (which may use a radius above the least, i.e. a side line that does not support) is kept when it
+// is smaller.
+AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis) {
+    Meridian m;
+    const AxisFit cap = capsuleForAxis(pts, axis, &m);
+    const size_t n = m.t.size();
+    AxisFit f = cap;
+    auto eval = [&](double beta, AxisFit* out) {
+        double alpha = -HUGE_VAL;
+        for (size_t i = 0; i < n; ++i)
+            alpha = std::max(alpha, m.rho[i] - beta * m.t[i]);
+        const double q = 1 + beta * beta, inv = 1 / std::sqrt(q);
+        double c1 = HUGE_VAL, c2 = -HUGE_VAL;
+        for (size_t i = 0; i < n; ++i) {
+            const double b = m.t[i] * q + alpha * beta;
+            const double c = q * (m.t[i] * m.t[i] + m.rho[i] * m.rho[i]) - alpha * alpha;
+            const double root = std::sqrt(std::max(b * b - c, 0.0));
+            c1 = std::min(c1, b + root);
+            c2 = std::max(c2, b - root);
+        }
+        auto radius = [&](double c) { return std::max(alpha + beta * c, 0.0) * inv; };
+        if (c1 > c2) {  // one inscribed disk holds everything: the smaller end of [c2, c1]
+            const double c = beta > 0 ? c2 : (beta < 0 ? c1 : 0.5 * (c1 + c2));
+            c1 = c2 = c;
+        }
+        const double r1 = radius(c1), r2 = radius(c2);
+        const double v = taperedVolume(c2 - c1, r1, r2);
+        if (out) {
+            out->volume = v;
+            out->lo = c1;
+            out->hi = c2;
+            out->r_lo = r1;
+            out->r_hi = r2;
+        }
+        return v;
     };
-    std::array<double, 3> x{f.lo, f.hi, f.r_lo};
-    double r2 = 0;
-    double best = eval(x, r2);
-    // Compass search over the coordinate directions and their pairwise sums and differences (18 directions), so
-    // a kink of the max along a diagonal does not stall it.
-    std::vector<std::array<double, 3>> dirs;
-    for (int i = 0; i < 3; ++i)
-        for (double s : {1.0, -1.0}) {
-            std::array<double, 3> d{};
-            d[i] = s;
-            dirs.push_back(d);
-        }
-    for (int i = 0; i < 3; ++i)
-        for (int j = i + 1; j < 3; ++j)
-            for (double si : {1.0, -1.0})
-                for (double sj : {1.0, -1.0}) {
-                    std::array<double, 3> d{};
-                    d[i] = si;
-                    d[j] = sj;
-                    dirs.push_back(d);
-                }
-    const double s0 = std::max(size, 1e-300);
-    for (double step = 0.05 * s0; step > 1e-11 * s0;) {
-        bool improved = false;
-        for (const auto& d : dirs) {
-            std::array<double, 3> y{x[0] + step * d[0], x[1] + step * d[1], x[2] + step * d[2]};
-            double ry = 0;
-            const double v = eval(y, ry);
-            if (v < best) {
-                best = v, x = y, r2 = ry, improved = true;
-                break;
-            }
-        }
-        if (!improved) step *= 0.5;
+    std::vector<double> slopes{0.0};
+    for (size_t i = 0; i + 1 < n; ++i)
+        if (m.t[i + 1] > m.t[i]) slopes.push_back((m.rho[i + 1] - m.rho[i]) / (m.t[i + 1] - m.t[i]));
+    std::sort(slopes.begin(), slopes.end());
+    slopes.erase(std::unique(slopes.begin(), slopes.end()), slopes.end());
+    size_t best_k = 0;
+    double best_beta = slopes[0], best_v = eval(slopes[0], nullptr);
+    for (size_t k = 1; k < slopes.size(); ++k) {
+        const double v = eval(slopes[k], nullptr);
+        if (v < best_v) best_v = v, best_beta = slopes[k], best_k = k;
     }
-    f.volume = best;
-    f.lo = x[0];
-    f.hi = x[1];
-    f.r_lo = x[2];
-    f.r_hi = r2;
+    const double g = 0.5 * (std::sqrt(5.0) - 1);
+    const double lo_end = slopes.front() - 1, hi_end = slopes.back() + 1;
+    for (int side = 0; side < 2; ++side) {
+        double a = side == 0 ? (best_k > 0 ? slopes[best_k - 1] : lo_end) : slopes[best_k];
+        double b = side == 0 ? slopes[best_k] : (best_k + 1 < slopes.size() ? slopes[best_k + 1] : hi_end);
+        for (int it = 0; it < 60 && b - a > 1e-15; ++it) {
+            const double x1 = b - g * (b - a), x2 = a + g * (b - a);
+            const double v1 = eval(x1, nullptr), v2 = eval(x2, nullptr);
+            if (v1 < best_v) best_v = v1, best_beta = x1;
+            if (v2 < best_v) best_v = v2, best_beta = x2;
+            if (v1 <= v2)
+                b = x2;
+            else
+                a = x1;
+        }
+    }
+    AxisFit t = cap;
+    eval(best_beta, &t);
+    if (t.volume < cap.volume) f = t;
     return f;
 }
 
@@ -415,13 +453,15 @@ AxisFit searchAxis(std::span<const Vec3> pts, const std::vector<Vec3>& starts, F
     AxisFit best = fits[order[0]];
     for (size_t k = 0; k < std::min<size_t>(2, order.size()); ++k) {
         AxisFit cur = fits[order[k]];
-        for (double step = 0.1; step > 1e-10;) {
+        int evaluations = 0;
+        for (double step = 0.1; step > 1e-10 && evaluations < kMaxEvaluations;) {
             bool improved = false;
             for (int j = 0; j < 8 && !improved; ++j) {
                 const double a = kPi * j / 4;
                 const Vec3 u = normalized(cur.axis + (cur.e1 * std::cos(a) + cur.e2 * std::sin(a)) * step);
                 AxisFit f = fit(u);
-                if (f.volume < cur.volume) cur = f, improved = true;
+                ++evaluations;
+                if (f.volume < cur.volume * (1 - kMinGain)) cur = f, improved = true;
             }
             if (!improved) step *= 0.5;
         }
@@ -456,7 +496,7 @@ double excess(std::span<const Vec3> local, const Primitive& shape) {
 
 // ---- box ----------------------------------------------------------------------------------------------------
 
-double boxVolumeFor(std::span<const Vec3> pts, const Mat3& r) {
+double boxVolumeFor(std::span<const Vec3> pts, const Mat3& r, double eps) {
     const Vec3 a0 = column(r, 0), a1 = column(r, 1), a2 = column(r, 2);
     double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
     for (Vec3 p : pts) {
@@ -464,10 +504,10 @@ double boxVolumeFor(std::span<const Vec3> pts, const Mat3& r) {
         for (int k = 0; k < 3; ++k)
             lo[k] = std::min(lo[k], d[k]), hi[k] = std::max(hi[k], d[k]);
     }
-    // A flat set: compare by area (the zero extent is exact only along the true normal, so volume alone would
-    // rank every in-plane frame alike).
-    const double e[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
-    return e[0] * e[1] * e[2] + 1e-300 * (e[0] * e[1] + e[1] * e[2] + e[0] * e[2]);
+    // Every extent padded by eps (1e-9 of the size): a flat set's zero thickness is rounding noise, so without
+    // the pad that noise, not the rectangle's area, would rank its frames; for a solid set the pad changes the
+    // ranking by 1e-9 relative at most.
+    return (hi[0] - lo[0] + eps) * (hi[1] - lo[1] + eps) * (hi[2] - lo[2] + eps);
 }
 
 // 2-D convex hull (Andrew's monotone chain), counter-clockwise, no collinear points.
@@ -660,6 +700,7 @@ Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions&
     if (!prep) return prep.error();
     const Prepared& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
+    const double eps = 1e-9 * p.size;
     std::vector<Mat3> frames{Mat3::identity(), principalAxes(covariance(pts))};
     if (p.faces.empty()) {
         frames.push_back(bestFrameForNormal(pts, column(frames[1], 2)));  // flat: the plane's normal
@@ -668,19 +709,21 @@ Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions&
             frames.push_back(bestFrameForNormal(pts, f.normal));
     }
     Mat3 best = frames[0];
-    double best_v = boxVolumeFor(pts, best);
+    double best_v = boxVolumeFor(pts, best, eps);
     for (size_t i = 1; i < frames.size(); ++i) {
-        const double v = boxVolumeFor(pts, frames[i]);
+        const double v = boxVolumeFor(pts, frames[i], eps);
         if (v < best_v) best_v = v, best = frames[i];
     }
     // Local refinement: rotations about each of the box's own axes, halving the angle when nothing improves.
-    for (double step = 0.05; step > 1e-10;) {
+    int evaluations = 0;
+    for (double step = 0.05; step > 1e-10 && evaluations < kMaxEvaluations;) {
         bool improved = false;
         for (int k = 0; k < 3 && !improved; ++k)
             for (double s : {1.0, -1.0}) {
                 const Mat3 r = rotateLocal(best, k, s * step);
-                const double v = boxVolumeFor(pts, r);
-                if (v < best_v) {
+                const double v = boxVolumeFor(pts, r, eps);
+                ++evaluations;
+                if (v < best_v * (1 - kMinGain)) {
                     best_v = v, best = r, improved = true;
                     break;
                 }
@@ -741,7 +784,7 @@ Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, cons
     std::vector<Vec3> starts{cap.axis};
     for (Vec3 s : axisStarts(p, options))
         starts.push_back(s);
-    AxisFit f = searchAxis(pts, starts, [&](Vec3 u) { return taperedForAxis(pts, u, p.size); });
+    AxisFit f = searchAxis(pts, starts, [&](Vec3 u) { return taperedForAxis(pts, u); });
     if (!(f.volume <= cap.volume)) f = cap;  // never worse than the capsule
     TaperedCapsuleShape c;
     c.rotation = frameQuat(f);
