@@ -1,0 +1,26 @@
+// mass/shape_mass: analytic mass properties of the primitive shapes (hull/primitives.h), in the same units and
+// frames as computeHullMass gives for a hull: volume in model units^3, centre of mass and inertia (about the centre
+// of mass, kg·units^2) in the frame the shape is given in (the points' / joint frame), so a primitive body and a
+// hull body of the same points are interchangeable downstream (scaleMass, --total-mass, the metric scale).
+//
+// Closed forms for the sphere, box and capsule (cylinder + two hemispheres); the tapered capsule (two spherical
+// caps joined by a conical frustum) is integrated exactly, piece by piece, as a solid of revolution (derivation
+// in shape_mass.cpp). The principal frame is set from the shape's own axes, not by an eigen-solver: the moments
+// ascending, equal moments keeping the local axis order (x, y, z), right-handed, quaternion w >= 0.
+#pragma once
+
+#include "common/result.h"
+#include "hull/primitives.h"
+#include "mass/mass.h"
+
+namespace proxycook {
+
+// Errors: Usage "bad-density" (density not positive and finite); Processing "degenerate-mass" (a size not finite,
+// a negative size, or zero volume: a degenerate fit from primitives.h must be padded or replaced first).
+Result<MassProperties> computeShapeMass(const Primitive& shape, double density);
+
+// The same in the shape's own frame: origin at the shape's `center`, axes its local axes (local Y the capsule
+// axis). For the symmetric shapes the centre of mass is the origin; a tapered capsule's lies on local Y.
+Result<MassProperties> computeShapeMassLocal(const Primitive& shape, double density);
+
+}  // namespace proxycook
