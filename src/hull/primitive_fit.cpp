@@ -142,7 +142,7 @@ struct Prepared {
     double margin = 0;             // rounding margin the final growth adds
 };
 
-Result<Prepared> prepare(std::span<const Vec3> points) {
+Result<Prepared> prepare(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
     if (points.empty())
         return makeError(ErrorKind::Processing, "", "", "no points to fit a primitive to", "too-few-points");
     Aabb box;
@@ -162,6 +162,12 @@ Result<Prepared> prepare(std::span<const Vec3> points) {
             {max_abs, std::fabs(out.local.back().x), std::fabs(out.local.back().y), std::fabs(out.local.back().z)});
     }
     out.margin = 8 * DBL_EPSILON * (max_abs + out.size);
+    if (options.full_hull && !options.full_hull->vertices.empty()) {
+        for (Vec3 v : options.full_hull->vertices)
+            out.candidates.push_back(v - out.origin);
+        out.faces = options.full_hull->planes;  // unit normals; only the normals are used
+        return out;
+    }
     Result<ConvexHull> hull = buildFullHull(out.local);
     if (hull.ok()) {
         out.candidates = hull->vertices;
@@ -673,8 +679,8 @@ PrimitiveContainment measurePrimitiveContainment(const Primitive& shape, std::sp
     return c;
 }
 
-Result<SphereShape> fitSphere(std::span<const Vec3> points) {
-    Result<Prepared> prep = prepare(points);
+Result<SphereShape> fitSphere(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
+    Result<Prepared> prep = prepare(points, options);
     if (!prep) return prep.error();
     const Prepared& p = *prep;
     std::vector<Traits3::Sphere> spheres;
@@ -696,7 +702,7 @@ Result<SphereShape> fitSphere(std::span<const Vec3> points) {
 
 Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
     (void)options;
-    Result<Prepared> prep = prepare(points);
+    Result<Prepared> prep = prepare(points, options);
     if (!prep) return prep.error();
     const Prepared& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
@@ -759,7 +765,7 @@ AxisFit fitRound(const Prepared& p, const PrimitiveFitOptions& options, FitAxis 
 }  // namespace
 
 Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
-    Result<Prepared> prep = prepare(points);
+    Result<Prepared> prep = prepare(points, options);
     if (!prep) return prep.error();
     const Prepared& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
@@ -775,7 +781,7 @@ Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFit
 }
 
 Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
-    Result<Prepared> prep = prepare(points);
+    Result<Prepared> prep = prepare(points, options);
     if (!prep) return prep.error();
     const Prepared& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
@@ -806,7 +812,7 @@ Result<Primitive> fitPrimitive(PrimitiveType type, std::span<const Vec3> points,
     };
     switch (type) {
         case PrimitiveType::Sphere:
-            return wrap(fitSphere(points));
+            return wrap(fitSphere(points, options));
         case PrimitiveType::Box:
             return wrap(fitBox(points, options));
         case PrimitiveType::Capsule:
@@ -814,7 +820,7 @@ Result<Primitive> fitPrimitive(PrimitiveType type, std::span<const Vec3> points,
         case PrimitiveType::TaperedCapsule:
             return wrap(fitTaperedCapsule(points, options));
     }
-    return wrap(fitSphere(points));
+    return wrap(fitSphere(points, options));
 }
 
 }  // namespace proxycook

@@ -22,6 +22,8 @@
 
 namespace proxycook {
 
+struct ConvexHull;  // hull.h
+
 // Ball |x - center| <= radius. KHR_implicit_shapes sphere.radius = radius.
 struct SphereShape {
     Vec3 center;
@@ -72,6 +74,11 @@ struct PrimitiveFitOptions {
     // A direction worth trying as the capsule axis (e.g. the bone direction), in the points' frame; need not be
     // unit. Ignored when absent, zero or not finite. The box ignores it.
     std::optional<Vec3> preferred_axis;
+    // The exact full hull of the same points (buildFullHull), when the caller has it already (cook builds it for
+    // `auto` and the quality record): the fits then skip building it again. Only its vertices and planes are read;
+    // it must be the hull of exactly these points (a wrong hull can only make the fit looser, never
+    // non-conservative: the final growth always runs over all points). Not owned; may be null.
+    const ConvexHull* full_hull = nullptr;
 };
 
 // Errors of every fit (kind Processing): code "too-few-points" (empty input), "non-finite" (a NaN/Inf coordinate).
@@ -84,7 +91,7 @@ struct PrimitiveFitOptions {
 
 // The exact minimal enclosing ball (CGAL Min_sphere_of_spheres_d, LP algorithm, in double), its radius then grown
 // to the largest distance from its centre to any point plus the rounding margin.
-Result<SphereShape> fitSphere(std::span<const Vec3> points);
+Result<SphereShape> fitSphere(std::span<const Vec3> points, const PrimitiveFitOptions& options = {});
 
 // A small oriented box: candidate frames from every face of the exact convex hull (the face's normal plus the
 // minimum-area rectangle of the hull projected onto that face), the hull vertices' principal axes and the input
@@ -99,11 +106,13 @@ Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions&
 // over the preferred axis, the principal axes of the hull vertices, then a local search around the best two.
 Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options = {});
 
-// The smallest-volume enclosing tapered capsule found: for a fixed axis line (the capsule's), the two balls'
-// centres and the bottom radius are searched locally from the capsule, the top radius being the least that covers
-// every point (closed form per point). The axis is then searched locally as for the capsule. Never larger than
-// fitCapsule's capsule (which is a tapered capsule with equal radii). May return equal radii, or half_height 0
-// (a ball), when no taper helps.
+// The smallest-volume enclosing tapered capsule found. For a fixed axis line (the capsule's: through the centre of
+// the projection's minimal enclosing circle) both balls are tangent to one side line of the cone; for a given side
+// line the shortest pair of balls covering every point is closed-form, and the side line's slope is searched
+// (every edge slope of the points' meridian hull, then golden section beside the best). The axis is searched as
+// for the capsule, also from the capsule's best axis. Never larger than fitCapsule's capsule (kept when no taper
+// helps: equal radii). Limitation: the axis line always passes through that circle's centre, which is exact for
+// points on a tapered capsule but may miss a smaller shape for other sets. half_height 0 means one ball.
 Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options = {});
 
 // fit* by type.

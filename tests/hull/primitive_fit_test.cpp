@@ -3,6 +3,8 @@
 // the fits repeat byte for byte; degenerate inputs give their documented results.
 #include "hull/primitives.h"
 
+#include "hull/hull.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -236,6 +238,26 @@ TEST(PrimitiveFit, RandomSetsAreContained) {
             expectContained(*s, pts);
             EXPECT_GT(primitiveVolume(*s), 0);
         }
+    }
+}
+
+// A hull handed in by the caller (cook has it already) gives the same shapes as the fit's own hull.
+TEST(PrimitiveFit, GivenFullHullGivesTheSameShapes) {
+    std::mt19937 rng(3);
+    std::normal_distribution<double> g(0, 1);
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 200; ++i)
+        pts.push_back({300 + g(rng) * 4, -20 + g(rng) * 1.5, 80 + g(rng)});
+    Result<ConvexHull> hull = buildFullHull(pts);
+    ASSERT_TRUE(hull.ok());
+    PrimitiveFitOptions with;
+    with.full_hull = &*hull;
+    for (PrimitiveType type :
+         {PrimitiveType::Sphere, PrimitiveType::Box, PrimitiveType::Capsule, PrimitiveType::TaperedCapsule}) {
+        Result<Primitive> a = fitPrimitive(type, pts), b = fitPrimitive(type, pts, with);
+        ASSERT_TRUE(a.ok() && b.ok());
+        EXPECT_NEAR(primitiveVolume(*b), primitiveVolume(*a), 1e-6 * primitiveVolume(*a)) << primitiveTypeName(type);
+        expectContained(*b, pts);
     }
 }
 
