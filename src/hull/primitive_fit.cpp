@@ -23,8 +23,8 @@ namespace proxycook {
 namespace {
 
 using K = CGAL::Simple_cartesian<double>;
-using Traits3 = CGAL::Min_sphere_of_spheres_d_traits_3<K, double, CGAL::Tag_true, CGAL::LP_algorithm>;
-using Traits2 = CGAL::Min_sphere_of_spheres_d_traits_2<K, double, CGAL::Tag_true, CGAL::LP_algorithm>;
+using Traits3 = CGAL::Min_sphere_of_spheres_d_traits_3<K, double>;
+using Traits2 = CGAL::Min_sphere_of_spheres_d_traits_2<K, double>;
 using MinBall3 = CGAL::Min_sphere_of_spheres_d<Traits3>;
 using MinBall2 = CGAL::Min_sphere_of_spheres_d<Traits2>;
 
@@ -162,16 +162,19 @@ Result<Prepared> prepare(std::span<const Vec3> points, const PrimitiveFitOptions
             {max_abs, std::fabs(out.local.back().x), std::fabs(out.local.back().y), std::fabs(out.local.back().z)});
     }
     out.margin = 8 * DBL_EPSILON * (max_abs + out.size);
-    if (options.full_hull && !options.full_hull->vertices.empty()) {
-        for (Vec3 v : options.full_hull->vertices)
-            out.candidates.push_back(v - out.origin);
-        out.faces = options.full_hull->planes;  // unit normals; only the normals are used
-        return out;
+    // The hull of the points as given (the one cook builds and may hand in), its vertices then shifted: hulling
+    // the shifted copy instead can differ for nearly flat sets (seen on RiggedSimple's Bone.001: 4 vertices
+    // instead of 32, which made the sphere 1.8x too large).
+    const ConvexHull* hull = options.full_hull && !options.full_hull->vertices.empty() ? options.full_hull : nullptr;
+    Result<ConvexHull> built = ConvexHull{};
+    if (!hull) {
+        built = buildFullHull(points);
+        if (built.ok()) hull = &*built;
     }
-    Result<ConvexHull> hull = buildFullHull(out.local);
-    if (hull.ok()) {
-        out.candidates = hull->vertices;
-        out.faces = hull->planes;
+    if (hull) {
+        for (Vec3 v : hull->vertices)
+            out.candidates.push_back(v - out.origin);
+        out.faces = hull->planes;  // only the unit normals are used
     } else {
         out.candidates = out.local;
     }

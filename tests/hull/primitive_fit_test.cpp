@@ -261,6 +261,26 @@ TEST(PrimitiveFit, GivenFullHullGivesTheSameShapes) {
     }
 }
 
+// A nearly flat disk far up one axis (like RiggedSimple's Bone.001, float32): the minimal ball is never larger than
+// half the bounding-box diagonal, and the brute-force-free check that it is the disk's own ball.
+TEST(PrimitiveFit, NearlyFlatSetSphere) {
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 32; ++i) {
+        const double a = 2 * kPi * i / 32;
+        for (double z : {4.56807, 4.56859})
+            pts.push_back({static_cast<float>(0.45 * std::cos(a)), static_cast<float>(0.45 * std::sin(a)),
+                           static_cast<float>(z + 1e-5 * std::sin(3 * a))});
+    }
+    Aabb box;
+    for (Vec3 p : pts)
+        box.add(p);
+    Result<SphereShape> s = fitSphere(pts);
+    ASSERT_TRUE(s.ok());
+    EXPECT_LE(s->radius, 0.5 * box.diagonal());
+    EXPECT_NEAR(s->radius, std::hypot(0.45, 0.5 * (4.56859 - 4.56807)), 1e-5);
+    expectContained(*s, pts);
+}
+
 // ---- the minimal ball, brute force ---------------------------------------------------------------------------
 
 bool circumBall(const std::vector<Vec3>& s, Vec3& c, double& r) {
