@@ -322,6 +322,28 @@ void segmentFor(const Meridian& m, double r, double& lo, double& hi) {
     hi = b;
 }
 
+// Golden-section search for a minimum of f on [a, b] (one new evaluation per step, down to width `tol`), keeping
+// the best value seen in (best_x, best_v) when it beats them (ties keep the earlier).
+template <typename F>
+void goldenSection(double a, double b, double tol, F f, double& best_x, double& best_v) {
+    const double g = 0.5 * (std::sqrt(5.0) - 1);
+    double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    double v1 = f(x1), v2 = f(x2);
+    for (int it = 0; it < 80 && b - a > tol; ++it) {
+        if (v1 <= v2) {
+            b = x2, x2 = x1, v2 = v1;
+            x1 = b - g * (b - a);
+            v1 = f(x1);
+        } else {
+            a = x1, x1 = x2, v1 = v2;
+            x2 = a + g * (b - a);
+            v2 = f(x2);
+        }
+    }
+    if (v1 < best_v) best_v = v1, best_x = x1;
+    if (v2 < best_v) best_v = v2, best_x = x2;
+}
+
 AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_out = nullptr) {
     AxisFit f;
     f.axis = normalized(axis);
@@ -348,21 +370,22 @@ AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_
         const double v = eval(r, l2, h2);
         if (v < best_v) best_v = v, best_r = r, best_k = k;
     }
-    if (r_max > r0) {  // golden section in the bracket around the best sample
-        double a = r0 + (r_max - r0) * std::max(best_k - 1, 0) / kSamples;
-        double b = r0 + (r_max - r0) * std::min(best_k + 1, kSamples) / kSamples;
-        const double g = 0.5 * (std::sqrt(5.0) - 1);
-        for (int it = 0; it < 40 && b - a > 1e-15 * (r_max + 1e-300); ++it) {
-            const double x1 = b - g * (b - a), x2 = a + g * (b - a);
-            double l1 = 0, h1 = 0, l2 = 0, h2 = 0;
-            const double v1 = eval(x1, l1, h1), v2 = eval(x2, l2, h2);
-            if (v1 < best_v) best_v = v1, best_r = x1;
-            if (v2 < best_v) best_v = v2, best_r = x2;
-            if (v1 <= v2)
-                b = x2;
-            else
-                a = x1;
-        }
+    // Golden section in the bracket around the best sample, skipped when the best sample is r0 and a radius just
+    // above it is no better (the common case: then r0 is a local minimum).
+    const double d = (r_max - r0) / kSamples;
+    bool refine = r_max > r0;
+    if (refine && best_k == 0) {
+        double l2 = 0, h2 = 0;
+        refine = eval(r0 + d / 64, l2, h2) < best_v;
+    }
+    if (refine) {
+        goldenSection(
+            r0 + d * std::max(best_k - 1, 0), r0 + d * std::min(best_k + 1, kSamples), 1e-12 * r_max,
+            [&](double r) {
+                double l2 = 0, h2 = 0;
+                return eval(r, l2, h2);
+            },
+            best_r, best_v);
     }
     eval(best_r, lo, hi);
     f.volume = best_v;
@@ -427,22 +450,12 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis) {
         const double v = eval(slopes[k], nullptr);
         if (v < best_v) best_v = v, best_beta = slopes[k], best_k = k;
     }
-    const double g = 0.5 * (std::sqrt(5.0) - 1);
     const double lo_end = slopes.front() - 1, hi_end = slopes.back() + 1;
-    for (int side = 0; side < 2; ++side) {
-        double a = side == 0 ? (best_k > 0 ? slopes[best_k - 1] : lo_end) : slopes[best_k];
-        double b = side == 0 ? slopes[best_k] : (best_k + 1 < slopes.size() ? slopes[best_k + 1] : hi_end);
-        for (int it = 0; it < 60 && b - a > 1e-15; ++it) {
-            const double x1 = b - g * (b - a), x2 = a + g * (b - a);
-            const double v1 = eval(x1, nullptr), v2 = eval(x2, nullptr);
-            if (v1 < best_v) best_v = v1, best_beta = x1;
-            if (v2 < best_v) best_v = v2, best_beta = x2;
-            if (v1 <= v2)
-                b = x2;
-            else
-                a = x1;
-        }
-    }
+    const double a0 = best_k > 0 ? slopes[best_k - 1] : lo_end, b0 = slopes[best_k];
+    const double b1 = best_k + 1 < slopes.size() ? slopes[best_k + 1] : hi_end;
+    auto volume_at = [&](double beta) { return eval(beta, nullptr); };
+    goldenSection(a0, b0, 1e-12, volume_at, best_beta, best_v);
+    goldenSection(b0, b1, 1e-12, volume_at, best_beta, best_v);
     AxisFit t = cap;
     eval(best_beta, &t);
     if (t.volume < cap.volume) f = t;
@@ -463,7 +476,7 @@ AxisFit searchAxis(std::span<const Vec3> pts, const std::vector<Vec3>& starts, F
     for (size_t k = 0; k < std::min<size_t>(2, order.size()); ++k) {
         AxisFit cur = fits[order[k]];
         int evaluations = 0;
-        for (double step = 0.1; step > 1e-10 && evaluations < kMaxEvaluations;) {
+        for (double step = 0.1; step > 1e-9 && evaluations < kMaxEvaluations;) {
             bool improved = false;
             for (int j = 0; j < 8 && !improved; ++j) {
                 const double a = kPi * j / 4;
@@ -790,9 +803,11 @@ Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, cons
     const std::span<const Vec3> pts = p.candidates;
     // The axis search starts from the capsule's best axis as well as the usual starts.
     const AxisFit cap = fitRound(p, options, [&](Vec3 u) { return capsuleForAxis(pts, u); });
+    // Each tapered evaluation costs a capsule evaluation and more, so the search starts from the capsule's best axis
+    // (the capsule search already tried the principal axes) and the preferred axis only.
     std::vector<Vec3> starts{cap.axis};
-    for (Vec3 s : axisStarts(p, options))
-        starts.push_back(s);
+    if (options.preferred_axis && isFinite(*options.preferred_axis) && length(*options.preferred_axis) > 0)
+        starts.push_back(normalized(*options.preferred_axis));
     AxisFit f = searchAxis(pts, starts, [&](Vec3 u) { return taperedForAxis(pts, u); });
     if (!(f.volume <= cap.volume)) f = cap;  // never worse than the capsule
     TaperedCapsuleShape c;
