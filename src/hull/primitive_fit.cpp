@@ -344,7 +344,8 @@ void goldenSection(double a, double b, double tol, F f, double& best_x, double& 
     if (v2 < best_v) best_v = v2, best_x = x2;
 }
 
-AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_out = nullptr) {
+// `fine`: the 1-D searches down to 1e-12 relative (the final evaluation) instead of 1e-6 (inside the axis search).
+AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_out = nullptr, bool fine = true) {
     AxisFit f;
     f.axis = normalized(axis);
     const Meridian m = meridian(pts, f);
@@ -380,7 +381,7 @@ AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_
     }
     if (refine) {
         goldenSection(
-            r0 + d * std::max(best_k - 1, 0), r0 + d * std::min(best_k + 1, kSamples), 1e-12 * r_max,
+            r0 + d * std::max(best_k - 1, 0), r0 + d * std::min(best_k + 1, kSamples), (fine ? 1e-12 : 1e-6) * r_max,
             [&](double r) {
                 double l2 = 0, h2 = 0;
                 return eval(r, l2, h2);
@@ -405,9 +406,9 @@ AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_
 // slope of the meridian upper hull, then a golden-section search on the slope intervals beside the best one.
 // The capsule (which may use a radius above the least, i.e. a side line that does not support) is kept when it
 // is smaller.
-AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis) {
+AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
     Meridian m;
-    const AxisFit cap = capsuleForAxis(pts, axis, &m);
+    const AxisFit cap = capsuleForAxis(pts, axis, &m, fine);
     const size_t n = m.t.size();
     AxisFit f = cap;
     auto eval = [&](double beta, AxisFit* out) {
@@ -454,8 +455,9 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis) {
     const double a0 = best_k > 0 ? slopes[best_k - 1] : lo_end, b0 = slopes[best_k];
     const double b1 = best_k + 1 < slopes.size() ? slopes[best_k + 1] : hi_end;
     auto volume_at = [&](double beta) { return eval(beta, nullptr); };
-    goldenSection(a0, b0, 1e-12, volume_at, best_beta, best_v);
-    goldenSection(b0, b1, 1e-12, volume_at, best_beta, best_v);
+    const double tol = fine ? 1e-12 : 1e-6;
+    goldenSection(a0, b0, tol, volume_at, best_beta, best_v);
+    goldenSection(b0, b1, tol, volume_at, best_beta, best_v);
     AxisFit t = cap;
     eval(best_beta, &t);
     if (t.volume < cap.volume) f = t;
@@ -785,7 +787,8 @@ Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFit
     if (!prep) return prep.error();
     const Prepared& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
-    const AxisFit f = fitRound(p, options, [&](Vec3 u) { return capsuleForAxis(pts, u); });
+    AxisFit f = fitRound(p, options, [&](Vec3 u) { return capsuleForAxis(pts, u, nullptr, false); });
+    if (AxisFit g = capsuleForAxis(pts, f.axis); g.volume <= f.volume) f = g;  // the final, fine evaluation
     CapsuleShape c;
     c.rotation = frameQuat(f);
     c.center = lineCentre(f, 0.5 * (f.lo + f.hi));
@@ -802,13 +805,15 @@ Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, cons
     const Prepared& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
     // The axis search starts from the capsule's best axis as well as the usual starts.
-    const AxisFit cap = fitRound(p, options, [&](Vec3 u) { return capsuleForAxis(pts, u); });
+    AxisFit cap = fitRound(p, options, [&](Vec3 u) { return capsuleForAxis(pts, u, nullptr, false); });
+    if (AxisFit g = capsuleForAxis(pts, cap.axis); g.volume <= cap.volume) cap = g;
     // Each tapered evaluation costs a capsule evaluation and more, so the search starts from the capsule's best axis
     // (the capsule search already tried the principal axes) and the preferred axis only.
     std::vector<Vec3> starts{cap.axis};
     if (options.preferred_axis && isFinite(*options.preferred_axis) && length(*options.preferred_axis) > 0)
         starts.push_back(normalized(*options.preferred_axis));
-    AxisFit f = searchAxis(pts, starts, [&](Vec3 u) { return taperedForAxis(pts, u); });
+    AxisFit f = searchAxis(pts, starts, [&](Vec3 u) { return taperedForAxis(pts, u, false); });
+    if (AxisFit g = taperedForAxis(pts, f.axis); g.volume <= f.volume) f = g;
     if (!(f.volume <= cap.volume)) f = cap;  // never worse than the capsule
     TaperedCapsuleShape c;
     c.rotation = frameQuat(f);
