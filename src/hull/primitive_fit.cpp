@@ -702,8 +702,11 @@ Result<SphereShape> fitSphere(std::span<const Vec3> points, const PrimitiveFitOp
     if (!prep) return prep.error();
     const Prepared& p = *prep;
     std::vector<Traits3::Sphere> spheres;
-    spheres.reserve(p.candidates.size());
-    for (Vec3 q : p.candidates)
+    // All points, not only the hull's vertices: the ball is cheap (expected linear time) and then stays the
+    // minimal one even when the hull of a nearly flat set is a sliver missing extreme points (buildFullHull did
+    // that on RiggedSimple's Bone.001 shifted by its bounding-box centre: 4 vertices for a 32-gon).
+    spheres.reserve(p.local.size());
+    for (Vec3 q : p.local)
         spheres.emplace_back(K::Point_3(q.x, q.y, q.z), 0.0);
     MinBall3 ball(spheres.begin(), spheres.end());
     SphereShape local;
