@@ -1,0 +1,852 @@
+// Primitive fits: sphere (CGAL minimal ball), box (hull-face frames + local rotation search), capsule and tapered
+// capsule (axis search over a closed-form per-axis fit). See primitives.h for the guarantees.
+//
+// Only the convex hull's vertices matter to a convex shape containing the points, so every search runs over them
+// (the exact full hull's vertices, or all points when the set is flat or collinear); the final shape is then grown
+// to contain ALL points, which is what makes every fit conservative whatever the searches found.
+#include <CGAL/Min_sphere_of_spheres_d.h>
+#include <CGAL/Min_sphere_of_spheres_d_traits_2.h>
+#include <CGAL/Min_sphere_of_spheres_d_traits_3.h>
+#include <CGAL/Simple_cartesian.h>
+
+#include <algorithm>
+#include <array>
+#include <cfloat>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "hull/hull.h"
+#include "hull/primitives.h"
+
+namespace proxycook {
+namespace {
+
+using K = CGAL::Simple_cartesian<double>;
+using Traits3 = CGAL::Min_sphere_of_spheres_d_traits_3<K, double>;
+using Traits2 = CGAL::Min_sphere_of_spheres_d_traits_2<K, double>;
+using MinBall3 = CGAL::Min_sphere_of_spheres_d<Traits3>;
+using MinBall2 = CGAL::Min_sphere_of_spheres_d<Traits2>;
+
+constexpr double kPi = std::numbers::pi;
+// The local searches: a move counts only when it gains this much volume (relative), so rounding noise cannot keep
+// a search creeping at one step size; and each search stops after this many evaluations whatever happens (both
+// bound the time; the cap is far above what the tests' shapes need, ~300-600).
+constexpr double kMinGain = 1e-14;
+constexpr int kMaxEvaluations = 4000;
+
+Vec3 normalized(Vec3 v) {
+    const double l = length(v);
+    return l > 0 ? v / l : Vec3{};
+}
+
+Vec3 column(const Mat3& r, int c) { return {r.m[0][c], r.m[1][c], r.m[2][c]}; }
+Mat3 fromColumns(Vec3 a, Vec3 b, Vec3 c) {
+    Mat3 r;
+    for (int i = 0; i < 3; ++i) {
+        r.m[i][0] = a[i];
+        r.m[i][1] = b[i];
+        r.m[i][2] = c[i];
+    }
+    return r;
+}
+
+// Two unit vectors completing `u` (unit) to a right-handed frame (e1, u, e2): e1 x u = e2 ... chosen from the
+// coordinate axis least aligned with u (lowest index on ties), so the frame is a deterministic function of u.
+void completeFrame(Vec3 u, Vec3& e1, Vec3& e2) {
+    int k = 0;
+    for (int i = 1; i < 3; ++i)
+        if (std::fabs(u[i]) < std::fabs(u[k])) k = i;
+    Vec3 a;
+    a[k] = 1;
+    e1 = normalized(cross(u, a));
+    e2 = cross(e1, u);  // (e1, u, e2) right-handed: e1 x u = e2
+}
+
+// Eigenvectors of a symmetric 3x3 (cyclic Jacobi, deterministic), as columns sorted by descending eigenvalue
+// (stable). Right-handed.
+Mat3 principalAxes(Mat3 a) {
+    Mat3 v = Mat3::identity();
+    for (int sweep = 0; sweep < 64; ++sweep) {
+        double off = 0, scale = 0;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                (i == j ? scale : off) += a.m[i][j] * a.m[i][j];
+        if (off <= 1e-30 * scale || off == 0) break;
+        for (int p = 0; p < 2; ++p)
+            for (int q = p + 1; q < 3; ++q) {
+                if (a.m[p][q] == 0) continue;
+                const double theta = (a.m[q][q] - a.m[p][p]) / (2 * a.m[p][q]);
+                const double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1));
+                const double c = 1 / std::sqrt(t * t + 1), s = t * c;
+                for (int k = 0; k < 3; ++k) {  // a = a * J
+                    const double akp = a.m[k][p], akq = a.m[k][q];
+                    a.m[k][p] = c * akp - s * akq;
+                    a.m[k][q] = s * akp + c * akq;
+                }
+                for (int k = 0; k < 3; ++k) {  // a = J^T * a
+                    const double apk = a.m[p][k], aqk = a.m[q][k];
+                    a.m[p][k] = c * apk - s * aqk;
+                    a.m[q][k] = s * apk + c * aqk;
+                }
+                for (int k = 0; k < 3; ++k) {
+                    const double vkp = v.m[k][p], vkq = v.m[k][q];
+                    v.m[k][p] = c * vkp - s * vkq;
+                    v.m[k][q] = s * vkp + c * vkq;
+                }
+            }
+    }
+    std::array<int, 3> order{0, 1, 2};
+    std::stable_sort(order.begin(), order.end(), [&](int i, int j) { return a.m[i][i] > a.m[j][j]; });
+    Vec3 c0 = column(v, order[0]), c1 = column(v, order[1]);
+    Vec3 c2 = cross(c0, c1);
+    return fromColumns(c0, c1, c2);
+}
+
+Mat3 covariance(std::span<const Vec3> pts) {
+    Vec3 mean;
+    for (Vec3 p : pts)
+        mean += p;
+    mean = mean / static_cast<double>(pts.size());
+    Mat3 c;
+    for (Vec3 p : pts) {
+        const Vec3 d = p - mean;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                c.m[i][j] += d[i] * d[j];
+    }
+    return c;
+}
+
+// Rotation of `r` by angle `a` about its own local axis k (right-multiplied), re-orthonormalised.
+Mat3 rotateLocal(const Mat3& r, int k, double a) {
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    const Vec3 ci = column(r, i), cj = column(r, j);
+    const double c = std::cos(a), s = std::sin(a);
+    Vec3 cols[3] = {column(r, 0), column(r, 1), column(r, 2)};
+    cols[i] = ci * c + cj * s;
+    cols[j] = cj * c - ci * s;
+    const Vec3 x = normalized(cols[0]);
+    const Vec3 y = normalized(cols[1] - x * dot(x, cols[1]));
+    return fromColumns(x, y, cross(x, y));
+}
+
+// ---- the prepared point set ---------------------------------------------------------------------------------
+
+struct Prepared {
+    Vec3 origin;                   // bounding-box centre of the input
+    std::vector<Vec3> local;       // every input point minus origin
+    std::vector<Vec3> candidates;  // hull vertices (local), or all local points when the hull is degenerate
+    std::vector<Plane> faces;      // hull planes (local); empty when degenerate
+    double size = 0;               // bounding-box diagonal
+    double margin = 0;             // rounding margin the final growth adds
+};
+
+Result<Prepared> prepare(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
+    if (points.empty())
+        return makeError(ErrorKind::Processing, "", "", "no points to fit a primitive to", "too-few-points");
+    Aabb box;
+    for (Vec3 p : points) {
+        if (!isFinite(p))
+            return makeError(ErrorKind::Processing, "", "", "a point coordinate is not finite", "non-finite");
+        box.add(p);
+    }
+    Prepared out;
+    out.origin = box.center();
+    out.size = box.diagonal();
+    out.local.reserve(points.size());
+    double max_abs = 0;
+    for (Vec3 p : points) {
+        out.local.push_back(p - out.origin);
+        max_abs = std::max(
+            {max_abs, std::fabs(out.local.back().x), std::fabs(out.local.back().y), std::fabs(out.local.back().z)});
+    }
+    out.margin = 8 * DBL_EPSILON * (max_abs + out.size);
+    // The hull of the points as given (the one cook builds and may hand in), its vertices then shifted: hulling
+    // the shifted copy instead can differ for nearly flat sets (seen on RiggedSimple's Bone.001: 4 vertices
+    // instead of 32, which made the sphere 1.8x too large).
+    const ConvexHull* hull = options.full_hull && !options.full_hull->vertices.empty() ? options.full_hull : nullptr;
+    Result<ConvexHull> built = ConvexHull{};
+    if (!hull) {
+        built = buildFullHull(points);
+        if (built.ok()) hull = &*built;
+    }
+    if (hull) {
+        for (Vec3 v : hull->vertices)
+            out.candidates.push_back(v - out.origin);
+        out.faces = hull->planes;  // only the unit normals are used
+    } else {
+        out.candidates = out.local;
+    }
+    return out;
+}
+
+// ---- signed distances (local frames) ------------------------------------------------------------------------
+
+double boxDistanceLocal(Vec3 q, Vec3 h) {
+    const Vec3 d{std::fabs(q.x) - h.x, std::fabs(q.y) - h.y, std::fabs(q.z) - h.z};
+    const Vec3 outside{std::max(d.x, 0.0), std::max(d.y, 0.0), std::max(d.z, 0.0)};
+    return length(outside) + std::min(std::max({d.x, d.y, d.z}), 0.0);
+}
+
+// Hull of the disk (0, r1) and the disk (len, r2) on the axis of the meridian half-plane, point (t, rho).
+double roundConeDistance(double t, double rho, double len, double r1, double r2) {
+    if (len <= 0) return std::hypot(t, rho) - std::max(r1, r2);
+    const double s = (r1 - r2) / len;
+    if (s >= 1) return std::hypot(t, rho) - r1;  // the bottom ball holds the top one
+    if (s <= -1) return std::hypot(t - len, rho) - r2;
+    const double c = std::sqrt(1 - s * s);
+    const double k = -s * rho + c * t;  // coordinate along the tangent line
+    if (k < 0) return std::hypot(t, rho) - r1;
+    if (k > c * len) return std::hypot(t - len, rho) - r2;
+    return c * rho + s * t - r1;
+}
+
+// The shape's frame: points' frame -> local coordinates q = R^T (p - centre).
+Vec3 toLocal(Vec3 center, Quat rotation, Vec3 p) {
+    const Mat3 r = quatToMatrix(rotation);
+    const Vec3 d = p - center;
+    return {dot(column(r, 0), d), dot(column(r, 1), d), dot(column(r, 2), d)};
+}
+
+// ---- 2-D minimal enclosing circle ---------------------------------------------------------------------------
+
+struct Circle {
+    double x = 0, y = 0, r = 0;
+};
+
+Circle minCircle(const std::vector<std::array<double, 2>>& pts) {
+    std::vector<Traits2::Sphere> spheres;
+    spheres.reserve(pts.size());
+    for (const auto& p : pts)
+        spheres.emplace_back(K::Point_2(p[0], p[1]), 0.0);
+    MinBall2 ball(spheres.begin(), spheres.end());
+    Circle c;
+    auto it = ball.center_cartesian_begin();
+    c.x = *it++;
+    c.y = *it;
+    c.r = 0;
+    for (const auto& p : pts)
+        c.r = std::max(c.r, std::hypot(p[0] - c.x, p[1] - c.y));
+    return c;
+}
+
+// ---- capsule for a fixed axis -------------------------------------------------------------------------------
+
+struct AxisFit {
+    double volume = HUGE_VAL;
+    Vec3 axis, e1, e2;      // right-handed (e1, axis, e2)
+    double cx = 0, cy = 0;  // the axis line's offset along e1, e2
+    double lo = 0, hi = 0;  // the segment (capsule) or the two centres (tapered) along the axis
+    double r_lo = 0, r_hi = 0;
+};
+
+double capsuleVolume(double len, double r) { return kPi * r * r * len + 4.0 / 3.0 * kPi * r * r * r; }
+
+// Volume of the hull of the ball (0, r1) and the ball (len, r2); see shape_mass.cpp for the derivation.
+double taperedVolume(double len, double r1, double r2) {
+    if (len <= 0 || std::fabs(r1 - r2) >= len) {
+        const double r = std::max(r1, r2);
+        return 4.0 / 3.0 * kPi * r * r * r;
+    }
+    const double s = (r1 - r2) / len, c2 = 1 - s * s;
+    const double h1 = r1 * (1 + s), h2 = r2 * (1 - s);  // cap heights
+    const double cap1 = kPi * h1 * h1 * (3 * r1 - h1) / 3, cap2 = kPi * h2 * h2 * (3 * r2 - h2) / 3;
+    const double a = r1 * std::sqrt(c2), b = r2 * std::sqrt(c2), l = len * c2;
+    return cap1 + cap2 + kPi * l * (a * a + a * b + b * b) / 3;
+}
+
+// The meridian coordinates (t along the axis, rho from the line) of the candidates for an axis; the line passes
+// through the centre of the projection's minimal enclosing circle.
+struct Meridian {
+    std::vector<double> t, rho;
+    double r0 = 0;
+};
+
+Meridian meridian(std::span<const Vec3> pts, AxisFit& f) {
+    completeFrame(f.axis, f.e1, f.e2);
+    std::vector<std::array<double, 2>> proj(pts.size());
+    Meridian m;
+    m.t.resize(pts.size());
+    m.rho.resize(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) {
+        proj[i] = {dot(pts[i], f.e1), dot(pts[i], f.e2)};
+        m.t[i] = dot(pts[i], f.axis);
+    }
+    const Circle c = minCircle(proj);
+    f.cx = c.x;
+    f.cy = c.y;
+    m.r0 = c.r;
+    for (size_t i = 0; i < pts.size(); ++i)
+        m.rho[i] = std::hypot(proj[i][0] - c.x, proj[i][1] - c.y);
+    // Only the upper convex hull of the (t, rho) points matters: the shape's meridian section is convex and
+    // symmetric about the axis, so containing those vertices contains every (t, +-rho). Monotone chain over t.
+    std::vector<int> order(pts.size());
+    for (size_t i = 0; i < order.size(); ++i)
+        order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+        if (m.t[a] != m.t[b]) return m.t[a] < m.t[b];
+        if (m.rho[a] != m.rho[b]) return m.rho[a] > m.rho[b];
+        return a < b;
+    });
+    std::vector<int> chain;
+    for (int i : order) {
+        if (!chain.empty() && m.t[chain.back()] == m.t[i]) continue;  // same t, smaller rho
+        while (chain.size() >= 2) {
+            const int a = chain[chain.size() - 2], b = chain.back();
+            const double turn = (m.t[b] - m.t[a]) * (m.rho[i] - m.rho[a]) - (m.rho[b] - m.rho[a]) * (m.t[i] - m.t[a]);
+            if (turn < 0) break;  // b stays a strict right turn (upper chain)
+            chain.pop_back();
+        }
+        chain.push_back(i);
+    }
+    Meridian reduced;
+    reduced.r0 = m.r0;
+    for (int i : chain) {
+        reduced.t.push_back(m.t[i]);
+        reduced.rho.push_back(m.rho[i]);
+    }
+    return reduced;
+}
+
+// The shortest segment [lo, hi] on the line whose radius-r balls cover every point (r >= every rho).
+void segmentFor(const Meridian& m, double r, double& lo, double& hi) {
+    double a = HUGE_VAL, b = -HUGE_VAL;
+    for (size_t i = 0; i < m.t.size(); ++i) {
+        const double h = std::sqrt(std::max(r * r - m.rho[i] * m.rho[i], 0.0));
+        a = std::min(a, m.t[i] + h);
+        b = std::max(b, m.t[i] - h);
+    }
+    if (a > b) a = b = 0.5 * (a + b);  // one ball suffices: any point of [b, a]; the middle
+    lo = a;
+    hi = b;
+}
+
+// Golden-section search for a minimum of f on [a, b] (one new evaluation per step, down to width `tol`), keeping
+// the best value seen in (best_x, best_v) when it beats them (ties keep the earlier).
+template <typename F>
+void goldenSection(double a, double b, double tol, F f, double& best_x, double& best_v) {
+    const double g = 0.5 * (std::sqrt(5.0) - 1);
+    double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    double v1 = f(x1), v2 = f(x2);
+    for (int it = 0; it < 80 && b - a > tol; ++it) {
+        if (v1 <= v2) {
+            b = x2, x2 = x1, v2 = v1;
+            x1 = b - g * (b - a);
+            v1 = f(x1);
+        } else {
+            a = x1, x1 = x2, v1 = v2;
+            x2 = a + g * (b - a);
+            v2 = f(x2);
+        }
+    }
+    if (v1 < best_v) best_v = v1, best_x = x1;
+    if (v2 < best_v) best_v = v2, best_x = x2;
+}
+
+// `fine`: the 1-D searches down to 1e-12 relative (the final evaluation) instead of 1e-6 (inside the axis search).
+AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_out = nullptr, bool fine = true) {
+    AxisFit f;
+    f.axis = normalized(axis);
+    const Meridian m = meridian(pts, f);
+    if (meridian_out) *meridian_out = m;
+    double tmin = HUGE_VAL, tmax = -HUGE_VAL;
+    for (double t : m.t)
+        tmin = std::min(tmin, t), tmax = std::max(tmax, t);
+    auto eval = [&](double r, double& lo, double& hi) {
+        segmentFor(m, r, lo, hi);
+        return capsuleVolume(hi - lo, r);
+    };
+    // The radius: r0 (the least possible), then larger radii when a shorter segment pays for them. At r_max the
+    // middle ball alone covers everything, so the search interval holds every useful radius.
+    const double r0 = m.r0;
+    const double r_max = std::hypot(r0, 0.5 * (tmax - tmin));
+    double best_r = r0, lo = 0, hi = 0;
+    double best_v = eval(r0, lo, hi);
+    constexpr int kSamples = 8;
+    int best_k = 0;
+    for (int k = 1; k <= kSamples; ++k) {
+        const double r = r0 + (r_max - r0) * k / kSamples;
+        double l2 = 0, h2 = 0;
+        const double v = eval(r, l2, h2);
+        if (v < best_v) best_v = v, best_r = r, best_k = k;
+    }
+    // Golden section in the bracket around the best sample, skipped when the best sample is r0 and a radius just
+    // above it is no better (the common case: then r0 is a local minimum).
+    const double d = (r_max - r0) / kSamples;
+    bool refine = r_max > r0;
+    if (refine && best_k == 0) {
+        double l2 = 0, h2 = 0;
+        refine = eval(r0 + d / 64, l2, h2) < best_v;
+    }
+    if (refine) {
+        goldenSection(
+            r0 + d * std::max(best_k - 1, 0), r0 + d * std::min(best_k + 1, kSamples), (fine ? 1e-12 : 1e-6) * r_max,
+            [&](double r) {
+                double l2 = 0, h2 = 0;
+                return eval(r, l2, h2);
+            },
+            best_r, best_v);
+    }
+    eval(best_r, lo, hi);
+    f.volume = best_v;
+    f.lo = lo;
+    f.hi = hi;
+    f.r_lo = f.r_hi = best_r;
+    return f;
+}
+
+// Tapered capsule on the fixed line of the capsule for `axis`. In the meridian half-plane (t along the axis, rho
+// from it) the shape is the hull of two disks centred on the axis, both tangent to one line rho = alpha + beta t
+// (the cone's side) and its mirror; the hull of two such inscribed disks is the union of every inscribed disk
+// between them. So for a fixed side line, point i is covered iff the interval of centres c whose inscribed disk
+// holds it, [lo_i, hi_i] (roots of (t_i - c)^2 + rho_i^2 = (alpha + beta c)^2 / (1 + beta^2)), meets [c1, c2]:
+// the shortest choice is c1 = min hi_i, c2 = max lo_i, exactly as for the capsule (beta = 0). The best side
+// line supports the points (a lower alpha shrinks every disk), so only its slope beta is searched: every edge
+// slope of the meridian upper hull, then a golden-section search on the slope intervals beside the best one.
+// The capsule (which may use a radius above the least, i.e. a side line that does not support) is kept when it
+// is smaller.
+AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
+    Meridian m;
+    const AxisFit cap = capsuleForAxis(pts, axis, &m, fine);
+    const size_t n = m.t.size();
+    AxisFit f = cap;
+    auto eval = [&](double beta, AxisFit* out) {
+        double alpha = -HUGE_VAL;
+        for (size_t i = 0; i < n; ++i)
+            alpha = std::max(alpha, m.rho[i] - beta * m.t[i]);
+        const double q = 1 + beta * beta, inv = 1 / std::sqrt(q);
+        double c1 = HUGE_VAL, c2 = -HUGE_VAL;
+        for (size_t i = 0; i < n; ++i) {
+            const double b = m.t[i] * q + alpha * beta;
+            const double c = q * (m.t[i] * m.t[i] + m.rho[i] * m.rho[i]) - alpha * alpha;
+            const double root = std::sqrt(std::max(b * b - c, 0.0));
+            c1 = std::min(c1, b + root);
+            c2 = std::max(c2, b - root);
+        }
+        auto radius = [&](double c) { return std::max(alpha + beta * c, 0.0) * inv; };
+        if (c1 > c2) {  // one inscribed disk holds everything: the smaller end of [c2, c1]
+            const double c = beta > 0 ? c2 : (beta < 0 ? c1 : 0.5 * (c1 + c2));
+            c1 = c2 = c;
+        }
+        const double r1 = radius(c1), r2 = radius(c2);
+        const double v = taperedVolume(c2 - c1, r1, r2);
+        if (out) {
+            out->volume = v;
+            out->lo = c1;
+            out->hi = c2;
+            out->r_lo = r1;
+            out->r_hi = r2;
+        }
+        return v;
+    };
+    std::vector<double> slopes{0.0};
+    for (size_t i = 0; i + 1 < n; ++i)
+        if (m.t[i + 1] > m.t[i]) slopes.push_back((m.rho[i + 1] - m.rho[i]) / (m.t[i + 1] - m.t[i]));
+    std::sort(slopes.begin(), slopes.end());
+    slopes.erase(std::unique(slopes.begin(), slopes.end()), slopes.end());
+    size_t best_k = 0;
+    double best_beta = slopes[0], best_v = eval(slopes[0], nullptr);
+    for (size_t k = 1; k < slopes.size(); ++k) {
+        const double v = eval(slopes[k], nullptr);
+        if (v < best_v) best_v = v, best_beta = slopes[k], best_k = k;
+    }
+    const double lo_end = slopes.front() - 1, hi_end = slopes.back() + 1;
+    const double a0 = best_k > 0 ? slopes[best_k - 1] : lo_end, b0 = slopes[best_k];
+    const double b1 = best_k + 1 < slopes.size() ? slopes[best_k + 1] : hi_end;
+    auto volume_at = [&](double beta) { return eval(beta, nullptr); };
+    const double tol = fine ? 1e-12 : 1e-6;
+    goldenSection(a0, b0, tol, volume_at, best_beta, best_v);
+    goldenSection(b0, b1, tol, volume_at, best_beta, best_v);
+    AxisFit t = cap;
+    eval(best_beta, &t);
+    if (t.volume < cap.volume) f = t;
+    return f;
+}
+
+// Axis search: every start, then a compass search on the sphere of directions around the best two.
+template <typename FitAxis>
+AxisFit searchAxis(std::span<const Vec3> pts, const std::vector<Vec3>& starts, FitAxis fit) {
+    std::vector<AxisFit> fits;
+    for (Vec3 s : starts)
+        fits.push_back(fit(s));
+    std::vector<int> order(fits.size());
+    for (size_t i = 0; i < order.size(); ++i)
+        order[i] = static_cast<int>(i);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return fits[a].volume < fits[b].volume; });
+    AxisFit best = fits[order[0]];
+    for (size_t k = 0; k < std::min<size_t>(2, order.size()); ++k) {
+        AxisFit cur = fits[order[k]];
+        int evaluations = 0;
+        for (double step = 0.1; step > 1e-9 && evaluations < kMaxEvaluations;) {
+            bool improved = false;
+            for (int j = 0; j < 8 && !improved; ++j) {
+                const double a = kPi * j / 4;
+                const Vec3 u = normalized(cur.axis + (cur.e1 * std::cos(a) + cur.e2 * std::sin(a)) * step);
+                AxisFit f = fit(u);
+                ++evaluations;
+                if (f.volume < cur.volume * (1 - kMinGain)) cur = f, improved = true;
+            }
+            if (!improved) step *= 0.5;
+        }
+        if (cur.volume < best.volume) best = cur;
+    }
+    (void)pts;
+    return best;
+}
+
+std::vector<Vec3> axisStarts(const Prepared& p, const PrimitiveFitOptions& options) {
+    std::vector<Vec3> starts;
+    if (options.preferred_axis && isFinite(*options.preferred_axis) && length(*options.preferred_axis) > 0)
+        starts.push_back(normalized(*options.preferred_axis));
+    const Mat3 axes = principalAxes(covariance(p.candidates));
+    for (int k = 0; k < 3; ++k)
+        starts.push_back(column(axes, k));
+    return starts;
+}
+
+// Shape frame with local Y = `axis`: columns (e1, axis, e2).
+Quat frameQuat(const AxisFit& f) { return matrixToQuat(fromColumns(f.e1, f.axis, f.e2)); }
+
+Vec3 lineCentre(const AxisFit& f, double t) { return f.e1 * f.cx + f.e2 * f.cy + f.axis * t; }
+
+// Grows `r` (by reference, all radii of a round shape) so every local point's distance is covered.
+double excess(std::span<const Vec3> local, const Primitive& shape) {
+    double worst = 0;
+    for (Vec3 q : local)
+        worst = std::max(worst, primitiveSignedDistance(shape, q));
+    return worst;
+}
+
+// ---- box ----------------------------------------------------------------------------------------------------
+
+double boxVolumeFor(std::span<const Vec3> pts, const Mat3& r, double eps) {
+    const Vec3 a0 = column(r, 0), a1 = column(r, 1), a2 = column(r, 2);
+    double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    for (Vec3 p : pts) {
+        const double d[3] = {dot(p, a0), dot(p, a1), dot(p, a2)};
+        for (int k = 0; k < 3; ++k)
+            lo[k] = std::min(lo[k], d[k]), hi[k] = std::max(hi[k], d[k]);
+    }
+    // Every extent padded by eps (1e-9 of the size): a flat set's zero thickness is rounding noise, so without
+    // the pad that noise, not the rectangle's area, would rank its frames; for a solid set the pad changes the
+    // ranking by 1e-9 relative at most.
+    return (hi[0] - lo[0] + eps) * (hi[1] - lo[1] + eps) * (hi[2] - lo[2] + eps);
+}
+
+// 2-D convex hull (Andrew's monotone chain), counter-clockwise, no collinear points.
+std::vector<std::array<double, 2>> hull2d(std::vector<std::array<double, 2>> p) {
+    std::sort(p.begin(), p.end());
+    p.erase(std::unique(p.begin(), p.end()), p.end());
+    if (p.size() < 3) return p;
+    auto turn = [](const std::array<double, 2>& o, const std::array<double, 2>& a, const std::array<double, 2>& b) {
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    };
+    std::vector<std::array<double, 2>> h(2 * p.size());
+    size_t k = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+        while (k >= 2 && turn(h[k - 2], h[k - 1], p[i]) <= 0)
+            --k;
+        h[k++] = p[i];
+    }
+    for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+        while (k >= t && turn(h[k - 2], h[k - 1], p[i - 1]) <= 0)
+            --k;
+        h[k++] = p[i - 1];
+    }
+    h.resize(k - 1);
+    return h;
+}
+
+// The frame whose third axis is `n` and whose first is the edge direction of the minimum-area rectangle of the
+// candidates projected onto the plane orthogonal to n.
+Mat3 bestFrameForNormal(std::span<const Vec3> pts, Vec3 n) {
+    Vec3 e1, e2;
+    completeFrame(n, e1, e2);
+    std::vector<std::array<double, 2>> proj(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i)
+        proj[i] = {dot(pts[i], e1), dot(pts[i], e2)};
+    const auto h = hull2d(std::move(proj));
+    double best_area = HUGE_VAL;
+    double best_cos = 1, best_sin = 0;
+    for (size_t i = 0; i < h.size(); ++i) {
+        const auto& a = h[i];
+        const auto& b = h[(i + 1) % h.size()];
+        double dx = b[0] - a[0], dy = b[1] - a[1];
+        const double l = std::hypot(dx, dy);
+        if (l == 0) continue;
+        dx /= l, dy /= l;
+        double u0 = HUGE_VAL, u1 = -HUGE_VAL, v0 = HUGE_VAL, v1 = -HUGE_VAL;
+        for (const auto& q : h) {
+            const double u = q[0] * dx + q[1] * dy, v = -q[0] * dy + q[1] * dx;
+            u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+        }
+        const double area = (u1 - u0) * (v1 - v0);
+        if (area < best_area) best_area = area, best_cos = dx, best_sin = dy;
+    }
+    const Vec3 x = normalized(e1 * best_cos + e2 * best_sin);
+    const Vec3 y = cross(n, x);
+    return fromColumns(x, y, n);
+}
+
+}  // namespace
+
+// ---- public -------------------------------------------------------------------------------------------------
+
+Mat3 quatToMatrix(Quat q) {
+    const double x = q.x, y = q.y, z = q.z, w = q.w;
+    Mat3 r;
+    r.m[0] = {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)};
+    r.m[1] = {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)};
+    r.m[2] = {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)};
+    return r;
+}
+
+Quat matrixToQuat(const Mat3& r) {
+    // Shepperd: pivot on the largest of w, x, y, z for accuracy.
+    const double tr = r.m[0][0] + r.m[1][1] + r.m[2][2];
+    Quat q;
+    if (tr >= r.m[0][0] && tr >= r.m[1][1] && tr >= r.m[2][2]) {
+        const double s = 2 * std::sqrt(std::max(1 + tr, 0.0));
+        q = {(r.m[2][1] - r.m[1][2]) / s, (r.m[0][2] - r.m[2][0]) / s, (r.m[1][0] - r.m[0][1]) / s, s / 4};
+    } else if (r.m[0][0] >= r.m[1][1] && r.m[0][0] >= r.m[2][2]) {
+        const double s = 2 * std::sqrt(std::max(1 + r.m[0][0] - r.m[1][1] - r.m[2][2], 0.0));
+        q = {s / 4, (r.m[0][1] + r.m[1][0]) / s, (r.m[0][2] + r.m[2][0]) / s, (r.m[2][1] - r.m[1][2]) / s};
+    } else if (r.m[1][1] >= r.m[2][2]) {
+        const double s = 2 * std::sqrt(std::max(1 - r.m[0][0] + r.m[1][1] - r.m[2][2], 0.0));
+        q = {(r.m[0][1] + r.m[1][0]) / s, s / 4, (r.m[1][2] + r.m[2][1]) / s, (r.m[0][2] - r.m[2][0]) / s};
+    } else {
+        const double s = 2 * std::sqrt(std::max(1 - r.m[0][0] - r.m[1][1] + r.m[2][2], 0.0));
+        q = {(r.m[0][2] + r.m[2][0]) / s, (r.m[1][2] + r.m[2][1]) / s, s / 4, (r.m[1][0] - r.m[0][1]) / s};
+    }
+    const double l = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+    q = {q.x / l, q.y / l, q.z / l, q.w / l};
+    if (q.w < 0) q = {-q.x, -q.y, -q.z, -q.w};
+    return q;
+}
+
+const char* primitiveTypeName(PrimitiveType type) {
+    switch (type) {
+        case PrimitiveType::Sphere:
+            return "sphere";
+        case PrimitiveType::Box:
+            return "box";
+        case PrimitiveType::Capsule:
+            return "capsule";
+        case PrimitiveType::TaperedCapsule:
+            return "tapered-capsule";
+    }
+    return "sphere";
+}
+
+PrimitiveType primitiveType(const Primitive& shape) { return static_cast<PrimitiveType>(shape.index()); }
+
+double primitiveVolume(const Primitive& shape) {
+    struct V {
+        double operator()(const SphereShape& s) const { return 4.0 / 3.0 * kPi * s.radius * s.radius * s.radius; }
+        double operator()(const BoxShape& b) const {
+            return 8 * b.half_extents.x * b.half_extents.y * b.half_extents.z;
+        }
+        double operator()(const CapsuleShape& c) const { return capsuleVolume(2 * c.half_height, c.radius); }
+        double operator()(const TaperedCapsuleShape& c) const {
+            return taperedVolume(2 * c.half_height, c.radius_bottom, c.radius_top);
+        }
+    };
+    return std::visit(V{}, shape);
+}
+
+double primitiveSignedDistance(const Primitive& shape, Vec3 p) {
+    struct D {
+        Vec3 p;
+        double operator()(const SphereShape& s) const { return length(p - s.center) - s.radius; }
+        double operator()(const BoxShape& b) const {
+            return boxDistanceLocal(toLocal(b.center, b.rotation, p), b.half_extents);
+        }
+        double operator()(const CapsuleShape& c) const {
+            const Vec3 q = toLocal(c.center, c.rotation, p);
+            const double y = std::clamp(q.y, -c.half_height, c.half_height);
+            return std::hypot(q.x, q.y - y, q.z) - c.radius;
+        }
+        double operator()(const TaperedCapsuleShape& c) const {
+            const Vec3 q = toLocal(c.center, c.rotation, p);
+            return roundConeDistance(q.y + c.half_height, std::hypot(q.x, q.z), 2 * c.half_height, c.radius_bottom,
+                                     c.radius_top);
+        }
+    };
+    return std::visit(D{p}, shape);
+}
+
+double primitiveContainmentTolerance(std::span<const Vec3> points) {
+    Aabb box;
+    double max_abs = 0;
+    for (Vec3 p : points) {
+        box.add(p);
+        max_abs = std::max({max_abs, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+    }
+    return 64 * DBL_EPSILON * (max_abs + box.diagonal());
+}
+
+PrimitiveContainment measurePrimitiveContainment(const Primitive& shape, std::span<const Vec3> points,
+                                                 double tolerance) {
+    PrimitiveContainment c;
+    for (Vec3 p : points) {
+        const double d = primitiveSignedDistance(shape, p);
+        if (d > tolerance) ++c.points_outside;
+        c.max_outside_distance = std::max(c.max_outside_distance, d);
+    }
+    return c;
+}
+
+Result<SphereShape> fitSphere(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
+    Result<Prepared> prep = prepare(points, options);
+    if (!prep) return prep.error();
+    const Prepared& p = *prep;
+    std::vector<Traits3::Sphere> spheres;
+    // All points, not only the hull's vertices: the ball is cheap (expected linear time) and then stays the
+    // minimal one even when the hull of a nearly flat set is a sliver missing extreme points (buildFullHull did
+    // that on RiggedSimple's Bone.001 shifted by its bounding-box centre: 4 vertices for a 32-gon).
+    spheres.reserve(p.local.size());
+    for (Vec3 q : p.local)
+        spheres.emplace_back(K::Point_3(q.x, q.y, q.z), 0.0);
+    MinBall3 ball(spheres.begin(), spheres.end());
+    SphereShape local;
+    auto it = ball.center_cartesian_begin();
+    local.center.x = *it++;
+    local.center.y = *it++;
+    local.center.z = *it;
+    local.radius = 0;
+    for (Vec3 q : p.local)
+        local.radius = std::max(local.radius, length(q - local.center));
+    local.radius += p.margin;
+    return SphereShape{p.origin + local.center, local.radius};
+}
+
+Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
+    (void)options;
+    Result<Prepared> prep = prepare(points, options);
+    if (!prep) return prep.error();
+    const Prepared& p = *prep;
+    const std::span<const Vec3> pts = p.candidates;
+    const double eps = 1e-9 * p.size;
+    std::vector<Mat3> frames{Mat3::identity(), principalAxes(covariance(pts))};
+    if (p.faces.empty()) {
+        frames.push_back(bestFrameForNormal(pts, column(frames[1], 2)));  // flat: the plane's normal
+    } else {
+        for (const Plane& f : p.faces)
+            frames.push_back(bestFrameForNormal(pts, f.normal));
+    }
+    Mat3 best = frames[0];
+    double best_v = boxVolumeFor(pts, best, eps);
+    for (size_t i = 1; i < frames.size(); ++i) {
+        const double v = boxVolumeFor(pts, frames[i], eps);
+        if (v < best_v) best_v = v, best = frames[i];
+    }
+    // Local refinement: rotations about each of the box's own axes, halving the angle when nothing improves.
+    int evaluations = 0;
+    for (double step = 0.05; step > 1e-10 && evaluations < kMaxEvaluations;) {
+        bool improved = false;
+        for (int k = 0; k < 3 && !improved; ++k)
+            for (double s : {1.0, -1.0}) {
+                const Mat3 r = rotateLocal(best, k, s * step);
+                const double v = boxVolumeFor(pts, r, eps);
+                ++evaluations;
+                if (v < best_v * (1 - kMinGain)) {
+                    best_v = v, best = r, improved = true;
+                    break;
+                }
+            }
+        if (!improved) step *= 0.5;
+    }
+    // The box of ALL points in that frame.
+    const Vec3 a[3] = {column(best, 0), column(best, 1), column(best, 2)};
+    double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    for (Vec3 q : p.local)
+        for (int k = 0; k < 3; ++k)
+            lo[k] = std::min(lo[k], dot(q, a[k])), hi[k] = std::max(hi[k], dot(q, a[k]));
+    BoxShape box;
+    box.rotation = matrixToQuat(best);
+    Vec3 centre_local =
+        a[0] * (0.5 * (lo[0] + hi[0])) + a[1] * (0.5 * (lo[1] + hi[1])) + a[2] * (0.5 * (lo[2] + hi[2]));
+    box.half_extents = {0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1]), 0.5 * (hi[2] - lo[2])};
+    box.center = centre_local;
+    // The quaternion rounds the frame: measure the real excess in the written frame and grow by it.
+    const double grow = excess(p.local, Primitive{box}) + p.margin;
+    box.half_extents = box.half_extents + Vec3{grow, grow, grow};
+    box.center = p.origin + centre_local;
+    return box;
+}
+
+namespace {
+
+template <typename FitAxis>
+AxisFit fitRound(const Prepared& p, const PrimitiveFitOptions& options, FitAxis fit) {
+    return searchAxis(p.candidates, axisStarts(p, options), fit);
+}
+
+}  // namespace
+
+Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
+    Result<Prepared> prep = prepare(points, options);
+    if (!prep) return prep.error();
+    const Prepared& p = *prep;
+    const std::span<const Vec3> pts = p.candidates;
+    AxisFit f = fitRound(p, options, [&](Vec3 u) { return capsuleForAxis(pts, u, nullptr, false); });
+    if (AxisFit g = capsuleForAxis(pts, f.axis); g.volume <= f.volume) f = g;  // the final, fine evaluation
+    CapsuleShape c;
+    c.rotation = frameQuat(f);
+    c.center = lineCentre(f, 0.5 * (f.lo + f.hi));
+    c.half_height = 0.5 * (f.hi - f.lo);
+    c.radius = f.r_lo;
+    c.radius += excess(p.local, Primitive{c}) + p.margin;
+    c.center = c.center + p.origin;
+    return c;
+}
+
+Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
+    Result<Prepared> prep = prepare(points, options);
+    if (!prep) return prep.error();
+    const Prepared& p = *prep;
+    const std::span<const Vec3> pts = p.candidates;
+    // The axis search starts from the capsule's best axis as well as the usual starts.
+    AxisFit cap = fitRound(p, options, [&](Vec3 u) { return capsuleForAxis(pts, u, nullptr, false); });
+    if (AxisFit g = capsuleForAxis(pts, cap.axis); g.volume <= cap.volume) cap = g;
+    // Each tapered evaluation costs a capsule evaluation and more, so the search starts from the capsule's best axis
+    // (the capsule search already tried the principal axes) and the preferred axis only.
+    std::vector<Vec3> starts{cap.axis};
+    if (options.preferred_axis && isFinite(*options.preferred_axis) && length(*options.preferred_axis) > 0)
+        starts.push_back(normalized(*options.preferred_axis));
+    AxisFit f = searchAxis(pts, starts, [&](Vec3 u) { return taperedForAxis(pts, u, false); });
+    if (AxisFit g = taperedForAxis(pts, f.axis); g.volume <= f.volume) f = g;
+    if (!(f.volume <= cap.volume)) f = cap;  // never worse than the capsule
+    TaperedCapsuleShape c;
+    c.rotation = frameQuat(f);
+    c.center = lineCentre(f, 0.5 * (f.lo + f.hi));
+    c.half_height = 0.5 * (f.hi - f.lo);
+    c.radius_bottom = f.r_lo;
+    c.radius_top = f.r_hi;
+    const double grow = excess(p.local, Primitive{c}) + p.margin;  // both radii: the Minkowski sum with a ball
+    c.radius_bottom += grow;
+    c.radius_top += grow;
+    c.center = c.center + p.origin;
+    return c;
+}
+
+Result<Primitive> fitPrimitive(PrimitiveType type, std::span<const Vec3> points, const PrimitiveFitOptions& options) {
+    auto wrap = [](auto r) -> Result<Primitive> {
+        if (!r) return r.error();
+        return Primitive{*r};
+    };
+    switch (type) {
+        case PrimitiveType::Sphere:
+            return wrap(fitSphere(points, options));
+        case PrimitiveType::Box:
+            return wrap(fitBox(points, options));
+        case PrimitiveType::Capsule:
+            return wrap(fitCapsule(points, options));
+        case PrimitiveType::TaperedCapsule:
+            return wrap(fitTaperedCapsule(points, options));
+    }
+    return wrap(fitSphere(points, options));
+}
+
+}  // namespace proxycook
