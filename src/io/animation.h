@@ -31,14 +31,14 @@ enum class Interpolation { Step, Linear, CubicSpline };
 // Guarantees of readAnimations: times non-empty, finite, times[0] >= 0, strictly increasing; values and tangents
 // finite; rotation values (the spline vertices for CUBICSPLINE) normalised to unit length (they were non-zero and
 // finite), with w >= 0 for STEP and LINEAR (same orientation; slerp re-picks the shortest path per interval) and
-// their stored sign for CUBICSPLINE (tangents untouched); CUBICSPLINE has at least two keys. Units: seconds, model units, radians via
-// quaternions.
+// their stored sign for CUBICSPLINE (tangents untouched); CUBICSPLINE has at least two keys. Units: seconds, model
+// units, radians via quaternions.
 struct AnimationChannel {
     int node = -1;  // target node index, valid in the model
     AnimationPath path = AnimationPath::Rotation;
     Interpolation interpolation = Interpolation::Linear;
-    int sampler = -1;     // index into the glTF animation's samplers (for messages)
-    int components = 0;   // see above
+    int sampler = -1;           // index into the glTF animation's samplers (for messages)
+    int components = 0;         // see above
     std::vector<double> times;  // seconds
     std::vector<double> values;
     std::vector<double> in_tangents;   // CUBICSPLINE only
@@ -46,8 +46,8 @@ struct AnimationChannel {
 };
 
 struct Animation {
-    std::string name;  // may be empty
-    int index = -1;    // glTF animation index
+    std::string name;                        // may be empty
+    int index = -1;                          // glTF animation index
     std::vector<AnimationChannel> channels;  // in the file's channel order (skipped channels left out)
 };
 

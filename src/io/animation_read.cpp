@@ -88,14 +88,16 @@ private:
                 continue;
             }
             if (size_t(channel.target_node) >= model_.nodes.size())
-                return fail(where, "target node " + std::to_string(channel.target_node) + " does not exist (the file has " +
-                                       std::to_string(model_.nodes.size()) + " nodes)");
+                return fail(where, "target node " + std::to_string(channel.target_node) +
+                                       " does not exist (the file has " + std::to_string(model_.nodes.size()) +
+                                       " nodes)");
             if (!targets.insert({channel.target_node, int(path)}).second)
                 return fail(where, "node " + std::to_string(channel.target_node) + " " + pathName(path) +
                                        " is targeted by an earlier channel of the same animation");
             if (channel.sampler < 0 || size_t(channel.sampler) >= src.samplers.size())
-                return fail(where, "sampler " + std::to_string(channel.sampler) + " does not exist (the animation has " +
-                                       std::to_string(src.samplers.size()) + ")");
+                return fail(where, "sampler " + std::to_string(channel.sampler) +
+                                       " does not exist (the animation has " + std::to_string(src.samplers.size()) +
+                                       ")");
             auto decoded = readChannel(src, label, channel, path);
             if (!decoded) return decoded.error();
             animation.channels.push_back(std::move(decoded.value()));
@@ -179,20 +181,21 @@ private:
         }
         if (output.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) {
             if (!integers_allowed || !isNormalizedIntegerType(output.componentType))
-                return fail(owhere, std::string("componentType ") + std::to_string(output.componentType) +
-                                        " is not allowed for " + pathName(path) +
-                                        (integers_allowed ? " (FLOAT or a normalized BYTE/UNSIGNED_BYTE/SHORT/UNSIGNED_SHORT)"
-                                                          : " (FLOAT only)"));
+                return fail(owhere,
+                            std::string("componentType ") + std::to_string(output.componentType) +
+                                " is not allowed for " + pathName(path) +
+                                (integers_allowed ? " (FLOAT or a normalized BYTE/UNSIGNED_BYTE/SHORT/UNSIGNED_SHORT)"
+                                                  : " (FLOAT only)"));
             if (!output.normalized)
                 return fail(owhere, std::string("integer ") + pathName(path) + " output must be normalized");
         }
         const size_t per_key = out.interpolation == Interpolation::CubicSpline ? 3 : 1;
         // Weights: one SCALAR per morph target per element, so the element count scales with the target count.
         const size_t elements_per_key = per_key * (path == AnimationPath::Weights ? components : 1);
-        if (output.count < 0 || size_t(output.count) != keys * elements_per_key)
-            return fail(owhere, "count " + std::to_string(output.count) + " does not match the " + std::to_string(keys) +
-                                    " keyframes of the input (expected " + std::to_string(keys * elements_per_key) +
-                                    ")");
+        if (size_t(output.count) != keys * elements_per_key)
+            return fail(owhere, "count " + std::to_string(output.count) + " does not match the " +
+                                    std::to_string(keys) + " keyframes of the input (expected " +
+                                    std::to_string(keys * elements_per_key) + ")");
         AccessorContext octx{&file_, owhere, first_synthetic_};
         auto values = decodeAccessor(model_, sampler.output, expected_type, octx, budget_);
         if (!values) return values.error();
