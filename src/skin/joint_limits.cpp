@@ -376,9 +376,11 @@ JointLimits limitsFromSamples(const JointFrame& frame, std::span<const Quat> sam
         return limits;
     }
     limits.from_animation = true;
-    // In the joint frame the twist axis is e_0 and the swing axes e_1, e_2.
-    double swing_max = 0, twist_min = HUGE_VAL, twist_max = -HUGE_VAL;
-    double s1min = HUGE_VAL, s1max = -HUGE_VAL, s2min = HUGE_VAL, s2max = -HUGE_VAL;
+    // In the joint frame the twist axis is e_0 and the swing axes e_1, e_2. The bind pose (r = identity) always
+    // counts as observed: the ragdoll starts in it, and a clip that never passes through it (a bent-knee idle)
+    // must not give limits that exclude the pose the file is written in.
+    double swing_max = 0, twist_min = 0, twist_max = 0;
+    double s1min = 0, s1max = 0, s2min = 0, s2max = 0;
     for (const Quat& r : samples) {
         const SwingTwist st = decomposeSwingTwist(r, {1, 0, 0}, {0, 1, 0}, {0, 0, 1});
         swing_max = std::max(swing_max, st.swing_angle);

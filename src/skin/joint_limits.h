@@ -127,7 +127,8 @@ std::vector<Quat> sampleJointRotations(const Scene& scene, const std::vector<Ani
                                        const JointLimitSettings& settings, int* animations_used = nullptr);
 
 // Limits covering every sample by construction (observed range plus the margin, clamped to the metric's range:
-// swing to pi, twist to [-pi, pi]); the defaults when `samples` is empty.
+// swing to pi, twist to [-pi, pi]); the defaults when `samples` is empty. The bind pose (r = identity) counts as
+// observed whenever there are samples, so the pose the ragdoll starts in is always inside its limits.
 JointLimits limitsFromSamples(const JointFrame& frame, std::span<const Quat> samples,
                               const JointLimitSettings& settings);
 
