@@ -492,6 +492,54 @@ TEST(JointLimits, ObservedRangePlusMarginAndDefaults) {
     }
 }
 
+TEST(JointLimits, RestPoseOffTheBindPoseIsMeasuredFromTheBindPose) {
+    // Bind = the rig's rest; then node 4's rest rotation is changed by 30 degrees about its twist axis and an
+    // animation holds node 4 still while only rotating an unrelated node (5, another chain). Body 3's chain is not
+    // animated, so it gets the defaults; once node 4 itself is animated to hold the new rest rotation, the observed
+    // twist is exactly that offset from the bind pose (and the bind pose, r = identity, is inside too).
+    Rig rig = makeRig();
+    const JointFrame f3 = computeJointFrame(rig.partition, 3, {0, 1, 0});
+    const Vec3 axis = column(f3.orientation_in_child, 0);
+    const Quat held = quatMultiply(f3.bind_relative, quatFromAxisAngle(axis, -30 * kPi / 180));
+    rig.scene.nodes[4].local = composeTrs({0, 0.3, 0}, held, {1, 1, 1});
+    Animation other;
+    AnimationChannel c5;
+    c5.node = 5;
+    c5.path = AnimationPath::Rotation;
+    c5.interpolation = Interpolation::Linear;
+    c5.components = 4;
+    c5.times = {0, 1};
+    c5.values = {0, 0, 0, 1, 0, 0.2588190451, 0, 0.9659258263};
+    other.channels.push_back(c5);
+    JointLimitSettings settings;
+    settings.margin_deg = 0;
+    const std::vector<Vec3> fallback(rig.partition.bodies.size(), Vec3{0, 1, 0});
+    auto limits = computeJointLimits(rig.scene, {other}, rig.partition, fallback, settings);
+    ASSERT_TRUE(limits.ok());
+    for (const JointLimits& l : *limits) {
+        if (l.frame.child_body == 3) {
+            EXPECT_FALSE(l.from_animation);
+        }
+    }
+    Animation hold = other;
+    AnimationChannel c4 = c5;
+    c4.node = 4;
+    c4.values = {held.x, held.y, held.z, held.w, held.x, held.y, held.z, held.w};
+    hold.channels.push_back(c4);
+    limits = computeJointLimits(rig.scene, {hold}, rig.partition, fallback, settings);
+    ASSERT_TRUE(limits.ok());
+    bool seen = false;
+    for (const JointLimits& l : *limits) {
+        if (l.frame.child_body != 3) continue;
+        seen = true;
+        EXPECT_TRUE(l.from_animation);
+        EXPECT_NEAR(l.observed_twist_max, 30 * kPi / 180, 1e-9);
+        EXPECT_NEAR(l.observed_twist_min, 0, 1e-12);  // the bind pose
+        EXPECT_TRUE(withinLimits(l, Quat{}));
+    }
+    EXPECT_TRUE(seen);
+}
+
 TEST(JointLimits, MarginClampsToTheMetricRange) {
     JointFrame frame;
     JointLimitSettings settings;
