@@ -88,7 +88,7 @@ proxycook_stage(proxycook_io io proxycook_common PRIVATE proxycook_tinygltf drac
 proxycook_stage(proxycook_skin skin proxycook_common proxycook_io)
 proxycook_stage(proxycook_hull hull proxycook_common PRIVATE CGAL::CGAL)
 proxycook_stage(proxycook_mass mass proxycook_common proxycook_hull PRIVATE Eigen3::Eigen)
-proxycook_stage(proxycook_export export proxycook_common proxycook_hull proxycook_mass
+proxycook_stage(proxycook_export export proxycook_common proxycook_hull proxycook_mass proxycook_io
                 PRIVATE nlohmann_json::nlohmann_json OpenMeshCore)
 proxycook_stage(proxycook_cook cook proxycook_io proxycook_skin proxycook_hull proxycook_mass proxycook_export
                 Threads::Threads)

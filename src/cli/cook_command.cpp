@@ -45,15 +45,6 @@ bool endsWith(const std::string& s, const std::string& suffix) {
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-Result<std::string> readWholeFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return makeError(ErrorKind::Io, path, "", "cannot open the file");
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    if (in.bad()) return makeError(ErrorKind::Io, path, "", "cannot read the file");
-    return bytes.str();
-}
-
 // Make/Ninja depfile escaping: spaces and '#' get a backslash, '$' doubles.
 std::string escapeForMake(const std::string& path) {
     std::string out;
@@ -460,9 +451,10 @@ private:
             auto written = writeFileAtomically(output, *text);
             if (!written) return finish(written.error());
         } else {
-            auto input_bytes = readWholeFile(input);
-            if (!input_bytes) return finish(input_bytes.error());
-            auto gltf = writeGltfPhysics(*document, input, *input_bytes, output, gltf_settings_);
+            // The bytes the loader checked, never the file again (it may have changed since, or its URIs be read
+            // by other rules).
+            auto gltf =
+                writeGltfPhysics(*document, input, scene->source_bytes, output, gltf_settings_, &scene->buffer_bytes);
             if (!gltf) {
                 Error error = gltf.error();
                 if (error.file.empty()) error.file = input;

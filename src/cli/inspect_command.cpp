@@ -140,14 +140,14 @@ Json inventoryJson(const Scene& scene, const Inventory& inventory) {
 }
 
 // The physics bodies already in the file (KHR_physics_rigid_bodies / OMI_physics_body), e.g. a cooked .glb.
-// Called only after loadScene accepted the file, so every buffer URI it follows was already checked.
-Result<PhysicsReadback> readPhysics(const std::string& input) {
+// Works from the bytes loadScene read and checked (the file and its buffers): nothing is read a second time.
+Result<PhysicsReadback> readPhysics(const Scene& scene) {
     DracoMeshDecoder decoder = [](std::string_view bytes, int position_attribute_id) -> Result<DracoDecodedMesh> {
         auto decoded = decodeDracoTriangles(bytes, position_attribute_id);
         if (!decoded) return decoded.error();
         return DracoDecodedMesh{std::move(decoded->positions), std::move(decoded->indices)};
     };
-    return readGltfPhysics(input, decoder);
+    return readGltfPhysics(scene.source_bytes, scene.file, &scene.buffer_bytes, decoder);
 }
 
 Json physicsJson(const PhysicsReadback& physics) {
@@ -185,7 +185,7 @@ public:
         auto scene = loadScene(input_, load_);
         if (!scene) return reporter_.fail(scene.error());
         const Inventory inventory = takeInventory(*scene);
-        auto physics = readPhysics(input_);
+        auto physics = readPhysics(*scene);
         if (!physics) return reporter_.fail(physics.error());
         if (json_) {
             Json out = inventoryJson(*scene, inventory);

@@ -164,15 +164,6 @@ Result<HullMesh> triangulateHull(const ConvexHull& hull, const std::string& wher
     return mesh;
 }
 
-Result<std::string> readWholeFile(const std::filesystem::path& path, const std::string& file,
-                                  const std::string& where) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return makeError(ErrorKind::Io, file, where, "cannot open " + path.string(), "io");
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) return makeError(ErrorKind::Io, file, where, "cannot read " + path.string(), "io");
-    return bytes;
-}
-
 // Collision system names: the body name when unique and non-empty, otherwise "<name>#<index>"; if that still
 // collides with some other name (a body literally named "a#1"), every system is "#<index>".
 std::vector<std::string> systemNames(const ProxyDocument& document) {
@@ -218,7 +209,8 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
                                                     const std::filesystem::path& input_path,
                                                     std::string_view input_bytes,
                                                     const std::filesystem::path& output_path,
-                                                    const GltfPhysicsSettings& settings) {
+                                                    const GltfPhysicsSettings& settings,
+                                                    const std::map<size_t, std::string>* loaded_buffers) {
     const std::string file = input_path.string();
     const std::string out_ext = lowerExtension(output_path);
     if (out_ext != ".glb" && out_ext != ".gltf")
@@ -360,16 +352,19 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
         } else {
             const std::string uri = buffers[0]["uri"].get<std::string>();
             if (isDataUri(uri)) {
-                if (!decodeDataUri(uri, bin))
-                    return makeError(ErrorKind::InvalidInput, file, "buffer 0", "malformed data: URI", "bad-uri");
+                std::string why;
+                if (!decodeDataUri(uri, bin, &why))
+                    return makeError(ErrorKind::InvalidInput, file, "buffer 0", "data: URI " + why, "bad-uri");
+            } else if (loaded_buffers) {
+                // The bytes loadScene read and checked for this buffer: never re-read with other URI rules.
+                const auto it = loaded_buffers->find(0);
+                if (it == loaded_buffers->end())
+                    return makeError(ErrorKind::InvalidInput, file, "buffer 0", "its data was not loaded", "bad-buffer");
+                bin = it->second;
             } else {
-                std::filesystem::path relative;
-                if (!isRelativeUri(uri) || !uriToPath(uri, relative))
-                    return makeError(ErrorKind::InvalidInput, file, "buffer 0",
-                                     "uri '" + uri + "' is not a relative reference or data: URI", "bad-uri");
-                auto bytes = readWholeFile(in_folder / relative, file, "buffer 0");
-                if (!bytes) return bytes.error();
-                bin = std::move(*bytes);
+                auto read = readConfined(uri, in_folder, allowedRoots(file, {}), file, "buffer 0");
+                if (!read) return read.error();
+                bin = std::move(read->bytes);
             }
             buffers[0].erase("uri");
         }
@@ -628,11 +623,12 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
 
 Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const std::filesystem::path& input_path,
                                            std::string_view input_bytes, const std::filesystem::path& output_path,
-                                           const GltfPhysicsSettings& settings) {
+                                           const GltfPhysicsSettings& settings,
+                                           const std::map<size_t, std::string>* loaded_buffers) {
     // The input is only checked where we use it; a member of an unexpected type elsewhere (a node that is not an
     // object, a string index) surfaces as nlohmann's type_error, which is reported, never thrown on.
     try {
-        return writeGltfPhysicsUnguarded(document, input_path, input_bytes, output_path, settings);
+        return writeGltfPhysicsUnguarded(document, input_path, input_bytes, output_path, settings, loaded_buffers);
     } catch (const nlohmann::ordered_json::exception& e) {
         return makeError(ErrorKind::InvalidInput, input_path.string(), "JSON",
                          std::string("unexpected value type: ") + e.what(), "bad-json");

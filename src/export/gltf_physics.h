@@ -18,7 +18,7 @@
 //     BIN chunk becomes "<output stem>.bin". Relative URIs of buffers and images are rewritten for the output's
 //     folder (percent-encoded); data: and absolute URIs are untouched.
 // Library code never writes files: the result lists every file to write (path -> bytes); the caller writes each
-// one atomically. The only file this module reads is an external buffers[0] when a .gltf input becomes a .glb.
+// one atomically. It reads no file when given the loader's buffers (see writeGltfPhysics).
 // JSON is written compact (GLB JSON chunk space-padded; .gltf with one trailing newline) unless indent_gltf.
 //
 // Per body b (in document order) the writer adds:
@@ -50,6 +50,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <span>
 #include <string>
 #include <string_view>
@@ -115,7 +116,10 @@ struct GltfPhysicsOutput {
 };
 
 // Writes `document`'s bodies onto the input glTF. `input_path` (.gltf or .glb, as the user named it) locates
-// relative URIs and names errors; `input_bytes` is that file's content. `output_path` must end in .gltf or .glb
+// relative URIs and names errors; `input_bytes` is that file's content. `loaded_buffers` (Scene::buffer_bytes:
+// buffer index -> the bytes loadScene read for its uri) supplies an external buffers[0] for .glb output, so the
+// writer copies exactly what the loader checked; without it that one file is read through io's confined reader
+// (gltf_container.h: the input's folder only). `output_path` must end in .gltf or .glb
 // (case-insensitive) and decides the container. Bodies need body.node to be a node of the input and shapes[0] a
 // hull with faces; disabled_collisions index bodies.
 // Errors: InvalidInput (malformed JSON/GLB, a body node out of range, a bad buffer URI), Io (an external
@@ -123,7 +127,8 @@ struct GltfPhysicsOutput {
 // number, a hull without faces, a Draco encoder failure).
 Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const std::filesystem::path& input_path,
                                            std::string_view input_bytes, const std::filesystem::path& output_path,
-                                           const GltfPhysicsSettings& settings);
+                                           const GltfPhysicsSettings& settings,
+                                           const std::map<size_t, std::string>* loaded_buffers = nullptr);
 
 // --- bind-pose overlap search ---------------------------------------------------------------------------------
 
@@ -184,6 +189,12 @@ using DracoMeshDecoder = std::function<Result<DracoDecodedMesh>(std::string_view
 // Draco-compressed collider meshes are decoded with `draco_decoder` when given (else only flagged).
 // Errors: Io (unreadable file or buffer), InvalidInput (malformed JSON/GLB, indices out of range, a Draco
 // bitstream the decoder rejects).
+// The file is read once through io's capped reader and its buffers through the confined reader (the file's folder
+// only); the overload below works from bytes a loader already read and checked (Scene::source_bytes and
+// Scene::buffer_bytes), reading nothing.
 Result<PhysicsReadback> readGltfPhysics(const std::filesystem::path& path, const DracoMeshDecoder& draco_decoder = {});
+Result<PhysicsReadback> readGltfPhysics(std::string_view bytes, const std::filesystem::path& path,
+                                        const std::map<size_t, std::string>* loaded_buffers,
+                                        const DracoMeshDecoder& draco_decoder = {});
 
 }  // namespace proxycook

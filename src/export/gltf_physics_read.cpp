@@ -2,8 +2,6 @@
 // values and the collider hull's vertices (readGltfPhysics in gltf_physics.h). Only nlohmann; Draco-compressed
 // collider meshes are reported as such, without vertices.
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <map>
 
 #include <nlohmann/json.hpp>
@@ -24,7 +22,8 @@ struct Reader {
     std::filesystem::path folder;
     Json root;
     std::optional<std::string> bin;
-    std::map<size_t, std::string> buffers;  // loaded buffers by index
+    std::map<size_t, std::string> buffers;                  // loaded buffers by index
+    const std::map<size_t, std::string>* loaded = nullptr;  // the loader's buffer bytes, when given
     DracoMeshDecoder draco_decoder;
 
     Error bad(const std::string& where, const std::string& what) const {
@@ -54,16 +53,18 @@ struct Reader {
             bytes = *bin;
         } else {
             const std::string uri = (*b)["uri"].is_string() ? (*b)["uri"].get<std::string>() : std::string();
-            std::filesystem::path relative;
+            std::string why;
             if (isDataUri(uri)) {
-                if (!decodeDataUri(uri, bytes)) return bad(where, "malformed data: URI");
-            } else if (isRelativeUri(uri) && uriToPath(uri, relative)) {
-                std::ifstream in(folder / relative, std::ios::binary);
-                if (!in)
-                    return makeError(ErrorKind::Io, file, where, "cannot open " + (folder / relative).string(), "io");
-                bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+                if (!decodeDataUri(uri, bytes, &why)) return bad(where, "data: URI " + why);
+            } else if (loaded) {
+                // The bytes the loader read and checked for this buffer.
+                const auto it = loaded->find(index);
+                if (it == loaded->end()) return bad(where, "its data was not loaded");
+                bytes = it->second;
             } else {
-                return bad(where, "uri '" + uri + "' is not a relative reference or data: URI");
+                auto read = readConfined(uri, folder, allowedRoots(file, {}), file, where);
+                if (!read) return read.error();
+                bytes = std::move(read->bytes);
             }
         }
         return &(buffers[index] = std::move(bytes));
@@ -205,13 +206,21 @@ std::vector<std::string> stringList(const Json& object, const char* key) {
 }  // namespace
 
 Result<PhysicsReadback> readGltfPhysics(const std::filesystem::path& path, const DracoMeshDecoder& draco_decoder) {
+    const std::string file = path.string();
+    if (Status header = checkGltfHeader(file, file); !header) return header.error();
+    auto bytes = readInputFile(file, InputFileOptions{}, file);
+    if (!bytes) return bytes.error();
+    return readGltfPhysics(*bytes, path, nullptr, draco_decoder);
+}
+
+Result<PhysicsReadback> readGltfPhysics(std::string_view bytes, const std::filesystem::path& path,
+                                        const std::map<size_t, std::string>* loaded_buffers,
+                                        const DracoMeshDecoder& draco_decoder) {
     Reader reader;
     reader.draco_decoder = draco_decoder;
     reader.file = path.string();
     reader.folder = path.parent_path().empty() ? "." : path.parent_path();
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return makeError(ErrorKind::Io, reader.file, {}, "cannot open the file", "io");
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    reader.loaded = loaded_buffers;
     auto container = splitGltfContainer(bytes, reader.file);
     if (!container) return container.error();
     reader.bin = container->bin;

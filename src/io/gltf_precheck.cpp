@@ -4,7 +4,6 @@
 #include <cctype>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <memory>
 
@@ -15,18 +14,13 @@
 #include <draco/metadata/metadata_decoder.h>
 
 #include "common/json_nesting.h"
+#include "io/gltf_container.h"
 
 namespace proxycook {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-uint32_t readU32(std::string_view bytes, size_t offset) {
-    uint32_t v = 0;
-    std::memcpy(&v, bytes.data() + offset, 4);  // GLB is little-endian, as is every platform we build for
-    return v;
-}
 
 std::string describeIndex(const char* kind, size_t index, const json& object) {
     std::string s = std::string(kind) + " " + std::to_string(index);
@@ -36,13 +30,6 @@ std::string describeIndex(const char* kind, size_t index, const json& object) {
             s += " '" + it->get<std::string>() + "'";
     }
     return s;
-}
-
-bool hasGlbExtension(const std::string& file) {
-    std::string ext = fs::path(file).extension().string();
-    for (char& c : ext)
-        c = char(std::tolower(static_cast<unsigned char>(c)));
-    return ext == ".glb";
 }
 
 // The first `keep` bytes of UTF-8 `text`, not splitting a multi-byte character.
@@ -70,39 +57,6 @@ std::string shortUri(const std::string& uri) {
     return utf8Prefix(uri, keep) + "... (" + std::to_string(uri.size()) + " characters)";
 }
 
-// Percent-decoding as tinygltf does before opening a file, so "%2e%2e/" cannot slip past the check.
-std::string percentDecode(const std::string& s) {
-    auto hex = [](char c) -> int {
-        if (c >= '0' && c <= '9') return c - '0';
-        if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-        if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-        return -1;
-    };
-    std::string out;
-    for (size_t i = 0; i < s.size(); ++i) {
-        if (s[i] == '%' && i + 2 < s.size() && hex(s[i + 1]) >= 0 && hex(s[i + 2]) >= 0) {
-            out += char(hex(s[i + 1]) * 16 + hex(s[i + 2]));
-            i += 2;
-        } else if (s[i] == '+') {
-            out += ' ';  // tinygltf's urldecode treats '+' as a space too
-        } else {
-            out += s[i];
-        }
-    }
-    return out;
-}
-
-// RFC 3986 scheme: ALPHA *( ALPHA / DIGIT / "+" / "-" / "." ) ":". Returns it, or empty when there is none.
-std::string uriScheme(const std::string& uri) {
-    for (size_t i = 0; i < uri.size(); ++i) {
-        const char c = uri[i];
-        const bool alpha = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z');
-        if (c == ':') return i > 0 ? uri.substr(0, i) : std::string();
-        if (!(alpha || (i > 0 && ((c >= '0' && c <= '9') || c == '+' || c == '-' || c == '.')))) break;
-    }
-    return {};
-}
-
 bool isUnsignedInteger(const json& v) {
     return v.is_number_unsigned() || (v.is_number_integer() && v.get<int64_t>() >= 0);
 }
@@ -112,16 +66,10 @@ Status checkUri(const std::string& file, const std::string& where, const std::st
     auto fail = [&](const std::string& what) {
         return makeError(ErrorKind::InvalidInput, file, where, "uri '" + shortUri(uri) + "' " + what, "unsafe-uri");
     };
-    const std::string scheme = uriScheme(uri);
-    if (scheme == "data") return Ok{};
-    if (!scheme.empty())
-        return fail("uses the scheme '" + scheme + ":'; only data: URIs and relative paths are allowed");
-    const std::string decoded = percentDecode(uri);
-    if (decoded.empty()) return Ok{};
-    if (decoded[0] == '/' || decoded[0] == '\\' || fs::path(decoded).is_absolute())
-        return fail("is an absolute path; only paths relative to the input's folder are allowed");
-    if (decoded.find('\0') != std::string::npos) return fail("contains a NUL character");
-    if (!isInsideRoots(base_dir / decoded, roots))
+    if (gltf_container::isDataUri(uri)) return Ok{};
+    std::string decoded, why;
+    if (!gltf_container::relativeUriToPath(uri, decoded, why)) return fail(why);
+    if (!gltf_container::isInsideRoots(base_dir / decoded, roots))
         return fail("resolves outside the input's folder and the allowed directories");
     return Ok{};
 }
@@ -132,57 +80,21 @@ bool isValidComponentType(const json& v) {
     return t == 5120 || t == 5121 || t == 5122 || t == 5123 || t == 5125 || t == 5126;
 }
 
-// RFC 4648 base64 (the payload of a data: URI), whitespace-free; false on a bad character.
-bool decodeBase64(std::string_view text, std::vector<unsigned char>& out) {
-    auto value = [](char c) -> int {
-        if (c >= 'A' && c <= 'Z') return c - 'A';
-        if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-        if (c >= '0' && c <= '9') return c - '0' + 52;
-        if (c == '+' || c == '-') return 62;
-        if (c == '/' || c == '_') return 63;
-        return -1;
-    };
-    out.clear();
-    uint32_t acc = 0;
-    int bits = 0;
-    for (char c : text) {
-        if (c == '=') break;
-        const int v = value(c);
-        if (v < 0) return false;
-        acc = (acc << 6) | uint32_t(v);
-        bits += 6;
-        if (bits >= 8) {
-            bits -= 8;
-            out.push_back(uint8_t(acc >> bits));
-        }
-    }
-    return true;
-}
-
 // The bytes of buffer `index` as tinygltf will see them: GLB BIN chunk, data: URI or confined external file.
 Status bufferBytes(const std::string& file, const json& root, const GlbView& glb, size_t index,
-                   const fs::path& base_dir, ConfinedFiles& files, std::vector<unsigned char>& out) {
+                   const ConfinedFiles& files, std::string_view& out) {
     const json& buffer = root["buffers"][index];
     const std::string where = describeIndex("buffer", index, buffer);
     if (!buffer.contains("uri") || !buffer["uri"].is_string()) {
-        if (!glb.is_glb || glb.rest.size() < 8)
+        if (!glb.glb || !glb.bin)
             return makeError(ErrorKind::InvalidInput, file, where, "has no uri and there is no GLB BIN chunk");
-        uint32_t length = 0;
-        std::memcpy(&length, glb.rest.data(), 4);
-        out.assign(glb.rest.begin() + 8, glb.rest.begin() + 8 + std::min<size_t>(length, glb.rest.size() - 8));
+        out = *glb.bin;
         return Ok{};
     }
-    const std::string uri = buffer["uri"].get<std::string>();
-    if (uri.rfind("data:", 0) == 0) {
-        const size_t comma = uri.find(',');
-        if (comma == std::string::npos || uri.rfind(";base64", comma) == std::string::npos ||
-            !decodeBase64(std::string_view(uri).substr(comma + 1), out))
-            return makeError(ErrorKind::InvalidInput, file, where, "data: URI is not valid base64");
-        return Ok{};
-    }
-    std::string err;
-    if (!files.read((base_dir / percentDecode(uri)).string(), out, err))
-        return makeError(ErrorKind::InvalidInput, file, where, "cannot read uri '" + shortUri(uri) + "': " + err);
+    const auto it = files.buffers.find(index);
+    if (it == files.buffers.end())
+        return makeError(ErrorKind::InvalidInput, file, where, "its data was not loaded", "bad-buffer");
+    out = it->second;
     return Ok{};
 }
 
@@ -260,7 +172,7 @@ int componentsOfAccessorType(const std::string& type) {
 // without bounds checks and sizes buffers from the accessors' componentType: validate all of them first.
 // `budget`: Draco's transient decoding memory, summed over the file's streams.
 Status checkDracoPrimitive(const std::string& file, const std::string& where, const json& root, const json& primitive,
-                           const json& draco, const GlbView& glb, const fs::path& base_dir, ConfinedFiles& files,
+                           const json& draco, const GlbView& glb, const fs::path& /*base_dir*/, ConfinedFiles& files,
                            DecodeBudget& budget) {
     auto fail = [&](const std::string& what) {
         return makeError(ErrorKind::InvalidInput, file, where, "KHR_draco_mesh_compression: " + what);
@@ -309,12 +221,12 @@ Status checkDracoPrimitive(const std::string& file, const std::string& where, co
     }
 
     // Decode the stream once: it must decode, and name every attribute id the extension lists.
-    std::vector<unsigned char> bytes;
-    if (auto s = bufferBytes(file, root, glb, view["buffer"].get<size_t>(), base_dir, files, bytes); !s) return s;
+    std::string_view bytes;
+    if (auto s = bufferBytes(file, root, glb, view["buffer"].get<size_t>(), files, bytes); !s) return s;
     if (offset > bytes.size() || length > bytes.size() - offset)
         return fail("bufferView " + std::to_string(view_it->get<size_t>()) + " runs past the end of its buffer's " +
                     std::to_string(bytes.size()) + " bytes of data");
-    const std::string_view data(reinterpret_cast<const char*>(bytes.data() + offset), size_t(length));
+    const std::string_view data = bytes.substr(size_t(offset), size_t(length));
     if (Status charged = chargeDracoStream(data, budget); !charged) {
         Error error = charged.error();
         error.file = file;
@@ -527,29 +439,10 @@ Status checkObjectArray(const std::string& file, const json& root, const char* k
     return Ok{};
 }
 
-// Byte count of base64 `text` once decoded (stops at '='), or false at the first character outside the alphabet
-// (its position in *bad_at).
-bool base64DecodedSize(std::string_view text, uint64_t& size, size_t* bad_at) {
-    uint64_t symbols = 0;
-    for (size_t i = 0; i < text.size(); ++i) {
-        const char c = text[i];
-        if (c == '=') break;
-        const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '+' ||
-                        c == '/' || c == '-' || c == '_';
-        if (!ok) {
-            *bad_at = i;
-            return false;
-        }
-        ++symbols;
-    }
-    size = symbols * 6 / 8;
-    return true;
-}
-
 // Every buffer's data must exist and hold at least its byteLength: the GLB BIN chunk (buffer 0 without a uri), a
 // data: URI, or an external file (by its size on disk; tinygltf reads it later through the same confinement).
 Status checkBufferSources(const std::string& file, const json& root, const GlbView& glb, const fs::path& base_dir,
-                          const ConfinedFiles& files) {
+                          ConfinedFiles& files) {
     const auto buffers = root.find("buffers");
     if (buffers == root.end()) return Ok{};
     for (size_t i = 0; i < buffers->size(); ++i) {
@@ -561,102 +454,45 @@ Status checkBufferSources(const std::string& file, const json& root, const GlbVi
         const uint64_t declared = buffer["byteLength"].get<uint64_t>();
         const std::string declared_text = "byteLength " + std::to_string(declared);
         if (!buffer.contains("uri")) {
-            if (!glb.is_glb) return fail("has no uri (only a GLB's buffer 0 may omit it)");
+            if (!glb.glb) return fail("has no uri (only a GLB's buffer 0 may omit it)");
             if (i != 0) return fail("has no uri; only buffer 0 may refer to the GLB BIN chunk");
             if (glb.rest.size() < 8) return fail("has no uri and the GLB has no BIN chunk");
-            if (readU32(glb.rest, 4) != 0x004E4942u) return fail("has no uri and the chunk after JSON is not BIN");
-            const uint64_t bin = readU32(glb.rest, 0);
+            if (!glb.bin) return fail("has no uri and the chunk after JSON is not BIN");
+            const uint64_t bin = glb.bin->size();
             if (bin < declared)
                 return fail(declared_text + " is more than the " + std::to_string(bin) + " bytes of the GLB BIN chunk");
             continue;
         }
         const std::string uri = buffer["uri"].get<std::string>();
-        if (uriScheme(uri) == "data") {
-            const size_t comma = uri.find(',');
-            if (comma == std::string::npos || uri.rfind(";base64", comma) == std::string::npos)
+        if (gltf_container::isDataUri(uri)) {
+            const size_t payload = gltf_container::dataUriPayload(uri);
+            if (payload == std::string::npos)
                 return fail("data: URI '" + shortUri(uri) + "' is not base64 (expected data:...;base64,...)");
             uint64_t decoded = 0;
             size_t bad_at = 0;
-            if (!base64DecodedSize(std::string_view(uri).substr(comma + 1), decoded, &bad_at))
+            if (!gltf_container::base64DecodedSize(std::string_view(uri).substr(payload), decoded, &bad_at))
                 return fail("data: URI '" + shortUri(uri) + "' is not valid base64: character " +
-                            std::to_string(comma + 1 + bad_at) + " is '" +
-                            printable(std::string_view(uri).substr(comma + 1 + bad_at, 1)) + "'");
+                            std::to_string(payload + bad_at) + " is '" +
+                            printable(std::string_view(uri).substr(payload + bad_at, 1)) + "'");
             if (decoded < declared)
                 return fail("data: URI '" + shortUri(uri) + "' decodes to " + std::to_string(decoded) +
                             " bytes, fewer than its " + declared_text);
+            std::string& bytes = files.buffers[i];
+            gltf_container::decodeBase64(std::string_view(uri).substr(payload), bytes);
             continue;
         }
-        const fs::path path = base_dir / percentDecode(uri);
-        if (!files.allows(path.string()))
-            return fail("uri '" + shortUri(uri) + "' names no readable file (" + path.string() + ")");
-        std::error_code ec;
-        const uint64_t size = fs::file_size(path, ec);
-        if (ec) return fail("uri '" + shortUri(uri) + "': cannot get the size of " + path.string());
+        auto read = files.read(file, where, uri, base_dir);
+        if (!read) return read.error();
+        const uint64_t size = (*read)->size();
         if (size < declared)
             return fail(declared_text + " is more than the " + std::to_string(size) + " bytes of uri '" +
                         shortUri(uri) + "'");
+        files.buffers[i] = **read;
     }
     return Ok{};
 }
 
 }  // namespace
-
-Result<GlbView> splitGlb(const std::string& file, std::string_view bytes) {
-    GlbView out;
-    if (bytes.empty()) return makeError(ErrorKind::InvalidInput, file, "", "the file is empty (0 bytes)", "empty");
-    auto fail = [&](const std::string& what) { return makeError(ErrorKind::InvalidInput, file, "GLB", what); };
-    if (bytes.size() < 4 || bytes.substr(0, 4) != "glTF") {
-        // A .glb must be binary: parsing its bytes as JSON would only produce a misleading syntax error.
-        if (hasGlbExtension(file)) {
-            std::string seen;
-            for (size_t i = 0; i < std::min<size_t>(bytes.size(), 4); ++i) {
-                static constexpr char kHex[] = "0123456789abcdef";
-                const auto c = static_cast<unsigned char>(bytes[i]);
-                seen += std::string(seen.empty() ? "" : " ") + kHex[c >> 4] + kHex[c & 15];
-            }
-            return fail("the magic is " + seen + " ('" + printable(bytes.substr(0, 4)) +
-                        "'), expected 67 6c 54 46 ('glTF')");
-        }
-        out.json = bytes;
-        return out;
-    }
-    out.is_glb = true;
-    if (bytes.size() < 20)
-        return fail("truncated: " + std::to_string(bytes.size()) +
-                    " bytes, the header and the JSON chunk header need 20");
-    const uint32_t version = readU32(bytes, 4);
-    if (version != 2)
-        return makeError(ErrorKind::Unsupported, file, "GLB",
-                         "container version " + std::to_string(version) + " (only glTF 2.0 GLB, version 2)");
-    const uint64_t length = readU32(bytes, 8);
-    if (length > bytes.size())
-        return fail("truncated: the header says " + std::to_string(length) + " bytes, the file has " +
-                    std::to_string(bytes.size()));
-    if (length < 20) return fail("the header's length " + std::to_string(length) + " is below the minimum 20");
-    const uint64_t json_length = readU32(bytes, 12);
-    if (readU32(bytes, 16) != 0x4E4F534Au) return fail("the first chunk is not of type JSON");
-    if (20 + json_length > length)
-        return fail("truncated: the JSON chunk of " + std::to_string(json_length) + " bytes runs past the end (" +
-                    std::to_string(length) + " bytes)");
-    // Every chunk after JSON (BIN first, then any others) must fit whole; nothing may follow the last one.
-    uint64_t at = 20 + json_length;
-    for (int chunk = 1; at < length; ++chunk) {
-        const uint64_t left = length - at;
-        if (left < 8)
-            return fail(std::to_string(left) + " stray bytes after the last chunk (at byte " + std::to_string(at) +
-                        "), too few for a chunk header of 8");
-        const uint64_t chunk_length = readU32(bytes, size_t(at));
-        if (chunk_length > left - 8)
-            return fail("truncated: the chunk after JSON declares " + std::to_string(chunk_length) + " bytes, only " +
-                        std::to_string(left - 8) + " follow" +
-                        (chunk > 1 ? " (chunk " + std::to_string(chunk) + ")" : std::string()));
-        at += 8 + chunk_length;
-    }
-    const uint64_t rest = length - 20 - json_length;
-    out.json = bytes.substr(20, size_t(json_length));
-    out.rest = bytes.substr(size_t(20 + json_length), size_t(rest));
-    return out;
-}
 
 bool patchJsonForTinygltf(json& root) {
     bool changed = false;
@@ -671,7 +507,7 @@ bool patchJsonForTinygltf(json& root) {
 
 std::string rebuildInput(const GlbView& glb, const json& root) {
     std::string text = root.dump();
-    if (!glb.is_glb) return text;
+    if (!glb.glb) return text;
     while (text.size() % 4 != 0)
         text += ' ';  // GLB chunks are 4-byte aligned, JSON padded with spaces
     auto u32 = [](uint32_t v) {
@@ -699,63 +535,25 @@ Result<nlohmann::json> parseGltfJson(const std::string& file, std::string_view t
     }
 }
 
-std::vector<fs::path> resolveAllowedRoots(const std::string& input_path, const std::vector<std::string>& allowed_dirs) {
-    std::vector<fs::path> roots;
-    std::error_code ec;
-    fs::path parent = fs::path(input_path).parent_path();
-    if (parent.empty()) parent = ".";
-    roots.push_back(fs::weakly_canonical(fs::absolute(parent, ec), ec));
-    for (const std::string& dir : allowed_dirs) {
-        const fs::path p = fs::weakly_canonical(fs::absolute(dir, ec), ec);
-        if (!ec && !p.empty()) roots.push_back(p);
+Result<const std::string*> ConfinedFiles::read(const std::string& file, const std::string& where,
+                                               const std::string& uri, const fs::path& base_dir) {
+    auto got = gltf_container::readConfined(uri, base_dir, roots, file, where);
+    if (!got) {
+        Error e = got.error();
+        // A missing or unreadable file is a reference to nothing: say so in the words of the other buffer checks.
+        if (e.code == "io" || e.code == "not-regular-file") {
+            e.what = "uri '" + shortUri(uri) + "' names no readable file (" + e.what + ")";
+            e.code = "bad-buffer";
+            e.kind = ErrorKind::InvalidInput;  // a reference to nothing is bad input (exit 3)
+        }
+        return e;
     }
-    return roots;
-}
-
-bool isInsideRoots(const fs::path& path, const std::vector<fs::path>& roots) {
-    std::error_code ec;
-    const fs::path canonical = fs::weakly_canonical(fs::absolute(path, ec), ec);
-    if (ec) return false;
-    for (const fs::path& root : roots) {
-        auto r = root.begin(), p = canonical.begin();
-        for (; r != root.end() && p != canonical.end(); ++r, ++p)
-            if (*r != *p) break;
-        // A trailing empty component (root written with a final '/') matches anything.
-        if (r == root.end() || (std::next(r) == root.end() && r->empty())) return true;
+    auto [it, fresh] = by_canonical.try_emplace(got->canonical, std::move(got->bytes));
+    if (fresh) {
+        if (files_read) files_read->push_back(got->path);
+        bytes_read += it->second.size();
     }
-    return false;
-}
-
-bool ConfinedFiles::allows(const std::string& path) const {
-    std::error_code ec;
-    return isInsideRoots(path, roots) && fs::is_regular_file(path, ec);
-}
-
-bool ConfinedFiles::read(const std::string& path, std::vector<unsigned char>& out, std::string& err) {
-    if (!allows(path)) {
-        err = "refusing to read " + path + " (not a file inside the allowed folders)";
-        return false;
-    }
-    std::error_code ec;
-    const std::string key = fs::weakly_canonical(fs::absolute(path, ec), ec).string();
-    if (auto it = cache.find(key); it != cache.end()) {
-        out = it->second;
-        return true;
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        err = "cannot open " + path;
-        return false;
-    }
-    out.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (in.bad()) {
-        err = "read error on " + path;
-        return false;
-    }
-    cache[key] = out;
-    if (files_read) files_read->push_back(path);
-    bytes_read += out.size();
-    return true;
+    return &it->second;
 }
 
 Status checkGltfStructure(const std::string& file, const json& root) {
@@ -920,7 +718,6 @@ Status chargeDracoStream(std::string_view stream, DecodeBudget& budget) {
 Status precheckGltfJson(const std::string& file, const json& root, const GlbView& glb, const fs::path& base_dir,
                         ConfinedFiles& files, uint64_t max_vertices_total, uint64_t max_decoded_bytes,
                         uint64_t input_bytes) {
-    const std::vector<fs::path>& roots = files.roots;
     if (auto it = root.find("extensionsRequired"); it != root.end() && it->is_array())
         for (const json& name : *it)
             if (name.is_string() && !isSupportedRequiredExtension(name.get<std::string>()))
@@ -945,7 +742,7 @@ Status precheckGltfJson(const std::string& file, const json& root, const GlbView
             if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
             const std::string singular = std::string(kind) == "buffers" ? "buffer" : "image";
             if (auto s = checkUri(file, describeIndex(singular.c_str(), i, item), item["uri"].get<std::string>(),
-                                  base_dir, roots);
+                                  base_dir, files.roots);
                 !s)
                 return s;
         }

@@ -12,14 +12,12 @@
 #include <nlohmann/json.hpp>
 
 #include "common/result.h"
+#include "io/gltf_container.h"
 
 namespace proxycook {
 
-struct GlbView {
-    bool is_glb = false;
-    std::string_view json;  // the JSON text (the whole file for .gltf)
-    std::string_view rest;  // GLB: the chunks after the JSON chunk (BIN), up to the header's length
-};
+// The parts of the file (gltf_container.h): JSON text, the chunks after it, the BIN chunk.
+using GlbView = gltf_container::GlbParts;
 
 // tinygltf 2.7 refuses a skin without inverseBindMatrices, which glTF 2.0 makes optional (identity): give such
 // skins an explicit -1, which it reads as "absent". True when the JSON was changed.
@@ -27,29 +25,23 @@ bool patchJsonForTinygltf(nlohmann::json& root);
 // The file bytes to hand tinygltf after patching: the dumped JSON, or a GLB rebuilt around it.
 std::string rebuildInput(const GlbView& glb, const nlohmann::json& root);
 
-// Splits a GLB (magic "glTF", version 2, length, JSON chunk, optional BIN chunk and further chunks, nothing after
-// the last one) or passes a .gltf through. An empty file, and a file named .glb without the magic, are refused.
-Result<GlbView> splitGlb(const std::string& file, std::string_view bytes);
-
 // Parses the JSON text; syntax errors say so, with nlohmann's line/column.
 Result<nlohmann::json> parseGltfJson(const std::string& file, std::string_view text);
 
-// Directories external files may come from (canonical), the input's folder first.
-std::vector<std::filesystem::path> resolveAllowedRoots(const std::string& input_path,
-                                                       const std::vector<std::string>& allowed_dirs);
-// True when `path` (made canonical) lies in one of `roots` or below.
-bool isInsideRoots(const std::filesystem::path& path, const std::vector<std::filesystem::path>& roots);
-
-// External files, readable only inside `roots`; each is read from disk once (the pre-check and tinygltf share the
-// cache) and recorded once in *files_read.
+// External files and data: URIs of the buffers, read through gltf_container's confined reader, each distinct
+// file once (recorded once in *files_read), and kept: the loader hands these bytes to tinygltf and to the Scene, so
+// nothing reads the files a second time.
 struct ConfinedFiles {
-    std::vector<std::filesystem::path> roots;
+    std::vector<std::filesystem::path> roots;  // gltf_container::allowedRoots
     std::vector<std::string>* files_read = nullptr;
-    uint64_t bytes_read = 0;                                  // total size of the distinct files read
-    std::map<std::string, std::vector<unsigned char>> cache;  // canonical path -> bytes
+    uint64_t bytes_read = 0;                          // total size of the distinct files read
+    std::map<std::string, std::string> by_canonical;  // canonical path -> bytes
+    std::map<size_t, std::string> buffers;            // buffer index -> its uri's bytes (external file or data: URI)
 
-    bool allows(const std::string& path) const;  // inside a root and a regular file
-    bool read(const std::string& path, std::vector<unsigned char>& out, std::string& err);
+    // The bytes of the file `uri` names from `base_dir` (cached). Errors: InvalidInput "unsafe-uri" (outside the
+    // roots, or a URI breaking gltf_container's rules), "bad-buffer" (missing, not a regular file), "file-too-large".
+    Result<const std::string*> read(const std::string& file, const std::string& where, const std::string& uri,
+                                    const std::filesystem::path& base_dir);
 };
 
 // asset.version, and the JSON types of every field of nodes, meshes (and their primitives), accessors, bufferViews,
@@ -97,8 +89,8 @@ Status chargeDracoStream(std::string_view stream, DecodeBudget& budget);
 
 // In order: extensionsRequired (Unsupported), checkGltfStructure, the vertex cap (`max_vertices_total`, 0 = none;
 // InvalidInput), buffer/image URIs (InvalidInput), every buffer's data present with at least its byteLength (GLB BIN
-// chunk, data: URI, external file size), Draco references and streams (InvalidInput: every
-// KHR_draco_mesh_compression stream is decoded once here, because tinygltf's decoder dereferences a missing
+// chunk, data: URI, external file; each is read here, into files.buffers), Draco references and streams (InvalidInput:
+// every KHR_draco_mesh_compression stream is decoded once here, because tinygltf's decoder dereferences a missing
 // attribute id, overruns a 4-value array for attributes of more than 4 components, loads DT_BOOL data as C++ bool
 // and reads face 0 of a mesh without faces; every mapped attribute must also be numeric, have as many components as
 // its accessor's type and every value must convert to the accessor's componentType). Before a stream is decoded,

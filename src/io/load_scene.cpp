@@ -6,14 +6,15 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <sstream>
 
 #include <tiny_gltf.h>
 
+#include "common/input_file.h"
 #include "io/accessor_decode.h"
+#include "io/gltf_container.h"
 #include "io/gltf_precheck.h"
 #include "io/scene.h"
 #include "io/sha256.h"
@@ -28,15 +29,27 @@ constexpr double kAffineRowTolerance = 1e-6;
 
 std::string expandFilePathNone(const std::string& path, void*) { return path; }  // no ~ or $VAR expansion
 
-bool fileExistsConfined(const std::string& path, void* user) {
-    return static_cast<const ConfinedFiles*>(user)->allows(path);
+// tinygltf never opens a file: every buffer's uri is replaced by a token naming the bytes the pre-check already
+// read (bufferToken), and these callbacks serve them. So the files are read once, by one set of URI rules.
+std::string bufferToken(size_t index) { return "proxycook-buffer-" + std::to_string(index); }
+
+struct TokenFiles {
+    std::map<std::string, const std::string*> by_token;
+};
+
+bool fileExistsToken(const std::string& path, void* user) {
+    return static_cast<const TokenFiles*>(user)->by_token.count(path) > 0;
 }
 
-bool readWholeFileConfined(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
-    std::string message;
-    const bool ok = static_cast<ConfinedFiles*>(user)->read(path, *out, message);
-    if (!ok && err) *err += message;
-    return ok;
+bool readWholeFileToken(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    const auto& files = static_cast<const TokenFiles*>(user)->by_token;
+    const auto it = files.find(path);
+    if (it == files.end()) {
+        if (err) *err += "no such buffer: " + path;
+        return false;
+    }
+    out->assign(it->second->begin(), it->second->end());
+    return true;
 }
 
 bool writeWholeFileRefused(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
@@ -565,30 +578,19 @@ Error translateLoaderError(const std::string& file, const nlohmann::json& root, 
     return makeError(ErrorKind::InvalidInput, file, "", "glTF loader: " + err);
 }
 
-Result<std::string> readInputFile(const std::string& path) {
-    std::error_code ec;
-    if (fs::is_directory(path, ec)) return makeError(ErrorKind::Io, path, "", "is a directory, not a glTF file", "io");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return makeError(ErrorKind::Io, path, "", "cannot open the file for reading", "io");
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) return makeError(ErrorKind::Io, path, "", "read error", "io");
-    return bytes;
-}
-
 }  // namespace
 
 Result<Scene> loadScene(const std::string& path, const LoadOptions& options) {
     Scene scene;
     scene.file = path;
-    auto bytes = readInputFile(path);
+    // A cheap look at the header first: /dev/zero, a FIFO or a 1 GiB file that is not glTF are refused unread.
+    if (Status header = gltf_container::checkGltfHeader(path, path); !header) return header.error();
+    auto bytes = readInputFile(path, InputFileOptions{}, path);
     if (!bytes) return bytes.error();
     scene.sha256 = computeSha256Hex(*bytes);
     scene.files_read.push_back(path);
 
-    if (bytes->size() >= (uint64_t(1) << 32))  // tinygltf takes the size as unsigned int
-        return makeError(ErrorKind::InvalidInput, path, "",
-                         "the file has " + std::to_string(bytes->size()) + " bytes; at most 4 GiB are supported");
-    auto glb = splitGlb(path, *bytes);
+    auto glb = gltf_container::splitGlb(*bytes, path);
     if (!glb) return glb.error();
     auto json = parseGltfJson(path, glb->json);
     if (!json) return json.error();
@@ -596,33 +598,38 @@ Result<Scene> loadScene(const std::string& path, const LoadOptions& options) {
     fs::path base_dir = fs::path(path).parent_path();
     if (base_dir.empty()) base_dir = ".";
     ConfinedFiles fs_ctx;
-    fs_ctx.roots = resolveAllowedRoots(path, options.allowed_dirs);
+    fs_ctx.roots = gltf_container::allowedRoots(path, options.allowed_dirs);
     fs_ctx.files_read = &scene.files_read;
     if (auto s = precheckGltfJson(path, *json, *glb, base_dir, fs_ctx, options.max_vertices_total,
                                   options.max_decoded_bytes, bytes->size());
         !s)
         return s.error();
-    // Only when the JSON needed a patch does tinygltf get other bytes than the file's.
-    const std::string patched_input = patchJsonForTinygltf(*json) ? rebuildInput(*glb, *json) : std::string();
-    const std::string& input = patched_input.empty() ? *bytes : patched_input;
+    // tinygltf gets the checked JSON with every buffer uri replaced by its token (see bufferToken).
+    patchJsonForTinygltf(*json);
+    TokenFiles tokens;
+    if (auto it = json->find("buffers"); it != json->end() && it->is_array())
+        for (size_t i = 0; i < it->size(); ++i) {
+            nlohmann::json& buffer = (*it)[i];
+            if (!buffer.is_object() || !buffer.contains("uri")) continue;
+            buffer["uri"] = bufferToken(i);
+            tokens.by_token[bufferToken(i)] = &fs_ctx.buffers.at(i);
+        }
+    const std::string input = rebuildInput(*glb, *json);
     size_t json_buffer_views = 0;
     if (auto it = json->find("bufferViews"); it != json->end() && it->is_array()) json_buffer_views = it->size();
 
     tinygltf::Model model;
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(loadImageNone, nullptr);
-    loader.SetFsCallbacks(
-        {fileExistsConfined, expandFilePathNone, readWholeFileConfined, writeWholeFileRefused, &fs_ctx});
+    loader.SetFsCallbacks({fileExistsToken, expandFilePathNone, readWholeFileToken, writeWholeFileRefused, &tokens});
     std::string err, warn;
     bool loaded = false;
     try {
-        if (glb->is_glb)
-            loaded =
-                loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(input.data()),
-                                            unsigned(input.size()), base_dir.string());
+        if (glb->glb)
+            loaded = loader.LoadBinaryFromMemory(
+                &model, &err, &warn, reinterpret_cast<const unsigned char*>(input.data()), unsigned(input.size()), "");
         else
-            loaded = loader.LoadASCIIFromString(&model, &err, &warn, input.data(), unsigned(input.size()),
-                                                base_dir.string());
+            loaded = loader.LoadASCIIFromString(&model, &err, &warn, input.data(), unsigned(input.size()), "");
     } catch (const std::exception& e) {
         return makeError(ErrorKind::InvalidInput, path, "", std::string("glTF loader failed: ") + e.what());
     }
@@ -634,6 +641,8 @@ Result<Scene> loadScene(const std::string& path, const LoadOptions& options) {
         decodeLimitBytes(options.max_decoded_bytes, uint64_t(bytes->size()) + fs_ctx.bytes_read, &budget.limit_origin);
     SceneBuilder builder(model, scene, budget, int(json_buffer_views));
     if (auto s = builder.build(); !s) return s.error();
+    scene.source_bytes = std::move(*bytes);
+    scene.buffer_bytes = std::move(fs_ctx.buffers);
     return scene;
 }
 

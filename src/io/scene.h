@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,11 @@ struct Scene {
     std::vector<SceneMesh> meshes;
     std::vector<SceneSkin> skins;
     std::vector<Warning> warnings;  // e.g. weights-renormalized (one per primitive, with a count)
+    // The bytes loadScene read and checked, for writers that copy the input (the glTF writer): the file itself and
+    // each buffer's uri data (external file or decoded data: URI) by buffer index (a GLB's BIN chunk is in
+    // source_bytes). Nothing reads the input's files a second time, so what is written is what was checked.
+    std::string source_bytes;
+    std::map<size_t, std::string> buffer_bytes;
 };
 
 struct LoadOptions {
