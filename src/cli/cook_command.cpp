@@ -19,6 +19,7 @@
 
 #include "cli/commands.h"
 #include "cli/config.h"
+#include "cli/output_set.h"
 #include "cook/cook.h"
 #include "export/gltf_physics.h"
 #include "export/html_report.h"
@@ -308,10 +309,31 @@ public:
                                                      : report_);
             }
         }
+        // Every output is planned before anything is written (output_set.h): none may be an input, another output,
+        // or an existing file proxycook did not write. The inputs' own buffers are checked once each is loaded.
+        std::vector<std::string> read_files = inputs_;
+        if (!config_file_.empty()) read_files.push_back(config_file_);
+        if (Status plan = checkOutputPlan(plannedOutputs(outputs), read_files); !plan)
+            return reporter_.fail(plan.error());
         return cookAll(outputs);
     }
 
 private:
+    // The outputs of input i (or of every input when i is npos): main, side buffers, report; the depfile once.
+    std::vector<PlannedOutput> plannedOutputs(const std::vector<std::string>& outputs,
+                                              size_t only = std::string::npos) const {
+        std::vector<PlannedOutput> plan;
+        for (size_t i = 0; i < outputs.size(); ++i) {
+            if (only != std::string::npos && i != only) continue;
+            plan.push_back({outputs[i], OutputRole::Main, {}});
+            for (const std::string& side : gltfSideFiles(outputs[i]))
+                plan.push_back({side, OutputRole::Side, outputs[i]});
+            if (!report_paths_.empty()) plan.push_back({report_paths_[i], OutputRole::Report, {}});
+        }
+        if (!depfile_.empty()) plan.push_back({depfile_, OutputRole::Depfile, {}});
+        return plan;
+    }
+
     // What one input gave; printed by the main thread in input order, so logs do not depend on scheduling.
     struct FileOutcome {
         int code = 0;
@@ -376,7 +398,7 @@ private:
         for (auto& thread : threads)
             thread.join();
         if (n > 1 && !reporter_.quiet && !json_log_) printBatchTable(outcomes);
-        if (!depfile_.empty() && !depfile_text.empty()) {
+        if (!depfile_.empty() && !depfile_text.empty() && n > 1) {
             auto written = writeFileAtomically(depfile_, depfile_text);
             if (!written) worst = std::max(worst, reporter_.fail(written.error()));
         }
@@ -439,8 +461,21 @@ private:
         };
         auto scene = loadScene(input, settings.load);
         if (!scene) return finish(scene.error());
+        const auto at = static_cast<size_t>(std::find(inputs_.begin(), inputs_.end(), input) - inputs_.begin());
+        {
+            // The input's own buffers are inputs too: no output may replace one.
+            std::vector<std::string> read_files = scene->files_read;
+            if (!config_file_.empty()) read_files.push_back(config_file_);
+            std::vector<std::string> outputs(inputs_.size());
+            outputs[at] = output;
+            if (Status plan = checkOutputPlan(plannedOutputs(outputs, at), read_files); !plan)
+                return finish(plan.error());
+        }
         auto document = cookScene(*scene, settings);
         if (!document) return finish(document.error());
+        // The whole set (side buffers, report, depfile, then the main file) is committed at once below.
+        std::vector<OutputFile> files;
+        OutputFile main_file{output, {}};
         if (endsWith(output, ".json")) {
             auto text = renderProxyJson(*document);
             if (!text) {
@@ -448,8 +483,7 @@ private:
                 error.file = input;
                 return finish(error);
             }
-            auto written = writeFileAtomically(output, *text);
-            if (!written) return finish(written.error());
+            main_file.bytes = std::move(*text);
         } else {
             // The bytes the loader checked, never the file again (it may have changed since, or its URIs be read
             // by other rules).
@@ -462,11 +496,9 @@ private:
             }
             for (const Warning& w : gltf->summary.warnings)
                 outcome.warnings.push_back(input + ": " + w.message);
-            // Side files (buffers) first, the main file last: a reader never sees a main file without its buffers.
-            for (size_t k = gltf->files.size(); k-- > 0;) {
-                auto written = writeFileAtomically(gltf->files[k].path.string(), gltf->files[k].bytes);
-                if (!written) return finish(written.error());
-            }
+            main_file.bytes = std::move(gltf->files[0].bytes);
+            for (size_t k = 1; k < gltf->files.size(); ++k)
+                files.push_back({gltf->files[k].path.string(), std::move(gltf->files[k].bytes)});
         }
         if (!report_paths_.empty()) {
             std::vector<std::vector<Vec3>> body_points;
@@ -478,15 +510,17 @@ private:
                 error.file = input;
                 return finish(error);
             }
-            const auto at = std::find(inputs_.begin(), inputs_.end(), input) - inputs_.begin();
-            auto written = writeFileAtomically(report_paths_[static_cast<size_t>(at)], *page);
-            if (!written) return finish(written.error());
+            files.push_back({report_paths_[at], std::move(*page)});
         }
         outcome.depfile_rule = escapeForMake(output) + ":";
         for (const std::string& file : scene->files_read)
             outcome.depfile_rule += " " + escapeForMake(file);
         if (!config_file_.empty()) outcome.depfile_rule += " " + escapeForMake(config_file_);
         outcome.depfile_rule += "\n";
+        // One input: its depfile is part of its set (a depfile that cannot be written leaves no new output).
+        if (!depfile_.empty() && inputs_.size() == 1) files.push_back({depfile_, outcome.depfile_rule});
+        files.push_back(std::move(main_file));
+        if (Status written = commitOutputSet(files); !written) return finish(written.error());
         for (const Warning& w : document->warnings)
             outcome.warnings.push_back(input + ": " + w.message);
         outcome.bodies = document->bodies.size();

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/output_set.h"
 #include "cook/cook.h"
 
 namespace {
@@ -23,7 +24,8 @@ constexpr const char* kExitCodes =
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::setlocale(LC_ALL, "C");  // numbers are printed and parsed the same everywhere
+    std::setlocale(LC_ALL, "C");               // numbers are printed and parsed the same everywhere
+    proxycook::cli::installTempFileCleanup();  // INT/TERM/HUP remove our temporary files; XFSZ fails the write
     CLI::App app{
         "proxycook: cooks skinned glTF 2.0 characters into per-bone convex collision proxies with mass "
         "properties.",

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "cli/output_set.h"
 
 namespace proxycook::cli {
 
@@ -34,46 +35,8 @@ std::string escapePointerToken(const std::string& key) {
 }
 
 Status writeFileAtomically(const std::string& path, const std::string& bytes) {
-    namespace fs = std::filesystem;
-    const fs::path target(path);
-    const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
-    std::string temp = (folder / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
-    const int fd = ::mkstemp(temp.data());
-    if (fd < 0) {
-        return makeError(ErrorKind::Io, path, "",
-                         std::string("cannot create a file in its folder: ") + std::strerror(errno));
-    }
-    auto failWith = [&](const char* what) -> Status {
-        const std::string reason = std::strerror(errno);
-        ::close(fd);
-        ::unlink(temp.c_str());
-        return makeError(ErrorKind::Io, path, "", std::string(what) + ": " + reason);
-    };
-    size_t written = 0;
-    while (written < bytes.size()) {
-        const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            return failWith("cannot write");
-        }
-        written += static_cast<size_t>(n);
-    }
-    // The same permissions a plain create would give (mkstemp makes 0600).
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    if (::fchmod(fd, 0666 & ~mask) != 0) return failWith("cannot set permissions");
-    if (::fsync(fd) != 0) return failWith("cannot flush");
-    if (::close(fd) != 0) {
-        const std::string reason = std::strerror(errno);
-        ::unlink(temp.c_str());
-        return makeError(ErrorKind::Io, path, "", "cannot close: " + reason);
-    }
-    if (::rename(temp.c_str(), path.c_str()) != 0) {
-        const std::string reason = std::strerror(errno);
-        ::unlink(temp.c_str());
-        return makeError(ErrorKind::Io, path, "", "cannot rename the finished file into place: " + reason);
-    }
-    return Ok{};
+    // One temporary file, removed on failure and on INT/TERM/HUP (output_set.h), then renamed.
+    return commitOutputSet({OutputFile{path, bytes}});
 }
 
 }  // namespace proxycook::cli

@@ -359,7 +359,8 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
                 // The bytes loadScene read and checked for this buffer: never re-read with other URI rules.
                 const auto it = loaded_buffers->find(0);
                 if (it == loaded_buffers->end())
-                    return makeError(ErrorKind::InvalidInput, file, "buffer 0", "its data was not loaded", "bad-buffer");
+                    return makeError(ErrorKind::InvalidInput, file, "buffer 0", "its data was not loaded",
+                                     "bad-buffer");
                 bin = it->second;
             } else {
                 auto read = readConfined(uri, in_folder, allowedRoots(file, {}), file, "buffer 0");

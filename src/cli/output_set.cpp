@@ -1,0 +1,340 @@
+// Output planning and the committed write of an output set (see output_set.h).
+#include "cli/output_set.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "common/input_file.h"
+#include "io/gltf_container.h"
+
+namespace proxycook::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// --- temporary files removed on signals ----------------------------------------------------------------------
+// A fixed table the handler can walk without allocating: a slot holds a NUL-terminated path while in use.
+constexpr int kTempSlots = 256;
+constexpr size_t kTempPathMax = 4096;
+char g_temp_paths[kTempSlots][kTempPathMax];
+volatile sig_atomic_t g_temp_used[kTempSlots];
+std::mutex g_temp_mutex;
+
+int registerTemp(const std::string& path) {
+    if (path.size() >= kTempPathMax) return -1;
+    std::lock_guard<std::mutex> lock(g_temp_mutex);
+    for (int i = 0; i < kTempSlots; ++i)
+        if (!g_temp_used[i]) {
+            std::memcpy(g_temp_paths[i], path.c_str(), path.size() + 1);
+            g_temp_used[i] = 1;
+            return i;
+        }
+    return -1;
+}
+
+void releaseTemp(int slot) {
+    if (slot < 0) return;
+    std::lock_guard<std::mutex> lock(g_temp_mutex);
+    g_temp_used[slot] = 0;
+}
+
+extern "C" void removeTempsAndDie(int sig) {
+    for (int i = 0; i < kTempSlots; ++i)
+        if (g_temp_used[i]) ::unlink(g_temp_paths[i]);
+    ::signal(sig, SIG_DFL);
+    ::raise(sig);
+}
+
+// One temporary file beside its target.
+struct TempFile {
+    std::string target;
+    std::string path;
+    int slot = -1;
+    bool live = false;
+
+    void discard() {
+        if (live) ::unlink(path.c_str());
+        live = false;
+        releaseTemp(slot);
+        slot = -1;
+    }
+};
+
+Status writeTemp(const std::string& target_path, const std::string& bytes, TempFile& temp) {
+    const fs::path target(target_path);
+    const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    temp.target = target_path;
+    temp.path = (folder / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
+    // Block the cleanup signals between creating the file and registering it, so none is left behind.
+    sigset_t block, old;
+    sigemptyset(&block);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP})
+        sigaddset(&block, sig);
+    pthread_sigmask(SIG_BLOCK, &block, &old);
+    const int fd = ::mkstemp(temp.path.data());
+    const int err = errno;
+    if (fd >= 0) {
+        temp.live = true;
+        temp.slot = registerTemp(temp.path);
+    }
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
+    if (fd < 0)
+        return makeError(ErrorKind::Io, target_path, "",
+                         std::string("cannot create a file in its folder: ") + std::strerror(err));
+    auto failWith = [&](const char* what) -> Status {
+        const std::string reason = std::strerror(errno);
+        ::close(fd);
+        temp.discard();
+        return makeError(ErrorKind::Io, target_path, "", std::string(what) + ": " + reason);
+    };
+    size_t written = 0;
+    while (written < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            return failWith("cannot write");
+        }
+        written += static_cast<size_t>(n);
+    }
+    // The same permissions a plain create would give (mkstemp makes 0600).
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    if (::fchmod(fd, 0666 & ~mask) != 0) return failWith("cannot set permissions");
+    if (::fsync(fd) != 0) return failWith("cannot flush");
+    if (::close(fd) != 0) {
+        const std::string reason = std::strerror(errno);
+        temp.discard();
+        return makeError(ErrorKind::Io, target_path, "", "cannot close: " + reason);
+    }
+    return Ok{};
+}
+
+// --- planning ----------------------------------------------------------------------------------------------
+
+bool sameFile(const std::string& a, const std::string& b) {
+    struct stat sa {
+    }, sb{};
+    if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0)
+        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    std::error_code ec1, ec2;
+    const fs::path ca = fs::weakly_canonical(fs::absolute(a, ec1), ec1);
+    const fs::path cb = fs::weakly_canonical(fs::absolute(b, ec2), ec2);
+    if (ec1 || ec2) return fs::absolute(a).lexically_normal() == fs::absolute(b).lexically_normal();
+    return ca == cb;
+}
+
+Error refuse(const std::string& path, const std::string& what) {
+    return makeError(ErrorKind::Usage, path, "", what, "output-refused");
+}
+
+bool endsWithCi(const std::string& s, const std::string& suffix) {
+    if (s.size() < suffix.size()) return false;
+    for (size_t i = 0; i < suffix.size(); ++i)
+        if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i]) return false;
+    return true;
+}
+
+constexpr uint64_t kRecogniseCap = uint64_t(1) << 30;  // existing outputs are read at most this far to recognise them
+
+// The JSON of an existing glTF/GLB or proxy file, or null when it cannot be read as one.
+nlohmann::json existingJson(const std::string& path) {
+    InputFileOptions options;
+    options.max_bytes = kRecogniseCap;
+    auto bytes = readInputFile(path, options);
+    if (!bytes) return nullptr;
+    auto parts = gltf_container::splitGlb(*bytes, path);
+    if (!parts) return nullptr;
+    try {
+        return nlohmann::json::parse(parts->json.begin(), parts->json.end());
+    } catch (const nlohmann::json::exception&) {
+        return nullptr;
+    }
+}
+
+bool generatorIsOurs(const nlohmann::json& root) {
+    if (!root.is_object()) return false;
+    auto has = [](const nlohmann::json& v) {
+        return v.is_string() && v.get<std::string>().find("proxycook") != std::string::npos;
+    };
+    if (root.contains("generator") && has(root["generator"])) return true;  // a collision-proxy file
+    return root.contains("asset") && root["asset"].is_object() && root["asset"].contains("generator") &&
+           has(root["asset"]["generator"]);
+}
+
+// Why an existing output is not one proxycook wrote (empty when it is, or when it does not exist).
+std::string notOurs(const PlannedOutput& out) {
+    struct stat info {};
+    if (::lstat(out.path.c_str(), &info) != 0) return {};  // does not exist: nothing to protect
+    if (S_ISLNK(info.st_mode) && ::stat(out.path.c_str(), &info) != 0) return {};
+    if (S_ISDIR(info.st_mode)) return "is a directory";
+    if (!S_ISREG(info.st_mode)) return "exists and is not a regular file (a device, pipe or socket)";
+    switch (out.role) {
+        case OutputRole::Main:
+            if (!generatorIsOurs(existingJson(out.path)))
+                return "exists and was not written by proxycook (its generator does not name proxycook)";
+            return {};
+        case OutputRole::Side: {
+            const nlohmann::json main = existingJson(out.main_path);
+            const std::string uri = gltf_container::pathToUri(fs::path(out.path).filename());
+            if (generatorIsOurs(main) && main.contains("buffers") && main["buffers"].is_array())
+                for (const auto& buffer : main["buffers"])
+                    if (buffer.is_object() && buffer.contains("uri") && buffer["uri"] == uri) return {};
+            return "exists and is not a buffer of a proxycook output " + out.main_path + " (proxycook would write " +
+                   "its data there)";
+        }
+        case OutputRole::Report: {
+            InputFileOptions options;
+            options.max_bytes = kRecogniseCap;
+            auto bytes = readInputFile(out.path, options);
+            if (!bytes || bytes->find("<meta name=\"generator\" content=\"proxycook") == std::string::npos)
+                return "exists and is not a proxycook report";
+            return {};
+        }
+        case OutputRole::Depfile: {
+            InputFileOptions options;
+            options.max_bytes = kRecogniseCap;
+            auto bytes = readInputFile(out.path, options);
+            if (!bytes) return "exists and cannot be read";
+            if (bytes->empty()) return {};
+            const std::string first = bytes->substr(0, bytes->find('\n'));
+            if (bytes->find('\0') != std::string::npos || first.find(':') == std::string::npos ||
+                first.front() == '{' || first.front() == '[')
+                return "exists and is not a depfile (Makefile syntax, 'TARGET: FILES')";
+            return {};
+        }
+    }
+    return {};
+}
+
+const char* roleName(OutputRole role) {
+    switch (role) {
+        case OutputRole::Main:
+            return "output";
+        case OutputRole::Side:
+            return "buffer file of the output";
+        case OutputRole::Report:
+            return "--report";
+        case OutputRole::Depfile:
+            return "--depfile";
+    }
+    return "output";
+}
+
+// Holds flock on a set of folders, released on destruction.
+struct FolderLocks {
+    std::vector<int> fds;
+    ~FolderLocks() {
+        for (int fd : fds) {
+            ::flock(fd, LOCK_UN);
+            ::close(fd);
+        }
+    }
+};
+
+}  // namespace
+
+std::vector<std::string> gltfSideFiles(const std::string& output) {
+    if (!endsWithCi(output, ".gltf")) return {};
+    const fs::path path(output);
+    const std::string stem = path.stem().string();
+    return {(path.parent_path() / (stem + ".physics.bin")).string(), (path.parent_path() / (stem + ".bin")).string()};
+}
+
+Status checkOutputPlan(const std::vector<PlannedOutput>& outputs, const std::vector<std::string>& inputs) {
+    for (size_t i = 0; i < outputs.size(); ++i) {
+        const PlannedOutput& out = outputs[i];
+        for (const std::string& input : inputs)
+            if (sameFile(out.path, input))
+                return refuse(out.path, std::string("the ") + roleName(out.role) + " is also an input (" + input +
+                                            "); refusing to overwrite what the cook reads");
+        for (size_t j = 0; j < i; ++j)
+            if (sameFile(out.path, outputs[j].path))
+                return refuse(out.path, std::string("the ") + roleName(out.role) + " is also the " +
+                                            roleName(outputs[j].role) + " " + outputs[j].path +
+                                            "; every output needs its own file");
+    }
+    for (const PlannedOutput& out : outputs)
+        if (std::string why = notOurs(out); !why.empty())
+            return refuse(out.path, std::string("refusing to overwrite the ") + roleName(out.role) + ": it " + why +
+                                        "; remove it or choose another name");
+    return Ok{};
+}
+
+Status commitOutputSet(const std::vector<OutputFile>& files) {
+    std::vector<TempFile> temps(files.size());
+    auto discardAll = [&] {
+        for (TempFile& t : temps)
+            t.discard();
+    };
+    for (size_t i = 0; i < files.size(); ++i)
+        if (Status s = writeTemp(files[i].path, files[i].bytes, temps[i]); !s) {
+            discardAll();
+            return s;
+        }
+    // The commit: no catchable signal between the first and the last rename, and no other proxycook run renaming
+    // into the same folders meanwhile.
+    sigset_t block, old;
+    sigemptyset(&block);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP})
+        sigaddset(&block, sig);
+    pthread_sigmask(SIG_BLOCK, &block, &old);
+    Status result = Ok{};
+    {
+        std::set<std::string> folders;
+        for (const OutputFile& f : files) {
+            const fs::path p(f.path);
+            std::error_code ec;
+            folders.insert(
+                fs::weakly_canonical(fs::absolute(p.has_parent_path() ? p.parent_path() : fs::path("."), ec), ec)
+                    .string());
+        }
+        FolderLocks locks;
+        for (const std::string& folder : folders) {  // sorted: two runs take the locks in one order
+            const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+            if (fd < 0) continue;
+            while (::flock(fd, LOCK_EX) != 0 && errno == EINTR) {
+            }
+            locks.fds.push_back(fd);
+        }
+        for (size_t i = 0; i < files.size(); ++i) {
+            if (::rename(temps[i].path.c_str(), files[i].path.c_str()) != 0) {
+                const std::string reason = std::strerror(errno);
+                result = makeError(ErrorKind::Io, files[i].path, "",
+                                   "cannot rename the finished file into place: " + reason);
+                break;
+            }
+            temps[i].live = false;
+            temps[i].discard();
+        }
+    }
+    discardAll();
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
+    return result;
+}
+
+void installTempFileCleanup() {
+    struct sigaction action {};
+    action.sa_handler = removeTempsAndDie;
+    sigemptyset(&action.sa_mask);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+        struct sigaction previous {};
+        // A signal ignored by the parent (nohup) stays ignored.
+        if (::sigaction(sig, nullptr, &previous) == 0 && previous.sa_handler == SIG_IGN) continue;
+        ::sigaction(sig, &action, nullptr);
+    }
+    ::signal(SIGXFSZ, SIG_IGN);  // a file-size limit makes write() fail with EFBIG: reported, temporaries removed
+}
+
+}  // namespace proxycook::cli
