@@ -39,6 +39,8 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 find_package(Eigen3 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(RE2 REQUIRED IMPORTED_TARGET re2)  # linear-time joint-name regexes (common/name_match)
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb REQUIRED)
 
@@ -82,7 +84,7 @@ target_link_libraries(proxycook_tinygltf PUBLIC draco::draco nlohmann_json::nloh
 set_source_files_properties(src/export/mesh_writer.cpp src/io/mesh_files.cpp PROPERTIES COMPILE_OPTIONS
                             "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 
-proxycook_stage(proxycook_common common)
+proxycook_stage(proxycook_common common PRIVATE PkgConfig::RE2)
 proxycook_stage(proxycook_io io proxycook_common PRIVATE proxycook_tinygltf draco::draco OpenMeshCore
                 nlohmann_json::nlohmann_json)
 proxycook_stage(proxycook_skin skin proxycook_common proxycook_io)

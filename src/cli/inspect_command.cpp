@@ -78,7 +78,14 @@ void printTree(const Scene& scene, const Inventory& inventory, int root) {
         const auto [node, depth] = stack.back();
         stack.pop_back();
         const SceneNode& n = scene.nodes[static_cast<size_t>(node)];
-        std::cout << std::string(static_cast<size_t>(2 * depth + 2), ' ') << "node " << node << " " << quoted(n.name);
+        // Indentation stops growing at kMaxIndentDepth (the depth is printed instead), so the output stays linear
+        // in the node count: a 100,000-node chain would otherwise print 10^10 spaces.
+        constexpr int kMaxIndentDepth = 32;
+        if (depth <= kMaxIndentDepth)
+            std::cout << std::string(static_cast<size_t>(2 * depth + 2), ' ');
+        else
+            std::cout << std::string(static_cast<size_t>(2 * kMaxIndentDepth + 2), ' ') << "(depth " << depth << ") ";
+        std::cout << "node " << node << " " << quoted(n.name);
         if (auto it = inventory.joint_uses.find(node); it != inventory.joint_uses.end()) {
             for (const JointUse& use : it->second)
                 std::cout << " [skin " << use.skin << " joint " << use.joint << "]";

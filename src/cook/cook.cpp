@@ -6,10 +6,12 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include <fnmatch.h>
 
+#include "common/name_match.h"
 #include "export/gltf_physics.h"
 #include "mass/mass.h"
 
@@ -175,33 +177,6 @@ const char* engineName(Engine engine) {
     return "none";
 }
 
-// An fnmatch glob as an anchored ECMAScript regex, for joining config excludes with --exclude.
-std::string globToRegex(const std::string& glob) {
-    std::string out = "^(";
-    for (size_t i = 0; i < glob.size(); ++i) {
-        const char c = glob[i];
-        if (c == '*') {
-            out += ".*";
-        } else if (c == '?') {
-            out += '.';
-        } else if (c == '[') {
-            const size_t close = glob.find(']', i + 1);
-            if (close == std::string::npos) {
-                out += "\\[";
-            } else {
-                std::string set = glob.substr(i + 1, close - i - 1);
-                if (!set.empty() && set[0] == '!') set[0] = '^';
-                out += "[" + set + "]";
-                i = close;
-            }
-        } else {
-            if (std::string("\\^$.|+()[]{}").find(c) != std::string::npos) out += '\\';
-            out += c;
-        }
-    }
-    return out + ")$";
-}
-
 bool overrideFlag(const CookSettings& settings, const std::string& name, std::optional<bool> JointOverride::*field) {
     bool value = false;
     for (const JointOverride& o : settings.joint_overrides) {
@@ -212,11 +187,15 @@ bool overrideFlag(const CookSettings& settings, const std::string& name, std::op
 
 // Every descendant of a mergeChildren body merges into it (deepest first, so chains carry their points up).
 void mergeChildrenBodies(const Scene& scene, const CookSettings& settings, Partition& partition) {
+    // Each body's flag once (bodies x globs matches), not once per descendant: 200,000 globs stay fast.
+    std::vector<char> merging(partition.bodies.size());
+    for (size_t b = 0; b < partition.bodies.size(); ++b)
+        merging[b] = overrideFlag(settings, partition.bodies[b].name, &JointOverride::merge_children);
     for (int i = static_cast<int>(partition.bodies.size()) - 1; i >= 0; --i) {
         bool under_merging_ancestor = false;
         for (int p = partition.bodies[static_cast<size_t>(i)].parent_body; p >= 0;
              p = partition.bodies[static_cast<size_t>(p)].parent_body) {
-            if (overrideFlag(settings, partition.bodies[static_cast<size_t>(p)].name, &JointOverride::merge_children)) {
+            if (static_cast<size_t>(p) < merging.size() && merging[static_cast<size_t>(p)]) {
                 under_merging_ancestor = true;
                 break;
             }
@@ -228,7 +207,7 @@ void mergeChildrenBodies(const Scene& scene, const CookSettings& settings, Parti
 }  // namespace
 
 bool matchesGlob(const std::string& pattern, const std::string& name) {
-    return ::fnmatch(pattern.c_str(), name.c_str(), 0) == 0;
+    return globMatch(pattern, name);  // fnmatch's syntax in linear-bounded time (common/name_match.h)
 }
 
 HullSettings hullSettingsForJoint(const CookSettings& settings, const std::string& joint_name) {
@@ -283,13 +262,21 @@ SettingsList describeSettings(const CookSettings& settings) {
 }
 
 Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings) {
-    // Config excludes join --exclude as anchored alternatives.
+    // Config excludes join --exclude as anchored alternatives: the names of this scene's nodes that some exclude
+    // glob matches, quoted, so the regex stays as small as the scene whatever the number of globs.
     PartitionSettings partition_settings = settings.partition;
-    for (const JointOverride& o : settings.joint_overrides) {
-        if (o.exclude.value_or(false)) {
-            if (!partition_settings.exclude_regex.empty()) partition_settings.exclude_regex += "|";
-            partition_settings.exclude_regex += globToRegex(o.pattern);
-        }
+    std::set<std::string> excluded_names;
+    for (const SceneNode& node : scene.nodes) {
+        if (excluded_names.count(node.name)) continue;
+        for (const JointOverride& o : settings.joint_overrides)
+            if (o.exclude.value_or(false) && matchesGlob(o.pattern, node.name)) {
+                excluded_names.insert(node.name);
+                break;
+            }
+    }
+    for (const std::string& name : excluded_names) {
+        if (!partition_settings.exclude_regex.empty()) partition_settings.exclude_regex += "|";
+        partition_settings.exclude_regex += "^(" + quoteRegexLiteral(name) + ")$";
     }
     auto partitioned = partitionBones(scene, partition_settings);
     if (!partitioned) {

@@ -6,19 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
-// GCC 12's <regex> trips -Wmaybe-uninitialized inside libstdc++ under sanitizer builds (a known false positive
-// in std::function's move); silence it for the header only, not for this file's code.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-#include <regex>
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "common/name_match.h"
 
 namespace proxycook {
 namespace {
@@ -91,24 +83,22 @@ void addMergedNodes(std::vector<int>& into, int node, const std::vector<int>& mo
 }
 
 struct NameFilter {
-    std::optional<std::regex> include;
-    std::optional<std::regex> exclude;
+    std::optional<NameRegex> include;
+    std::optional<NameRegex> exclude;
 
     bool accepts(const std::string& name) const {
-        if (include && !std::regex_search(name, *include)) return false;
-        if (exclude && std::regex_search(name, *exclude)) return false;
+        if (include && !include->search(name)) return false;
+        if (exclude && exclude->search(name)) return false;
         return true;
     }
 };
 
-Result<std::optional<std::regex>> compileRegex(const std::string& pattern, const std::string& option) {
-    if (pattern.empty()) return std::optional<std::regex>{};
-    try {
-        return std::optional<std::regex>{std::regex(pattern, std::regex::ECMAScript)};
-    } catch (const std::regex_error& e) {
-        return makeError(ErrorKind::Usage, {}, option, "invalid regular expression '" + pattern + "': " + e.what(),
-                         "invalid-regex");
-    }
+// RE2 (common/name_match.h): linear in the name's length, whatever the pattern.
+Result<std::optional<NameRegex>> compileRegex(const std::string& pattern, const std::string& option) {
+    if (pattern.empty()) return std::optional<NameRegex>{};
+    auto re = NameRegex::compile(pattern, option);
+    if (!re) return re.error();
+    return std::optional<NameRegex>{std::move(re).value()};
 }
 
 Status checkSettings(const PartitionSettings& settings) {
@@ -142,12 +132,24 @@ Status checkScene(const Scene& scene) {
         if (node.skin < -1 || node.skin >= static_cast<int>(scene.skins.size())) {
             return invalidScene(where, "skin index out of range");
         }
-        // Walking up must reach a root within node_count steps, or the parents form a cycle.
-        int cur = node.parent;
-        for (int steps = 0; cur >= 0; ++steps) {
-            if (steps >= node_count) return invalidScene(where, "node parents form a cycle");
+    }
+    // Every parent chain must reach a root. Each node is walked once (0 unvisited, 1 on the current chain, 2 known
+    // to reach a root), so a 100,000-node chain costs 100,000 steps, not 5e9.
+    std::vector<uint8_t> state(static_cast<size_t>(node_count), 0);
+    for (int start = 0; start < node_count; ++start) {
+        std::vector<int> chain;
+        int cur = start;
+        while (cur >= 0 && state[static_cast<size_t>(cur)] == 0) {
+            state[static_cast<size_t>(cur)] = 1;
+            chain.push_back(cur);
             cur = scene.nodes[static_cast<size_t>(cur)].parent;
         }
+        if (cur >= 0 && state[static_cast<size_t>(cur)] == 1)
+            return invalidScene("node " + std::to_string(start) + " " +
+                                    quoted(scene.nodes[static_cast<size_t>(start)].name),
+                                "node parents form a cycle");
+        for (int c : chain)
+            state[static_cast<size_t>(c)] = 2;
     }
     for (size_t s = 0; s < scene.skins.size(); ++s) {
         const SceneSkin& skin = scene.skins[s];
