@@ -34,6 +34,10 @@ public:
 
 std::vector<std::unique_ptr<Command>> makeCommands();
 
+// `text` with control characters (below 0x20, and DEL) written as \xHH: names from a file (joint names, URIs) cannot
+// forge lines such as "proxycook: error: ..." or move the terminal's cursor. Every message printed goes through it.
+std::string escapeControl(const std::string& text);
+
 // One RFC 6901 reference token: '~' -> "~0", '/' -> "~1".
 std::string escapePointerToken(const std::string& key);
 

@@ -3,14 +3,14 @@
 #include "cli/config.h"
 
 #include "cli/commands.h"
+#include "common/input_file.h"
 #include "common/json_nesting.h"
+#include "common/name_match.h"
 
 #include <cmath>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 namespace proxycook::cli {
 
@@ -55,6 +55,14 @@ int getInt(const Json& v, const std::string& p, int64_t min, int64_t max) {
     const int64_t i = v.get<int64_t>();
     if (i < min || i > max) fail(p, "out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
     return static_cast<int>(i);
+}
+
+// A regex setting, checked here so that a bad one names the config file and its JSON pointer (exit 3).
+std::string getRegex(const Json& v, const std::string& p) {
+    std::string s = getString(v, p);
+    if (!s.empty())
+        if (auto re = NameRegex::compile(s, p); !re) fail(p, re.error().what);
+    return s;
 }
 
 bool getBool(const Json& v, const std::string& p) {
@@ -120,9 +128,9 @@ const std::vector<TopKey>& topKeys() {
              s.partition.min_size = getNumber(v, p, 0, std::numeric_limits<double>::max());
          }},
         {"include", "--include",
-         [](const Json& v, const std::string& p, CookSettings& s) { s.partition.include_regex = getString(v, p); }},
+         [](const Json& v, const std::string& p, CookSettings& s) { s.partition.include_regex = getRegex(v, p); }},
         {"exclude", "--exclude",
-         [](const Json& v, const std::string& p, CookSettings& s) { s.partition.exclude_regex = getString(v, p); }},
+         [](const Json& v, const std::string& p, CookSettings& s) { s.partition.exclude_regex = getRegex(v, p); }},
         {"flatThickness", "--flat-thickness",
          [](const Json& v, const std::string& p, CookSettings& s) { s.flat_thickness = getNumber(v, p, 0, 1); }},
         {"density", "--density",
@@ -140,6 +148,7 @@ const std::vector<TopKey>& topKeys() {
 JointOverride readOverride(const std::string& pattern, const Json& v, const std::string& p,
                            const std::function<bool(const char*)>& given_on_command_line) {
     if (!v.is_object()) fail(p, "expected an object of per-joint settings");
+    if (std::string why; !checkGlob(pattern, why)) fail(p, "the joint-name glob '" + pattern + "' " + why);
     JointOverride o;
     o.pattern = pattern;
     for (const auto& [key, value] : v.items()) {
@@ -173,12 +182,13 @@ JointOverride readOverride(const std::string& pattern, const Json& v, const std:
 
 Status applyConfigFile(const std::string& path, CookSettings& settings,
                        const std::function<bool(const char*)>& given_on_command_line) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return makeError(ErrorKind::Io, path, "", "cannot open the config file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (Status nesting = checkJsonNesting(text.str(), path, ""); !nesting) return nesting.error();
-    const Json root = Json::parse(text.str(), nullptr, false);
+    // Regular files only, at most 64 MiB (a FIFO or /dev/zero as --config is refused, not read forever).
+    InputFileOptions options;
+    options.max_bytes = uint64_t(64) << 20;
+    auto text = readInputFile(path, options);
+    if (!text) return text.error();
+    if (Status nesting = checkJsonNesting(*text, path, ""); !nesting) return nesting.error();
+    const Json root = Json::parse(*text, nullptr, false);
     if (root.is_discarded()) return makeError(ErrorKind::InvalidInput, path, "", "the config file is not valid JSON");
     try {
         if (!root.is_object()) fail("", "expected a JSON object");

@@ -72,8 +72,8 @@ void printSummary(const ProxyDocument& document) {
         }
         const std::string parent = b.parent >= 0 ? std::to_string(b.parent) : "-";
         std::printf("%4zu  %-32s %6s %6" PRId64 " %5" PRId64 " %5" PRId64 " %12.6g %10.6g  %s\n", i,
-                    b.name.substr(0, 32).c_str(), parent.c_str(), b.quality.points, b.quality.hull_vertices,
-                    b.quality.hull_faces, b.mass.volume, b.mass.mass, merged.c_str());
+                    escapeControl(b.name.substr(0, 32)).c_str(), parent.c_str(), b.quality.points,
+                    b.quality.hull_vertices, b.quality.hull_faces, b.mass.volume, b.mass.mass, merged.c_str());
     }
 }
 
@@ -427,10 +427,11 @@ private:
         } else {
             for (const std::string& w : o.warnings)
                 reporter_.warning(w);
-            if (o.code != 0) std::cerr << "proxycook: error: " << o.error << "\n";
+            if (o.code != 0) std::cerr << "proxycook: error: " << escapeControl(o.error) << "\n";
             if (o.code == 0 && file_count > 1 && !reporter_.quiet) {
-                std::fprintf(stderr, "proxycook: %s -> %s: %zu bodies, %zu warnings, %.3f s\n", input.c_str(),
-                             o.output.c_str(), o.bodies, o.warnings.size(), o.seconds);
+                std::fprintf(stderr, "proxycook: %s -> %s: %zu bodies, %zu warnings, %.3f s\n",
+                             escapeControl(input).c_str(), escapeControl(o.output).c_str(), o.bodies, o.warnings.size(),
+                             o.seconds);
             }
         }
         if (summary_ && o.document) printSummary(*o.document);

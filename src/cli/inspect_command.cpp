@@ -69,7 +69,8 @@ size_t triangleCount(const SceneMesh& mesh) {
     return n;
 }
 
-std::string quoted(const std::string& name) { return "'" + name + "'"; }
+// Names come from the file: control characters are escaped (escapeControl), so a name cannot forge output lines.
+std::string quoted(const std::string& name) { return "'" + escapeControl(name) + "'"; }
 
 // Depth-first, with an explicit stack: a hostile file may chain a million nodes.
 void printTree(const Scene& scene, const Inventory& inventory, int root) {
@@ -228,7 +229,7 @@ public:
         std::cout << "problems: " << (inventory.problems.empty() ? "none" : std::to_string(inventory.problems.size()))
                   << "\n";
         for (const Warning& w : inventory.problems)
-            std::cout << "  " << w.code << ": " << w.message << "\n";
+            std::cout << "  " << w.code << ": " << escapeControl(w.message) << "\n";
         return 0;
     }
 

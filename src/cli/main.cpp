@@ -1,5 +1,6 @@
 // proxycook entry point: parse, dispatch, and turn anything unexpected into a message and exit code 4.
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <clocale>
 #include <cstdio>
 #include <iostream>
@@ -21,6 +22,37 @@ constexpr const char* kExitCodes =
     "  5  unsupported feature (an extension or primitive mode the tool does not handle)\n"
     "  6  diff: the files differ beyond the tolerances\n";
 
+// Every numeric option of every subcommand refuses NaN and infinities (a comparison with NaN is always false, so a
+// range check would let it through), and unsigned ones refuse a sign ("-1" would wrap to 2^64 - 1). Exit 1.
+void guardNumericOptions(CLI::App& app) {
+    const CLI::Validator finite(
+        [](std::string& value) -> std::string {
+            std::string lower;
+            for (char c : value)
+                lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+            const size_t start = !lower.empty() && (lower[0] == '+' || lower[0] == '-') ? 1 : 0;
+            const std::string body = lower.substr(start);
+            if (body.rfind("nan", 0) == 0 || body.rfind("inf", 0) == 0) return "'" + value + "' is not a finite number";
+            return {};
+        },
+        "FINITE");
+    const CLI::Validator unsigned_value(
+        [](std::string& value) -> std::string {
+            const size_t first = value.find_first_not_of(" \t");
+            if (first != std::string::npos && (value[first] == '-' || value[first] == '+'))
+                return "'" + value + "' must be a plain non-negative integer";
+            return {};
+        },
+        "UNSIGNED");
+    for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+        for (CLI::Option* option : sub->get_options()) {
+            const std::string type = option->get_type_name();
+            if (type.find("FLOAT") != std::string::npos || type.find("INT") != std::string::npos) option->check(finite);
+            if (type.find("UINT") != std::string::npos) option->check(unsigned_value);
+        }
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -36,6 +68,7 @@ int main(int argc, char** argv) {
     auto commands = proxycook::cli::makeCommands();
     for (auto& command : commands)
         command->registerOn(app);
+    guardNumericOptions(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -47,7 +47,7 @@ public:
         if (!document) return reporter_.fail(document.error());
         const std::vector<ValidationProblem> problems = validateProxyDocument(*document);
         for (const ValidationProblem& p : problems) {
-            std::cerr << "proxycook: error: " << file_ << ": " << p.where << ": " << p.what << "\n";
+            std::cerr << "proxycook: error: " << escapeControl(file_ + ": " + p.where + ": " + p.what) << "\n";
         }
         if (!problems.empty()) return static_cast<int>(ErrorKind::Processing);
         std::cout << file_ << ": valid (" << document->bodies.size() << " bodies)\n";

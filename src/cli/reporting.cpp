@@ -12,12 +12,29 @@
 
 namespace proxycook::cli {
 
+std::string escapeControl(const std::string& text) {
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::string out;
+    out.reserve(text.size());
+    for (char raw : text) {
+        const auto c = static_cast<unsigned char>(raw);
+        if (c < 0x20 || c == 0x7f) {
+            out += "\\x";
+            out += kHex[c >> 4];
+            out += kHex[c & 15];
+        } else {
+            out += raw;
+        }
+    }
+    return out;
+}
+
 void Reporter::warning(const std::string& message) const {
-    if (!quiet) std::cerr << "proxycook: warning: " << message << "\n";
+    if (!quiet) std::cerr << "proxycook: warning: " << escapeControl(message) << "\n";
 }
 
 int Reporter::fail(const Error& error) const {
-    std::cerr << "proxycook: error: " << error.message() << "\n";
+    std::cerr << "proxycook: error: " << escapeControl(error.message()) << "\n";
     return static_cast<int>(error.kind);
 }
 

@@ -145,9 +145,9 @@ Status checkScene(const Scene& scene) {
             cur = scene.nodes[static_cast<size_t>(cur)].parent;
         }
         if (cur >= 0 && state[static_cast<size_t>(cur)] == 1)
-            return invalidScene("node " + std::to_string(start) + " " +
-                                    quoted(scene.nodes[static_cast<size_t>(start)].name),
-                                "node parents form a cycle");
+            return invalidScene(
+                "node " + std::to_string(start) + " " + quoted(scene.nodes[static_cast<size_t>(start)].name),
+                "node parents form a cycle");
         for (int c : chain)
             state[static_cast<size_t>(c)] = 2;
     }
