@@ -204,6 +204,37 @@ void mergeChildrenBodies(const Scene& scene, const CookSettings& settings, Parti
     }
 }
 
+// Why nothing could be cooked, in the terms `inspect` uses: no skin, no triangle primitive with POSITION (points or
+// lines only), no skinning attributes, or mass properties that overflow; else too few points per joint.
+Error noBodiesError(const Scene& scene, const std::string& mass_overflow) {
+    auto fail = [&](const std::string& why) {
+        return makeError(ErrorKind::Processing, scene.file, "", "no body could be built: " + why, "no-bodies");
+    };
+    size_t triangle_primitives = 0, skinned_primitives = 0;
+    for (const SceneMesh& mesh : scene.meshes)
+        for (const ScenePrimitive& p : mesh.primitives) {
+            ++triangle_primitives;
+            if (p.influences_per_vertex > 0) ++skinned_primitives;
+        }
+    std::string skipped;
+    for (const Warning& w : scene.warnings)
+        if (w.code.find("skipped") != std::string::npos || w.code.find("mode") != std::string::npos) {
+            skipped = " (" + w.message + ")";
+            break;
+        }
+    if (scene.skins.empty())
+        return fail(
+            "the file has no skin (proxycook cooks skinned characters; 'proxycook hull' and 'proxycook mass' "
+            "take plain meshes)");
+    if (triangle_primitives == 0)
+        return fail("no mesh has a triangle primitive with POSITION (points and lines have no volume)" + skipped);
+    if (skinned_primitives == 0) return fail("no triangle primitive carries JOINTS_0/WEIGHTS_0 skinning attributes");
+    if (!mass_overflow.empty())
+        return fail("the mass properties overflow double precision (" + mass_overflow +
+                    "): the coordinates or the density are too large");
+    return fail("no joint owns enough points for a solid hull");
+}
+
 }  // namespace
 
 bool matchesGlob(const std::string& pattern, const std::string& name) {
@@ -295,6 +326,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
         pending[i] = static_cast<int>(i);
     std::vector<Warning> cook_warnings;
     std::vector<int> thickened_nodes;
+    std::string mass_overflow;  // a body whose mass properties overflowed double, for the no-bodies message
     while (!pending.empty()) {
         cookBodies(partition, pending, settings, results_by_node);
         pending.clear();
@@ -312,6 +344,8 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
                     return error;
                 }
                 failed.push_back(static_cast<int>(i));
+                if (r.error->code == "degenerate-mass" && r.error->what.find("not finite") != std::string::npos)
+                    mass_overflow = describeBody(partition.bodies[i]) + ": " + r.error->what;
             }
         }
         std::vector<int> reprocess_nodes;
@@ -354,10 +388,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
             }
         }
     }
-    if (partition.bodies.empty()) {
-        return makeError(ErrorKind::Processing, scene.file, "",
-                         "no body could be built: no joint owns enough points for a solid hull", "no-bodies");
-    }
+    if (partition.bodies.empty()) return noBodiesError(scene, mass_overflow);
 
     // --total-mass: one density for every body, so mass is distributed by volume.
     double mass_scale = 1;

@@ -556,6 +556,96 @@ Result<const std::string*> ConfinedFiles::read(const std::string& file, const st
     return &it->second;
 }
 
+// Index references the scene builder does not follow but a valid glTF must keep in range (glTF 2.0 §3.x: every
+// index refers to an existing element), so an invalid file is refused (exit 3) rather than passed into the output:
+// the default scene and scene roots, primitive attributes (NORMAL, TEXCOORD_n, ...), indices, material and morph
+// target attributes, and animation samplers and channel targets. Members of the wrong type are left to the
+// structure check and the loader.
+static Status checkReferences(const std::string& file, const json& root) {
+    auto count = [&](const char* key) -> uint64_t {
+        const auto it = root.find(key);
+        return it != root.end() && it->is_array() ? it->size() : 0;
+    };
+    auto bad = [&](const std::string& where, const std::string& what) {
+        return makeError(ErrorKind::InvalidInput, file, where, what, "index-out-of-range");
+    };
+    auto check = [&](const json& object, const char* member, const char* target, const std::string& where) -> Status {
+        if (!object.is_object()) return Ok{};
+        const auto it = object.find(member);
+        if (it == object.end() || !it->is_number()) return Ok{};
+        const uint64_t n = count(target);
+        if (!isUnsignedInteger(*it) || it->get<uint64_t>() >= n)
+            return bad(where, std::string(member) + " " + it->dump() + " is not one of the file's " +
+                                  std::to_string(n) + " " + target);
+        return Ok{};
+    };
+    if (auto s = check(root, "scene", "scenes", "scene"); !s) return s;
+    if (const auto scenes = root.find("scenes"); scenes != root.end() && scenes->is_array())
+        for (size_t i = 0; i < scenes->size(); ++i) {
+            const json& scene = (*scenes)[i];
+            if (!scene.is_object() || !scene.contains("nodes") || !scene["nodes"].is_array()) continue;
+            for (const json& n : scene["nodes"])
+                if (!isUnsignedInteger(n) || n.get<uint64_t>() >= count("nodes"))
+                    return bad(describeIndex("scene", i, scene), "root node " + n.dump() +
+                                                                     " is not one of the file's " +
+                                                                     std::to_string(count("nodes")) + " nodes");
+        }
+    if (const auto meshes = root.find("meshes"); meshes != root.end() && meshes->is_array())
+        for (size_t m = 0; m < meshes->size(); ++m) {
+            const json& mesh = (*meshes)[m];
+            if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+            for (size_t p = 0; p < mesh["primitives"].size(); ++p) {
+                const json& prim = mesh["primitives"][p];
+                const std::string where = describeIndex("mesh", m, mesh) + " primitive " + std::to_string(p);
+                if (auto s = check(prim, "material", "materials", where); !s) return s;
+                if (auto s = check(prim, "indices", "accessors", where); !s) return s;
+                auto attributes = [&](const json& map, const std::string& at) -> Status {
+                    if (!map.is_object()) return Ok{};
+                    for (const auto& [name, index] : map.items())
+                        if (index.is_number() &&
+                            (!isUnsignedInteger(index) || index.get<uint64_t>() >= count("accessors")))
+                            return bad(at, "attribute " + name + " names accessor " + index.dump() +
+                                               ", not one of the file's " + std::to_string(count("accessors")));
+                    return Ok{};
+                };
+                if (prim.is_object() && prim.contains("attributes"))
+                    if (auto s = attributes(prim["attributes"], where); !s) return s;
+                if (prim.is_object() && prim.contains("targets") && prim["targets"].is_array())
+                    for (size_t t = 0; t < prim["targets"].size(); ++t)
+                        if (auto s = attributes(prim["targets"][t], where + " morph target " + std::to_string(t)); !s)
+                            return s;
+            }
+        }
+    if (const auto animations = root.find("animations"); animations != root.end() && animations->is_array())
+        for (size_t a = 0; a < animations->size(); ++a) {
+            const json& animation = (*animations)[a];
+            if (!animation.is_object()) continue;
+            const std::string where = describeIndex("animation", a, animation);
+            const uint64_t samplers =
+                animation.contains("samplers") && animation["samplers"].is_array() ? animation["samplers"].size() : 0;
+            if (animation.contains("samplers") && animation["samplers"].is_array())
+                for (size_t k = 0; k < samplers; ++k) {
+                    const std::string sw = where + " sampler " + std::to_string(k);
+                    if (auto s = check(animation["samplers"][k], "input", "accessors", sw); !s) return s;
+                    if (auto s = check(animation["samplers"][k], "output", "accessors", sw); !s) return s;
+                }
+            if (animation.contains("channels") && animation["channels"].is_array())
+                for (size_t c = 0; c < animation["channels"].size(); ++c) {
+                    const json& channel = animation["channels"][c];
+                    if (!channel.is_object()) continue;
+                    const std::string cw = where + " channel " + std::to_string(c);
+                    if (const auto it = channel.find("sampler");
+                        it != channel.end() && it->is_number() &&
+                        (!isUnsignedInteger(*it) || it->get<uint64_t>() >= samplers))
+                        return bad(cw, "sampler " + it->dump() + " is not one of the animation's " +
+                                           std::to_string(samplers) + " samplers");
+                    if (channel.contains("target"))
+                        if (auto s = check(channel["target"], "node", "nodes", cw + " target"); !s) return s;
+                }
+        }
+    return Ok{};
+}
+
 Status checkGltfStructure(const std::string& file, const json& root) {
     const auto asset = root.find("asset");
     if (asset == root.end())
@@ -718,6 +808,15 @@ Status chargeDracoStream(std::string_view stream, DecodeBudget& budget) {
 Status precheckGltfJson(const std::string& file, const json& root, const GlbView& glb, const fs::path& base_dir,
                         ConfinedFiles& files, uint64_t max_vertices_total, uint64_t max_decoded_bytes,
                         uint64_t input_bytes) {
+    if (auto it = root.find("extensionsRequired"); it != root.end()) {
+        if (!it->is_array())
+            return makeError(ErrorKind::InvalidInput, file, "extensionsRequired",
+                             "must be an array of extension names, not " + describeJsonValue(*it), "bad-json-type");
+        for (const json& name : *it)
+            if (!name.is_string())
+                return makeError(ErrorKind::InvalidInput, file, "extensionsRequired",
+                                 "holds " + describeJsonValue(name) + ", not an extension name", "bad-json-type");
+    }
     if (auto it = root.find("extensionsRequired"); it != root.end() && it->is_array())
         for (const json& name : *it)
             if (name.is_string() && !isSupportedRequiredExtension(name.get<std::string>()))
@@ -725,6 +824,7 @@ Status precheckGltfJson(const std::string& file, const json& root, const GlbView
                                  "required extension " + name.get<std::string>() + " is not supported",
                                  "unsupported-extension");
     if (auto s = checkGltfStructure(file, root); !s) return s;
+    if (auto s = checkReferences(file, root); !s) return s;
     if (max_vertices_total != 0) {
         const uint64_t vertices = countTriangleVertices(root);
         if (vertices > max_vertices_total)

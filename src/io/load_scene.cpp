@@ -318,11 +318,32 @@ private:
         return Ok{};
     }
 
+    // Morph targets are not applied (the hulls fit the base mesh): say so when the default weights (the mesh's, or
+    // a node's that draws it) would show a different shape.
+    void warnMorphWeights(size_t m, const tinygltf::Mesh& src, const std::string& where) {
+        const bool has_targets = std::any_of(src.primitives.begin(), src.primitives.end(),
+                                             [](const tinygltf::Primitive& p) { return !p.targets.empty(); });
+        if (!has_targets) return;
+        auto nonzero = [](const std::vector<double>& w) {
+            return std::any_of(w.begin(), w.end(), [](double x) { return x != 0; });
+        };
+        std::string by;
+        if (nonzero(src.weights)) by = "the mesh's";
+        for (size_t n = 0; n < model_.nodes.size() && by.empty(); ++n)
+            if (model_.nodes[n].mesh == int(m) && nonzero(model_.nodes[n].weights)) by = nodeName(int(n)) + "'s";
+        if (by.empty()) return;
+        scene_.warnings.push_back(
+            {"morph-weights", where + ": " + by +
+                                  " default morph target weights are not all zero; the hulls fit the base mesh "
+                                  "without morph targets, which differs from the shape as displayed"});
+    }
+
     Status buildMesh(size_t m) {
         const tinygltf::Mesh& src = model_.meshes[m];
         SceneMesh dst;
         dst.name = src.name;
         const std::string mesh_where = describe("mesh", m, src.name);
+        warnMorphWeights(m, src, mesh_where);
         for (size_t p = 0; p < src.primitives.size(); ++p) {
             const tinygltf::Primitive& prim = src.primitives[p];
             const std::string where = mesh_where + " primitive " + std::to_string(p);
