@@ -562,6 +562,50 @@ std::vector<BadCase> makeControls() {
     return controls;
 }
 
+// References a valid glTF keeps in range although the cook never follows them, a malformed extensionsRequired,
+// and URIs whose query, fragment or escapes readers disagree about (issue 13: they must be refused, exit 3).
+void addReferenceCases(CaseList& list) {
+    list.glb("range_default_scene_missing", 3, {"scene", "5"}, "the default scene is 5 of 1",
+             [](Model& m) { m.doc["scene"] = 5; });
+    list.glb("range_scene_root_missing", 3, {"scene 0", "root node 9"}, "scene 0 lists node 9 of 3 as a root",
+             [](Model& m) {
+                 m.doc["scenes"][0]["nodes"] = {0, 2, 9};
+             });
+    list.glb("range_normal_accessor_missing", 3, {"mesh 0", "NORMAL", "accessor 40"},
+             "mesh 0 primitive 0's NORMAL names accessor 40 of 5",
+             [](Model& m) { m.doc["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = 40; });
+    list.glb("range_texcoord_accessor_missing", 3, {"mesh 0", "TEXCOORD_0", "accessor 41"},
+             "mesh 0 primitive 0's TEXCOORD_0 names accessor 41 of 5",
+             [](Model& m) { m.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 41; });
+    list.glb("range_material_missing", 3, {"mesh 0", "material 3"}, "mesh 0 primitive 0 uses material 3 of none",
+             [](Model& m) { m.doc["meshes"][0]["primitives"][0]["material"] = 3; });
+    list.glb(
+        "range_animation_channel_node_missing", 3, {"animation 0", "node 99"},
+        "animation 0's channel targets node 99 of 3", [](Model& m) {
+            m.doc["animations"] = Json::array(
+                {{{"samplers", Json::array({{{"input", 0}, {"output", 0}}})},
+                  {"channels", Json::array({{{"sampler", 0}, {"target", {{"node", 99}, {"path", "rotation"}}}}})}}});
+        });
+    list.glb(
+        "range_animation_sampler_missing", 3, {"animation 0", "sampler 4"}, "animation 0's channel uses sampler 4 of 1",
+        [](Model& m) {
+            m.doc["animations"] = Json::array(
+                {{{"samplers", Json::array({{{"input", 0}, {"output", 0}}})},
+                  {"channels", Json::array({{{"sampler", 4}, {"target", {{"node", 1}, {"path", "rotation"}}}}})}}});
+        });
+    list.glb("ext_required_string", 3, {"extensionsRequired"}, "extensionsRequired is a string, not an array",
+             [](Model& m) { m.doc["extensionsRequired"] = "EXT_meshopt_compression"; });
+    list.external("uri_query.gltf", 3, {"buffer 0", "query"},
+                  "buffer 0 is 'control_external.bin?x': the query names no file (the glTF writer once cut it off "
+                  "and read another file)",
+                  nullptr, "control_external.bin?x");
+    list.external("uri_fragment.gltf", 3, {"buffer 0", "fragment"},
+                  "buffer 0 is 'control_external.bin#x': a fragment names no file", nullptr, "control_external.bin#x");
+    list.external("uri_bad_percent_escape.gltf", 3, {"buffer 0", "percent escape"},
+                  "buffer 0 is 'control%zzexternal.bin': a malformed percent escape", nullptr,
+                  "control%zzexternal.bin");
+}
+
 std::vector<BadCase> makeBadCases() {
     CaseList list;
     addFramingCases(list);
@@ -573,6 +617,7 @@ std::vector<BadCase> makeBadCases() {
     addFileCases(list);
     addPrimitiveCases(list);
     addDracoSizeCases(list);
+    addReferenceCases(list);
     return list.take();
 }
 
