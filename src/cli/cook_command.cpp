@@ -19,6 +19,7 @@
 
 #include "cli/commands.h"
 #include "cli/config.h"
+#include "cli/output_set.h"
 #include "cook/cook.h"
 #include "export/gltf_physics.h"
 #include "export/html_report.h"
@@ -43,15 +44,6 @@ const std::map<std::string, AssignMode> kAssignModes{{"dominant", AssignMode::Do
 
 bool endsWith(const std::string& s, const std::string& suffix) {
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-Result<std::string> readWholeFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return makeError(ErrorKind::Io, path, "", "cannot open the file");
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    if (in.bad()) return makeError(ErrorKind::Io, path, "", "cannot read the file");
-    return bytes.str();
 }
 
 // Make/Ninja depfile escaping: spaces and '#' get a backslash, '$' doubles.
@@ -80,8 +72,8 @@ void printSummary(const ProxyDocument& document) {
         }
         const std::string parent = b.parent >= 0 ? std::to_string(b.parent) : "-";
         std::printf("%4zu  %-32s %6s %6" PRId64 " %5" PRId64 " %5" PRId64 " %12.6g %10.6g  %s\n", i,
-                    b.name.substr(0, 32).c_str(), parent.c_str(), b.quality.points, b.quality.hull_vertices,
-                    b.quality.hull_faces, b.mass.volume, b.mass.mass, merged.c_str());
+                    escapeControl(b.name.substr(0, 32)).c_str(), parent.c_str(), b.quality.points,
+                    b.quality.hull_vertices, b.quality.hull_faces, b.mass.volume, b.mass.mass, merged.c_str());
     }
 }
 
@@ -317,10 +309,31 @@ public:
                                                      : report_);
             }
         }
+        // Every output is planned before anything is written (output_set.h): none may be an input, another output,
+        // or an existing file proxycook did not write. The inputs' own buffers are checked once each is loaded.
+        std::vector<std::string> read_files = inputs_;
+        if (!config_file_.empty()) read_files.push_back(config_file_);
+        if (Status plan = checkOutputPlan(plannedOutputs(outputs), read_files); !plan)
+            return reporter_.fail(plan.error());
         return cookAll(outputs);
     }
 
 private:
+    // The outputs of input i (or of every input when i is npos): main, side buffers, report; the depfile once.
+    std::vector<PlannedOutput> plannedOutputs(const std::vector<std::string>& outputs,
+                                              size_t only = std::string::npos) const {
+        std::vector<PlannedOutput> plan;
+        for (size_t i = 0; i < outputs.size(); ++i) {
+            if (only != std::string::npos && i != only) continue;
+            plan.push_back({outputs[i], OutputRole::Main, {}});
+            for (const std::string& side : gltfSideFiles(outputs[i]))
+                plan.push_back({side, OutputRole::Side, outputs[i]});
+            if (!report_paths_.empty()) plan.push_back({report_paths_[i], OutputRole::Report, {}});
+        }
+        if (!depfile_.empty()) plan.push_back({depfile_, OutputRole::Depfile, {}});
+        return plan;
+    }
+
     // What one input gave; printed by the main thread in input order, so logs do not depend on scheduling.
     struct FileOutcome {
         int code = 0;
@@ -385,7 +398,7 @@ private:
         for (auto& thread : threads)
             thread.join();
         if (n > 1 && !reporter_.quiet && !json_log_) printBatchTable(outcomes);
-        if (!depfile_.empty() && !depfile_text.empty()) {
+        if (!depfile_.empty() && !depfile_text.empty() && n > 1) {
             auto written = writeFileAtomically(depfile_, depfile_text);
             if (!written) worst = std::max(worst, reporter_.fail(written.error()));
         }
@@ -414,10 +427,11 @@ private:
         } else {
             for (const std::string& w : o.warnings)
                 reporter_.warning(w);
-            if (o.code != 0) std::cerr << "proxycook: error: " << o.error << "\n";
+            if (o.code != 0) std::cerr << "proxycook: error: " << escapeControl(o.error) << "\n";
             if (o.code == 0 && file_count > 1 && !reporter_.quiet) {
-                std::fprintf(stderr, "proxycook: %s -> %s: %zu bodies, %zu warnings, %.3f s\n", input.c_str(),
-                             o.output.c_str(), o.bodies, o.warnings.size(), o.seconds);
+                std::fprintf(stderr, "proxycook: %s -> %s: %zu bodies, %zu warnings, %.3f s\n",
+                             escapeControl(input).c_str(), escapeControl(o.output).c_str(), o.bodies, o.warnings.size(),
+                             o.seconds);
             }
         }
         if (summary_ && o.document) printSummary(*o.document);
@@ -448,8 +462,21 @@ private:
         };
         auto scene = loadScene(input, settings.load);
         if (!scene) return finish(scene.error());
+        const auto at = static_cast<size_t>(std::find(inputs_.begin(), inputs_.end(), input) - inputs_.begin());
+        {
+            // The input's own buffers are inputs too: no output may replace one.
+            std::vector<std::string> read_files = scene->files_read;
+            if (!config_file_.empty()) read_files.push_back(config_file_);
+            std::vector<std::string> outputs(inputs_.size());
+            outputs[at] = output;
+            if (Status plan = checkOutputPlan(plannedOutputs(outputs, at), read_files); !plan)
+                return finish(plan.error());
+        }
         auto document = cookScene(*scene, settings);
         if (!document) return finish(document.error());
+        // The whole set (side buffers, report, depfile, then the main file) is committed at once below.
+        std::vector<OutputFile> files;
+        OutputFile main_file{output, {}};
         if (endsWith(output, ".json")) {
             auto text = renderProxyJson(*document);
             if (!text) {
@@ -457,12 +484,12 @@ private:
                 error.file = input;
                 return finish(error);
             }
-            auto written = writeFileAtomically(output, *text);
-            if (!written) return finish(written.error());
+            main_file.bytes = std::move(*text);
         } else {
-            auto input_bytes = readWholeFile(input);
-            if (!input_bytes) return finish(input_bytes.error());
-            auto gltf = writeGltfPhysics(*document, input, *input_bytes, output, gltf_settings_);
+            // The bytes the loader checked, never the file again (it may have changed since, or its URIs be read
+            // by other rules).
+            auto gltf =
+                writeGltfPhysics(*document, input, scene->source_bytes, output, gltf_settings_, &scene->buffer_bytes);
             if (!gltf) {
                 Error error = gltf.error();
                 if (error.file.empty()) error.file = input;
@@ -470,11 +497,9 @@ private:
             }
             for (const Warning& w : gltf->summary.warnings)
                 outcome.warnings.push_back(input + ": " + w.message);
-            // Side files (buffers) first, the main file last: a reader never sees a main file without its buffers.
-            for (size_t k = gltf->files.size(); k-- > 0;) {
-                auto written = writeFileAtomically(gltf->files[k].path.string(), gltf->files[k].bytes);
-                if (!written) return finish(written.error());
-            }
+            main_file.bytes = std::move(gltf->files[0].bytes);
+            for (size_t k = 1; k < gltf->files.size(); ++k)
+                files.push_back({gltf->files[k].path.string(), std::move(gltf->files[k].bytes)});
         }
         if (!report_paths_.empty()) {
             std::vector<std::vector<Vec3>> body_points;
@@ -486,15 +511,17 @@ private:
                 error.file = input;
                 return finish(error);
             }
-            const auto at = std::find(inputs_.begin(), inputs_.end(), input) - inputs_.begin();
-            auto written = writeFileAtomically(report_paths_[static_cast<size_t>(at)], *page);
-            if (!written) return finish(written.error());
+            files.push_back({report_paths_[at], std::move(*page)});
         }
         outcome.depfile_rule = escapeForMake(output) + ":";
         for (const std::string& file : scene->files_read)
             outcome.depfile_rule += " " + escapeForMake(file);
         if (!config_file_.empty()) outcome.depfile_rule += " " + escapeForMake(config_file_);
         outcome.depfile_rule += "\n";
+        // One input: its depfile is part of its set (a depfile that cannot be written leaves no new output).
+        if (!depfile_.empty() && inputs_.size() == 1) files.push_back({depfile_, outcome.depfile_rule});
+        files.push_back(std::move(main_file));
+        if (Status written = commitOutputSet(files); !written) return finish(written.error());
         for (const Warning& w : document->warnings)
             outcome.warnings.push_back(input + ": " + w.message);
         outcome.bodies = document->bodies.size();

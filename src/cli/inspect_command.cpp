@@ -69,7 +69,8 @@ size_t triangleCount(const SceneMesh& mesh) {
     return n;
 }
 
-std::string quoted(const std::string& name) { return "'" + name + "'"; }
+// Names come from the file: control characters are escaped (escapeControl), so a name cannot forge output lines.
+std::string quoted(const std::string& name) { return "'" + escapeControl(name) + "'"; }
 
 // Depth-first, with an explicit stack: a hostile file may chain a million nodes.
 void printTree(const Scene& scene, const Inventory& inventory, int root) {
@@ -78,7 +79,14 @@ void printTree(const Scene& scene, const Inventory& inventory, int root) {
         const auto [node, depth] = stack.back();
         stack.pop_back();
         const SceneNode& n = scene.nodes[static_cast<size_t>(node)];
-        std::cout << std::string(static_cast<size_t>(2 * depth + 2), ' ') << "node " << node << " " << quoted(n.name);
+        // Indentation stops growing at kMaxIndentDepth (the depth is printed instead), so the output stays linear
+        // in the node count: a 100,000-node chain would otherwise print 10^10 spaces.
+        constexpr int kMaxIndentDepth = 32;
+        if (depth <= kMaxIndentDepth)
+            std::cout << std::string(static_cast<size_t>(2 * depth + 2), ' ');
+        else
+            std::cout << std::string(static_cast<size_t>(2 * kMaxIndentDepth + 2), ' ') << "(depth " << depth << ") ";
+        std::cout << "node " << node << " " << quoted(n.name);
         if (auto it = inventory.joint_uses.find(node); it != inventory.joint_uses.end()) {
             for (const JointUse& use : it->second)
                 std::cout << " [skin " << use.skin << " joint " << use.joint << "]";
@@ -140,14 +148,14 @@ Json inventoryJson(const Scene& scene, const Inventory& inventory) {
 }
 
 // The physics bodies already in the file (KHR_physics_rigid_bodies / OMI_physics_body), e.g. a cooked .glb.
-// Called only after loadScene accepted the file, so every buffer URI it follows was already checked.
-Result<PhysicsReadback> readPhysics(const std::string& input) {
+// Works from the bytes loadScene read and checked (the file and its buffers): nothing is read a second time.
+Result<PhysicsReadback> readPhysics(const Scene& scene) {
     DracoMeshDecoder decoder = [](std::string_view bytes, int position_attribute_id) -> Result<DracoDecodedMesh> {
         auto decoded = decodeDracoTriangles(bytes, position_attribute_id);
         if (!decoded) return decoded.error();
         return DracoDecodedMesh{std::move(decoded->positions), std::move(decoded->indices)};
     };
-    return readGltfPhysics(input, decoder);
+    return readGltfPhysics(scene.source_bytes, scene.file, &scene.buffer_bytes, decoder);
 }
 
 Json physicsJson(const PhysicsReadback& physics) {
@@ -185,7 +193,7 @@ public:
         auto scene = loadScene(input_, load_);
         if (!scene) return reporter_.fail(scene.error());
         const Inventory inventory = takeInventory(*scene);
-        auto physics = readPhysics(input_);
+        auto physics = readPhysics(*scene);
         if (!physics) return reporter_.fail(physics.error());
         if (json_) {
             Json out = inventoryJson(*scene, inventory);
@@ -221,7 +229,7 @@ public:
         std::cout << "problems: " << (inventory.problems.empty() ? "none" : std::to_string(inventory.problems.size()))
                   << "\n";
         for (const Warning& w : inventory.problems)
-            std::cout << "  " << w.code << ": " << w.message << "\n";
+            std::cout << "  " << w.code << ": " << escapeControl(w.message) << "\n";
         return 0;
     }
 

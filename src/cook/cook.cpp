@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include <fnmatch.h>
 
+#include "common/name_match.h"
 #include "export/gltf_physics.h"
 #include "mass/mass.h"
 
@@ -201,33 +203,6 @@ const char* engineName(Engine engine) {
     return "none";
 }
 
-// An fnmatch glob as an anchored ECMAScript regex, for joining config excludes with --exclude.
-std::string globToRegex(const std::string& glob) {
-    std::string out = "^(";
-    for (size_t i = 0; i < glob.size(); ++i) {
-        const char c = glob[i];
-        if (c == '*') {
-            out += ".*";
-        } else if (c == '?') {
-            out += '.';
-        } else if (c == '[') {
-            const size_t close = glob.find(']', i + 1);
-            if (close == std::string::npos) {
-                out += "\\[";
-            } else {
-                std::string set = glob.substr(i + 1, close - i - 1);
-                if (!set.empty() && set[0] == '!') set[0] = '^';
-                out += "[" + set + "]";
-                i = close;
-            }
-        } else {
-            if (std::string("\\^$.|+()[]{}").find(c) != std::string::npos) out += '\\';
-            out += c;
-        }
-    }
-    return out + ")$";
-}
-
 bool overrideFlag(const CookSettings& settings, const std::string& name, std::optional<bool> JointOverride::*field) {
     bool value = false;
     for (const JointOverride& o : settings.joint_overrides) {
@@ -238,11 +213,15 @@ bool overrideFlag(const CookSettings& settings, const std::string& name, std::op
 
 // Every descendant of a mergeChildren body merges into it (deepest first, so chains carry their points up).
 void mergeChildrenBodies(const Scene& scene, const CookSettings& settings, Partition& partition) {
+    // Each body's flag once (bodies x globs matches), not once per descendant: 200,000 globs stay fast.
+    std::vector<char> merging(partition.bodies.size());
+    for (size_t b = 0; b < partition.bodies.size(); ++b)
+        merging[b] = overrideFlag(settings, partition.bodies[b].name, &JointOverride::merge_children);
     for (int i = static_cast<int>(partition.bodies.size()) - 1; i >= 0; --i) {
         bool under_merging_ancestor = false;
         for (int p = partition.bodies[static_cast<size_t>(i)].parent_body; p >= 0;
              p = partition.bodies[static_cast<size_t>(p)].parent_body) {
-            if (overrideFlag(settings, partition.bodies[static_cast<size_t>(p)].name, &JointOverride::merge_children)) {
+            if (static_cast<size_t>(p) < merging.size() && merging[static_cast<size_t>(p)]) {
                 under_merging_ancestor = true;
                 break;
             }
@@ -346,10 +325,41 @@ void warnEngineLimits(const ProxyDocument& document, std::vector<Warning>& warni
     warnings.push_back({"engine-limit-exceeded", message});
 }
 
+// Why nothing could be cooked, in the terms `inspect` uses: no skin, no triangle primitive with POSITION (points or
+// lines only), no skinning attributes, or mass properties that overflow; else too few points per joint.
+Error noBodiesError(const Scene& scene, const std::string& mass_overflow) {
+    auto fail = [&](const std::string& why) {
+        return makeError(ErrorKind::Processing, scene.file, "", "no body could be built: " + why, "no-bodies");
+    };
+    size_t triangle_primitives = 0, skinned_primitives = 0;
+    for (const SceneMesh& mesh : scene.meshes)
+        for (const ScenePrimitive& p : mesh.primitives) {
+            ++triangle_primitives;
+            if (p.influences_per_vertex > 0) ++skinned_primitives;
+        }
+    std::string skipped;
+    for (const Warning& w : scene.warnings)
+        if (w.code.find("skipped") != std::string::npos || w.code.find("mode") != std::string::npos) {
+            skipped = " (" + w.message + ")";
+            break;
+        }
+    if (scene.skins.empty())
+        return fail(
+            "the file has no skin (proxycook cooks skinned characters; 'proxycook hull' and 'proxycook mass' "
+            "take plain meshes)");
+    if (triangle_primitives == 0)
+        return fail("no mesh has a triangle primitive with POSITION (points and lines have no volume)" + skipped);
+    if (skinned_primitives == 0) return fail("no triangle primitive carries JOINTS_0/WEIGHTS_0 skinning attributes");
+    if (!mass_overflow.empty())
+        return fail("the mass properties overflow double precision (" + mass_overflow +
+                    "): the coordinates or the density are too large");
+    return fail("no joint owns enough points for a solid hull");
+}
+
 }  // namespace
 
 bool matchesGlob(const std::string& pattern, const std::string& name) {
-    return ::fnmatch(pattern.c_str(), name.c_str(), 0) == 0;
+    return globMatch(pattern, name);  // fnmatch's syntax in linear-bounded time (common/name_match.h)
 }
 
 HullSettings hullSettingsForJoint(const CookSettings& settings, const std::string& joint_name) {
@@ -405,13 +415,21 @@ SettingsList describeSettings(const CookSettings& settings) {
 
 Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings) {
     if (Status checked = checkMassSettings(settings, scene.file); !checked) return checked.error();
-    // Config excludes join --exclude as anchored alternatives.
+    // Config excludes join --exclude as anchored alternatives: the names of this scene's nodes that some exclude
+    // glob matches, quoted, so the regex stays as small as the scene whatever the number of globs.
     PartitionSettings partition_settings = settings.partition;
-    for (const JointOverride& o : settings.joint_overrides) {
-        if (o.exclude.value_or(false)) {
-            if (!partition_settings.exclude_regex.empty()) partition_settings.exclude_regex += "|";
-            partition_settings.exclude_regex += globToRegex(o.pattern);
-        }
+    std::set<std::string> excluded_names;
+    for (const SceneNode& node : scene.nodes) {
+        if (excluded_names.count(node.name)) continue;
+        for (const JointOverride& o : settings.joint_overrides)
+            if (o.exclude.value_or(false) && matchesGlob(o.pattern, node.name)) {
+                excluded_names.insert(node.name);
+                break;
+            }
+    }
+    for (const std::string& name : excluded_names) {
+        if (!partition_settings.exclude_regex.empty()) partition_settings.exclude_regex += "|";
+        partition_settings.exclude_regex += "^(" + quoteRegexLiteral(name) + ")$";
     }
     auto partitioned = partitionBones(scene, partition_settings);
     if (!partitioned) {
@@ -433,6 +451,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
         pending[i] = static_cast<int>(i);
     std::vector<Warning> cook_warnings;
     std::vector<int> thickened_nodes;
+    std::string mass_overflow;  // a body whose mass properties overflowed double, for the no-bodies message
     while (!pending.empty()) {
         cookBodies(partition, pending, settings, frames, results_by_node);
         pending.clear();
@@ -450,6 +469,8 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
                     return error;
                 }
                 failed.push_back(static_cast<int>(i));
+                if (r.error->code == "degenerate-mass" && r.error->what.find("not finite") != std::string::npos)
+                    mass_overflow = describeBody(partition.bodies[i]) + ": " + r.error->what;
             }
         }
         std::vector<int> reprocess_nodes;
@@ -496,10 +517,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
             }
         }
     }
-    if (partition.bodies.empty()) {
-        return makeError(ErrorKind::Processing, scene.file, "",
-                         "no body could be built: no joint owns enough points for a solid hull", "no-bodies");
-    }
+    if (partition.bodies.empty()) return noBodiesError(scene, mass_overflow);
 
     // --total-mass: one density for every body, so mass is distributed by volume.
     double mass_scale = 1;
