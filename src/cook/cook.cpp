@@ -89,6 +89,76 @@ bool thickenFlatPoints(std::vector<Vec3>& points, double relative_thickness) {
     return true;
 }
 
+// Jolt's hull builder works in float32 with its hull tolerance (1e-6 m in our tests) and merges faces that are
+// coplanar within it; around a vertex that stands only a few micrometres out of the hull of the others, that merge
+// can leave the vertex outside by more than the tolerance, and Jolt refuses the whole hull ("Hull building failed,
+// point N had an error of 4e-06": a 2 cm Mixamo finger joint). With --engine jolt, hull vertices closer than
+// kJoltPruneMetres (10x that tolerance) to the hull of the remaining vertices are dropped, rounds of non-adjacent
+// vertices at a time until none is left; the hull changes by less than that distance. `max_stretch` is the metric
+// stretch's largest singular value (metres per local unit along the most stretched axis), so the local threshold
+// is conservative. Returns the pruned hull, or the input when nothing qualifies or a rebuild fails.
+constexpr double kJoltPruneMetres = 1e-5;
+
+ConvexHull pruneForJolt(const ConvexHull& input, double max_stretch) {
+    const double threshold = kJoltPruneMetres / max_stretch;
+    ConvexHull hull = input;
+    for (int round = 0; round < 16 && hull.vertices.size() > 4; ++round) {
+        const size_t n = hull.vertices.size();
+        std::vector<std::pair<double, size_t>> close;  // (distance outside the others' hull, vertex)
+        // Cheap lower bound first: with v's normal (the sum of its faces' normals), the gap between v and the
+        // highest other vertex along it bounds v's distance to the others' hull from below; most vertices are far.
+        std::vector<Vec3> normals(n);
+        for (size_t f = 0; f < hull.faces.size(); ++f)
+            for (int v : hull.faces[f])
+                normals[static_cast<size_t>(v)] += hull.planes[f].normal;
+        std::vector<Vec3> others;
+        for (size_t i = 0; i < n; ++i) {
+            const Vec3 normal = normals[i];
+            double highest = -HUGE_VAL;
+            for (size_t u = 0; u < n; ++u)
+                if (u != i) highest = std::max(highest, dot(normal, hull.vertices[u]));
+            const double norm = length(normal);
+            if (norm > 0 && (dot(normal, hull.vertices[i]) - highest) / norm >= threshold) continue;
+            others.assign(hull.vertices.begin(), hull.vertices.end());
+            others.erase(others.begin() + static_cast<std::ptrdiff_t>(i));
+            auto without = buildFullHull(others);
+            if (!without) continue;
+            double distance = 0;
+            for (const Plane& plane : without->planes)
+                distance = std::max(distance, plane.distance(hull.vertices[i]));
+            if (distance < threshold) close.emplace_back(distance, i);
+        }
+        if (close.empty()) break;
+        std::sort(close.begin(), close.end());
+        // Non-adjacent vertices only (no shared face), nearest first: removing one changes its neighbours' distances.
+        std::vector<bool> blocked(n, false), drop(n, false);
+        for (const auto& [distance, i] : close) {
+            if (blocked[i]) continue;
+            drop[i] = true;
+            for (const auto& face : hull.faces) {
+                if (std::find(face.begin(), face.end(), static_cast<int>(i)) == face.end()) continue;
+                for (int v : face)
+                    blocked[static_cast<size_t>(v)] = true;
+            }
+        }
+        std::vector<Vec3> kept;
+        for (size_t i = 0; i < n; ++i)
+            if (!drop[i]) kept.push_back(hull.vertices[i]);
+        auto rebuilt = buildFullHull(kept);
+        if (!rebuilt) break;
+        hull = std::move(rebuilt).value();
+    }
+    return hull;
+}
+
+double largestSingularValue(const Mat3& stretch) {
+    // P is symmetric positive definite: its largest eigenvalue is bounded by the largest row sum of |entries|.
+    double bound = 0;
+    for (const auto& row : stretch.m)
+        bound = std::max(bound, std::fabs(row[0]) + std::fabs(row[1]) + std::fabs(row[2]));
+    return bound;
+}
+
 // Hull, full-hull volume and mass of one body (mass and inertia through its metric stretch: kg, kg·m²). Never
 // throws; failures land in result.error.
 BodyResult cookBody(const BonePoints& body, const CookSettings& settings, const Mat3& stretch) {
@@ -99,6 +169,15 @@ BodyResult cookBody(const BonePoints& body, const CookSettings& settings, const 
     if (!hull) {
         result.error = hull.error();
         return result;
+    }
+    if (hull_settings.engine == Engine::Jolt) {
+        ConvexHull pruned = pruneForJolt(*hull, largestSingularValue(stretch));
+        if (pruned.vertices.size() != hull->vertices.size()) {
+            report.containment = measureContainment(pruned, body.points, report.check_tolerance);
+            if (report.mode_used == HullMode::Full && !report.full_hull) report.full_hull = *hull;
+            report.mode_used = HullMode::Simplified;
+            *hull = std::move(pruned);
+        }
     }
     auto mass = computeHullMassMetric(*hull, settings.density, stretch);
     if (!mass) {
