@@ -281,6 +281,44 @@ TEST(PrimitiveFit, NearlyFlatSetSphere) {
     expectContained(*s, pts);
 }
 
+// The box against independent references: never larger than the axis-aligned box, and within 1% of (in practice
+// at or below) the best of 3000 random rotations.
+TEST(PrimitiveFit, BoxBeatsAxisAlignedAndRandomRotations) {
+    std::mt19937 rng(21);
+    std::normal_distribution<double> g(0, 1);
+    for (int trial = 0; trial < 5; ++trial) {
+        std::vector<Vec3> pts;
+        const Vec3 scale{1.0 + trial, 0.5 + 0.3 * trial, 0.25};
+        const double angle = 0.3 + trial;
+        const Mat3 r = quatToMatrix(axisAngle({1, 2, 3}, angle));
+        for (int i = 0; i < 120; ++i)
+            pts.push_back(Vec3{-40, 15, 60} + apply(r, {g(rng) * scale.x, g(rng) * scale.y, g(rng) * scale.z}));
+        Result<BoxShape> b = fitBox(pts);
+        ASSERT_TRUE(b.ok());
+        const double v = primitiveVolume(*b);
+        Aabb box;
+        for (Vec3 p : pts)
+            box.add(p);
+        EXPECT_LE(v, box.extent().x * box.extent().y * box.extent().z * (1 + 1e-12));
+        double best = HUGE_VAL;
+        for (int k = 0; k < 3000; ++k) {
+            Quat q{g(rng), g(rng), g(rng), g(rng)};
+            const double l = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+            const Mat3 m = quatToMatrix({q.x / l, q.y / l, q.z / l, q.w / l});
+            double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+            for (Vec3 p : pts)
+                for (int c = 0; c < 3; ++c) {
+                    const double d = dot(col(m, c), p);
+                    lo[c] = std::min(lo[c], d);
+                    hi[c] = std::max(hi[c], d);
+                }
+            best = std::min(best, (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]));
+        }
+        EXPECT_LE(v, best * 1.01) << "trial " << trial;
+        expectContained(*b, pts);
+    }
+}
+
 // ---- the minimal ball, brute force ---------------------------------------------------------------------------
 
 bool circumBall(const std::vector<Vec3>& s, Vec3& c, double& r) {
