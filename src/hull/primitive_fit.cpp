@@ -476,9 +476,11 @@ AxisFit searchAxis(std::span<const Vec3> pts, const std::vector<Vec3>& starts, F
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return fits[a].volume < fits[b].volume; });
     AxisFit best = fits[order[0]];
     for (size_t k = 0; k < std::min<size_t>(2, order.size()); ++k) {
+        // The runner-up start only when it is within 25% of the best (else it rarely overtakes; halves the time).
+        if (k == 1 && fits[order[1]].volume > 1.25 * fits[order[0]].volume) break;
         AxisFit cur = fits[order[k]];
         int evaluations = 0;
-        for (double step = 0.1; step > 1e-9 && evaluations < kMaxEvaluations;) {
+        for (double step = 0.1; step > 1e-8 && evaluations < kMaxEvaluations;) {
             bool improved = false;
             for (int j = 0; j < 8 && !improved; ++j) {
                 const double a = kPi * j / 4;
