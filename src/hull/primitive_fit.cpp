@@ -512,7 +512,7 @@ Quat frameQuat(const AxisFit& f) { return matrixToQuat(fromColumns(f.e1, f.axis,
 
 Vec3 lineCentre(const AxisFit& f, double t) { return f.e1 * f.cx + f.e2 * f.cy + f.axis * t; }
 
-// Grows `r` (by reference, all radii of a round shape) so every local point's distance is covered.
+// The largest signed distance of any local point outside `shape` (0 when all are inside): what the fits grow by.
 double excess(std::span<const Vec3> local, const Primitive& shape) {
     double worst = 0;
     for (Vec3 q : local)

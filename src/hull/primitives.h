@@ -89,8 +89,8 @@ struct PrimitiveFitOptions {
 //   likewise;
 //   coplanar: box with one zero half extent (the plane's normal); the round shapes are fine.
 
-// The exact minimal enclosing ball (CGAL Min_sphere_of_spheres_d, LP algorithm, in double), its radius then grown
-// to the largest distance from its centre to any point plus the rounding margin.
+// The minimal enclosing ball of all points (CGAL Min_sphere_of_spheres_d, default traits, in double: exact up to
+// rounding), its radius then grown to the largest distance from its centre to any point plus the rounding margin.
 Result<SphereShape> fitSphere(std::span<const Vec3> points, const PrimitiveFitOptions& options = {});
 
 // A small oriented box: candidate frames from every face of the exact convex hull (the face's normal plus the
@@ -103,7 +103,8 @@ Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions&
 // The smallest-volume enclosing capsule found: for a fixed axis direction the radius starts at the minimal
 // enclosing circle of the projection, the segment is the shortest whose end balls cover every point, and a 1-D
 // search over larger radii (a shorter segment may pay for a wider one) keeps the least volume; the axis is searched
-// over the preferred axis, the principal axes of the hull vertices, then a local search around the best two.
+// over the preferred axis, the principal axes of the hull vertices, then a local search (8 directions, halving
+// steps down to 1e-8 rad) around the best start and the runner-up when it is within 25%.
 Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options = {});
 
 // The smallest-volume enclosing tapered capsule found. For a fixed axis line (the capsule's: through the centre of
