@@ -1,0 +1,184 @@
+// Monte Carlo coverage of a closed mesh by convex bodies; exact ray winding number over a 2D grid. See coverage.h.
+#include "mass/coverage.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "hull/predicates.h"
+#include "mass/mesh_topology.h"
+
+namespace proxycook {
+namespace {
+
+// splitmix64 (Steele, Lea, Flood 2014): tiny, full period, and specified bit for bit, unlike std distributions.
+struct SplitMix64 {
+    uint64_t state;
+    uint64_t next() {
+        uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    }
+    double unit() { return static_cast<double>(next() >> 11) * 0x1p-53; }  // [0, 1)
+};
+
+// Sign of the 2D orientation (y, z) of (a, b, p + (0, e, e^2)) for infinitesimal e > e^2 > 0 (Simulation of
+// Simplicity). Never 0 when a and b project to different points.
+int perturbedOrient(Vec3 a, Vec3 b, Vec3 p) {
+    const int s = orient2dProjected(a, b, p, 0);
+    if (s != 0) return s;
+    // d/dp.y of (b.y - a.y)(p.z - a.z) - (b.z - a.z)(p.y - a.y) is -(b.z - a.z); d/dp.z is (b.y - a.y).
+    if (a.z != b.z) return a.z > b.z ? 1 : -1;
+    if (a.y != b.y) return b.y > a.y ? 1 : -1;
+    return 0;
+}
+
+}  // namespace
+
+const char* coverageStatusName(CoverageStatus status) {
+    switch (status) {
+        case CoverageStatus::Measured:
+            return "measured";
+        case CoverageStatus::OpenMesh:
+            return "open-mesh";
+        case CoverageStatus::EmptyInterior:
+            return "empty-interior";
+    }
+    return "unknown";
+}
+
+MeshInsideTest::MeshInsideTest(std::span<const Vec3> vertices, std::span<const uint32_t> triangles)
+    : vertices_(vertices.begin(), vertices.end()), triangles_(triangles.begin(), triangles.end()) {
+    for (const Vec3& v : vertices_)
+        bounds_.add(v);
+    const size_t count = triangles_.size() / 3;
+    max_x_.resize(count);
+    if (count == 0 || bounds_.empty()) return;
+    const Vec3 extent = bounds_.extent();
+    // About two triangles per cell, cells roughly square in (y, z).
+    const double cells = std::max(1.0, static_cast<double>(count) / 2.0);
+    if (extent.y > 0 && extent.z > 0) {
+        const double aspect = extent.y / extent.z;
+        cells_y_ = static_cast<int>(std::clamp(std::ceil(std::sqrt(cells * aspect)), 1.0, 2048.0));
+        cells_z_ = static_cast<int>(std::clamp(std::ceil(cells / cells_y_), 1.0, 2048.0));
+    }
+    cell_y_ = extent.y > 0 ? extent.y / cells_y_ : 1.0;
+    cell_z_ = extent.z > 0 ? extent.z / cells_z_ : 1.0;
+    const size_t cell_count = static_cast<size_t>(cells_y_) * static_cast<size_t>(cells_z_);
+    cell_offsets_.assign(cell_count + 1, 0);
+    // Two passes (count, fill) over each triangle's (y, z) bounding box of cells. The cell index of a coordinate
+    // is monotone in it, so every triangle whose closed box holds p is listed in p's cell.
+    for (int pass = 0; pass < 2; ++pass) {
+        std::vector<uint32_t> cursor;
+        if (pass == 1) {
+            for (size_t c = 0; c < cell_count; ++c)
+                cell_offsets_[c + 1] += cell_offsets_[c];
+            cell_triangles_.resize(cell_offsets_[cell_count]);
+            cursor.assign(cell_offsets_.begin(), cell_offsets_.end() - 1);
+        }
+        for (size_t t = 0; t < count; ++t) {
+            const Vec3 a = vertices_[triangles_[3 * t]], b = vertices_[triangles_[3 * t + 1]],
+                       c = vertices_[triangles_[3 * t + 2]];
+            max_x_[t] = std::max({a.x, b.x, c.x});
+            const int y0 = cellY(std::min({a.y, b.y, c.y})), y1 = cellY(std::max({a.y, b.y, c.y}));
+            const int z0 = cellZ(std::min({a.z, b.z, c.z})), z1 = cellZ(std::max({a.z, b.z, c.z}));
+            for (int z = z0; z <= z1; ++z)
+                for (int y = y0; y <= y1; ++y) {
+                    const size_t cell = static_cast<size_t>(z) * static_cast<size_t>(cells_y_) + static_cast<size_t>(y);
+                    if (pass == 0) {
+                        ++cell_offsets_[cell + 1];
+                    } else {
+                        cell_triangles_[cursor[cell]++] = static_cast<uint32_t>(t);
+                    }
+                }
+        }
+    }
+}
+
+int MeshInsideTest::cellY(double y) const {
+    const double c = std::floor((y - bounds_.min.y) / cell_y_);
+    return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(cells_y_ - 1)));
+}
+
+int MeshInsideTest::cellZ(double z) const {
+    const double c = std::floor((z - bounds_.min.z) / cell_z_);
+    return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(cells_z_ - 1)));
+}
+
+int MeshInsideTest::winding(Vec3 p) const {
+    if (cell_offsets_.empty() || !isFinite(p)) return 0;
+    // The perturbed point is above p in y and z by infinitesimals: outside the (y, z) box only if p is.
+    if (p.y < bounds_.min.y || p.y >= bounds_.max.y || p.z < bounds_.min.z || p.z >= bounds_.max.z) return 0;
+    if (p.x > bounds_.max.x) return 0;
+    const size_t cell =
+        static_cast<size_t>(cellZ(p.z)) * static_cast<size_t>(cells_y_) + static_cast<size_t>(cellY(p.y));
+    int winding = 0;
+    for (uint32_t i = cell_offsets_[cell]; i < cell_offsets_[cell + 1]; ++i) {
+        const uint32_t t = cell_triangles_[i];
+        if (max_x_[t] < p.x) continue;  // entirely behind p
+        const Vec3 a = vertices_[triangles_[3 * t]], b = vertices_[triangles_[3 * t + 1]],
+                   c = vertices_[triangles_[3 * t + 2]];
+        const int facing = orient2dProjected(a, b, c, 0);  // sign of the normal's x
+        if (facing == 0) continue;                         // parallel to the ray: a generic ray never hits it
+        if (perturbedOrient(a, b, p) != facing || perturbedOrient(b, c, p) != facing ||
+            perturbedOrient(c, a, p) != facing)
+            continue;
+        // orient3d = n·(p - a) = n.x (p.x - hit.x): the hit is ahead when that has the sign opposite to n.x.
+        const int side = orient3d(a, b, c, p);
+        if (side != 0 && side == facing) continue;  // behind
+        winding += facing;
+    }
+    return winding;
+}
+
+CoverageResult measureCoverage(std::span<const Vec3> vertices, std::span<const uint32_t> triangles,
+                               std::span<const CoverageBody> bodies, const CoverageSettings& settings) {
+    CoverageResult result;
+    const MeshTopology topology = analyzeMeshTopology(vertices, triangles);
+    result.boundary_edges = topology.boundary_edges;
+    result.non_manifold_edges = topology.non_manifold_edges;
+    result.inconsistent_edges = topology.inconsistent_edges;
+    if (!topology.closed()) {
+        result.status = CoverageStatus::OpenMesh;
+        return result;
+    }
+    const MeshInsideTest mesh(topology.welded_positions, topology.welded_triangles);
+    const Aabb& box = mesh.bounds();
+    if (topology.welded_triangles.empty() || box.empty()) return result;
+    SplitMix64 random{settings.seed};
+    const size_t wanted = std::max<size_t>(1, settings.samples);
+    const size_t max_attempts = wanted * std::max<size_t>(1, settings.max_attempts_per_sample);
+    const Vec3 extent = box.extent();
+    while (result.samples < wanted && result.attempts < max_attempts) {
+        ++result.attempts;
+        // Drawn in a fixed order (x, y, z) so the sequence does not depend on evaluation order.
+        const double ux = random.unit();
+        const double uy = random.unit();
+        const double uz = random.unit();
+        const Vec3 p{box.min.x + ux * extent.x, box.min.y + uy * extent.y, box.min.z + uz * extent.z};
+        if (!mesh.inside(p)) continue;
+        ++result.samples;
+        int containing = 0;
+        for (const CoverageBody& body : bodies) {
+            bool in = true;
+            for (const Plane& plane : body.planes)
+                if (plane.distance(p) > 0) {
+                    in = false;
+                    break;
+                }
+            if (in && ++containing >= 2) break;
+        }
+        if (containing >= 1) ++result.covered;
+        if (containing >= 2) ++result.overlapped;
+        if (containing == 0 && settings.keep_uncovered_points) result.uncovered_points.push_back(p);
+    }
+    if (result.samples == 0) return result;
+    result.status = CoverageStatus::Measured;
+    const double n = static_cast<double>(result.samples);
+    result.covered_fraction = static_cast<double>(result.covered) / n;
+    result.overlap_fraction = static_cast<double>(result.overlapped) / n;
+    result.covered_half_width = 1.96 * std::sqrt(result.covered_fraction * (1 - result.covered_fraction) / n);
+    return result;
+}
+
+}  // namespace proxycook

@@ -1,0 +1,100 @@
+// mass: how much of a closed mesh's interior the convex bodies cover — a deterministic Monte Carlo measurement.
+//
+// Samples are drawn uniformly in the mesh's bounding box (bind pose, mesh space) from a fixed-seed generator
+// (splitmix64; a double in [0, 1) from the top 53 bits, so every platform draws the same points) and kept when they
+// lie inside the mesh, until `samples` interior points are found. Each interior point is tested against every body
+// (inside when n·p + d <= 0 for all of its planes).
+//
+// Point in mesh: the winding number along a +x ray, with exact predicates and Simulation of Simplicity. The
+// sample p is perturbed symbolically to p + (0, e, e^2); the ray from it crosses the surface only inside triangles,
+// never on an edge or vertex, so no hit is counted twice or missed. A triangle counts when the perturbed (y, z)
+// lies inside its (y, z) projection (exact 2D orientations; a zero-area projection never counts) and the hit is ahead
+// of p (exact orient3d; a sample exactly on the surface counts the hit as ahead); it adds the sign of its normal's x.
+// Inside = winding number != 0. Why this and not parity or the generalised winding number: on a closed mesh
+// (which is required) the integer winding number is exact, and unlike parity it takes a point inside two overlapping
+// closed parts (an eyeball in a head, Mixamo's separate body pieces) as inside; the generalised winding number would
+// need a far-field approximation tree to be fast and is only approximate. The predicates are the hull stage's
+// (filtered floating point, CGAL exact fallback).
+//
+// Acceleration: a uniform 2D grid over the (y, z) bounding box, about 2 triangles per cell; a query tests only the
+// triangles listed in its cell whose x extent reaches p.x. On a 1M-triangle mesh this is a few microseconds per
+// query (building the grid dominates).
+//
+// Precision: with n interior samples the 95% half-width of a fraction p is 1.96 sqrt(p (1 - p) / n); the default
+// 40,000 samples give at most ±0.49% (p = 1/2) and ±0.17% near p = 0.97. The result carries the half-width.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "common/geometry.h"
+
+namespace proxycook {
+
+// One convex body: the intersection of the half-spaces n·x + d <= 0 (unit outward planes), in mesh space.
+struct CoverageBody {
+    std::vector<Plane> planes;
+};
+
+struct CoverageSettings {
+    size_t samples = 40000;                 // interior samples wanted (>= 1)
+    uint64_t seed = 0x9E3779B97F4A7C15ull;  // fixed: the same mesh and bodies give the same numbers
+    size_t max_attempts_per_sample = 64;    // box draws per wanted sample before giving up (thin meshes)
+    bool keep_uncovered_points = true;      // fill CoverageResult::uncovered_points (for the HTML report)
+};
+
+enum class CoverageStatus {
+    Measured,
+    OpenMesh,       // the welded surface has boundary, non-manifold or inconsistently wound edges: no interior
+    EmptyInterior,  // closed, but no box draw landed inside (no triangles, zero volume, or too thin to hit)
+};
+
+// "measured", "open-mesh", "empty-interior".
+const char* coverageStatusName(CoverageStatus status);
+
+struct CoverageResult {
+    CoverageStatus status = CoverageStatus::EmptyInterior;
+    // Topology of the welded surface (from analyzeMeshTopology): why an open mesh cannot be measured.
+    size_t boundary_edges = 0, non_manifold_edges = 0, inconsistent_edges = 0;
+    size_t attempts = 0;                 // box draws made
+    size_t samples = 0;                  // interior samples measured (may fall short of the wanted count: thin meshes)
+    size_t covered = 0;                  // in at least one body
+    size_t overlapped = 0;               // in two or more bodies
+    double covered_fraction = 0;         // covered / samples (0 when not measured)
+    double overlap_fraction = 0;         // overlapped / samples
+    double covered_half_width = 0;       // 95% confidence half-width of covered_fraction (normal approximation)
+    std::vector<Vec3> uncovered_points;  // interior samples in no body, in draw order (mesh space)
+};
+
+// Coverage of the mesh `vertices`/`triangles` (triangle list, counter-clockwise from outside; split vertices are
+// welded first) by `bodies`. Never fails: an open mesh gives OpenMesh, a closed one without a hit EmptyInterior, and
+// bodies without planes cover everything (an empty intersection of constraints), so callers should pass real hulls.
+// Indices must be < vertices.size() and the index count a multiple of 3 (the loader guarantees both).
+CoverageResult measureCoverage(std::span<const Vec3> vertices, std::span<const uint32_t> triangles,
+                               std::span<const CoverageBody> bodies, const CoverageSettings& settings = {});
+
+// The point-in-mesh test alone, for tests and tools: builds the grid over the (already closed, welded) surface.
+class MeshInsideTest {
+public:
+    MeshInsideTest(std::span<const Vec3> vertices, std::span<const uint32_t> triangles);
+    // Winding number of the surface around p (see above); 0 outside a closed surface.
+    int winding(Vec3 p) const;
+    bool inside(Vec3 p) const { return winding(p) != 0; }
+    const Aabb& bounds() const { return bounds_; }
+
+private:
+    std::vector<Vec3> vertices_;
+    std::vector<uint32_t> triangles_;
+    std::vector<double> max_x_;  // per triangle
+    Aabb bounds_;
+    int cells_y_ = 1, cells_z_ = 1;
+    double cell_y_ = 1, cell_z_ = 1;  // cell sizes
+    std::vector<uint32_t> cell_offsets_;
+    std::vector<uint32_t> cell_triangles_;
+    int cellY(double y) const;
+    int cellZ(double z) const;
+};
+
+}  // namespace proxycook
