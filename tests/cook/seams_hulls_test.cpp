@@ -190,8 +190,18 @@ struct Measured {
 
 // Bodies of `partition` (optionally with seam points of every skinned primitive, cut between final bodies),
 // their full hulls mapped to mesh space, and the coverage of `surface` by them.
+// Points snapped to a grid of `quantum` (model units): what a hull stage that welds near-coincident points and
+// flattens near-coplanar ones would see. Used only to estimate what coverage a robust hull would give.
+std::vector<Vec3> snapped(const std::vector<Vec3>& points, double quantum) {
+    std::vector<Vec3> result;
+    for (const Vec3& p : points)
+        result.push_back({std::round(p.x / quantum) * quantum, std::round(p.y / quantum) * quantum,
+                          std::round(p.z / quantum) * quantum});
+    return result;
+}
+
 Measured measure(const Scene& scene, const Partition& partition, bool with_seams, const std::vector<Vec3>& surface,
-                 const std::vector<uint32_t>& triangles) {
+                 const std::vector<uint32_t>& triangles, bool snap_retry = false) {
     std::vector<std::vector<Vec3>> points;
     for (const BonePoints& body : partition.bodies)
         points.push_back(body.points);
@@ -229,6 +239,19 @@ Measured measure(const Scene& scene, const Partition& partition, bool with_seams
     std::vector<CoverageBody> bodies;
     for (size_t b = 0; b < partition.bodies.size(); ++b) {
         auto hull = buildFullHull(points[b]);
+        if (!hull && snap_retry) {
+            Aabb box;
+            for (const Vec3& p : points[b])
+                box.add(p);
+            for (int bits : {24, 20, 16, 12}) {
+                hull = buildFullHull(snapped(points[b], box.diagonal() * std::ldexp(1.0, -bits)));
+                if (hull) {
+                    std::printf("  body %zu '%s': hull after snapping to diagonal / 2^%d\n", b,
+                                partition.bodies[b].name.c_str(), bits);
+                    break;
+                }
+            }
+        }
         if (!hull) {
             std::printf("  body %zu '%s' (%zu points%s): no hull: %s\n", b, partition.bodies[b].name.c_str(),
                         points[b].size(), with_seams ? ", with seams" : "", hull.error().message().c_str());
@@ -277,6 +300,11 @@ TEST(SeamHullsTest, CorpusCoverageWithAndWithoutSeamPoints) {
         const auto t1 = std::chrono::steady_clock::now();
         const Measured after = measure(*scene, *partition, true, surface, triangles);
         const auto t2 = std::chrono::steady_clock::now();
+        const Measured retried = measure(*scene, *partition, true, surface, triangles, true);
+        const Measured retried_plain = measure(*scene, *partition, false, surface, triangles, true);
+        std::printf("%-40s with failed hulls retried on snapped points: covered %.4f, with seams %.4f (overlap %.4f)\n",
+                    name.c_str(), retried_plain.coverage.covered_fraction, retried.coverage.covered_fraction,
+                    retried.coverage.overlap_fraction);
         std::printf(
             "%-40s %s bodies %d  covered %.4f -> %.4f (±%.4f)  overlap %.4f -> %.4f  hull/mesh volume %.3f -> "
             "%.3f  ms %.0f -> %.0f\n",
