@@ -133,8 +133,12 @@ int MeshInsideTest::winding(Vec3 p) const {
 
 CoverageResult measureCoverage(std::span<const Vec3> vertices, std::span<const uint32_t> triangles,
                                std::span<const CoverageBody> bodies, const CoverageSettings& settings) {
+    return measureCoverage(analyzeMeshTopology(vertices, triangles), bodies, settings);
+}
+
+CoverageResult measureCoverage(const MeshTopology& topology, std::span<const CoverageBody> bodies,
+                               const CoverageSettings& settings) {
     CoverageResult result;
-    const MeshTopology topology = analyzeMeshTopology(vertices, triangles);
     result.boundary_edges = topology.boundary_edges;
     result.non_manifold_edges = topology.non_manifold_edges;
     result.inconsistent_edges = topology.inconsistent_edges;

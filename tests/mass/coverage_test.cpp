@@ -203,6 +203,10 @@ TEST(CoverageTest, SameInputGivesTheSameSamplesAndASeedChangesThem) {
     EXPECT_EQ(a.overlapped, b.overlapped);
     EXPECT_EQ(a.uncovered_points, b.uncovered_points);
     EXPECT_GT(a.overlapped, 0u);
+    // The overload taking the caller's topology analysis measures the same.
+    const CoverageResult t = measureCoverage(analyzeMeshTopology(sphere.vertices, sphere.triangles), bodies, settings);
+    EXPECT_EQ(t.covered, a.covered);
+    EXPECT_EQ(t.uncovered_points, a.uncovered_points);
     settings.seed = 7;
     const CoverageResult c = measureCoverage(sphere.vertices, sphere.triangles, bodies, settings);
     EXPECT_NE(a.uncovered_points, c.uncovered_points);
