@@ -97,6 +97,38 @@ std::vector<int> exclusive(std::span<const int> own, std::span<const int> other1
 
 Vec3 lerp(Vec3 a, Vec3 b, double t) { return a * (1 - t) + b * t; }
 
+bool lessXyz(const Vec3& a, const Vec3& b) {
+    if (a.x != b.x) return a.x < b.x;
+    if (a.y != b.y) return a.y < b.y;
+    return a.z < b.z;
+}
+
+// Cuts closer than this (as a fraction of the edge) to an endpoint are moved onto it, so they weld with the
+// vertex instead of making a near-coincident pair (which the hull stage mishandles, and which adds nothing).
+constexpr double kEndpointSnap = 1e-6;
+
+double snapT(double t) { return t < kEndpointSnap ? 0.0 : (t > 1 - kEndpointSnap ? 1.0 : t); }
+
+// Where d (linear from d0 at t = 0 to d1 at t = 1) is zero, clamped to [0, 1], or 1/2 when d is constant; see
+// seams.h. Written symmetrically (swapping the ends and negating d give the same bits) so that an edge met from
+// either side or as a triangle's edge gives the identical point.
+double equalWeightT(double d0, double d1, bool& clamped) {
+    if (d0 == d1) {
+        clamped = d0 != 0;
+        return 0.5;
+    }
+    const double t = d0 / (d0 - d1);
+    if (!(t >= 0)) {
+        clamped = true;
+        return 0.0;
+    }
+    if (t > 1) {
+        clamped = true;
+        return 1.0;
+    }
+    return snapT(t);
+}
+
 // The t in [0, 1] minimising max_i |f_i(t)| where f_i(t) = (1 - t) f0[i] + t f1[i], i < 3, and its value. The
 // function is convex and piecewise linear with pieces +-f_i: its minimum is at an endpoint or where two pieces cross.
 std::pair<double, double> minimaxOnEdge(const std::array<double, 3>& f0, const std::array<double, 3>& f1) {
@@ -219,25 +251,19 @@ Result<SeamPoints> computeSeamPoints(const SkinnedMeshView& mesh, const VertexOw
             if (contains(ov, a)) continue;
             for (int b : ov) {
                 if (contains(ou, b)) continue;
-                const double du = weights.weight(u, a) - weights.weight(u, b);
-                const double dv = weights.weight(v, a) - weights.weight(v, b);
-                double t = 0.5;
-                bool clamped = false;
-                if (du == dv) {
-                    clamped = du != 0;  // constant, non-zero difference: no equal point; the edge's middle
-                } else {
-                    t = du / (du - dv);
-                    if (!(t >= 0)) {
-                        t = 0;
-                        clamped = true;
-                    } else if (t > 1) {
-                        t = 1;
-                        clamped = true;
-                    }
+                double du = weights.weight(u, a) - weights.weight(u, b);
+                double dv = weights.weight(v, a) - weights.weight(v, b);
+                Vec3 pu = mesh.positions[u], pv = mesh.positions[v];
+                if (lessXyz(pv, pu)) {
+                    std::swap(pu, pv);
+                    std::swap(du, dv);
                 }
-                const Vec3 p = lerp(mesh.positions[u], mesh.positions[v], t);
-                result.points[static_cast<size_t>(a)].push_back(p);
-                result.points[static_cast<size_t>(b)].push_back(p);
+                bool clamped = false;
+                const Vec3 p = lerp(pu, pv, equalWeightT(du, dv, clamped));
+                // A cut that landed on an end is that end's vertex: its owner has it already (possibly carried
+                // into its frame along another path, so a copy would differ by rounding).
+                if (!(p == mesh.positions[u])) result.points[static_cast<size_t>(a)].push_back(p);
+                if (!(p == mesh.positions[v])) result.points[static_cast<size_t>(b)].push_back(p);
                 ++result.stats.edge_points;
                 if (clamped) ++result.stats.edge_points_clamped;
             }
@@ -245,8 +271,14 @@ Result<SeamPoints> computeSeamPoints(const SkinnedMeshView& mesh, const VertexOw
     }
 
     for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-        const std::array<uint32_t, 3> c{mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
+        std::array<uint32_t, 3> c{mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
         if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) continue;
+        // Corners in position order (ties by index), so the point does not depend on the triangle's rotation and
+        // its substitute on an edge is computed from the same end as that edge's cut.
+        std::sort(c.begin(), c.end(), [&](uint32_t x, uint32_t y) {
+            const Vec3 &px = mesh.positions[x], &py = mesh.positions[y];
+            return lessXyz(px, py) || (px == py && x < y);
+        });
         const std::array<std::span<const int>, 3> o{owners.of(c[0]), owners.of(c[1]), owners.of(c[2])};
         const std::vector<int> e0 = exclusive(o[0], o[1], o[2]);
         if (e0.empty()) continue;
@@ -300,20 +332,20 @@ Result<SeamPoints> computeSeamPoints(const SkinnedMeshView& mesh, const VertexOw
                             sum;
                     } else {
                         double best = HUGE_VAL;
-                        for (size_t k = 0; k < 3; ++k) {
-                            const size_t l = (k + 1) % 3;
+                        constexpr std::array<std::pair<size_t, size_t>, 3> kEdges{{{0, 1}, {1, 2}, {0, 2}}};
+                        for (const auto& [k, l] : kEdges) {
                             const auto [edge_t, value] =
                                 minimaxOnEdge({dab[k], dac[k], dbc[k]}, {dab[l], dac[l], dbc[l]});
                             if (value < best) {
                                 best = value;
-                                p = lerp(mesh.positions[c[k]], mesh.positions[c[l]], edge_t);
+                                p = lerp(mesh.positions[c[k]], mesh.positions[c[l]], snapT(edge_t));
                             }
                         }
                         ++result.stats.triple_substitutes;
                     }
-                    result.points[static_cast<size_t>(a)].push_back(p);
-                    result.points[static_cast<size_t>(b)].push_back(p);
-                    result.points[static_cast<size_t>(cc)].push_back(p);
+                    if (!(p == mesh.positions[c[0]])) result.points[static_cast<size_t>(a)].push_back(p);
+                    if (!(p == mesh.positions[c[1]])) result.points[static_cast<size_t>(b)].push_back(p);
+                    if (!(p == mesh.positions[c[2]])) result.points[static_cast<size_t>(cc)].push_back(p);
                     ++result.stats.triple_points;
                 }
     }

@@ -101,6 +101,14 @@ struct SeamPoints {
 //   of max(|W_a - W_b|, |W_a - W_c|, |W_b - W_c|), which then lies on its boundary: found exactly per edge among
 //   the endpoints and the crossings of the six linear pieces (edges 0-1, 1-2, 2-0, lowest value wins, ties to the
 //   earlier edge and smaller t). It is always inside the closed triangle, which is what keeps the tiling above true.
+// - Rounding: each cut is computed from the edge's lexicographically smaller end (x, then y, then z) and the
+//   triangle's corners are taken in that order too, so an edge shared by split vertices, met from either side, or
+//   holding a triangle's substitute point yields bit-identical points (the hull welds exact duplicates only). A cut
+//   within 1e-6 of the edge's length from an end is moved onto that end, so it welds with the vertex instead of
+//   making a near-coincident pair (which adds nothing and which the full hull mishandles). A point exactly at an
+//   end (or, for a triangle, a corner) is not given to that end's owner: it has the vertex already, mapped into
+//   its frame along its own path (merged bones are carried by IBM_parent * IBM_child^-1), and a second copy would
+//   differ from it by rounding. So an owner may get fewer points than the cuts counted in `stats`.
 // - Point order per owner: all edge points in edge order, then all triangle points in triangle order.
 // The points lie on the mesh surface; the seam point of two owners whose weights are exactly linear in space lies on
 // their equal-weight plane (up to rounding, ~1e-16 relative).

@@ -253,8 +253,26 @@ Measured measure(const Scene& scene, const Partition& partition, bool with_seams
             }
         }
         if (!hull) {
-            std::printf("  body %zu '%s' (%zu points%s): no hull: %s\n", b, partition.bodies[b].name.c_str(),
-                        points[b].size(), with_seams ? ", with seams" : "", hull.error().message().c_str());
+            // Closest distinct pair relative to the diagonal: near-coincident points are what the hull trips on.
+            Aabb box;
+            for (const Vec3& p : points[b])
+                box.add(p);
+            double closest = HUGE_VAL;
+            size_t pair_i = 0, pair_j = 0;
+            for (size_t i = 0; i < points[b].size(); ++i)
+                for (size_t j = i + 1; j < points[b].size(); ++j) {
+                    const double d = length(points[b][i] - points[b][j]);
+                    if (d > 0 && d < closest) {
+                        closest = d;
+                        pair_i = i;
+                        pair_j = j;
+                    }
+                }
+            std::printf("  body %zu '%s' (%zu points%s, closest distinct pair %.2g x diagonal): no hull: %s\n", b,
+                        partition.bodies[b].name.c_str(), points[b].size(), with_seams ? ", with seams" : "",
+                        closest / box.diagonal(), hull.error().message().c_str());
+            std::printf("    closest pair: points %zu and %zu (the body's own points are the first %zu)\n", pair_i,
+                        pair_j, partition.bodies[b].points.size());
             continue;
         }
         Mat4 bind;
