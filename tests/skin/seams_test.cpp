@@ -268,6 +268,43 @@ TEST(SeamsTest, SameOwnersEverywhereGiveNoPointsAndBadInputIsAnError) {
     EXPECT_EQ(bad_threshold.error().code, "bad-value");
 }
 
+TEST(SeamsTest, ACutIsTheSameBitsFromEitherSideAndIsNotGivenBackToTheEndsOwner) {
+    // The same edge, stored once as (0 -> 1) and once, by two split vertices, as (3 -> 2) with the ends swapped.
+    Skinned mesh;
+    mesh.add({0.1, 0.7, 0.3}, {0, 1, 0, 0}, {0.7, 0.3, 0, 0});
+    mesh.add({1.3, 0.2, 0.9}, {0, 1, 0, 0}, {0.1, 0.9, 0, 0});
+    mesh.add({0.1, 0.7, 0.3}, {0, 1, 0, 0}, {0.7, 0.3, 0, 0});
+    mesh.add({1.3, 0.2, 0.9}, {0, 1, 0, 0}, {0.1, 0.9, 0, 0});
+    mesh.add({5, 5, 5}, {0, 1, 0, 0}, {1, 0, 0, 0});
+    mesh.indices = {0, 1, 4, 3, 2, 4};
+    const SeamPoints s = seams(mesh, JointGrouping::identity(2));
+    // Edges (0,1), (1,4) and (2,3), (3,4) are cut; (1,4) and (3,4) coincide too.
+    ASSERT_EQ(s.points[0].size(), 4u);
+    EXPECT_EQ(s.points[0][0], s.points[0][2]);  // bitwise
+    EXPECT_EQ(s.points[0][1], s.points[0][3]);
+
+    // Equal weights at an end: the cut is that end. Its owner (joint 0, tie to the lower index) does not get a copy.
+    Skinned tie;
+    tie.add({0, 0, 0}, {0, 1, 0, 0}, {0.5, 0.5, 0, 0});
+    tie.add({1, 0, 0}, {0, 1, 0, 0}, {0.2, 0.8, 0, 0});
+    tie.add({0, 1, 0}, {0, 1, 0, 0}, {0.2, 0.8, 0, 0});
+    tie.indices = {0, 1, 2};
+    const SeamPoints t = seams(tie, JointGrouping::identity(2));
+    EXPECT_EQ(t.stats.edge_points, 2u);
+    EXPECT_TRUE(t.points[0].empty());
+    ASSERT_EQ(t.points[1].size(), 2u);
+    EXPECT_EQ(t.points[1][0], (Vec3{0, 0, 0}));
+    EXPECT_EQ(t.points[1][1], (Vec3{0, 0, 0}));
+
+    // A cut within 1e-6 of the edge from an end is moved onto it.
+    tie.weights[0] = 0.5 + 1e-9;
+    tie.weights[1] = 0.5 - 1e-9;
+    const SeamPoints near = seams(tie, JointGrouping::identity(2));
+    EXPECT_TRUE(near.points[0].empty());
+    ASSERT_EQ(near.points[1].size(), 2u);
+    EXPECT_EQ(near.points[1][0], (Vec3{0, 0, 0}));
+}
+
 TEST(SeamsTest, DominantOwnersFollowThePartitionRules) {
     // Repeated joint slots sum (0.3 + 0.3 beats 0.4); ties go to the lower joint index; zero weights never assign.
     Skinned mesh;
