@@ -186,6 +186,7 @@ struct Measured {
     CoverageResult coverage;
     double hull_volume = 0;
     int bodies = 0;
+    double seam_ms = 0;  // gathering the points (and computing seams)
 };
 
 // Bodies of `partition` (optionally with seam points of every skinned primitive, cut between final bodies),
@@ -201,7 +202,9 @@ std::vector<Vec3> snapped(const std::vector<Vec3>& points, double quantum) {
 }
 
 Measured measure(const Scene& scene, const Partition& partition, bool with_seams, const std::vector<Vec3>& surface,
-                 const std::vector<uint32_t>& triangles, bool snap_retry = false) {
+                 const std::vector<uint32_t>& triangles, bool snap_retry = false,
+                 const PartitionSettings& settings = {}) {
+    const auto start = std::chrono::steady_clock::now();
     std::vector<std::vector<Vec3>> points;
     for (const BonePoints& body : partition.bodies)
         points.push_back(body.points);
@@ -223,7 +226,7 @@ Measured measure(const Scene& scene, const Partition& partition, bool with_seams
             for (const ScenePrimitive& primitive : scene.meshes[static_cast<size_t>(node.mesh)].primitives) {
                 const SkinnedMeshView view{primitive.positions, primitive.indices, primitive.influences_per_vertex,
                                            primitive.joints, primitive.weights};
-                auto owners = assignVertexOwners(view, grouping, AssignMode::Dominant, 0.5);
+                auto owners = assignVertexOwners(view, grouping, settings.assign, settings.weight_threshold);
                 EXPECT_TRUE(owners);
                 if (!owners) continue;
                 auto seams = computeSeamPoints(view, *owners, grouping);
@@ -236,6 +239,7 @@ Measured measure(const Scene& scene, const Partition& partition, bool with_seams
         }
     }
     Measured result;
+    result.seam_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     std::vector<CoverageBody> bodies;
     for (size_t b = 0; b < partition.bodies.size(); ++b) {
         auto hull = buildFullHull(points[b]);
@@ -332,6 +336,15 @@ TEST(SeamHullsTest, CorpusCoverageWithAndWithoutSeamPoints) {
             mesh_volume > 0 ? after.hull_volume / mesh_volume : 0,
             std::chrono::duration<double, std::milli>(t1 - t0).count(),
             std::chrono::duration<double, std::milli>(t2 - t1).count());
+        PartitionSettings threshold;
+        threshold.assign = AssignMode::Threshold;
+        auto threshold_partition = partitionBones(*scene, threshold);
+        ASSERT_TRUE(threshold_partition);
+        const Measured t_before = measure(*scene, *threshold_partition, false, surface, triangles, false, threshold);
+        const Measured t_after = measure(*scene, *threshold_partition, true, surface, triangles, false, threshold);
+        std::printf("%-40s seams %.1f ms; threshold 0.5: covered %.4f -> %.4f, overlap %.4f -> %.4f\n", name.c_str(),
+                    after.seam_ms, t_before.coverage.covered_fraction, t_after.coverage.covered_fraction,
+                    t_before.coverage.overlap_fraction, t_after.coverage.overlap_fraction);
         if (after.coverage.status != CoverageStatus::Measured) continue;
         EXPECT_GE(after.coverage.covered_fraction,
                   before.coverage.covered_fraction - 3 * after.coverage.covered_half_width)
