@@ -55,8 +55,8 @@ MeshInsideTest::MeshInsideTest(std::span<const Vec3> vertices, std::span<const u
     max_x_.resize(count);
     if (count == 0 || bounds_.empty()) return;
     const Vec3 extent = bounds_.extent();
-    // About two triangles per cell, cells roughly square in (y, z).
-    const double cells = std::max(1.0, static_cast<double>(count) / 2.0);
+    // About one triangle per cell and at least 128 x 128 cells (small meshes have large triangles), roughly square.
+    const double cells = std::max(16384.0, static_cast<double>(count));
     if (extent.y > 0 && extent.z > 0) {
         const double aspect = extent.y / extent.z;
         cells_y_ = static_cast<int>(std::clamp(std::ceil(std::sqrt(cells * aspect)), 1.0, 2048.0));
@@ -149,32 +149,46 @@ CoverageResult measureCoverage(const MeshTopology& topology, std::span<const Cov
     const MeshInsideTest mesh(topology.welded_positions, topology.welded_triangles);
     const Aabb& box = mesh.bounds();
     if (topology.welded_triangles.empty() || box.empty()) return result;
-    SplitMix64 random{settings.seed};
     const size_t wanted = std::max<size_t>(1, settings.samples);
-    const size_t max_attempts = wanted * std::max<size_t>(1, settings.max_attempts_per_sample);
+    const size_t blocks = std::clamp<size_t>(settings.blocks, 1, wanted);
     const Vec3 extent = box.extent();
-    while (result.samples < wanted && result.attempts < max_attempts) {
-        ++result.attempts;
-        // Drawn in a fixed order (x, y, z) so the sequence does not depend on evaluation order.
-        const double ux = random.unit();
-        const double uy = random.unit();
-        const double uz = random.unit();
-        const Vec3 p{box.min.x + ux * extent.x, box.min.y + uy * extent.y, box.min.z + uz * extent.z};
-        if (!mesh.inside(p)) continue;
-        ++result.samples;
-        int containing = 0;
-        for (const CoverageBody& body : bodies) {
-            bool in = true;
-            for (const Plane& plane : body.planes)
-                if (plane.distance(p) > 0) {
-                    in = false;
-                    break;
-                }
-            if (in && ++containing >= 2) break;
+    for (size_t block = 0; block < blocks; ++block) {
+        // Each block has its own stream (the seed's splitmix64 sequence, entry `block`) and its own share of the
+        // samples, so blocks can run in any order or in parallel and still concatenate to the same result.
+        SplitMix64 seeder{settings.seed + block * 0x632BE59BD9B4E019ull};
+        SplitMix64 random{seeder.next()};
+        const size_t block_wanted = wanted / blocks + (block < wanted % blocks ? 1 : 0);
+        const size_t max_attempts = block_wanted * std::max<size_t>(1, settings.max_attempts_per_sample);
+        size_t block_samples = 0, block_attempts = 0;
+        while (block_samples < block_wanted && block_attempts < max_attempts) {
+            ++block_attempts;
+            // Drawn in a fixed order (x, y, z) so the sequence does not depend on evaluation order.
+            const double ux = random.unit();
+            const double uy = random.unit();
+            const double uz = random.unit();
+            const Vec3 p{box.min.x + ux * extent.x, box.min.y + uy * extent.y, box.min.z + uz * extent.z};
+            if (!mesh.inside(p)) continue;
+            ++block_samples;
+            int containing = 0;
+            for (const CoverageBody& body : bodies) {
+                const Aabb& b = body.bounds;
+                if (!b.empty() && (p.x < b.min.x || p.x > b.max.x || p.y < b.min.y || p.y > b.max.y || p.z < b.min.z ||
+                                   p.z > b.max.z))
+                    continue;
+                bool in = true;
+                for (const Plane& plane : body.planes)
+                    if (plane.distance(p) > 0) {
+                        in = false;
+                        break;
+                    }
+                if (in && ++containing >= 2) break;
+            }
+            if (containing >= 1) ++result.covered;
+            if (containing >= 2) ++result.overlapped;
+            if (containing == 0 && settings.keep_uncovered_points) result.uncovered_points.push_back(p);
         }
-        if (containing >= 1) ++result.covered;
-        if (containing >= 2) ++result.overlapped;
-        if (containing == 0 && settings.keep_uncovered_points) result.uncovered_points.push_back(p);
+        result.samples += block_samples;
+        result.attempts += block_attempts;
     }
     if (result.samples == 0) return result;
     result.status = CoverageStatus::Measured;

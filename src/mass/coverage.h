@@ -2,8 +2,8 @@
 //
 // Samples are drawn uniformly in the mesh's bounding box (bind pose, mesh space) from a fixed-seed generator
 // (splitmix64; a double in [0, 1) from the top 53 bits, so every platform draws the same points) and kept when they
-// lie inside the mesh, until `samples` interior points are found. Each interior point is tested against every body
-// (inside when n·p + d <= 0 for all of its planes).
+// lie inside the mesh, until `samples` interior points are found (in CoverageSettings::blocks independent blocks). Each
+// interior point is tested against every body (inside when n·p + d <= 0 for all of its planes).
 //
 // Point in mesh: the winding number along a +x ray, with exact predicates and Simulation of Simplicity. The
 // sample p is perturbed symbolically to p + (0, e, e^2); the ray from it crosses the surface only inside triangles,
@@ -37,13 +37,20 @@ namespace proxycook {
 // One convex body: the intersection of the half-spaces n·x + d <= 0 (unit outward planes), in mesh space.
 struct CoverageBody {
     std::vector<Plane> planes;
+    // Optional: a box containing the body (e.g. its hull vertices' bounds), tested first to skip the planes;
+    // empty = not known. It must contain the body, or points in the body outside the box are missed.
+    Aabb bounds;
 };
 
 struct CoverageSettings {
     size_t samples = 40000;                 // interior samples wanted (>= 1)
     uint64_t seed = 0x9E3779B97F4A7C15ull;  // fixed: the same mesh and bodies give the same numbers
     size_t max_attempts_per_sample = 64;    // box draws per wanted sample before giving up (thin meshes)
-    bool keep_uncovered_points = true;      // fill CoverageResult::uncovered_points (for the HTML report)
+    // The samples are drawn in this many independent blocks (each its own stream from `seed`, its share of the
+    // samples, results concatenated in block order), so a caller may run blocks on threads with the same result
+    // for every thread count. Part of what fixes the numbers: changing it changes the sample.
+    size_t blocks = 16;
+    bool keep_uncovered_points = true;  // fill CoverageResult::uncovered_points (for the HTML report)
 };
 
 enum class CoverageStatus {
@@ -66,7 +73,7 @@ struct CoverageResult {
     double covered_fraction = 0;         // covered / samples (0 when not measured)
     double overlap_fraction = 0;         // overlapped / samples
     double covered_half_width = 0;       // 95% confidence half-width of covered_fraction (normal approximation)
-    std::vector<Vec3> uncovered_points;  // interior samples in no body, in draw order (mesh space)
+    std::vector<Vec3> uncovered_points;  // interior samples in no body, in block then draw order (mesh space)
 };
 
 // Coverage of the mesh `vertices`/`triangles` (triangle list, counter-clockwise from outside; split vertices are

@@ -94,7 +94,7 @@ double maxZ(const ConvexHull& hull) {
 std::vector<CoverageBody> asBodies(const std::vector<ConvexHull>& hulls) {
     std::vector<CoverageBody> bodies;
     for (const ConvexHull& h : hulls)
-        bodies.push_back({h.planes});
+        bodies.push_back({h.planes, {}});
     return bodies;
 }
 
@@ -186,7 +186,8 @@ struct Measured {
     CoverageResult coverage;
     double hull_volume = 0;
     int bodies = 0;
-    double seam_ms = 0;  // gathering the points (and computing seams)
+    double seam_ms = 0;      // gathering the points (and computing seams)
+    double coverage_ms = 0;  // measureCoverage alone
 };
 
 // Bodies of `partition` (optionally with seam points of every skinned primitive, cut between final bodies),
@@ -284,10 +285,13 @@ Measured measure(const Scene& scene, const Partition& partition, bool with_seams
         const ConvexHull mesh_hull = transformHull(*hull, bind);
         auto mass = computeHullMass(mesh_hull, 1);
         if (mass) result.hull_volume += mass->volume;
-        bodies.push_back({mesh_hull.planes});
+        bodies.push_back({mesh_hull.planes, hullBounds(mesh_hull)});
         ++result.bodies;
     }
+    const auto coverage_start = std::chrono::steady_clock::now();
     result.coverage = measureCoverage(surface, triangles, bodies);
+    result.coverage_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - coverage_start).count();
     return result;
 }
 
@@ -342,9 +346,12 @@ TEST(SeamHullsTest, CorpusCoverageWithAndWithoutSeamPoints) {
         ASSERT_TRUE(threshold_partition);
         const Measured t_before = measure(*scene, *threshold_partition, false, surface, triangles, false, threshold);
         const Measured t_after = measure(*scene, *threshold_partition, true, surface, triangles, false, threshold);
-        std::printf("%-40s seams %.1f ms; threshold 0.5: covered %.4f -> %.4f, overlap %.4f -> %.4f\n", name.c_str(),
-                    after.seam_ms, t_before.coverage.covered_fraction, t_after.coverage.covered_fraction,
-                    t_before.coverage.overlap_fraction, t_after.coverage.overlap_fraction);
+        std::printf(
+            "%-40s coverage %.0f ms (%zu triangles, %zu draws); seams %.1f ms; threshold 0.5: covered %.4f -> %.4f, "
+            "overlap %.4f -> %.4f\n",
+            name.c_str(), after.coverage_ms, triangles.size() / 3, after.coverage.attempts, after.seam_ms,
+            t_before.coverage.covered_fraction, t_after.coverage.covered_fraction, t_before.coverage.overlap_fraction,
+            t_after.coverage.overlap_fraction);
         if (after.coverage.status != CoverageStatus::Measured) continue;
         EXPECT_GE(after.coverage.covered_fraction,
                   before.coverage.covered_fraction - 3 * after.coverage.covered_half_width)

@@ -36,7 +36,8 @@ CoverageBody boxBody(Vec3 lo, Vec3 hi) {
                          {{0, 1, 0}, -hi.y},
                          {{0, -1, 0}, lo.y},
                          {{0, 0, 1}, -hi.z},
-                         {{0, 0, -1}, lo.z}}};
+                         {{0, 0, -1}, lo.z}},
+                        {}};
 }
 
 // UV sphere of radius r about the origin: `rings` latitude bands, `segments` longitude steps, closed with poles.
