@@ -93,6 +93,54 @@ MeshInsideTest::MeshInsideTest(std::span<const Vec3> vertices, std::span<const u
                 }
         }
     }
+    // Voxels: mark those some triangle's bounding box reaches (the index of a coordinate is monotone, so a voxel
+    // outside a triangle's index range lies beyond its box in that axis), then take the others' centre winding.
+    const size_t voxel_count = static_cast<size_t>(kVoxels) * kVoxels * kVoxels;
+    voxel_winding_.assign(voxel_count, 0);
+    for (size_t t = 0; t < count; ++t) {
+        const Vec3 a = vertices_[triangles_[3 * t]], b = vertices_[triangles_[3 * t + 1]],
+                   c = vertices_[triangles_[3 * t + 2]];
+        int lo[3], hi[3];
+        for (int axis = 0; axis < 3; ++axis) {
+            lo[axis] = voxelAxis(std::min({a[axis], b[axis], c[axis]}), axis);
+            hi[axis] = voxelAxis(std::max({a[axis], b[axis], c[axis]}), axis);
+        }
+        for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int x = lo[0]; x <= hi[0]; ++x)
+                    voxel_winding_[static_cast<size_t>((z * kVoxels + y) * kVoxels + x)] = kTouched;
+    }
+    for (int z = 0; z < kVoxels; ++z)
+        for (int y = 0; y < kVoxels; ++y)
+            for (int x = 0; x < kVoxels; ++x) {
+                const size_t v = static_cast<size_t>((z * kVoxels + y) * kVoxels + x);
+                if (voxel_winding_[v] == kTouched) continue;
+                const int index[3] = {x, y, z};
+                Vec3 centre;
+                for (int axis = 0; axis < 3; ++axis)
+                    centre[axis] =
+                        bounds_.min[axis] + (index[axis] + 0.5) / kVoxels * (bounds_.max[axis] - bounds_.min[axis]);
+                // The centre must map back to this voxel (rounding at the edges); otherwise never use the cache.
+                if (voxel(centre) != static_cast<int>(v)) {
+                    voxel_winding_[v] = kTouched;
+                    continue;
+                }
+                voxel_winding_[v] = rayWinding(centre);
+            }
+}
+
+int MeshInsideTest::voxelAxis(double c, int axis) const {
+    const double lo = bounds_.min[axis], extent = bounds_.max[axis] - lo;
+    if (!(extent > 0)) return 0;
+    const double v = std::floor((c - lo) / extent * kVoxels);
+    return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(kVoxels - 1)));
+}
+
+int MeshInsideTest::voxel(Vec3 p) const {
+    if (p.x < bounds_.min.x || p.x > bounds_.max.x || p.y < bounds_.min.y || p.y > bounds_.max.y ||
+        p.z < bounds_.min.z || p.z > bounds_.max.z)
+        return -1;
+    return (voxelAxis(p.z, 2) * kVoxels + voxelAxis(p.y, 1)) * kVoxels + voxelAxis(p.x, 0);
 }
 
 int MeshInsideTest::cellY(double y) const {
@@ -106,6 +154,14 @@ int MeshInsideTest::cellZ(double z) const {
 }
 
 int MeshInsideTest::winding(Vec3 p) const {
+    if (!voxel_winding_.empty()) {
+        const int v = voxel(p);
+        if (v >= 0 && voxel_winding_[static_cast<size_t>(v)] != kTouched) return voxel_winding_[static_cast<size_t>(v)];
+    }
+    return rayWinding(p);
+}
+
+int MeshInsideTest::rayWinding(Vec3 p) const {
     if (cell_offsets_.empty() || !isFinite(p)) return 0;
     // The perturbed point is above p in y and z by infinitesimals: outside the (y, z) box only if p is.
     if (p.y < bounds_.min.y || p.y >= bounds_.max.y || p.z < bounds_.min.z || p.z >= bounds_.max.z) return 0;

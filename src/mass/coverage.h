@@ -16,9 +16,12 @@
 // need a far-field approximation tree to be fast and is only approximate. The predicates are the hull stage's
 // (filtered floating point, CGAL exact fallback).
 //
-// Acceleration: a uniform 2D grid over the (y, z) bounding box, about 2 triangles per cell; a query tests only the
-// triangles listed in its cell whose x extent reaches p.x. On a 1M-triangle mesh this is a few microseconds per
-// query (building the grid and, in the first overload, the topology analysis dominate; figures below).
+// Acceleration: a uniform 2D grid over the (y, z) bounding box (about one triangle per cell, at least 128 x 128); a
+// query tests only the triangles listed in its cell whose x extent reaches p.x. Before that, a 32^3 voxel grid
+// answers points in voxels that no triangle's bounding box reaches from the winding number of the voxel's centre
+// (exact: the segment between them meets no triangle), which is most box draws for a T-posed character. On a
+// 1M-triangle mesh this is a few microseconds per query (building the grid and, in the first overload, the topology
+// analysis dominate; figures below).
 //
 // Precision: with n interior samples the 95% half-width of a fraction p is 1.96 sqrt(p (1 - p) / n); the default
 // 40,000 samples give at most ±0.49% (p = 1/2) and ±0.17% near p = 0.97. The result carries the half-width.
@@ -106,6 +109,14 @@ private:
     double cell_y_ = 1, cell_z_ = 1;  // cell sizes
     std::vector<uint32_t> cell_offsets_;
     std::vector<uint32_t> cell_triangles_;
+    // Coarse 3D voxels over bounds_: a voxel that no triangle's bounding box reaches has one winding number
+    // throughout (a segment inside it meets no triangle), computed once at its centre; kTouched otherwise.
+    static constexpr int kVoxels = 32;
+    static constexpr int kTouched = -1000000;
+    std::vector<int> voxel_winding_;
+    int voxel(Vec3 p) const;  // index into voxel_winding_, or -1 outside bounds_
+    int voxelAxis(double c, int axis) const;
+    int rayWinding(Vec3 p) const;
     int cellY(double y) const;
     int cellZ(double z) const;
 };
