@@ -20,7 +20,7 @@
 // query tests only the triangles listed in its cell whose x extent reaches p.x. Before that, a 32^3 voxel grid
 // answers points in voxels that no triangle's bounding box reaches from the winding number of the voxel's centre
 // (exact: the segment between them meets no triangle), which is most box draws for a T-posed character. On a
-// 1M-triangle mesh this is a few microseconds per query (building the grid and, in the first overload, the topology
+// 1M-triangle mesh this is about a microsecond per query (building the grids and, in the first overload, the topology
 // analysis dominate; figures below).
 //
 // Precision: with n interior samples the 95% half-width of a fraction p is 1.96 sqrt(p (1 - p) / n); the default
@@ -87,7 +87,7 @@ CoverageResult measureCoverage(std::span<const Vec3> vertices, std::span<const u
                                std::span<const CoverageBody> bodies, const CoverageSettings& settings = {});
 
 // The same from an analysis the caller already has (the cook analyses the surface for its volume anyway): on a 1M
-// triangle mesh analyzeMeshTopology costs ~2 s, the grid ~0.4 s and 10k queries ~60 ms (one core, Release).
+// triangle UV sphere analyzeMeshTopology costs ~1.3-2 s, the grids ~0.6 s and 10k queries ~8 ms (one core, Release).
 CoverageResult measureCoverage(const MeshTopology& topology, std::span<const CoverageBody> bodies,
                                const CoverageSettings& settings = {});
 
