@@ -1,0 +1,258 @@
+// Monte Carlo coverage of a closed mesh by convex bodies; exact ray winding number over a 2D grid. See coverage.h.
+#include "mass/coverage.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "hull/predicates.h"
+#include "mass/mesh_topology.h"
+
+namespace proxycook {
+namespace {
+
+// splitmix64 (Steele, Lea, Flood 2014): tiny, full period, and specified bit for bit, unlike std distributions.
+struct SplitMix64 {
+    uint64_t state;
+    uint64_t next() {
+        uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    }
+    double unit() { return static_cast<double>(next() >> 11) * 0x1p-53; }  // [0, 1)
+};
+
+// Sign of the 2D orientation (y, z) of (a, b, p + (0, e, e^2)) for infinitesimal e > e^2 > 0 (Simulation of
+// Simplicity). Never 0 when a and b project to different points.
+int perturbedOrient(Vec3 a, Vec3 b, Vec3 p) {
+    const int s = orient2dProjected(a, b, p, 0);
+    if (s != 0) return s;
+    // d/dp.y of (b.y - a.y)(p.z - a.z) - (b.z - a.z)(p.y - a.y) is -(b.z - a.z); d/dp.z is (b.y - a.y).
+    if (a.z != b.z) return a.z > b.z ? 1 : -1;
+    if (a.y != b.y) return b.y > a.y ? 1 : -1;
+    return 0;
+}
+
+}  // namespace
+
+const char* coverageStatusName(CoverageStatus status) {
+    switch (status) {
+        case CoverageStatus::Measured:
+            return "measured";
+        case CoverageStatus::OpenMesh:
+            return "open-mesh";
+        case CoverageStatus::EmptyInterior:
+            return "empty-interior";
+    }
+    return "unknown";
+}
+
+MeshInsideTest::MeshInsideTest(std::span<const Vec3> vertices, std::span<const uint32_t> triangles)
+    : vertices_(vertices.begin(), vertices.end()), triangles_(triangles.begin(), triangles.end()) {
+    for (const Vec3& v : vertices_)
+        bounds_.add(v);
+    const size_t count = triangles_.size() / 3;
+    max_x_.resize(count);
+    if (count == 0 || bounds_.empty()) return;
+    const Vec3 extent = bounds_.extent();
+    // About one triangle per cell and at least 128 x 128 cells (small meshes have large triangles), roughly square.
+    const double cells = std::max(16384.0, static_cast<double>(count));
+    if (extent.y > 0 && extent.z > 0) {
+        const double aspect = extent.y / extent.z;
+        cells_y_ = static_cast<int>(std::clamp(std::ceil(std::sqrt(cells * aspect)), 1.0, 2048.0));
+        cells_z_ = static_cast<int>(std::clamp(std::ceil(cells / cells_y_), 1.0, 2048.0));
+    }
+    cell_y_ = extent.y > 0 ? extent.y / cells_y_ : 1.0;
+    cell_z_ = extent.z > 0 ? extent.z / cells_z_ : 1.0;
+    const size_t cell_count = static_cast<size_t>(cells_y_) * static_cast<size_t>(cells_z_);
+    cell_offsets_.assign(cell_count + 1, 0);
+    // Two passes (count, fill) over each triangle's (y, z) bounding box of cells. The cell index of a coordinate
+    // is monotone in it, so every triangle whose closed box holds p is listed in p's cell.
+    for (int pass = 0; pass < 2; ++pass) {
+        std::vector<uint32_t> cursor;
+        if (pass == 1) {
+            for (size_t c = 0; c < cell_count; ++c)
+                cell_offsets_[c + 1] += cell_offsets_[c];
+            cell_triangles_.resize(cell_offsets_[cell_count]);
+            cursor.assign(cell_offsets_.begin(), cell_offsets_.end() - 1);
+        }
+        for (size_t t = 0; t < count; ++t) {
+            const Vec3 a = vertices_[triangles_[3 * t]], b = vertices_[triangles_[3 * t + 1]],
+                       c = vertices_[triangles_[3 * t + 2]];
+            max_x_[t] = std::max({a.x, b.x, c.x});
+            const int y0 = cellY(std::min({a.y, b.y, c.y})), y1 = cellY(std::max({a.y, b.y, c.y}));
+            const int z0 = cellZ(std::min({a.z, b.z, c.z})), z1 = cellZ(std::max({a.z, b.z, c.z}));
+            for (int z = z0; z <= z1; ++z)
+                for (int y = y0; y <= y1; ++y) {
+                    const size_t cell = static_cast<size_t>(z) * static_cast<size_t>(cells_y_) + static_cast<size_t>(y);
+                    if (pass == 0) {
+                        ++cell_offsets_[cell + 1];
+                    } else {
+                        cell_triangles_[cursor[cell]++] = static_cast<uint32_t>(t);
+                    }
+                }
+        }
+    }
+    // Voxels: mark those some triangle's bounding box reaches (the index of a coordinate is monotone, so a voxel
+    // outside a triangle's index range lies beyond its box in that axis), then take the others' centre winding.
+    const size_t voxel_count = static_cast<size_t>(kVoxels) * kVoxels * kVoxels;
+    voxel_winding_.assign(voxel_count, 0);
+    for (size_t t = 0; t < count; ++t) {
+        const Vec3 a = vertices_[triangles_[3 * t]], b = vertices_[triangles_[3 * t + 1]],
+                   c = vertices_[triangles_[3 * t + 2]];
+        int lo[3], hi[3];
+        for (int axis = 0; axis < 3; ++axis) {
+            lo[axis] = voxelAxis(std::min({a[axis], b[axis], c[axis]}), axis);
+            hi[axis] = voxelAxis(std::max({a[axis], b[axis], c[axis]}), axis);
+        }
+        for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int x = lo[0]; x <= hi[0]; ++x)
+                    voxel_winding_[static_cast<size_t>((z * kVoxels + y) * kVoxels + x)] = kTouched;
+    }
+    for (int z = 0; z < kVoxels; ++z)
+        for (int y = 0; y < kVoxels; ++y)
+            for (int x = 0; x < kVoxels; ++x) {
+                const size_t v = static_cast<size_t>((z * kVoxels + y) * kVoxels + x);
+                if (voxel_winding_[v] == kTouched) continue;
+                const int index[3] = {x, y, z};
+                Vec3 centre;
+                for (int axis = 0; axis < 3; ++axis)
+                    centre[axis] =
+                        bounds_.min[axis] + (index[axis] + 0.5) / kVoxels * (bounds_.max[axis] - bounds_.min[axis]);
+                // The centre must map back to this voxel (rounding at the edges); otherwise never use the cache.
+                if (voxel(centre) != static_cast<int>(v)) {
+                    voxel_winding_[v] = kTouched;
+                    continue;
+                }
+                voxel_winding_[v] = rayWinding(centre);
+            }
+}
+
+int MeshInsideTest::voxelAxis(double c, int axis) const {
+    const double lo = bounds_.min[axis], extent = bounds_.max[axis] - lo;
+    if (!(extent > 0)) return 0;
+    const double v = std::floor((c - lo) / extent * kVoxels);
+    return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(kVoxels - 1)));
+}
+
+int MeshInsideTest::voxel(Vec3 p) const {
+    if (p.x < bounds_.min.x || p.x > bounds_.max.x || p.y < bounds_.min.y || p.y > bounds_.max.y ||
+        p.z < bounds_.min.z || p.z > bounds_.max.z)
+        return -1;
+    return (voxelAxis(p.z, 2) * kVoxels + voxelAxis(p.y, 1)) * kVoxels + voxelAxis(p.x, 0);
+}
+
+int MeshInsideTest::cellY(double y) const {
+    const double c = std::floor((y - bounds_.min.y) / cell_y_);
+    return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(cells_y_ - 1)));
+}
+
+int MeshInsideTest::cellZ(double z) const {
+    const double c = std::floor((z - bounds_.min.z) / cell_z_);
+    return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(cells_z_ - 1)));
+}
+
+int MeshInsideTest::winding(Vec3 p) const {
+    if (!voxel_winding_.empty()) {
+        const int v = voxel(p);
+        if (v >= 0 && voxel_winding_[static_cast<size_t>(v)] != kTouched) return voxel_winding_[static_cast<size_t>(v)];
+    }
+    return rayWinding(p);
+}
+
+int MeshInsideTest::rayWinding(Vec3 p) const {
+    if (cell_offsets_.empty() || !isFinite(p)) return 0;
+    // The perturbed point is above p in y and z by infinitesimals: outside the (y, z) box only if p is.
+    if (p.y < bounds_.min.y || p.y >= bounds_.max.y || p.z < bounds_.min.z || p.z >= bounds_.max.z) return 0;
+    if (p.x > bounds_.max.x) return 0;
+    const size_t cell =
+        static_cast<size_t>(cellZ(p.z)) * static_cast<size_t>(cells_y_) + static_cast<size_t>(cellY(p.y));
+    int winding = 0;
+    for (uint32_t i = cell_offsets_[cell]; i < cell_offsets_[cell + 1]; ++i) {
+        const uint32_t t = cell_triangles_[i];
+        if (max_x_[t] < p.x) continue;  // entirely behind p
+        const Vec3 a = vertices_[triangles_[3 * t]], b = vertices_[triangles_[3 * t + 1]],
+                   c = vertices_[triangles_[3 * t + 2]];
+        const int facing = orient2dProjected(a, b, c, 0);  // sign of the normal's x
+        if (facing == 0) continue;                         // parallel to the ray: a generic ray never hits it
+        if (perturbedOrient(a, b, p) != facing || perturbedOrient(b, c, p) != facing ||
+            perturbedOrient(c, a, p) != facing)
+            continue;
+        // orient3d = n·(p - a) = n.x (p.x - hit.x): the hit is ahead when that has the sign opposite to n.x.
+        const int side = orient3d(a, b, c, p);
+        if (side != 0 && side == facing) continue;  // behind
+        winding += facing;
+    }
+    return winding;
+}
+
+CoverageResult measureCoverage(std::span<const Vec3> vertices, std::span<const uint32_t> triangles,
+                               std::span<const CoverageBody> bodies, const CoverageSettings& settings) {
+    return measureCoverage(analyzeMeshTopology(vertices, triangles), bodies, settings);
+}
+
+CoverageResult measureCoverage(const MeshTopology& topology, std::span<const CoverageBody> bodies,
+                               const CoverageSettings& settings) {
+    CoverageResult result;
+    result.boundary_edges = topology.boundary_edges;
+    result.non_manifold_edges = topology.non_manifold_edges;
+    result.inconsistent_edges = topology.inconsistent_edges;
+    if (!topology.closed()) {
+        result.status = CoverageStatus::OpenMesh;
+        return result;
+    }
+    const MeshInsideTest mesh(topology.welded_positions, topology.welded_triangles);
+    const Aabb& box = mesh.bounds();
+    if (topology.welded_triangles.empty() || box.empty()) return result;
+    const size_t wanted = std::max<size_t>(1, settings.samples);
+    const size_t blocks = std::clamp<size_t>(settings.blocks, 1, wanted);
+    const Vec3 extent = box.extent();
+    for (size_t block = 0; block < blocks; ++block) {
+        // Each block has its own stream (the seed's splitmix64 sequence, entry `block`) and its own share of the
+        // samples, so blocks can run in any order or in parallel and still concatenate to the same result.
+        SplitMix64 seeder{settings.seed + block * 0x632BE59BD9B4E019ull};
+        SplitMix64 random{seeder.next()};
+        const size_t block_wanted = wanted / blocks + (block < wanted % blocks ? 1 : 0);
+        const size_t max_attempts = block_wanted * std::max<size_t>(1, settings.max_attempts_per_sample);
+        size_t block_samples = 0, block_attempts = 0;
+        while (block_samples < block_wanted && block_attempts < max_attempts) {
+            ++block_attempts;
+            // Drawn in a fixed order (x, y, z) so the sequence does not depend on evaluation order.
+            const double ux = random.unit();
+            const double uy = random.unit();
+            const double uz = random.unit();
+            const Vec3 p{box.min.x + ux * extent.x, box.min.y + uy * extent.y, box.min.z + uz * extent.z};
+            if (!mesh.inside(p)) continue;
+            ++block_samples;
+            int containing = 0;
+            for (const CoverageBody& body : bodies) {
+                const Aabb& b = body.bounds;
+                if (!b.empty() && (p.x < b.min.x || p.x > b.max.x || p.y < b.min.y || p.y > b.max.y || p.z < b.min.z ||
+                                   p.z > b.max.z))
+                    continue;
+                bool in = true;
+                for (const Plane& plane : body.planes)
+                    if (plane.distance(p) > 0) {
+                        in = false;
+                        break;
+                    }
+                if (in && ++containing >= 2) break;
+            }
+            if (containing >= 1) ++result.covered;
+            if (containing >= 2) ++result.overlapped;
+            if (containing == 0 && settings.keep_uncovered_points) result.uncovered_points.push_back(p);
+        }
+        result.samples += block_samples;
+        result.attempts += block_attempts;
+    }
+    if (result.samples == 0) return result;
+    result.status = CoverageStatus::Measured;
+    const double n = static_cast<double>(result.samples);
+    result.covered_fraction = static_cast<double>(result.covered) / n;
+    result.overlap_fraction = static_cast<double>(result.overlapped) / n;
+    result.covered_half_width = 1.96 * std::sqrt(result.covered_fraction * (1 - result.covered_fraction) / n);
+    return result;
+}
+
+}  // namespace proxycook
