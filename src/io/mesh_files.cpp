@@ -291,6 +291,9 @@ bool nextContentLine(LineReader& lines, std::string_view& line) {
     return false;
 }
 
+// Binary OFF, after the PLY section (it shares the binary loads).
+Result<PlainMesh> parseBinaryOff(std::string_view data, int extra, const std::string& file);
+
 Result<PlainMesh> parseOff(std::string_view bytes, const std::string& file) {
     PlainMesh mesh;
     mesh.file = file;
@@ -304,16 +307,27 @@ Result<PlainMesh> parseOff(std::string_view bytes, const std::string& file) {
     std::vector<std::string_view> counts;
     if (token.size() >= 3 && token.substr(token.size() - 3) == "OFF") {
         std::string_view prefix = token.substr(0, token.size() - 3);
-        if (prefix.starts_with("ST")) prefix.remove_prefix(2);
-        if (prefix.starts_with("C")) prefix.remove_prefix(1);
-        if (prefix.starts_with("N")) prefix.remove_prefix(1);
+        // Per-vertex values after x y z in binary OFF: texture coordinates 2, colour 4 (RGBA), normal 3.
+        int extra = 0;
+        if (prefix.starts_with("ST")) {
+            prefix.remove_prefix(2);
+            extra += 2;
+        }
+        if (prefix.starts_with("C")) {
+            prefix.remove_prefix(1);
+            extra += 4;
+        }
+        if (prefix.starts_with("N")) {
+            prefix.remove_prefix(1);
+            extra += 3;
+        }
         if (prefix.starts_with("4") || prefix.starts_with("n"))
             return unsupported(file, lineWhere(header_line),
                                "OFF variant " + quoted(token) + " (4D or n-dimensional vertices) is not supported");
         if (!prefix.empty())
             return invalid(file, lineWhere(header_line), "unknown OFF header keyword " + quoted(token));
         if (tokens.next(token)) {
-            if (token == "BINARY") return unsupported(file, lineWhere(header_line), "binary OFF is not supported");
+            if (token == "BINARY") return parseBinaryOff(bytes.substr(lines.pos), extra, file);
             counts.push_back(token);
         }
     } else {
@@ -833,6 +847,81 @@ Result<PlainMesh> parsePly(std::string_view bytes, const std::string& file) {
                 }
             }
         }
+    }
+    skipped.report(mesh);
+    return mesh;
+}
+
+// Binary OFF (Geomview): after the "OFF BINARY" line, big-endian int32 counts V F E, V vertices of 3 + `extra`
+// float32, then per face int32 n, n int32 indices, int32 k and k float32 colour values (0 <= k <= 4).
+Result<PlainMesh> parseBinaryOff(std::string_view data, int extra, const std::string& file) {
+    PlainMesh mesh;
+    mesh.file = file;
+    const auto* p = reinterpret_cast<const unsigned char*>(data.data());
+    size_t pos = 0;
+    auto left = [&] { return data.size() - pos; };
+    auto int32 = [&](int32_t& out) {
+        if (left() < 4) return false;
+        out = loadBinary<int32_t>(p + pos, true);
+        pos += 4;
+        return true;
+    };
+    int32_t counts[3];
+    for (int32_t& c : counts)
+        if (!int32(c)) return invalid(file, "header", "the file ends inside the binary counts", "truncated");
+    if (counts[0] < 0 || counts[1] < 0)
+        return invalid(
+            file, "header",
+            "negative count (" + std::to_string(counts[0]) + " vertices, " + std::to_string(counts[1]) + " faces)",
+            "count");
+    const auto vertex_count = static_cast<uint64_t>(counts[0]), face_count = static_cast<uint64_t>(counts[1]);
+    const uint64_t vertex_bytes = 4 * (3 + static_cast<uint64_t>(extra));
+    // A face takes at least its two int32 counts.
+    if (vertex_count > left() / vertex_bytes || face_count > left() / 8 ||
+        vertex_count * vertex_bytes + face_count * 8 > left())
+        return invalid(file, "header",
+                       "declares " + std::to_string(vertex_count) + " vertices and " + std::to_string(face_count) +
+                           " faces, more than the remaining " + std::to_string(left()) + " bytes can hold",
+                       "count");
+    mesh.vertices.reserve(vertex_count);
+    for (uint64_t i = 0; i < vertex_count; ++i, pos += vertex_bytes) {
+        const Vec3 v{loadBinary<float>(p + pos, true), loadBinary<float>(p + pos + 4, true),
+                     loadBinary<float>(p + pos + 8, true)};
+        if (!isFinite(v))
+            return invalid(file, "vertex " + std::to_string(i), "a coordinate is NaN or infinite", "non-finite");
+        mesh.vertices.push_back(v);
+    }
+    SkippedFaces skipped;
+    std::vector<uint32_t> face;
+    for (uint64_t f = 0; f < face_count; ++f) {
+        const std::string where = "face " + std::to_string(f);
+        int32_t size = 0, colours = 0;
+        if (!int32(size)) return invalid(file, where, "the file ends inside the faces", "truncated");
+        if (size < 0 || static_cast<uint64_t>(size) > left() / 4)
+            return invalid(file, where,
+                           "declares " + std::to_string(size) + " vertices, more than the remaining " +
+                               std::to_string(left()) + " bytes can hold",
+                           "count");
+        face.clear();
+        for (int32_t k = 0; k < size; ++k) {
+            int32_t index = 0;
+            int32(index);  // present: size <= left() / 4 was checked
+            if (index < 0 || static_cast<uint64_t>(index) >= vertex_count)
+                return invalid(file, where,
+                               "vertex index " + std::to_string(index) + " is out of range (the file has " +
+                                   std::to_string(vertex_count) + " vertices, numbered from 0)",
+                               "bad-index");
+            face.push_back(static_cast<uint32_t>(index));
+        }
+        if (!int32(colours)) return invalid(file, where, "the file ends inside the faces", "truncated");
+        if (colours < 0 || colours > 4 || static_cast<uint64_t>(colours) * 4 > left())
+            return invalid(file, where, "a colour of " + std::to_string(colours) + " values (0 to 4)", "count");
+        pos += 4 * static_cast<size_t>(colours);
+        if (face.size() < 3) {
+            skipped.add(where);
+            continue;
+        }
+        fan(face, mesh.triangles);
     }
     skipped.report(mesh);
     return mesh;

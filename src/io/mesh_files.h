@@ -15,7 +15,8 @@
 //         vertex defined before the line, as the OBJ spec says; positive ones may refer forward). `\` at the end of a
 //         line continues it. Every other statement (vt, vn, g, o, s, usemtl, mtllib, l, p, ...) is ignored.
 //   .off  [ST][C][N]OFF header (optional), `V F E`, V vertex lines (first 3 numbers taken), F face lines `k i1..ik`
-//         (0-based; trailing colour values ignored); `#` starts a comment. 4OFF, nOFF and binary OFF: Unsupported.
+//         (0-based; trailing colour values ignored); `#` starts a comment. Binary OFF ("OFF BINARY", big-endian
+//         int32 counts and indices, float32 coordinates) too. 4OFF and nOFF: Unsupported.
 //   .ply  ascii 1.0, binary_little_endian 1.0, binary_big_endian 1.0; element `vertex` with scalar x, y, z of any
 //         numeric type, element `face` with a list `vertex_indices` (or `vertex_index`) of integers; other elements
 //         and properties are skipped.

@@ -232,7 +232,40 @@ TEST(PlainMeshFiles, OffVariantsAndRefusals) {
     expectRefused("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", off, bad, "face 0", "vertex index -1 is out of range");
     expectRefused("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0 \n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n3 0 1 2\n", off, bad, "face 1",
                   "the file ends after 1 of 2 faces", "truncated");
-    expectRefused("OFF BINARY\n", off, ErrorKind::Unsupported, "line 1", "binary OFF", "unsupported");
+    // Binary OFF: big-endian counts, float32 coordinates (a colour per vertex with COFF), faces with colours.
+    std::string binary = "COFF BINARY\n";
+    for (int32_t c : {4, 2, 0})
+        put(binary, c, true);
+    for (const auto& v : kTet) {
+        for (double c : v)
+            put(binary, float(c), true);
+        for (int k = 0; k < 4; ++k)
+            put(binary, 0.5f, true);
+    }
+    for (const auto& f : {std::vector<int32_t>{0, 2, 1}, std::vector<int32_t>{0, 1, 3, 2}}) {
+        put(binary, int32_t(f.size()), true);
+        for (int32_t i : f)
+            put(binary, i, true);
+        put(binary, int32_t(3), true);
+        for (int k = 0; k < 3; ++k)
+            put(binary, 1.0f, true);
+    }
+    auto binary_mesh = parse(binary, off);
+    ASSERT_TRUE(binary_mesh) << binary_mesh.error().message();
+    ASSERT_EQ(binary_mesh->vertices.size(), 4u);
+    EXPECT_EQ(binary_mesh->vertices[3].z, double(float(kZ)));
+    EXPECT_EQ(binary_mesh->triangles, (std::vector<uint32_t>{0, 2, 1, 0, 1, 3, 0, 3, 2}));
+    expectRefused("OFF BINARY\n", off, bad, "header", "ends inside the binary counts", "truncated");
+    std::string huge = "OFF BINARY\n";
+    for (int32_t c : {2000000000, 1, 0})
+        put(huge, c, true);
+    expectRefused(huge, off, bad, "header", "declares 2000000000 vertices and 1 faces", "count");
+    std::string bad_index = binary;
+    const size_t last_face_index = binary.size() - 4 * 3 - 4 - 4;  // the face's 4th index, before its colour
+    std::string index_bytes;
+    put(index_bytes, int32_t(7), true);
+    bad_index.replace(last_face_index, 4, index_bytes);
+    expectRefused(bad_index, off, bad, "face 1", "vertex index 7 is out of range", "bad-index");
     expectRefused("4OFF\n", off, ErrorKind::Unsupported, "line 1", "4D", "unsupported");
     expectRefused("", off, bad, "", "empty", "truncated");
 }
