@@ -194,19 +194,13 @@ BodyResult cookBody(const BonePoints& body, const CookSettings& settings, const 
         result.error = mass.error();
         return result;
     }
-    // A hull thinner than about 3e-6 of its size (volume below 1e-6 × diagonal³) is flat for every consumer: its
-    // thickness is within a few float32 ulps of the vertices an engine reads, and Jolt, for one, builds a
-    // different hull from it. It is treated like any other flat body (merged into its parent, else thickened).
-    Aabb box;
-    for (const Vec3& v : hull->vertices)
-        box.add(v);
-    const double diagonal = box.diagonal();
-    if (!(mass->volume >= 1e-6 * diagonal * diagonal * diagonal)) {
-        result.error =
-            makeError(ErrorKind::Processing, {}, {},
-                      "the hull is flat (volume " + std::to_string(mass->volume / (diagonal * diagonal * diagonal)) +
-                          " × its diagonal³)",
-                      "degenerate");
+    // A budgeted or engine-pruned hull can be thinner than the full hull the stage judged: the one flatness rule
+    // (hullIsFlat, the hull stage's) applies to the hull as written, and a flat one merges or thickens like any
+    // other degenerate body.
+    if (hullIsFlat(*hull)) {
+        result.error = makeError(ErrorKind::Processing, {}, {},
+                                 "the hull is thinner than 2^-20 of its size (flat within float32 rounding)",
+                                 hullStatusCode(HullStatus::Flat));
         return result;
     }
     result.mass = *mass;
