@@ -11,12 +11,15 @@
 #include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <set>
 
 namespace proxycook::cli {
 
 namespace {
 
-using Json = nlohmann::ordered_json;  // joint overrides apply in file order
+// A sorted map (ordered_json inserts in O(n), so 200,000 globs took minutes); the file order of the joint globs,
+// which decides how overrides apply, is recorded while parsing (applyConfigFile).
+using Json = nlohmann::json;
 
 struct ConfigError {
     std::string pointer;
@@ -178,6 +181,47 @@ JointOverride readOverride(const std::string& pattern, const Json& v, const std:
     return o;
 }
 
+// Records the keys at depth 1 and those of the depth-1 object "joints", in order; builds no values.
+struct KeyOrder : nlohmann::json_sax<Json> {
+    std::vector<std::string> top, joints;
+    int depth = 0;
+    std::string current_top;
+
+    bool null() override { return true; }
+    bool boolean(bool) override { return true; }
+    bool number_integer(number_integer_t) override { return true; }
+    bool number_unsigned(number_unsigned_t) override { return true; }
+    bool number_float(number_float_t, const string_t&) override { return true; }
+    bool string(string_t&) override { return true; }
+    bool binary(binary_t&) override { return true; }
+    bool start_object(std::size_t) override {
+        ++depth;
+        return true;
+    }
+    bool end_object() override {
+        --depth;
+        return true;
+    }
+    bool start_array(std::size_t) override {
+        ++depth;
+        return true;
+    }
+    bool end_array() override {
+        --depth;
+        return true;
+    }
+    bool key(string_t& k) override {
+        if (depth == 1) {
+            current_top = k;
+            top.push_back(k);
+        } else if (depth == 2 && current_top == "joints") {
+            joints.push_back(k);
+        }
+        return true;
+    }
+    bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+};
+
 }  // namespace
 
 Status applyConfigFile(const std::string& path, CookSettings& settings,
@@ -188,12 +232,20 @@ Status applyConfigFile(const std::string& path, CookSettings& settings,
     auto text = readInputFile(path, options);
     if (!text) return text.error();
     if (Status nesting = checkJsonNesting(*text, path, ""); !nesting) return nesting.error();
+    // The keys of the root object and of "joints" in file order (a duplicate key keeps its first place), from a
+    // SAX pass that builds nothing (nlohmann's parser callbacks cost O(n) per nested object: quadratic here).
+    KeyOrder order;
+    Json::sax_parse(*text, &order);
+    const std::vector<std::string>& top_order = order.top;
+    const std::vector<std::string>& joint_order = order.joints;
     const Json root = Json::parse(*text, nullptr, false);
     if (root.is_discarded()) return makeError(ErrorKind::InvalidInput, path, "", "the config file is not valid JSON");
     try {
         if (!root.is_object()) fail("", "expected a JSON object");
-        for (const auto& [key, value] : root.items()) {
-            if (key == "$schema" || key == "joints") continue;
+        std::set<std::string> seen;
+        for (const std::string& key : top_order) {
+            if (key == "$schema" || key == "joints" || !seen.insert(key).second) continue;
+            const Json& value = root.at(key);
             const TopKey* known = nullptr;
             for (const TopKey& k : topKeys()) {
                 if (key == k.key) known = &k;
@@ -214,9 +266,11 @@ Status applyConfigFile(const std::string& path, CookSettings& settings,
         }
         if (auto joints = root.find("joints"); joints != root.end()) {
             if (!joints->is_object()) fail("/joints", "expected an object mapping joint-name globs to settings");
-            for (const auto& [pattern, value] : joints->items()) {
+            std::set<std::string> seen_globs;
+            for (const std::string& pattern : joint_order) {
+                if (!seen_globs.insert(pattern).second) continue;
                 settings.joint_overrides.push_back(
-                    readOverride(pattern, value, "/joints" + token(pattern), given_on_command_line));
+                    readOverride(pattern, joints->at(pattern), "/joints" + token(pattern), given_on_command_line));
             }
         }
     } catch (const ConfigError& e) {
