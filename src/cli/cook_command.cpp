@@ -315,6 +315,13 @@ public:
         if (!config_file_.empty()) read_files.push_back(config_file_);
         if (Status plan = checkOutputPlan(plannedOutputs(outputs), read_files); !plan)
             return reporter_.fail(plan.error());
+        // With several inputs the depfile is written after the batch: make sure now that its folder takes it.
+        if (!depfile_.empty() && inputs_.size() > 1) {
+            const fs::path folder = fs::path(depfile_).has_parent_path() ? fs::path(depfile_).parent_path() : ".";
+            if (::access(folder.c_str(), W_OK | X_OK) != 0)
+                return reporter_.fail(makeError(ErrorKind::Io, depfile_, "",
+                                                "cannot write the depfile: its folder is missing or not writable"));
+        }
         return cookAll(outputs);
     }
 
@@ -521,7 +528,11 @@ private:
         // One input: its depfile is part of its set (a depfile that cannot be written leaves no new output).
         if (!depfile_.empty() && inputs_.size() == 1) files.push_back({depfile_, outcome.depfile_rule});
         files.push_back(std::move(main_file));
+        const std::vector<std::string> stale = staleSideFiles(output, files);
         if (Status written = commitOutputSet(files); !written) return finish(written.error());
+        // Side files the old output referenced and the new one does not (x.bin of an earlier GLB input).
+        for (const std::string& path : stale)
+            ::unlink(path.c_str());
         for (const Warning& w : document->warnings)
             outcome.warnings.push_back(input + ": " + w.message);
         outcome.bodies = document->bodies.size();

@@ -252,6 +252,22 @@ std::vector<std::string> gltfSideFiles(const std::string& output) {
     return {(path.parent_path() / (stem + ".physics.bin")).string(), (path.parent_path() / (stem + ".bin")).string()};
 }
 
+std::vector<std::string> staleSideFiles(const std::string& main, const std::vector<OutputFile>& new_files) {
+    std::vector<std::string> stale;
+    const nlohmann::json old = existingJson(main);
+    if (!generatorIsOurs(old) || !old.contains("buffers") || !old["buffers"].is_array()) return stale;
+    for (const std::string& side : gltfSideFiles(main)) {
+        const std::string uri = gltf_container::pathToUri(fs::path(side).filename());
+        const bool referenced = std::any_of(old["buffers"].begin(), old["buffers"].end(), [&](const nlohmann::json& b) {
+            return b.is_object() && b.contains("uri") && b["uri"] == uri;
+        });
+        const bool rewritten = std::any_of(new_files.begin(), new_files.end(),
+                                           [&](const OutputFile& f) { return sameFile(f.path, side); });
+        if (referenced && !rewritten) stale.push_back(side);
+    }
+    return stale;
+}
+
 Status checkOutputPlan(const std::vector<PlannedOutput>& outputs, const std::vector<std::string>& inputs) {
     for (size_t i = 0; i < outputs.size(); ++i) {
         const PlannedOutput& out = outputs[i];

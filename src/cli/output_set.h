@@ -46,6 +46,10 @@ Status commitOutputSet(const std::vector<OutputFile>& files);
 // Installs the INT/TERM/HUP handlers (remove registered temporary files, then die of the signal) and ignores XFSZ.
 void installTempFileCleanup();
 
+// The side files (gltfSideFiles) that the existing proxycook output `main` references and `new_files` does not
+// write: removed after the new set is committed, so no stale buffer of an earlier cook is left behind.
+std::vector<std::string> staleSideFiles(const std::string& main, const std::vector<OutputFile>& new_files);
+
 // The side files a .gltf output may write beside it (STEM.physics.bin, STEM.bin); none for other outputs.
 std::vector<std::string> gltfSideFiles(const std::string& output);
 
