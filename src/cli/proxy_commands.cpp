@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli/commands.h"
+#include "common/input_file.h"
 #include "cook/cook.h"
 #include "export/proxy.h"
 
@@ -19,14 +20,8 @@ using Json = nlohmann::json;
 // Exit code of `diff` when the files differ (beyond CONTRACTS.md's 0-5).
 constexpr int kExitDiffer = 6;
 
-Result<std::string> readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return makeError(ErrorKind::Io, path, "", "cannot open the file");
-    std::ostringstream s;
-    s << in.rdbuf();
-    if (in.bad()) return makeError(ErrorKind::Io, path, "", "cannot read the file");
-    return s.str();
-}
+// Regular files only, against the input cap (common/input_file.h): `validate /dev/zero` is refused, not read forever.
+Result<std::string> readText(const std::string& path) { return readInputFile(path); }
 
 class ValidateCommand final : public Command {
 public:
