@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -50,11 +51,35 @@ void releaseTemp(int slot) {
     g_temp_used[slot] = 0;
 }
 
-extern "C" void removeTempsAndDie(int sig) {
+// Commits in progress (any thread): a signal arriving then is held until the last one has renamed its set, so a
+// signal delivered to another thread of a batch cannot split a set either.
+std::atomic<int> g_committing{0};
+volatile sig_atomic_t g_pending_signal = 0;
+static_assert(std::atomic<int>::is_always_lock_free, "used from a signal handler");
+
+void removeTempsAndRaise(int sig) {
     for (int i = 0; i < kTempSlots; ++i)
         if (g_temp_used[i]) ::unlink(g_temp_paths[i]);
     ::signal(sig, SIG_DFL);
     ::raise(sig);
+}
+
+// Holds INT/TERM/HUP (in every thread) while alive; a signal that came meanwhile is acted on at the end.
+struct HoldSignals {
+    HoldSignals() { ++g_committing; }
+    ~HoldSignals() {
+        if (--g_committing == 0 && g_pending_signal != 0) removeTempsAndRaise(g_pending_signal);
+    }
+    HoldSignals(const HoldSignals&) = delete;
+    HoldSignals& operator=(const HoldSignals&) = delete;
+};
+
+extern "C" void removeTempsAndDie(int sig) {
+    if (g_committing.load() > 0) {
+        g_pending_signal = sig;
+        return;
+    }
+    removeTempsAndRaise(sig);
 }
 
 // One temporary file beside its target.
@@ -77,19 +102,17 @@ Status writeTemp(const std::string& target_path, const std::string& bytes, TempF
     const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
     temp.target = target_path;
     temp.path = (folder / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
-    // Block the cleanup signals between creating the file and registering it, so none is left behind.
-    sigset_t block, old;
-    sigemptyset(&block);
-    for (int sig : {SIGINT, SIGTERM, SIGHUP})
-        sigaddset(&block, sig);
-    pthread_sigmask(SIG_BLOCK, &block, &old);
-    const int fd = ::mkstemp(temp.path.data());
-    const int err = errno;
-    if (fd >= 0) {
-        temp.live = true;
-        temp.slot = registerTemp(temp.path);
+    // Hold the cleanup signals between creating the file and registering it, so none is left behind.
+    int fd = -1, err = 0;
+    {
+        HoldSignals hold;
+        fd = ::mkstemp(temp.path.data());
+        err = errno;
+        if (fd >= 0) {
+            temp.live = true;
+            temp.slot = registerTemp(temp.path);
+        }
     }
-    pthread_sigmask(SIG_SETMASK, &old, nullptr);
     if (fd < 0)
         return makeError(ErrorKind::Io, target_path, "",
                          std::string("cannot create a file in its folder: ") + std::strerror(err));
@@ -299,15 +322,11 @@ Status commitOutputSet(const std::vector<OutputFile>& files) {
             discardAll();
             return s;
         }
-    // The commit: no catchable signal between the first and the last rename, and no other proxycook run renaming
-    // into the same folders meanwhile.
-    sigset_t block, old;
-    sigemptyset(&block);
-    for (int sig : {SIGINT, SIGTERM, SIGHUP})
-        sigaddset(&block, sig);
-    pthread_sigmask(SIG_BLOCK, &block, &old);
+    // The commit: no catchable signal between the first and the last rename (held, in every thread, until the last
+    // commit in progress ends), and no other proxycook run renaming into the same folders meanwhile.
     Status result = Ok{};
     {
+        HoldSignals hold;
         std::set<std::string> folders;
         for (const OutputFile& f : files) {
             const fs::path p(f.path);
@@ -336,7 +355,6 @@ Status commitOutputSet(const std::vector<OutputFile>& files) {
         }
     }
     discardAll();
-    pthread_sigmask(SIG_SETMASK, &old, nullptr);
     return result;
 }
 

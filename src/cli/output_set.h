@@ -13,7 +13,8 @@
 // order (the caller puts the main file last, so a reader never sees a main file without its buffers). Concurrent
 // cooks of one target therefore leave one run's complete set. installTempFileCleanup makes INT, TERM and HUP remove
 // the temporary files of a run that is interrupted before it commits; XFSZ is ignored, so exceeding a file-size limit
-// fails the write (exit 2) and the temporary files are removed as on any failure.
+// fails the write (exit 2) and the temporary files are removed as on any failure. INT/TERM/HUP arriving while any
+// thread creates a temporary file or renames a set are held until that ends (then the process dies of them).
 #pragma once
 
 #include <string>
