@@ -632,8 +632,11 @@ Result<Scene> loadScene(const std::string& path, const LoadOptions& options) {
         for (size_t i = 0; i < it->size(); ++i) {
             nlohmann::json& buffer = (*it)[i];
             if (!buffer.is_object() || !buffer.contains("uri")) continue;
+            const auto loaded = fs_ctx.buffers.find(i);
+            if (loaded == fs_ctx.buffers.end())  // the pre-check loads every buffer with a uri; never read one here
+                return makeError(ErrorKind::InvalidInput, path, "buffer " + std::to_string(i), "was not loaded");
             buffer["uri"] = bufferToken(i);
-            tokens.by_token[bufferToken(i)] = &fs_ctx.buffers.at(i);
+            tokens.by_token[bufferToken(i)] = &loaded->second;
         }
     const std::string input = rebuildInput(*glb, *json);
     size_t json_buffer_views = 0;
