@@ -216,7 +216,10 @@ Json buildTree(TreeBuilder& builder, const ProxyDocument& document) {
             v = builder.number(*d, [&settingName = name] { return "settings '" + settingName + "'"; });
         else
             v = std::get<std::string>(value);
-        settings[name] = std::move(v);
+        // The names are unique (checked above), so append without ordered_json's linear key search, which made
+        // 200,000 config globs quadratic.
+        auto& entries = settings.get_ref<Json::object_t&>();
+        static_cast<Json::object_t::Container&>(entries).emplace_back(name, std::move(v));
     }
     root["settings"] = std::move(settings);
 
