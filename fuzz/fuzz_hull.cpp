@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "../tests/hull/point_set_generator.h"
 #include "fuzz_support.h"
 #include "hull/budget_hulls.h"  // detail::hullCheckTolerance, the tolerance buildHull audits with
 #include "hull/hull.h"
@@ -60,10 +61,51 @@ void requireInside(const proxycook::ConvexHull& hull, std::span<const Vec3> poin
                       std::to_string(c.max_outside_distance) + " (tolerance " + std::to_string(tolerance) + ")");
 }
 
+// Generated mode (first byte 0x47, 'G'): a real-looking float32 point set from tests/hull/point_set_generator.h
+// (seeded by the next 8 bytes, at most 8..519 points), run through one of issue 11's modes and budgets. Every
+// builder must return a checked hull or a documented degenerate status; full and plane hulls contain every point.
+int runGeneratedSet(FuzzedDataProvider& in) {
+    const uint64_t seed = in.ConsumeIntegral<uint64_t>();
+    const size_t max_points = 8 + in.ConsumeIntegral<uint16_t>() % 512;
+    const int choice = in.ConsumeIntegral<uint8_t>();
+    const proxycook::testgen::PointSet set = proxycook::testgen::generatePointSet(seed, max_points);
+    static const int kSimplified[] = {4, 5, 6, 8, 12, 16, 24, 32, 48, 64, 100, 256};
+    static const int kPlanes[] = {4, 5, 6, 8, 12, 16, 34, 64};
+    static const proxycook::Engine kEngines[] = {proxycook::Engine::PhysX, proxycook::Engine::PhysXGpu,
+                                                 proxycook::Engine::Jolt, proxycook::Engine::Bullet,
+                                                 proxycook::Engine::Unity};
+    proxycook::HullSettings settings;
+    const int which = choice % 27;
+    if (which >= 1 && which <= 12) settings.mode = HullMode::Simplified, settings.max_vertices = kSimplified[which - 1];
+    if (which >= 13 && which <= 20) settings.mode = HullMode::Planes, settings.max_planes = kPlanes[which - 13];
+    if (which == 21) settings.quantize_planes = 64;
+    if (which >= 22) settings.engine = kEngines[which - 22];
+    std::vector<proxycook::Warning> warnings;
+    proxycook::HullReport report;
+    auto hull = proxycook::buildHull(set.points, settings, warnings, report);
+    if (!hull) {
+        const auto status = proxycook::hullStatusOf(hull.error());
+        if (!status || !proxycook::hullStatusIsDegenerate(*status))
+            failInvariant(set.name + " mode " + std::to_string(which) + ": " + hull.error().code + ": " +
+                          hull.error().what);
+        return 0;
+    }
+    if (auto s = proxycook::checkHull(*hull, report.check_tolerance); !s)
+        failInvariant(set.name + " mode " + std::to_string(which) + " fails checkHull: " + s.error().message());
+    if (proxycook::hullIsFlat(*hull)) failInvariant(set.name + " mode " + std::to_string(which) + ": flat hull");
+    if (report.mode_used != HullMode::Simplified && settings.mode != HullMode::Simplified)
+        requireInside(*hull, set.points, report.check_tolerance, set.name + " mode " + std::to_string(which));
+    return 0;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     FuzzedDataProvider in(data, size);
+    if (size >= 1 && data[0] == 0x47) {
+        in.ConsumeIntegral<uint8_t>();
+        return runGeneratedSet(in);
+    }
     const uint8_t flags = in.ConsumeIntegral<uint8_t>();
     const int encoding = flags % 3;
     const int max_vertices = 4 + in.ConsumeIntegral<uint8_t>() % 61;

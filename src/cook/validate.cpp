@@ -63,6 +63,19 @@ std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& docume
             report(where + "/shapes/0", check.error().what);
             continue;
         }
+        // Issue 11's invariants: no body is a sliver (the hull stage's one flatness definition), and none is so
+        // light against its parent that a solver's mass ratio breaks (1e-6).
+        if (hullIsFlat(hull)) {
+            report(where + "/shapes/0", "the hull is flat: thinner than 2^-20 of its size (relative thickness " +
+                                            num(hullRelativeThickness(hull)) + ")");
+        }
+        if (body.parent >= 0 && body.parent < body_count) {
+            const double parent_mass = document.bodies[static_cast<size_t>(body.parent)].mass.mass;
+            if (body.mass.mass < 1e-6 * parent_mass) {
+                report(where + "/mass/mass", "lighter than 1e-6 of its parent's mass (" + num(body.mass.mass) +
+                                                 " against " + num(parent_mass) + ")");
+            }
+        }
         if (body.quality.hull_vertices != static_cast<int64_t>(hull.vertices.size()) ||
             body.quality.hull_faces != static_cast<int64_t>(hull.faces.size())) {
             report(where + "/quality", "hullVertices/hullFaces do not match the shape");
