@@ -61,6 +61,11 @@ double greedyVolume(std::span<const Vec3> points, const GreedyHull& hull, Vec3 c
 Result<ConvexHull> buildPlaneHullOfFullHull(std::span<const Vec3> points, const ConvexHull& full, int max_planes,
                                             double tolerance);
 
+// buildFullHull that also hands back points whose convex hull is the input's (the exact hull's vertices, or all
+// points on the rebuilt path): plane distance is affine, so the largest distance of any input point above a plane
+// is attained at one of them, and measureContainment over them bounds every point at a fraction of the cost.
+Result<ConvexHull> buildFullHull(std::span<const Vec3> points, std::vector<Vec3>* extreme_points);
+
 // Tolerance for checkHull/measureContainment on a hull built from `points`: relative to size, plus rounding of
 // the coordinates' magnitude (far-from-origin data).
 double hullCheckTolerance(std::span<const Vec3> points);

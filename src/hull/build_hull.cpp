@@ -16,8 +16,9 @@ namespace {
 // `full`: the full hull of `points`, which buildHull builds first for every budgeted mode (so it is set whenever
 // `mode` is Planes, the only mode that starts from it).
 Result<ConvexHull> buildOnce(std::span<const Vec3> points, HullMode mode, int budget, const HullSettings& settings,
-                             const std::optional<ConvexHull>& full, double& quantize_outside) {
-    Result<ConvexHull> hull = mode == HullMode::Full ? buildFullHull(points)
+                             const std::optional<ConvexHull>& full, double& quantize_outside,
+                             std::vector<Vec3>* extreme_points) {
+    Result<ConvexHull> hull = mode == HullMode::Full ? detail::buildFullHull(points, extreme_points)
                               : mode == HullMode::Simplified
                                   ? buildSimplifiedHull(points, budget, settings.tolerance)
                                   : detail::buildPlaneHullOfFullHull(points, *full, budget, settings.tolerance);
@@ -70,7 +71,12 @@ Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& s
                                               : 0;
     std::string first_violation;
     double quantize_outside = 0;
-    Result<ConvexHull> hull = buildOnce(points, mode, budget, settings, report.full_hull, quantize_outside);
+    // A full hull (unquantised, not coarsened by a limit) contains the input exactly when it contains the exact
+    // hull's vertices: containment is measured on those (identical maximum distance, far fewer points).
+    std::vector<Vec3> extreme_points;
+    bool have_extreme_points = mode == HullMode::Full;
+    Result<ConvexHull> hull =
+        buildOnce(points, mode, budget, settings, report.full_hull, quantize_outside, &extreme_points);
     for (;;) {
         if (!hull) return hull.error();
         const std::string violation = describeLimitViolation(*hull, limits);
@@ -100,7 +106,8 @@ Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& s
                              "engine-limit");
         budget = cap;
         quantize_outside = 0;
-        hull = buildOnce(points, mode, budget, settings, report.full_hull, quantize_outside);
+        have_extreme_points = false;
+        hull = buildOnce(points, mode, budget, settings, report.full_hull, quantize_outside, nullptr);
     }
     if (!first_violation.empty()) {
         warnings.push_back({"engine-limit", first_violation + ": built a " + hullModeName(mode) +
@@ -123,7 +130,14 @@ Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& s
     report.vertex_budget = budget;
     report.vertex_count = static_cast<int>(hull->vertices.size());
     report.plane_count = static_cast<int>(hull->planes.size());
-    report.containment = measureContainment(*hull, points, report.check_tolerance);
+    if (have_extreme_points && !extreme_points.empty()) {
+        report.containment = measureContainment(*hull, extreme_points, report.check_tolerance);
+        // Counting the input points outside needs them all; by construction there are none.
+        if (report.containment.points_outside != 0)
+            report.containment = measureContainment(*hull, points, report.check_tolerance);
+    } else {
+        report.containment = measureContainment(*hull, points, report.check_tolerance);
+    }
     report.quantize_max_outside = quantize_outside;
     return hull;
 }

@@ -706,7 +706,7 @@ bool Quickhull::extract(bool tolerant, ConvexHull& hull) {
 
 namespace {
 
-Result<ConvexHull> buildFullHullOnce(std::span<const Vec3> points) {
+Result<ConvexHull> buildFullHullOnce(std::span<const Vec3> points, std::vector<Vec3>* exact_vertices) {
     if (points.size() > static_cast<size_t>(std::numeric_limits<int>::max() / 4)) {  // indices are int
         return makeError(ErrorKind::Processing, {}, {},
                          std::to_string(points.size()) + " points are more than a hull can index", "too-many-points");
@@ -785,13 +785,16 @@ Result<ConvexHull> buildFullHullOnce(std::span<const Vec3> points) {
         }
     }
     if (hullIsFlat(hull)) return flatError();
+    if (exact_vertices) *exact_vertices = quickhull.exactVertices();
     return hull;
 }
 
 }  // namespace
 
-Result<ConvexHull> buildFullHull(std::span<const Vec3> points) {
-    Result<ConvexHull> hull = buildFullHullOnce(points);
+Result<ConvexHull> buildFullHull(std::span<const Vec3> points) { return detail::buildFullHull(points, nullptr); }
+
+Result<ConvexHull> detail::buildFullHull(std::span<const Vec3> points, std::vector<Vec3>* extreme_points) {
+    Result<ConvexHull> hull = buildFullHullOnce(points, extreme_points);
     if (hull || hull.error().code != hullStatusCode(HullStatus::InternalCheck)) return hull;
     // Neither extraction passed the check: the exact hull has vertices within rounding of the hull of the others
     // (points within 1e-15 of a hull edge, which make slivers whose planes no floating point can place). Keep
@@ -812,13 +815,15 @@ Result<ConvexHull> buildFullHull(std::span<const Vec3> points) {
             for (const int v : t)
                 if (!seen[static_cast<size_t>(v)]) seen[static_cast<size_t>(v)] = 1, chosen.push_back(points[v]);
         if (chosen.size() >= points.size()) break;
-        Result<ConvexHull> reduced = buildFullHullOnce(chosen);
+        Result<ConvexHull> reduced = buildFullHullOnce(chosen, nullptr);
         if (!reduced) {
             if (reduced.error().code == hullStatusCode(HullStatus::InternalCheck)) continue;
             return reduced;
         }
-        if (checkHull(*reduced, tolerance) && measureContainment(*reduced, points, tolerance).points_outside == 0)
+        if (checkHull(*reduced, tolerance) && measureContainment(*reduced, points, tolerance).points_outside == 0) {
+            if (extreme_points) extreme_points->assign(points.begin(), points.end());
             return reduced;
+        }
     }
     return hull;
 }
