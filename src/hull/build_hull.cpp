@@ -116,7 +116,10 @@ Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& s
     }
 
     report.check_tolerance = detail::hullCheckTolerance(points);
-    if (Status check = checkHull(*hull, report.check_tolerance); !check) {
+    // buildFullHull returns only hulls that passed checkHull at this very tolerance; a full hull that neither
+    // quantising nor an engine limit changed need not pay for the O(vertices * faces) check twice.
+    const bool already_checked = mode == HullMode::Full && settings.quantize_planes <= 0 && first_violation.empty();
+    if (Status check = already_checked ? Status(Ok{}) : checkHull(*hull, report.check_tolerance); !check) {
         // Every builder returns only checked hulls, so this is a bug (quantising or a limit retry broke one): say
         // so, and never blame the coordinates.
         Error e = check.error();

@@ -122,7 +122,9 @@ struct HullReport {
     int vertex_budget = 0;                // the max_vertices / max_planes finally used (0 for a full hull)
     int vertex_count = 0;
     int plane_count = 0;
-    HullContainment containment;      // the input points against the returned hull (check tolerance)
+    // The input points against the returned hull (check tolerance). For a full hull the largest distance is
+    // evaluated at the exact hull's vertices, where it is attained (up to the rounding of n·p + d at other points).
+    HullContainment containment;
     double quantize_max_outside = 0;  // largest extra distance any input point moved outside by snapping
     double check_tolerance = 0;       // the tolerance checkHull and `containment` used
     // The exact full hull when buildHull built one besides the returned hull (budgeted modes check it first),
