@@ -14,7 +14,8 @@ endif()
 set(PROXYCOOK_FUZZ_SANITIZERS "address,undefined" CACHE STRING "-fsanitize= list of the fuzz targets and libraries")
 set(proxycook_fuzz_sanitizers -fsanitize=${PROXYCOOK_FUZZ_SANITIZERS} -fno-sanitize-recover=all
     -fno-omit-frame-pointer)
-foreach(lib proxycook_common proxycook_io proxycook_skin proxycook_hull proxycook_mass proxycook_tinygltf)
+foreach(lib proxycook_common proxycook_io proxycook_skin proxycook_hull proxycook_mass proxycook_export proxycook_cook
+            proxycook_tinygltf)
   if(NOT TARGET ${lib})
     continue()
   endif()
@@ -60,6 +61,7 @@ target_sources(fuzz_gltf_load PRIVATE scene_checks.cpp)
 proxycook_fuzz_target(fuzz_hull proxycook_hull)
 proxycook_fuzz_target(fuzz_mass proxycook_mass proxycook_hull)
 proxycook_fuzz_target(fuzz_mesh_files proxycook_io proxycook_mass)
+proxycook_fuzz_target(fuzz_recook proxycook_cook)
 
 # Writes the Draco seed inputs of fuzz/corpus/fuzz_draco with our own encoder (tools/fuzz adds fresh ones each run).
 add_executable(fuzz_draco_seeds draco_seeds.cpp draco_glb.cpp)
@@ -72,7 +74,7 @@ target_link_libraries(fuzz_draco_seeds PRIVATE proxycook_io)
 # Replays: each target runs its seed corpus and every saved finding in fuzz/regressions/TARGET once (libFuzzer
 # given files runs each and exits non-zero on a crash). `ctest --test-dir build-fuzz/fuzz`.
 enable_testing()
-foreach(target fuzz_gltf_load fuzz_draco fuzz_hull fuzz_mass fuzz_mesh_files)
+foreach(target fuzz_gltf_load fuzz_draco fuzz_hull fuzz_mass fuzz_mesh_files fuzz_recook)
   file(GLOB replay_inputs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}/*"
        "${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target}/*")
   if(target STREQUAL "fuzz_gltf_load")  # its seeds: the committed glTF test inputs, good and bad
