@@ -112,8 +112,10 @@ const std::vector<TopKey>& topKeys() {
          }},
         {"assign", "--assign",
          [](const Json& v, const std::string& p, CookSettings& s) {
-             s.partition.assign = getString(v, p, {"dominant", "threshold"}) == "threshold" ? AssignMode::Threshold
-                                                                                            : AssignMode::Dominant;
+             const std::string mode = getString(v, p, {"dominant", "threshold", "split"});
+             s.partition.assign = mode == "threshold" ? AssignMode::Threshold
+                                  : mode == "split"   ? AssignMode::Split
+                                                      : AssignMode::Dominant;
          }},
         {"weightThreshold", "--weight-threshold",
          [](const Json& v, const std::string& p, CookSettings& s) {

@@ -39,8 +39,8 @@ const std::map<std::string, HullMode> kHullModes{
 const std::map<std::string, Engine> kEngines{{"none", Engine::None},          {"physx", Engine::PhysX},
                                              {"physx-gpu", Engine::PhysXGpu}, {"jolt", Engine::Jolt},
                                              {"bullet", Engine::Bullet},      {"unity", Engine::Unity}};
-const std::map<std::string, AssignMode> kAssignModes{{"dominant", AssignMode::Dominant},
-                                                     {"threshold", AssignMode::Threshold}};
+const std::map<std::string, AssignMode> kAssignModes{
+    {"dominant", AssignMode::Dominant}, {"threshold", AssignMode::Threshold}, {"split", AssignMode::Split}};
 
 bool endsWith(const std::string& s, const std::string& suffix) {
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -57,10 +57,28 @@ std::string escapeForMake(const std::string& path) {
     return out;
 }
 
+// "coverage: 99.12% ±0.09% of the interior in a body, 5.10% in two or more (40000 samples)", or why not.
+void printCoverageLine(const ProxyDocument& document) {
+    if (!document.quality.present) return;
+    const CoverageQuality& c = document.quality.coverage;
+    if (c.status == "measured") {
+        std::printf("coverage: %.2f%% ±%.2f%% of the interior in a body, %.2f%% in two or more (%" PRId64 " samples)\n",
+                    100 * c.covered, 100 * c.half_width, 100 * c.overlap, c.samples);
+    } else if (c.status == "open-mesh") {
+        std::printf("coverage: cannot be measured, the mesh is open (%" PRId64 " boundary, %" PRId64
+                    " non-manifold, %" PRId64 " inconsistently wound edges)\n",
+                    c.boundary_edges, c.non_manifold_edges, c.inconsistent_edges);
+    } else {
+        std::printf("coverage: %s%s%s\n", c.status.c_str(), c.reason.empty() ? "" : ": ",
+                    escapeControl(c.reason).c_str());
+    }
+}
+
 void printSummary(const ProxyDocument& document) {
     std::printf("%s: %zu bodies, %zu disabled pairs (%lld pairs tested for bind-pose overlap)\n",
                 document.source_file.c_str(), document.bodies.size(), document.disabled_collisions.size(),
                 static_cast<long long>(document.overlap_pairs_tested));
+    printCoverageLine(document);
     std::printf("%4s  %-32s %6s %6s %5s %5s %12s %10s  %s\n", "body", "joint", "parent", "points", "verts", "faces",
                 "volume", "mass", "merged");
     for (size_t i = 0; i < document.bodies.size(); ++i) {
@@ -114,10 +132,11 @@ public:
             ->check(CLI::IsMember({"none", "physx", "physx-gpu", "jolt", "bullet", "unity"}))
             ->default_str("none");
         sub_->add_option("--assign", assign_,
-                         "Vertex to bone assignment: dominant (largest weight) or threshold (every joint with "
-                         "weight >= --weight-threshold)")
-            ->check(CLI::IsMember({"dominant", "threshold"}))
-            ->default_str("dominant");
+                         "Vertex to bone assignment: split (dominant plus the seam points where two bones' weights are "
+                         "equal, so neighbouring bodies meet), dominant (largest weight) or threshold (every joint "
+                         "with weight >= --weight-threshold)")
+            ->check(CLI::IsMember({"dominant", "threshold", "split"}))
+            ->default_str("split");
         sub_->add_option("--weight-threshold", settings_.partition.weight_threshold,
                          "Minimum weight for --assign threshold, in (0, 1]")
             ->check(CLI::Range(1e-9, 1.0))
@@ -188,6 +207,11 @@ public:
                          "Refuse inputs that would decode more than this many bytes of vertex data (0: 64 times the "
                          "input's size, at least 16 MiB)")
             ->default_val(0);
+        sub_->add_option("--coverage", coverage_,
+                         "Measure how much of the closed skinned mesh the bodies cover (quality.coverage): auto "
+                         "(only up to 300,000 triangles), always or never")
+            ->check(CLI::IsMember({"auto", "always", "never"}))
+            ->default_str("auto");
         sub_->add_flag("--summary", summary_, "Print a per-body table to stdout");
         sub_->add_flag("--json-log", json_log_,
                        "Log one JSON object per event (warning, cooked, failed) to stderr instead of text");
@@ -201,6 +225,9 @@ public:
         settings_.hull.mode = kHullModes.at(hull_mode_);
         settings_.hull.engine = kEngines.at(engine_);
         settings_.partition.assign = kAssignModes.at(assign_);
+        settings_.coverage = coverage_ == "always"  ? CoverageMode::Always
+                             : coverage_ == "never" ? CoverageMode::Never
+                                                    : CoverageMode::Auto;
         if (!config_file_.empty()) {
             auto applied = applyConfigFile(config_file_, settings_,
                                            [this](const char* option) { return sub_->count(option) > 0; });
@@ -535,7 +562,8 @@ private:
     std::string output_;
     std::string hull_mode_ = "full";
     std::string engine_ = "none";
-    std::string assign_ = "dominant";
+    std::string assign_ = "split";
+    std::string coverage_ = "auto";
     bool summary_ = false;
     std::string depfile_;
     std::string config_file_;

@@ -465,7 +465,9 @@ SettingsList describeSettings(const CookSettings& settings) {
     list.emplace_back("tolerance", hull.tolerance);
     list.emplace_back("quantizePlanes", int64_t{hull.quantize_planes});
     list.emplace_back("engine", std::string(engineName(hull.engine)));
-    list.emplace_back("assign", std::string(partition.assign == AssignMode::Dominant ? "dominant" : "threshold"));
+    list.emplace_back("assign", std::string(partition.assign == AssignMode::Dominant    ? "dominant"
+                                            : partition.assign == AssignMode::Threshold ? "threshold"
+                                                                                        : "split"));
     if (partition.assign == AssignMode::Threshold) list.emplace_back("weightThreshold", partition.weight_threshold);
     list.emplace_back("minPoints", int64_t{partition.min_points});
     list.emplace_back("minSize", partition.min_size);
@@ -664,6 +666,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
     const BodyOverlapReport overlap = findOverlappingBodies(document);
     document.disabled_collisions = mergeBodyPairs(document.disabled_collisions, overlap.overlapping);
     document.overlap_pairs_tested = overlap.pairs_tested;
+    measureDocumentCoverage(scene, settings.coverage, settings.jobs, settings.keep_points, document);
     return document;
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/result.h"
+#include "cook/coverage_quality.h"
 #include "export/proxy.h"
 #include "hull/hull.h"
 #include "io/scene.h"
@@ -37,8 +38,9 @@ struct CookSettings {
     int jobs = 0;  // worker threads over bodies; 0 = hardware concurrency. Never changes the output.
     LoadOptions load;
     std::vector<JointOverride> joint_overrides;
-    bool keep_points = false;  // copy each body's points into ProxyBody::points (for --report)
-    std::string config_file;   // recorded in the output's settings (file name only); empty when none
+    bool keep_points = false;                    // copy each body's points into ProxyBody::points (for --report)
+    std::string config_file;                     // recorded in the output's settings (file name only); empty when none
+    CoverageMode coverage = CoverageMode::Auto;  // document-level quality.coverage (cook/coverage_quality.h)
 };
 
 // The hull settings for one joint: settings.hull with every matching override applied.
@@ -49,8 +51,8 @@ bool matchesGlob(const std::string& pattern, const std::string& name);
 // errors: Usage ("bad-density", "bad-total-mass"), InvalidInput ("singular-joint-transform": a body's joint has a
 // zero or collapsed world scale at the rest pose), Processing ("mass-out-of-range": a mass or moment that is not a
 // positive normal number). With --engine jolt, hull vertices within 10 µm (metric) of the hull of the other vertices
-// are dropped so Jolt's float32 builder accepts the hull. Adds one "engine-limit-exceeded" warning when no engine is set and some hull breaks a
-// common engine's convex-hull limit.
+// are dropped so Jolt's float32 builder accepts the hull. Adds one "engine-limit-exceeded" warning when no engine is
+// set and some hull breaks a common engine's convex-hull limit.
 Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings);
 
 // The settings as written under "settings" in the proxy file.

@@ -499,6 +499,7 @@ Result<std::string> renderHtmlReport(const ProxyDocument& document, const std::v
         "edges</span><span class=\"l-org\">joint origin</span><span>views share one scale per body; "
         "units of the input (glTF: metres)</span></div>\n";
     html += "</section>\n";
+    html += renderCoverageSection(document);
 
     for (size_t i = 0; i < body_count; ++i) {
         const ProxyBody& body = document.bodies[i];

@@ -29,6 +29,12 @@ inline constexpr size_t kMaxReportPointsPerView = 2000;
 // document.bodies.size(); code "non-finite" when a point, hull vertex or printed number is NaN/Inf.
 Result<std::string> renderHtmlReport(const ProxyDocument& document, const std::vector<std::vector<Vec3>>& body_points);
 
+// The page's coverage section (document.quality.coverage): the figures, or why coverage was not measured, and for a
+// measured file three views (XY, XZ, YZ) of the whole character in mesh space: every body's hull silhouette and the
+// uncovered interior samples (document.uncovered_points, every k-th so at most 4000 per view) in red. Empty when the
+// document has no quality. Part of renderHtmlReport's page, after the bodies table.
+std::string renderCoverageSection(const ProxyDocument& document);
+
 // Text escaped for HTML element content and quoted attribute values: & < > " ' become entities; C0 control
 // characters other than tab, line feed and carriage return, and DEL, become U+FFFD. Bytes >= 0x80 pass through
 // (the page is UTF-8, as glTF names are).

@@ -51,6 +51,24 @@ struct ProxyBody {
     BodyQuality quality;
 };
 
+// How much of the character's interior the bodies cover (cook/coverage_quality.h), written as the document-level
+// "quality": {"coverage": ...}.
+struct CoverageQuality {
+    std::string status;  // "measured", "open-mesh", "empty-interior", or "not-measured" (reason says why)
+    std::string reason;  // for "not-measured"
+    int64_t samples = 0, covered_samples = 0, overlap_samples = 0;
+    double covered = 0;     // fraction of the interior samples in at least one body
+    double overlap = 0;     // fraction in two or more bodies
+    double half_width = 0;  // 95% confidence half-width of `covered`
+    std::string seed;       // the sampler's fixed seed, "0x" + 16 hex digits
+    int64_t boundary_edges = 0, non_manifold_edges = 0, inconsistent_edges = 0;  // for "open-mesh"
+};
+
+struct DocumentQuality {
+    bool present = false;  // false: no "quality" member (files written before it existed)
+    CoverageQuality coverage;
+};
+
 struct ProxyDocument {
     std::string generator;    // "proxycook X.Y.Z"
     std::string source_file;  // file name as given (no directories are added)
@@ -60,6 +78,9 @@ struct ProxyDocument {
     std::vector<std::pair<int, int>> disabled_collisions;  // body index pairs, first < second, ascending
     std::vector<Warning> warnings;
     int64_t overlap_pairs_tested = 0;  // body pairs the exact overlap test ran on (for reports; not written)
+    DocumentQuality quality;
+    std::vector<Vec3>
+        uncovered_points;  // mesh space, bind pose: interior samples in no body (for reports; not written)
 };
 
 inline constexpr const char* kProxySchemaId =

@@ -230,6 +230,29 @@ Json buildTree(TreeBuilder& builder, const ProxyDocument& document) {
         disabled.push_back(Json::array({a, b}));
     root["disabledCollisions"] = std::move(disabled);
 
+    if (document.quality.present) {
+        const CoverageQuality& c = document.quality.coverage;
+        Json coverage;
+        coverage["status"] = c.status;
+        if (c.status == "measured") {
+            coverage["covered"] = builder.number(c.covered, [] { return std::string("quality.coverage.covered"); });
+            coverage["overlap"] = builder.number(c.overlap, [] { return std::string("quality.coverage.overlap"); });
+            coverage["halfWidth95"] =
+                builder.number(c.half_width, [] { return std::string("quality.coverage.halfWidth95"); });
+            coverage["samples"] = c.samples;
+            coverage["coveredSamples"] = c.covered_samples;
+            coverage["overlapSamples"] = c.overlap_samples;
+            coverage["seed"] = c.seed;
+        } else if (c.status == "open-mesh") {
+            coverage["boundaryEdges"] = c.boundary_edges;
+            coverage["nonManifoldEdges"] = c.non_manifold_edges;
+            coverage["inconsistentEdges"] = c.inconsistent_edges;
+        } else if (!c.reason.empty()) {
+            coverage["reason"] = c.reason;
+        }
+        root["quality"] = Json{{"coverage", std::move(coverage)}};
+    }
+
     Json warnings = Json::array();
     for (const Warning& w : document.warnings)
         warnings.push_back(Json{{"code", w.code}, {"message", w.message}});

@@ -198,6 +198,30 @@ ProxyDocument readDocument(const Json& root) {
         }
         doc.disabled_collisions.emplace_back(a, b);
     }
+    if (root.contains("quality")) {
+        const Json& c = member(member(root, "", "quality"), "/quality", "coverage");
+        const std::string cp = "/quality/coverage";
+        CoverageQuality& q = doc.quality.coverage;
+        doc.quality.present = true;
+        q.status = text(member(c, cp, "status"), cp + "/status");
+        if (q.status == "measured") {
+            q.covered = number(member(c, cp, "covered"), cp + "/covered");
+            q.overlap = number(member(c, cp, "overlap"), cp + "/overlap");
+            q.half_width = number(member(c, cp, "halfWidth95"), cp + "/halfWidth95");
+            q.samples = integer(member(c, cp, "samples"), cp + "/samples");
+            q.covered_samples = integer(member(c, cp, "coveredSamples"), cp + "/coveredSamples");
+            q.overlap_samples = integer(member(c, cp, "overlapSamples"), cp + "/overlapSamples");
+            q.seed = text(member(c, cp, "seed"), cp + "/seed");
+        } else if (q.status == "open-mesh") {
+            q.boundary_edges = integer(member(c, cp, "boundaryEdges"), cp + "/boundaryEdges");
+            q.non_manifold_edges = integer(member(c, cp, "nonManifoldEdges"), cp + "/nonManifoldEdges");
+            q.inconsistent_edges = integer(member(c, cp, "inconsistentEdges"), cp + "/inconsistentEdges");
+        } else if (q.status == "not-measured" || q.status == "empty-interior") {
+            if (c.contains("reason")) q.reason = text(member(c, cp, "reason"), cp + "/reason");
+        } else {
+            fail(cp + "/status", "expected \"measured\", \"open-mesh\", \"empty-interior\" or \"not-measured\"");
+        }
+    }
     const Json& warnings = array(member(root, "", "warnings"), "/warnings");
     for (size_t i = 0; i < warnings.size(); ++i) {
         const std::string p = "/warnings/" + std::to_string(i);

@@ -1,6 +1,9 @@
 // Monte Carlo coverage of a closed mesh by convex bodies; exact ray winding number over a 2D grid. See coverage.h.
 #include "mass/coverage.h"
 
+#include <atomic>
+#include <thread>
+
 #include <algorithm>
 #include <cmath>
 
@@ -208,23 +211,28 @@ CoverageResult measureCoverage(const MeshTopology& topology, std::span<const Cov
     const size_t wanted = std::max<size_t>(1, settings.samples);
     const size_t blocks = std::clamp<size_t>(settings.blocks, 1, wanted);
     const Vec3 extent = box.extent();
-    for (size_t block = 0; block < blocks; ++block) {
+    struct Block {
+        size_t samples = 0, attempts = 0, covered = 0, overlapped = 0;
+        std::vector<Vec3> uncovered;
+    };
+    std::vector<Block> results(blocks);
+    auto run_block = [&](size_t block) {
+        Block& out = results[block];
         // Each block has its own stream (the seed's splitmix64 sequence, entry `block`) and its own share of the
         // samples, so blocks can run in any order or in parallel and still concatenate to the same result.
         SplitMix64 seeder{settings.seed + block * 0x632BE59BD9B4E019ull};
         SplitMix64 random{seeder.next()};
         const size_t block_wanted = wanted / blocks + (block < wanted % blocks ? 1 : 0);
         const size_t max_attempts = block_wanted * std::max<size_t>(1, settings.max_attempts_per_sample);
-        size_t block_samples = 0, block_attempts = 0;
-        while (block_samples < block_wanted && block_attempts < max_attempts) {
-            ++block_attempts;
+        while (out.samples < block_wanted && out.attempts < max_attempts) {
+            ++out.attempts;
             // Drawn in a fixed order (x, y, z) so the sequence does not depend on evaluation order.
             const double ux = random.unit();
             const double uy = random.unit();
             const double uz = random.unit();
             const Vec3 p{box.min.x + ux * extent.x, box.min.y + uy * extent.y, box.min.z + uz * extent.z};
             if (!mesh.inside(p)) continue;
-            ++block_samples;
+            ++out.samples;
             int containing = 0;
             for (const CoverageBody& body : bodies) {
                 const Aabb& b = body.bounds;
@@ -239,12 +247,33 @@ CoverageResult measureCoverage(const MeshTopology& topology, std::span<const Cov
                     }
                 if (in && ++containing >= 2) break;
             }
-            if (containing >= 1) ++result.covered;
-            if (containing >= 2) ++result.overlapped;
-            if (containing == 0 && settings.keep_uncovered_points) result.uncovered_points.push_back(p);
+            if (containing >= 1) ++out.covered;
+            if (containing >= 2) ++out.overlapped;
+            if (containing == 0 && settings.keep_uncovered_points) out.uncovered.push_back(p);
         }
-        result.samples += block_samples;
-        result.attempts += block_attempts;
+    };
+    // Blocks on worker threads, each writing only its own slot: the same numbers for any thread count.
+    const size_t jobs = std::clamp<size_t>(settings.jobs, 1, blocks);
+    if (jobs == 1) {
+        for (size_t block = 0; block < blocks; ++block)
+            run_block(block);
+    } else {
+        std::atomic<size_t> next{0};
+        std::vector<std::thread> threads;
+        for (size_t t = 0; t < jobs; ++t)
+            threads.emplace_back([&] {
+                for (size_t block = next++; block < blocks; block = next++)
+                    run_block(block);
+            });
+        for (std::thread& thread : threads)
+            thread.join();
+    }
+    for (Block& block : results) {
+        result.samples += block.samples;
+        result.attempts += block.attempts;
+        result.covered += block.covered;
+        result.overlapped += block.overlapped;
+        result.uncovered_points.insert(result.uncovered_points.end(), block.uncovered.begin(), block.uncovered.end());
     }
     if (result.samples == 0) return result;
     result.status = CoverageStatus::Measured;

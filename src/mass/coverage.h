@@ -54,6 +54,7 @@ struct CoverageSettings {
     // for every thread count. Part of what fixes the numbers: changing it changes the sample.
     size_t blocks = 16;
     bool keep_uncovered_points = true;  // fill CoverageResult::uncovered_points (for the HTML report)
+    size_t jobs = 1;                    // threads running the blocks (clamped to [1, blocks]); never changes the result
 };
 
 enum class CoverageStatus {

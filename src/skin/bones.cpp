@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/name_match.h"
+#include "skin/seams.h"
 
 namespace proxycook {
 namespace {
@@ -256,7 +257,7 @@ Status gatherSkinnedPoints(const Scene& scene, int n, const std::vector<int>& ca
                 candidates[static_cast<size_t>(c)].points.push_back(
                     transformPoint(skin.inverse_bind_matrices[j], primitive.positions[v]));
             };
-            if (settings.assign == AssignMode::Dominant) {
+            if (settings.assign != AssignMode::Threshold) {  // Dominant, Split
                 size_t best = 0;
                 for (size_t i = 1; i < influences.size(); ++i) {
                     const auto& a = influences[i];
@@ -473,6 +474,9 @@ Result<Partition> partitionBones(const Scene& scene, const PartitionSettings& se
                 break;
             }
         }
+    }
+    if (settings.assign == AssignMode::Split) {
+        if (Status status = addSeamPointsToPartition(scene, partition); !status) return status.error();
     }
     return partition;
 }

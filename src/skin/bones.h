@@ -49,6 +49,7 @@ namespace proxycook {
 enum class AssignMode {
     Dominant,   // each vertex goes to the joint with its largest non-zero weight (ties: lowest joint index)
     Threshold,  // each vertex goes to every joint whose weight >= weight_threshold
+    Split,      // Dominant, plus the seam points between final bodies (skin/seams.h addSeamPointsToPartition)
 };
 
 struct PartitionSettings {

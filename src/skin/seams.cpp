@@ -352,4 +352,73 @@ Result<SeamPoints> computeSeamPoints(const SkinnedMeshView& mesh, const VertexOw
     return result;
 }
 
+Status addSeamPointsToPartition(const Scene& scene, Partition& partition) {
+    // Body of each node (its own or merged), and the first (skin, joint) listing each node: that is the frame its
+    // merged vertices were carried from.
+    std::vector<int> body_of_node(scene.nodes.size(), -1);
+    for (size_t b = 0; b < partition.bodies.size(); ++b) {
+        const BonePoints& body = partition.bodies[b];
+        if (body.node >= 0 && static_cast<size_t>(body.node) < body_of_node.size())
+            body_of_node[static_cast<size_t>(body.node)] = static_cast<int>(b);
+        for (int n : body.merged_nodes)
+            if (n >= 0 && static_cast<size_t>(n) < body_of_node.size())
+                body_of_node[static_cast<size_t>(n)] = static_cast<int>(b);
+    }
+    std::vector<const Mat4*> first_ibm(scene.nodes.size(), nullptr);
+    for (const SceneSkin& skin : scene.skins)
+        for (size_t j = 0; j < skin.joints.size() && j < skin.inverse_bind_matrices.size(); ++j) {
+            const int n = skin.joints[j];
+            if (n >= 0 && static_cast<size_t>(n) < first_ibm.size() && !first_ibm[static_cast<size_t>(n)])
+                first_ibm[static_cast<size_t>(n)] = &skin.inverse_bind_matrices[j];
+        }
+    for (size_t n = 0; n < scene.nodes.size(); ++n) {
+        const SceneNode& node = scene.nodes[n];
+        if (node.mesh < 0 || node.skin < 0 || node.collision_geometry) continue;
+        const SceneSkin& skin = scene.skins[static_cast<size_t>(node.skin)];
+        JointGrouping grouping;
+        grouping.owner_count = static_cast<int>(partition.bodies.size());
+        grouping.owner_of_joint.assign(skin.joints.size(), -1);
+        for (size_t j = 0; j < skin.joints.size(); ++j) {
+            const int joint_node = skin.joints[j];
+            if (joint_node >= 0 && static_cast<size_t>(joint_node) < body_of_node.size())
+                grouping.owner_of_joint[j] = body_of_node[static_cast<size_t>(joint_node)];
+        }
+        // Mesh space -> each body's bind frame, for this skin.
+        std::vector<Mat4> to_body(partition.bodies.size());
+        std::vector<char> has_frame(partition.bodies.size(), 0);
+        for (size_t j = 0; j < skin.joints.size(); ++j) {
+            const int b = grouping.owner_of_joint[j];
+            if (b < 0) continue;
+            const BonePoints& body = partition.bodies[static_cast<size_t>(b)];
+            if (skin.joints[j] == body.node) {
+                to_body[static_cast<size_t>(b)] = skin.inverse_bind_matrices[j];
+                has_frame[static_cast<size_t>(b)] = 2;  // the body's own joint: always preferred
+            } else if (!has_frame[static_cast<size_t>(b)]) {
+                Mat4 joint_bind;
+                const Mat4* first = first_ibm[static_cast<size_t>(skin.joints[j])];
+                if (!first || !invertAffine(*first, joint_bind)) continue;
+                to_body[static_cast<size_t>(b)] =
+                    multiply(body.inverse_bind, multiply(joint_bind, skin.inverse_bind_matrices[j]));
+                has_frame[static_cast<size_t>(b)] = 1;
+            }
+        }
+        for (const ScenePrimitive& primitive : scene.meshes[static_cast<size_t>(node.mesh)].primitives) {
+            const SkinnedMeshView view{primitive.positions, primitive.indices, primitive.influences_per_vertex,
+                                       primitive.joints, primitive.weights};
+            auto owners = assignVertexOwners(view, grouping, AssignMode::Dominant, 0.5);
+            if (!owners) return owners.error();
+            auto seams = computeSeamPoints(view, *owners, grouping);
+            if (!seams) return seams.error();
+            for (size_t b = 0; b < partition.bodies.size(); ++b) {
+                if (seams->points[b].empty() || !has_frame[b]) continue;
+                std::vector<Vec3>& points = partition.bodies[b].points;
+                points.reserve(points.size() + seams->points[b].size());
+                for (const Vec3& p : seams->points[b])
+                    points.push_back(transformPoint(to_body[b], p));
+            }
+        }
+    }
+    return Ok{};
+}
+
 }  // namespace proxycook

@@ -27,6 +27,7 @@
 
 #include "common/geometry.h"
 #include "common/result.h"
+#include "io/scene.h"
 #include "skin/bones.h"
 
 namespace proxycook {
@@ -116,5 +117,15 @@ struct SeamPoints {
 // triangle index >= the vertex count, an index count not a multiple of 3, or `owners` not sized for this mesh.
 Result<SeamPoints> computeSeamPoints(const SkinnedMeshView& mesh, const VertexOwners& owners,
                                      const JointGrouping& grouping);
+
+// AssignMode::Split, after partitionBones' merging and exclusion: appends to each body the seam points between
+// FINAL bodies of every skinned, non-collision mesh instance (nodes in index order, then primitives). Per instance,
+// a JointGrouping maps each joint of that node's skin to the body whose node or merged_nodes holds it (else -1: an
+// excluded joint without ancestor gives no seam), owners are the dominant ones (assignVertexOwners, Dominant), and
+// each body's points are mapped into its bind frame: with that skin's inverse bind matrix of the body's node when
+// the skin lists it, else carried from the lowest joint of the skin grouped to the body (IBM_body * IBM_first(J)^-1
+// * IBM_skin[J], the path its vertices took). Appended after the body's own and merged points; --min-points and
+// --min-size were judged on the vertices alone. Errors: computeSeamPoints' (InvalidInput "invalid-skin").
+Status addSeamPointsToPartition(const Scene& scene, Partition& partition);
 
 }  // namespace proxycook
