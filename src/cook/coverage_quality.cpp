@@ -53,6 +53,7 @@ void measureDocumentCoverage(const Scene& scene, CoverageMode mode, int jobs, bo
 
     CoverageSettings settings;
     settings.keep_uncovered_points = keep_points;
+    settings.target_half_width = 0.005;  // ±0.5% at 95% on both fractions: 10,000 samples often suffice
     const unsigned threads = jobs > 0 ? static_cast<unsigned>(jobs) : std::thread::hardware_concurrency();
     settings.jobs = std::max(1u, threads);
     const CoverageResult r = measureCoverage(analyzeMeshTopology(positions, triangles), bodies, settings);

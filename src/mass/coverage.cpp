@@ -212,24 +212,28 @@ CoverageResult measureCoverage(const MeshTopology& topology, std::span<const Cov
     const size_t blocks = std::clamp<size_t>(settings.blocks, 1, wanted);
     const Vec3 extent = box.extent();
     struct Block {
+        SplitMix64 random{0};
         size_t samples = 0, attempts = 0, covered = 0, overlapped = 0;
         std::vector<Vec3> uncovered;
     };
     std::vector<Block> results(blocks);
-    auto run_block = [&](size_t block) {
-        Block& out = results[block];
+    for (size_t block = 0; block < blocks; ++block) {
         // Each block has its own stream (the seed's splitmix64 sequence, entry `block`) and its own share of the
         // samples, so blocks can run in any order or in parallel and still concatenate to the same result.
         SplitMix64 seeder{settings.seed + block * 0x632BE59BD9B4E019ull};
-        SplitMix64 random{seeder.next()};
-        const size_t block_wanted = wanted / blocks + (block < wanted % blocks ? 1 : 0);
+        results[block].random = SplitMix64{seeder.next()};
+    }
+    // Block `block` continues its stream until it holds its share of `stage_wanted` samples (or runs out of draws).
+    auto run_block = [&](size_t block, size_t stage_wanted) {
+        Block& out = results[block];
+        const size_t block_wanted = stage_wanted / blocks + (block < stage_wanted % blocks ? 1 : 0);
         const size_t max_attempts = block_wanted * std::max<size_t>(1, settings.max_attempts_per_sample);
         while (out.samples < block_wanted && out.attempts < max_attempts) {
             ++out.attempts;
             // Drawn in a fixed order (x, y, z) so the sequence does not depend on evaluation order.
-            const double ux = random.unit();
-            const double uy = random.unit();
-            const double uz = random.unit();
+            const double ux = out.random.unit();
+            const double uy = out.random.unit();
+            const double uz = out.random.unit();
             const Vec3 p{box.min.x + ux * extent.x, box.min.y + uy * extent.y, box.min.z + uz * extent.z};
             if (!mesh.inside(p)) continue;
             ++out.samples;
@@ -254,19 +258,46 @@ CoverageResult measureCoverage(const MeshTopology& topology, std::span<const Cov
     };
     // Blocks on worker threads, each writing only its own slot: the same numbers for any thread count.
     const size_t jobs = std::clamp<size_t>(settings.jobs, 1, blocks);
-    if (jobs == 1) {
-        for (size_t block = 0; block < blocks; ++block)
-            run_block(block);
-    } else {
+    auto run_stage = [&](size_t stage_wanted) {
+        if (jobs == 1) {
+            for (size_t block = 0; block < blocks; ++block)
+                run_block(block, stage_wanted);
+            return;
+        }
         std::atomic<size_t> next{0};
         std::vector<std::thread> threads;
         for (size_t t = 0; t < jobs; ++t)
             threads.emplace_back([&] {
                 for (size_t block = next++; block < blocks; block = next++)
-                    run_block(block);
+                    run_block(block, stage_wanted);
             });
         for (std::thread& thread : threads)
             thread.join();
+    };
+    // Stages of a quarter, a half and all of the samples: stop early once both fractions are known to
+    // target_half_width (a stage's totals depend only on the seed, so where it stops is deterministic too).
+    std::vector<size_t> stages;
+    if (settings.target_half_width > 0) {
+        for (size_t part : {wanted / 4, wanted / 2})
+            if (part >= blocks) stages.push_back(part);
+    }
+    stages.push_back(wanted);
+    for (size_t stage : stages) {
+        run_stage(stage);
+        if (stage == wanted) break;
+        size_t n = 0, covered = 0, overlapped = 0;
+        for (const Block& block : results) {
+            n += block.samples;
+            covered += block.covered;
+            overlapped += block.overlapped;
+        }
+        if (n == 0) continue;
+        auto half_width = [n](size_t k) {
+            const double f = static_cast<double>(k) / static_cast<double>(n);
+            return 1.96 * std::sqrt(f * (1 - f) / static_cast<double>(n));
+        };
+        if (half_width(covered) <= settings.target_half_width && half_width(overlapped) <= settings.target_half_width)
+            break;
     }
     for (Block& block : results) {
         result.samples += block.samples;

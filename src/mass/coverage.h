@@ -55,6 +55,9 @@ struct CoverageSettings {
     size_t blocks = 16;
     bool keep_uncovered_points = true;  // fill CoverageResult::uncovered_points (for the HTML report)
     size_t jobs = 1;                    // threads running the blocks (clamped to [1, blocks]); never changes the result
+    // > 0: draw in stages of samples / 4, samples / 2 and samples, stopping after a stage where the 95% half-widths
+    // of both the covered and the overlap fraction are <= this (0.005 = ±0.5%); 0: always draw `samples`.
+    double target_half_width = 0;
 };
 
 enum class CoverageStatus {
