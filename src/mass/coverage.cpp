@@ -113,11 +113,17 @@ MeshInsideTest::MeshInsideTest(std::span<const Vec3> vertices, std::span<const u
                 for (int x = lo[0]; x <= hi[0]; ++x)
                     voxel_winding_[static_cast<size_t>((z * kVoxels + y) * kVoxels + x)] = kTouched;
     }
+    // Along x, an untouched voxel next to an untouched one has its winding: the segment between their centres
+    // stays inside the two voxels, which no triangle's box reaches. One ray per run instead of one per voxel.
     for (int z = 0; z < kVoxels; ++z)
         for (int y = 0; y < kVoxels; ++y)
             for (int x = 0; x < kVoxels; ++x) {
                 const size_t v = static_cast<size_t>((z * kVoxels + y) * kVoxels + x);
                 if (voxel_winding_[v] == kTouched) continue;
+                if (x > 0 && voxel_winding_[v - 1] != kTouched) {
+                    voxel_winding_[v] = voxel_winding_[v - 1];
+                    continue;
+                }
                 const int index[3] = {x, y, z};
                 Vec3 centre;
                 for (int axis = 0; axis < 3; ++axis)
