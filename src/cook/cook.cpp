@@ -103,11 +103,12 @@ bool thickenFlatPoints(std::vector<Vec3>& points, double relative_thickness) {
 // coplanar within it; around a vertex that stands only a few micrometres out of the hull of the others, that merge
 // can leave the vertex outside by more than the tolerance, and Jolt refuses the whole hull ("Hull building failed,
 // point N had an error of 4e-06": a 2 cm Mixamo finger joint). With --engine jolt, hull vertices closer than
-// kJoltPruneMetres (10x that tolerance) to the hull of the remaining vertices are dropped, rounds of non-adjacent
-// vertices at a time until none is left; the hull changes by less than that distance. `max_stretch` is the metric
-// stretch's largest singular value (metres per local unit along the most stretched axis), so the local threshold
+// kJoltPruneMetres (100x that tolerance: seam points from --assign split stood 10-55 µm out of near-coplanar
+// faces on CesiumMan and Jolt refused them at 10 µm) to the hull of the remaining vertices are dropped, rounds of
+// non-adjacent vertices at a time until none is left; the hull changes by less than that distance. `max_stretch` is the
+// metric stretch's largest singular value (metres per local unit along the most stretched axis), so the local threshold
 // is conservative. Returns the pruned hull, or the input when nothing qualifies or a rebuild fails.
-constexpr double kJoltPruneMetres = 1e-5;
+constexpr double kJoltPruneMetres = 1e-4;
 
 ConvexHull pruneForJolt(const ConvexHull& input, double max_stretch) {
     const double threshold = kJoltPruneMetres / max_stretch;

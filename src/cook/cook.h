@@ -50,7 +50,7 @@ bool matchesGlob(const std::string& pattern, const std::string& name);
 // Cooks one input into a proxy document (not yet rendered). Errors carry the input file name. Besides the stages'
 // errors: Usage ("bad-density", "bad-total-mass"), InvalidInput ("singular-joint-transform": a body's joint has a
 // zero or collapsed world scale at the rest pose), Processing ("mass-out-of-range": a mass or moment that is not a
-// positive normal number). With --engine jolt, hull vertices within 10 µm (metric) of the hull of the other vertices
+// positive normal number). With --engine jolt, hull vertices within 0.1 mm (metric) of the hull of the other vertices
 // are dropped so Jolt's float32 builder accepts the hull. Adds one "engine-limit-exceeded" warning when no engine is
 // set and some hull breaks a common engine's convex-hull limit.
 Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings);

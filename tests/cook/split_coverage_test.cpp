@@ -206,6 +206,35 @@ TEST(SplitAssignTest, ThreeBoneCornerGetsTheTriplePointInAllThree) {
     EXPECT_EQ(partition->bodies[1].points[0], (Vec3{0, 0, 0}));
 }
 
+TEST(SplitAssignTest, WorksWithEveryHullModeAndTheNameFilter) {
+    const Scene scene = twoBonePrism(kCylinderZ, linearWeights(), 12, 1.5);
+    for (HullMode mode : {HullMode::Full, HullMode::Simplified, HullMode::Planes}) {
+        CookSettings split = splitSettings(), dominant = splitSettings();
+        split.hull.mode = dominant.hull.mode = mode;
+        dominant.partition.assign = AssignMode::Dominant;
+        auto a = cookScene(scene, split);
+        auto b = cookScene(scene, dominant);
+        ASSERT_TRUE(a && b) << static_cast<int>(mode);
+        ASSERT_EQ(a->quality.coverage.status, "measured");
+        // Seams only add points: each body's hull grows towards the boundary, never shrinks.
+        EXPECT_GT(a->quality.coverage.covered, b->quality.coverage.covered + 0.2) << static_cast<int>(mode);
+    }
+    // An excluded root with no ancestor takes its points with it: its joint feeds no body, so no seam points are
+    // cut towards it, and the upper body keeps its own extent (z from 2.1).
+    CookSettings excluded = splitSettings();
+    excluded.partition.exclude_regex = "^lower$";
+    auto upper_only = cookScene(scene, excluded);
+    ASSERT_TRUE(upper_only) << upper_only.error().message();
+    ASSERT_EQ(upper_only->bodies.size(), 1u);
+    EXPECT_NEAR(extremeZ(meshSpaceHull(upper_only->bodies[0]), false), 2.1, 1e-12);
+    // Excluding the child merges it into the root: one body, the whole prism, no seam left inside.
+    excluded.partition.exclude_regex = "^upper$";
+    auto merged = cookScene(scene, excluded);
+    ASSERT_TRUE(merged);
+    ASSERT_EQ(merged->bodies.size(), 1u);
+    EXPECT_EQ(merged->quality.coverage.covered_samples, merged->quality.coverage.samples);
+}
+
 TEST(SplitAssignTest, SameOutputAtOneAndTwoJobs) {
     const Scene scene = twoBonePrism(kCylinderZ, linearWeights(), 12, 1.5);
     CookSettings one = splitSettings(), two = splitSettings();
