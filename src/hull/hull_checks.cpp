@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hull/hull.h"
+#include "hull/plane_query.h"
 
 namespace proxycook {
 namespace {
@@ -111,14 +112,27 @@ bool hullIsFlat(const ConvexHull& hull) {
 }
 
 HullContainment measureContainment(const ConvexHull& hull, std::span<const Vec3> points, double tolerance) {
+    // Per point the scan this replaces took worst = max(0, max over planes of distance), counted worst >
+    // tolerance and kept the largest worst. worst >= 0, so a negative tolerance counts every point and a NaN one
+    // none; otherwise a point counts exactly when some plane has it more than `tolerance` above. The maximum is
+    // max(0, every non-NaN distance), reached by querying each plane above min(tolerance, best so far).
     HullContainment result;
-    for (const Vec3& p : points) {
-        double worst = 0;
-        for (const Plane& plane : hull.planes)
-            worst = std::max(worst, plane.distance(p));
-        if (worst > tolerance) ++result.points_outside;
-        result.max_outside_distance = std::max(result.max_outside_distance, worst);
+    if (points.empty()) return result;
+    const bool count_by_query = tolerance >= 0;
+    if (tolerance < 0) result.points_outside = static_cast<int>(points.size());
+    const PlaneQuery query(points);
+    std::vector<unsigned char> outside(count_by_query ? points.size() : 0, 0);
+    double best = 0;
+    for (const Plane& plane : hull.planes) {
+        const auto threshold = [&] { return count_by_query ? std::min(tolerance, best) : best; };
+        query.visitAbove(plane, threshold(), [&](int index, double distance) {
+            if (count_by_query && distance > tolerance) outside[static_cast<size_t>(index)] = 1;
+            best = std::max(best, distance);
+            return threshold();
+        });
     }
+    if (count_by_query) result.points_outside = static_cast<int>(std::count(outside.begin(), outside.end(), 1));
+    result.max_outside_distance = best;
     return result;
 }
 
@@ -185,14 +199,19 @@ Status checkHull(const ConvexHull& hull, double tolerance) {
         }
     }
 
-    // Convexity: every vertex on or below every plane.
+    // Convexity: every vertex on or below every plane. The first offender in (face, vertex) order is reported, as
+    // a scan of every pair would; the query skips only vertices that provably are not above.
+    const PlaneQuery query(hull.vertices);
     for (int f = 0; f < face_count; ++f) {
-        for (int v = 0; v < vertex_count; ++v) {
-            const double distance = hull.planes[f].distance(hull.vertices[v]);
-            if (distance > tolerance) {
-                return invalid("vertex " + std::to_string(v) + " is " + formatNumber(distance) +
-                               " above the plane of face " + std::to_string(f) + tol);
-            }
+        int first = vertex_count;
+        query.visitAbove(hull.planes[f], tolerance, [&first, tolerance](int v, double) {
+            first = std::min(first, v);
+            return tolerance;
+        });
+        if (first < vertex_count) {
+            const double distance = hull.planes[f].distance(hull.vertices[first]);
+            return invalid("vertex " + std::to_string(first) + " is " + formatNumber(distance) +
+                           " above the plane of face " + std::to_string(f) + tol);
         }
     }
 
