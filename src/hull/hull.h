@@ -177,12 +177,15 @@ EngineLimits engineLimits(Engine engine);
 // The first limit `hull` breaks, as "N vertices > PhysX GPU limit 64", or empty when it fits.
 std::string describeLimitViolation(const ConvexHull& hull, const EngineLimits& limits);
 
-// Points farther than `tolerance` above any plane count as outside.
+// Points farther than `tolerance` above any plane count as outside. Each plane queries a kd-tree over `points`
+// (hull/plane_query.h) and visits only nodes whose box may reach above it, instead of all N·F pairs; the results
+// are bit-identical to scanning every pair.
 HullContainment measureContainment(const ConvexHull& hull, std::span<const Vec3> points, double tolerance);
 
 // Checks the invariants every written hull keeps: finite, >= 4 vertices, faces planar within `tolerance` and
 // counter-clockwise from outside, unit planes, every vertex on or below every plane within `tolerance`, closed
-// 2-manifold with V - E + F = 2. Error kind Processing, code "invalid-hull", naming the first broken invariant.
+// 2-manifold with V - E + F = 2. Error kind Processing, code "invalid-hull", naming the first broken invariant
+// (for convexity the first vertex above the first such plane, in face order; found through hull/plane_query.h).
 Status checkHull(const ConvexHull& hull, double tolerance);
 
 }  // namespace proxycook
