@@ -96,6 +96,13 @@ const std::vector<TopKey>& topKeys() {
          [](const Json& v, const std::string& p, CookSettings& s) {
              s.hull.mode = hullMode(getString(v, p, {"full", "simplified", "planes"}));
          }},
+        {"shape", "--shape",
+         [](const Json& v, const std::string& p, CookSettings& s) {
+             s.shape =
+                 *parseShapeMode(getString(v, p, {"convex", "sphere", "box", "capsule", "tapered-capsule", "auto"}));
+         }},
+        {"autoMaxExcess", "--auto-max-excess",
+         [](const Json& v, const std::string& p, CookSettings& s) { s.auto_max_excess = getNumber(v, p, 1, 1e6); }},
         {"maxVertices", "--max-vertices",
          [](const Json& v, const std::string& p, CookSettings& s) { s.hull.max_vertices = getInt(v, p, 4, 100000); }},
         {"maxPlanes", "--max-planes",
@@ -169,10 +176,14 @@ JointOverride readOverride(const std::string& pattern, const Json& v, const std:
         } else if (key == "tolerance") {
             const double t = getNumber(value, kp, 0, 1);
             if (!given_on_command_line("--tolerance")) o.tolerance = t;
+        } else if (key == "shape") {
+            const ShapeMode mode = *parseShapeMode(
+                getString(value, kp, {"convex", "sphere", "box", "capsule", "tapered-capsule", "auto"}));
+            if (!given_on_command_line("--shape")) o.shape = mode;
         } else {
             fail(kp,
                  "unknown per-joint setting (known: exclude, mergeChildren, hull, maxVertices, maxPlanes, "
-                 "tolerance)");
+                 "tolerance, shape)");
         }
     }
     return o;

@@ -93,6 +93,16 @@ public:
                          "--max-planes planes containing every point (at most 2N-4 vertices)")
             ->check(CLI::IsMember({"full", "simplified", "planes"}))
             ->default_str("full");
+        sub_->add_option("--shape", shape_,
+                         "Collision shape per body: convex (the --hull family), sphere, box, capsule, "
+                         "tapered-capsule (each the tightest found containing every point) or auto (the primitive "
+                         "with the least volume, if within --auto-max-excess times the full hull's, else convex)")
+            ->check(CLI::IsMember({"convex", "sphere", "box", "capsule", "tapered-capsule", "auto"}))
+            ->default_str("convex");
+        sub_->add_option("--auto-max-excess", settings_.auto_max_excess,
+                         "--shape auto keeps a primitive only up to this many times the full hull's volume")
+            ->check(CLI::Range(1.0, 1e6))
+            ->default_val(settings_.auto_max_excess);
         sub_->add_option("--max-vertices", settings_.hull.max_vertices, "Vertex budget of --hull simplified")
             ->check(CLI::Range(4, 100000))
             ->default_val(settings_.hull.max_vertices);
@@ -200,6 +210,7 @@ public:
     int run() override {
         settings_.hull.mode = kHullModes.at(hull_mode_);
         settings_.hull.engine = kEngines.at(engine_);
+        settings_.shape = parseShapeMode(shape_).value_or(ShapeMode::Convex);
         settings_.partition.assign = kAssignModes.at(assign_);
         if (!config_file_.empty()) {
             auto applied = applyConfigFile(config_file_, settings_,
@@ -534,6 +545,7 @@ private:
     std::vector<std::string> inputs_;
     std::string output_;
     std::string hull_mode_ = "full";
+    std::string shape_ = "convex";
     std::string engine_ = "none";
     std::string assign_ = "dominant";
     bool summary_ = false;

@@ -31,6 +31,7 @@ struct BodyResult {
     double full_hull_volume = 0;
     MassProperties mass;
     HullContainment containment;
+    std::optional<BodyPrimitive> primitive;  // --shape: the body's primitive (else the hull is its shape)
 };
 
 // No solid hull (too few points, collinear, coplanar, flat within rounding): the body merges into its parent or is
@@ -171,7 +172,9 @@ double largestSingularValue(const Mat3& stretch) {
 
 // Hull, full-hull volume and mass of one body (mass and inertia through its metric stretch: kg, kg·m²). Never
 // throws; failures land in result.error.
-BodyResult cookBody(const BonePoints& body, const CookSettings& settings, const Mat3& stretch) {
+BodyResult cookBody(const BonePoints& body, const CookSettings& settings, const MetricFrame& frame,
+                    std::optional<Vec3> preferred_axis) {
+    const Mat3& stretch = frame.stretch;
     BodyResult result;
     const HullSettings hull_settings = hullSettingsForJoint(settings, body.name);
     HullReport report;
@@ -226,10 +229,34 @@ BodyResult cookBody(const BonePoints& body, const CookSettings& settings, const 
         }
         result.full_hull_volume = full_mass->volume;
     }
+    if (const ShapeMode shape_mode = shapeModeForJoint(settings, body.name); shape_mode != ShapeMode::Convex) {
+        std::optional<ConvexHull> full_hull = report.mode_used == HullMode::Full ? *hull : report.full_hull;
+        if (!full_hull) {
+            if (auto built = buildFullHull(body.points)) full_hull = std::move(built).value();
+        }
+        if (full_hull)
+            result.primitive =
+                fitBodyPrimitive(shape_mode, body.points, *full_hull, result.full_hull_volume, preferred_axis,
+                                 settings.density, frame, settings.auto_max_excess, result.warnings);
+    }
     // Measured against the hull as written (after any quantising or engine limit), at buildHull's check tolerance.
     result.containment = report.containment;
     result.hull = std::move(hull).value();
     return result;
+}
+
+// The bone direction of body `index` in its joint frame: towards the bind-pose origin of its first child body
+// (the capsule fit's preferred axis); nullopt for a leaf.
+std::optional<Vec3> boneDirection(const Partition& partition, int index) {
+    const BonePoints& body = partition.bodies[static_cast<size_t>(index)];
+    for (const BonePoints& child : partition.bodies) {
+        if (child.parent_body != index) continue;
+        Mat4 child_bind;
+        if (!invertAffine(child.inverse_bind, child_bind)) continue;
+        const Vec3 d = transformPoint(body.inverse_bind, transformPoint(child_bind, Vec3{}));
+        if (isFinite(d) && length(d) > 0) return d;
+    }
+    return std::nullopt;
 }
 
 // Runs cookBody over `indices` on `jobs` threads; each result goes to its own slot, so the order of completion
@@ -242,7 +269,7 @@ void cookBodies(const Partition& partition, const std::vector<int>& indices, con
         for (size_t i = next++; i < indices.size(); i = next++) {
             try {
                 const BonePoints& body = partition.bodies[static_cast<size_t>(indices[i])];
-                slots[i] = cookBody(body, settings, frames.at(body.node).stretch);
+                slots[i] = cookBody(body, settings, frames.at(body.node), boneDirection(partition, indices[i]));
             } catch (const std::exception& e) {
                 slots[i].error = makeError(ErrorKind::Processing, "", "", std::string("internal error: ") + e.what());
             }
@@ -369,7 +396,7 @@ void warnEngineLimits(const ProxyDocument& document, std::vector<Warning>& warni
     int over_gpu = 0;
     for (size_t b = 0; b < document.bodies.size(); ++b) {
         const ProxyBody& body = document.bodies[b];
-        if (body.shapes.empty()) continue;
+        if (body.shapes.empty() || body.primitive) continue;  // a primitive has no vertex limit
         const ConvexHull& hull = body.shapes[0];
         std::string broken;
         for (Engine engine : {Engine::Jolt, Engine::PhysX, Engine::Unity}) {
@@ -453,6 +480,13 @@ HullSettings hullSettingsForJoint(const CookSettings& settings, const std::strin
     return hull;
 }
 
+ShapeMode shapeModeForJoint(const CookSettings& settings, const std::string& joint_name) {
+    ShapeMode mode = settings.shape;
+    for (const JointOverride& o : settings.joint_overrides)
+        if (o.shape && matchesGlob(o.pattern, joint_name)) mode = *o.shape;
+    return mode;
+}
+
 std::string generatorName() { return std::string("proxycook ") + PROXYCOOK_VERSION; }
 
 SettingsList describeSettings(const CookSettings& settings) {
@@ -472,6 +506,8 @@ SettingsList describeSettings(const CookSettings& settings) {
     list.emplace_back("include", partition.include_regex);
     list.emplace_back("exclude", partition.exclude_regex);
     list.emplace_back("flatThickness", settings.flat_thickness);
+    if (settings.shape != ShapeMode::Convex) list.emplace_back("shape", std::string(shapeModeName(settings.shape)));
+    if (settings.shape == ShapeMode::Auto) list.emplace_back("autoMaxExcess", settings.auto_max_excess);
     if (settings.total_mass > 0) {
         list.emplace_back("totalMass", settings.total_mass);
     } else {
@@ -488,6 +524,7 @@ SettingsList describeSettings(const CookSettings& settings) {
         if (o.max_vertices) list.emplace_back(key + "maxVertices", int64_t{*o.max_vertices});
         if (o.max_planes) list.emplace_back(key + "maxPlanes", int64_t{*o.max_planes});
         if (o.tolerance) list.emplace_back(key + "tolerance", *o.tolerance);
+        if (o.shape) list.emplace_back(key + "shape", std::string(shapeModeName(*o.shape)));
     }
     return list;
 }
@@ -603,7 +640,8 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
     if (settings.total_mass > 0) {
         double total_volume = 0;
         for (const BonePoints& body : partition.bodies)
-            total_volume += results_by_node[body.node].mass.volume_m3;
+            total_volume += results_by_node[body.node].primitive ? results_by_node[body.node].primitive->mass.volume_m3
+                                                                 : results_by_node[body.node].mass.volume_m3;
         mass_scale = settings.total_mass / (total_volume * settings.density);
     }
 
@@ -627,7 +665,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
         body.merged_nodes = bone.merged_nodes;
         if (!invertAffine(bone.inverse_bind, body.bind_pose)) body.bind_pose = Mat4{};
         body.metric = frames.at(bone.node);
-        body.mass = r.mass;
+        body.mass = r.primitive ? r.primitive->mass : r.mass;
         if (mass_scale != 1) scaleMass(body.mass, mass_scale);
         // kg and kg·m² that underflow or overflow (a body of 1e-200 m³, a huge scale) are refused, never written.
         const Vec3& moments = body.mass.principal_moments;
@@ -645,6 +683,15 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
         body.quality.max_outside_distance = r.containment.max_outside_distance;
         body.quality.hull_vertices = static_cast<int64_t>(r.hull->vertices.size());
         body.quality.hull_faces = static_cast<int64_t>(r.hull->faces.size());
+        if (r.primitive) {
+            body.primitive = r.primitive->shape;
+            body.quality.hull_volume = r.primitive->mass.volume;
+            body.quality.shape_gap = r.primitive->gap;
+            const PrimitiveContainment contained = measurePrimitiveContainment(
+                r.primitive->shape, bone.points, primitiveContainmentTolerance(bone.points));
+            body.quality.points_outside = contained.points_outside;
+            body.quality.max_outside_distance = contained.max_outside_distance;
+        }
         body.shapes.push_back(std::move(*r.hull));
         if (settings.keep_points) body.points = bone.points;
         for (Warning& w : r.warnings) {
@@ -661,7 +708,11 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
     // Bodies whose hulls already touch in the bind pose would fight from the first simulation step: disable
     // those pairs too (exact separating-axis test after an AABB broad phase, in model space).
     if (settings.hull.engine == Engine::None) warnEngineLimits(document, document.warnings);
+    // Primitive bodies are tested by their hull (contained in the primitive: an overlap the primitives add on top
+    // is not found), then keep only the primitive.
     const BodyOverlapReport overlap = findOverlappingBodies(document);
+    for (ProxyBody& body : document.bodies)
+        if (body.primitive) body.shapes.clear();
     document.disabled_collisions = mergeBodyPairs(document.disabled_collisions, overlap.overlapping);
     document.overlap_pairs_tested = overlap.pairs_tested;
     return document;

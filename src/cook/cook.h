@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/result.h"
+#include "cook/shape_mode.h"
 #include "export/proxy.h"
 #include "hull/hull.h"
 #include "io/scene.h"
@@ -23,11 +24,14 @@ struct JointOverride {
     std::optional<int> max_vertices;
     std::optional<int> max_planes;
     std::optional<double> tolerance;
+    std::optional<ShapeMode> shape;
 };
 
 struct CookSettings {
     PartitionSettings partition;
     HullSettings hull;
+    ShapeMode shape = ShapeMode::Convex;  // --shape (cook/shape_mode.h)
+    double auto_max_excess = 1.5;         // --auto-max-excess: auto keeps a primitive up to this × hull volume
     double density = 1000;  // kg/m^3, applied to each body's hull mapped to metres (mass/mass.h MetricFrame);
                             // cookScene refuses values outside [kMinDensity, kMaxDensity] (Usage, "bad-density")
     double total_mass = 0;  // != 0: distribute this mass (kg, in [1e-9, 1e12]) over the bodies by metric volume
@@ -43,14 +47,16 @@ struct CookSettings {
 
 // The hull settings for one joint: settings.hull with every matching override applied.
 HullSettings hullSettingsForJoint(const CookSettings& settings, const std::string& joint_name);
+// The shape for one joint: settings.shape with every matching override applied.
+ShapeMode shapeModeForJoint(const CookSettings& settings, const std::string& joint_name);
 bool matchesGlob(const std::string& pattern, const std::string& name);
 
 // Cooks one input into a proxy document (not yet rendered). Errors carry the input file name. Besides the stages'
 // errors: Usage ("bad-density", "bad-total-mass"), InvalidInput ("singular-joint-transform": a body's joint has a
 // zero or collapsed world scale at the rest pose), Processing ("mass-out-of-range": a mass or moment that is not a
 // positive normal number). With --engine jolt, hull vertices within 10 µm (metric) of the hull of the other vertices
-// are dropped so Jolt's float32 builder accepts the hull. Adds one "engine-limit-exceeded" warning when no engine is set and some hull breaks a
-// common engine's convex-hull limit.
+// are dropped so Jolt's float32 builder accepts the hull. Adds one "engine-limit-exceeded" warning when no engine is
+// set and some hull breaks a common engine's convex-hull limit.
 Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings);
 
 // The settings as written under "settings" in the proxy file.

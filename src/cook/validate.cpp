@@ -6,6 +6,7 @@
 
 #include "cook/cook.h"
 #include "mass/mass.h"
+#include "mass/shape_mass.h"
 
 namespace proxycook {
 
@@ -80,6 +81,48 @@ void checkMetricFrame(const MetricFrame& metric, const std::string& where,
     }
 }
 
+// A primitive's own invariants (containment needs the points, which the file does not hold): finite centre, unit
+// rotation with w >= 0, every size positive and finite. `size` gets the shape's largest extent (for tolerances).
+bool checkPrimitive(const Primitive& shape, const std::string& where,
+                    const std::function<void(std::string, std::string)>& report, double& size) {
+    bool ok = true;
+    auto positive = [&](double v, const char* name) {
+        if (!(v > 0 && std::isfinite(v))) {
+            report(where + "/" + name, "must be positive and finite (is " + num(v) + ")");
+            ok = false;
+        }
+        size = std::max(size, v);
+    };
+    std::visit(
+        [&](const auto& p) {
+            using T = std::decay_t<decltype(p)>;
+            if (!isFinite(p.center)) report(where + "/center", "not finite"), ok = false;
+            if constexpr (!std::is_same_v<T, SphereShape>) {
+                const Quat& q = p.rotation;
+                const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+                if (!close(norm, 1, 1e-12) || q.w < 0)
+                    report(where + "/rotation", "not a unit quaternion with w >= 0"), ok = false;
+            }
+            if constexpr (std::is_same_v<T, SphereShape>) {
+                positive(2 * p.radius, "radius");
+            } else if constexpr (std::is_same_v<T, BoxShape>) {
+                for (int k = 0; k < 3; ++k)
+                    positive(2 * p.half_extents[k], "size");
+            } else if constexpr (std::is_same_v<T, CapsuleShape>) {
+                positive(2 * p.half_height, "height");
+                positive(2 * p.radius, "radius");
+                size = 2 * (p.half_height + p.radius);
+            } else {
+                positive(2 * p.half_height, "height");
+                positive(2 * p.radius_top, "radiusTop");
+                positive(2 * p.radius_bottom, "radiusBottom");
+                size = 2 * p.half_height + p.radius_top + p.radius_bottom;
+            }
+        },
+        shape);
+    return ok;
+}
+
 }  // namespace
 
 std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& document) {
@@ -117,18 +160,22 @@ std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& docume
             ++steps;
         }
         if (steps > body_count) report(where + "/parent", "the parent chain is a cycle");
-        if (body.shapes.size() != 1) {
+        double size = 0;
+        if (body.primitive && !checkPrimitive(*body.primitive, where + "/shapes/0", report, size)) continue;
+        if (!body.primitive && body.shapes.size() != 1) {
             report(where + "/shapes", "expected exactly one convex shape");
             continue;
         }
-        const ConvexHull& hull = body.shapes[0];
-        const double size = hullDiagonal(hull);
-        if (Status check = checkHull(hull, 1e-8 * std::max(size, 1e-300)); !check) {
-            report(where + "/shapes/0", check.error().what);
-            continue;
+        const ConvexHull hull = body.primitive ? ConvexHull{} : body.shapes[0];
+        if (!body.primitive) size = hullDiagonal(hull);
+        if (!body.primitive) {
+            if (Status check = checkHull(hull, 1e-8 * std::max(size, 1e-300)); !check) {
+                report(where + "/shapes/0", check.error().what);
+                continue;
+            }
         }
-        if (body.quality.hull_vertices != static_cast<int64_t>(hull.vertices.size()) ||
-            body.quality.hull_faces != static_cast<int64_t>(hull.faces.size())) {
+        if (!body.primitive && (body.quality.hull_vertices != static_cast<int64_t>(hull.vertices.size()) ||
+                                body.quality.hull_faces != static_cast<int64_t>(hull.faces.size()))) {
             report(where + "/quality", "hullVertices/hullFaces do not match the shape");
         }
         checkMetricFrame(body.metric, where, report);
@@ -143,7 +190,8 @@ std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& docume
         }
         // Without a recorded density (already reported) the shape is still checked at the body's own density.
         const double body_density = density > 0 ? density : stored.mass / stored.volume_m3;
-        auto recomputed = computeHullMassMetric(hull, body_density, body.metric.stretch);
+        auto recomputed = body.primitive ? computeShapeMassMetric(*body.primitive, body_density, body.metric)
+                                         : computeHullMassMetric(hull, body_density, body.metric.stretch);
         if (!recomputed) {
             report(where + "/mass", "cannot recompute the mass of the shape: " + recomputed.error().what);
             continue;

@@ -209,6 +209,88 @@ void addMassFields(Json& motion, const MassProperties& mass) {
     }
 }
 
+// --shape primitives. The collider node sits at the shape's frame (translation = centre, rotation: local Y the
+// capsule axis, as KHR_implicit_shapes requires), so the body's mass, given in the joint frame, is re-expressed in
+// that frame: the centre of mass rotated back, the principal orientation composed with the inverse rotation.
+Quat quatMultiply(Quat a, Quat b) {
+    return {a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y, a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
+            a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w, a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z};
+}
+
+struct PrimitiveFrame {
+    Vec3 center;
+    Quat rotation;
+};
+
+PrimitiveFrame primitiveFrame(const Primitive& shape) {
+    PrimitiveFrame frame;
+    std::visit(
+        [&](const auto& p) {
+            frame.center = p.center;
+            if constexpr (!std::is_same_v<std::decay_t<decltype(p)>, SphereShape>) frame.rotation = p.rotation;
+        },
+        shape);
+    return frame;
+}
+
+MassProperties massInShapeFrame(const MassProperties& mass, const PrimitiveFrame& frame) {
+    MassProperties local = mass;
+    const Quat inverse{-frame.rotation.x, -frame.rotation.y, -frame.rotation.z, frame.rotation.w};
+    const Mat4 r = composeTrs({}, inverse, {1, 1, 1});
+    local.center_of_mass = transformPoint(r, mass.center_of_mass - frame.center);
+    Quat q = quatMultiply(inverse, mass.principal_orientation);
+    if (q.w < 0) q = {-q.x, -q.y, -q.z, -q.w};
+    local.principal_orientation = q;
+    return local;
+}
+
+// The KHR_implicit_shapes shape object (a tapered capsule is a capsule with radiusTop != radiusBottom).
+Json khrImplicitShape(const Primitive& shape) {
+    Json out = Json::object();
+    if (const auto* s = std::get_if<SphereShape>(&shape)) {
+        out["type"] = "sphere";
+        out["sphere"] = Json::object({{"radius", s->radius}});
+    } else if (const auto* b = std::get_if<BoxShape>(&shape)) {
+        out["type"] = "box";
+        out["box"] = Json::object({{"size", vec3Json(b->half_extents * 2.0)}});
+    } else if (const auto* c = std::get_if<CapsuleShape>(&shape)) {
+        out["type"] = "capsule";
+        out["capsule"] =
+            Json::object({{"height", 2 * c->half_height}, {"radiusBottom", c->radius}, {"radiusTop", c->radius}});
+    } else {
+        const auto& t = std::get<TaperedCapsuleShape>(shape);
+        out["type"] = "capsule";
+        out["capsule"] = Json::object(
+            {{"height", 2 * t.half_height}, {"radiusBottom", t.radius_bottom}, {"radiusTop", t.radius_top}});
+    }
+    return out;
+}
+
+// The OMI_physics_shape object: sphere {radius}, box {size}, capsule {radius, height = the FULL height, caps
+// included, as Godot's CapsuleShape3D}. OMI has no tapered capsule: it gets the capsule of the larger radius on
+// the same segment, which contains it (conservative, looser than the KHR shape).
+Json omiShape(const Primitive& shape) {
+    Json out = Json::object();
+    if (const auto* s = std::get_if<SphereShape>(&shape)) {
+        out["type"] = "sphere";
+        out["sphere"] = Json::object({{"radius", s->radius}});
+    } else if (const auto* b = std::get_if<BoxShape>(&shape)) {
+        out["type"] = "box";
+        out["box"] = Json::object({{"size", vec3Json(b->half_extents * 2.0)}});
+    } else {
+        double half_height = 0, radius = 0;
+        if (const auto* c = std::get_if<CapsuleShape>(&shape)) {
+            half_height = c->half_height, radius = c->radius;
+        } else {
+            const auto& t = std::get<TaperedCapsuleShape>(shape);
+            half_height = t.half_height, radius = std::max(t.radius_top, t.radius_bottom);
+        }
+        out["type"] = "capsule";
+        out["capsule"] = Json::object({{"radius", radius}, {"height", 2 * (half_height + radius)}});
+    }
+    return out;
+}
+
 }  // namespace
 
 namespace {
@@ -256,7 +338,7 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
         if (body.node < 0 || static_cast<size_t>(body.node) >= input_node_count || !nodes[body.node].is_object())
             return makeError(ErrorKind::InvalidInput, file, where,
                              "joint node " + std::to_string(body.node) + " is not a node of the input", "bad-index");
-        if (body.shapes.empty())
+        if (body.shapes.empty() && !body.primitive)
             return makeError(ErrorKind::Processing, {}, where, "the body has no shape", "bad-hull");
         if (body.shapes.size() > 1)
             return makeError(ErrorKind::Unsupported, {}, where,
@@ -276,8 +358,16 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
     // --- binary data -------------------------------------------------------------------------------------------
     std::vector<HullMesh> hulls;
     for (size_t b = 0; b < body_count; ++b) {
-        auto mesh = triangulateHull(document.bodies[b].shapes[0],
-                                    "body " + std::to_string(b) + " '" + document.bodies[b].name + "'");
+        const std::string body_where = "body " + std::to_string(b) + " '" + document.bodies[b].name + "'";
+        Result<HullMesh> mesh = makeError(ErrorKind::Processing, {}, body_where, "no shape", "bad-hull");
+        if (document.bodies[b].primitive) {
+            // A display mesh of the primitive in its own frame (the collider node's); the collider is the shape.
+            auto display = primitiveMeshLocal(*document.bodies[b].primitive);
+            if (!display) return display.error();
+            mesh = triangulateHull(*display, body_where);
+        } else {
+            mesh = triangulateHull(document.bodies[b].shapes[0], body_where);
+        }
         if (!mesh) return mesh.error();
         hulls.push_back(std::move(*mesh));
     }
@@ -525,7 +615,21 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
             Json shape = Json::object();
             shape["type"] = "convex";
             shape["convex"] = Json::object({{"mesh", first_mesh + b}});
+            if (document.bodies[b].primitive) shape = omiShape(*document.bodies[b].primitive);
             shapes.push_back(std::move(shape));
+        }
+    }
+    // KHR_implicit_shapes: one root shape per primitive body, in body order.
+    std::vector<int> implicit_shape(body_count, -1);
+    bool any_primitive = false;
+    for (size_t b = 0; b < body_count; ++b)
+        any_primitive = any_primitive || document.bodies[b].primitive.has_value();
+    if (want_khr && any_primitive) {
+        Json& shapes = arrayMember(objectMember(top.object("extensions"), kKhrImplicitShapes), "shapes");
+        for (size_t b = 0; b < body_count; ++b) {
+            if (!document.bodies[b].primitive) continue;
+            implicit_shape[b] = static_cast<int>(shapes.size());
+            shapes.push_back(khrImplicitShape(*document.bodies[b].primitive));
         }
     }
 
@@ -539,17 +643,30 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
         Json node = Json::object();
         node["name"] = nodeBaseName(body) + "_collider";
         if (settings.mesh_on_collider_node) node["mesh"] = mesh_index;
+        MassProperties mass = body.mass;
+        if (body.primitive) {
+            const PrimitiveFrame frame = primitiveFrame(*body.primitive);
+            node["translation"] = vec3Json(frame.center);
+            const Quat& q = frame.rotation;
+            node["rotation"] =
+                Json::array({q.x == 0 ? 0.0 : q.x, q.y == 0 ? 0.0 : q.y, q.z == 0 ? 0.0 : q.z, q.w == 0 ? 0.0 : q.w});
+            mass = massInShapeFrame(body.mass, frame);
+        }
         Json extensions = Json::object();
         if (want_khr) {
             Json motion = Json::object();
             motion["isKinematic"] = settings.motion == BodyMotion::Kinematic;
-            addMassFields(motion, body.mass);
+            addMassFields(motion, mass);
             Json geometry = Json::object();
-            geometry["convexHull"] = true;
-            if (helper_nodes)
-                geometry["node"] = first_node + body_count + b;
-            else
-                geometry["mesh"] = mesh_index;
+            if (body.primitive) {
+                geometry["shape"] = implicit_shape[b];
+            } else {
+                geometry["convexHull"] = true;
+                if (helper_nodes)
+                    geometry["node"] = first_node + body_count + b;
+                else
+                    geometry["mesh"] = mesh_index;
+            }
             Json collider = Json::object();
             collider["geometry"] = std::move(geometry);
             if (any_pairs) collider["collisionFilter"] = first_filter + static_cast<int>(b);
@@ -561,7 +678,7 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
         if (want_omi) {
             Json motion = Json::object();
             motion["type"] = settings.motion == BodyMotion::Kinematic ? "kinematic" : "dynamic";
-            addMassFields(motion, body.mass);
+            addMassFields(motion, mass);
             Json omi = Json::object();
             omi["motion"] = std::move(motion);
             omi["collider"] = Json::object({{"shape", first_shape + static_cast<int>(b)}});
@@ -588,6 +705,7 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
     Json& used = top.array("extensionsUsed");
     std::vector<std::string>& added = result.summary.extensions_added;
     if (want_khr) addUnique(used, kKhrPhysics, &added);
+    if (want_khr && any_primitive) addUnique(used, kKhrImplicitShapes, &added);
     if (want_omi) {
         addUnique(used, kOmiBody, &added);
         addUnique(used, kOmiShape, &added);

@@ -55,7 +55,10 @@ bool hasStringEnding(const Json& j, const char* key, std::string_view suffix) {
 
 // A node in the shape our writer gives a collider node.
 bool isOurColliderNode(const Json& node) {
-    if (!keysWithin(node, {"name", "mesh", "extensions"}) || !hasStringEnding(node, "name", "_collider")) return false;
+    // translation / rotation: a --shape primitive's collider node sits at the shape's frame.
+    if (!keysWithin(node, {"name", "mesh", "translation", "rotation", "extensions"}) ||
+        !hasStringEnding(node, "name", "_collider"))
+        return false;
     const Json* extensions = member(node, "extensions");
     if (!extensions || !keysWithin(*extensions, {kKhrPhysics, kOmiBody, kNodeVisibility})) return false;
     const Json* khr = member(*extensions, kKhrPhysics);
@@ -66,10 +69,11 @@ bool isOurColliderNode(const Json& node) {
         const Json* geometry = collider ? member(*collider, "geometry") : nullptr;
         if (!keysWithin(*khr, {"motion", "collider"}) || !collider ||
             !keysWithin(*collider, {"geometry", "collisionFilter"}) || !geometry ||
-            !keysWithin(*geometry, {"convexHull", "mesh", "node"}))
+            !keysWithin(*geometry, {"convexHull", "mesh", "node", "shape"}))
             return false;
         const Json* convex = member(*geometry, "convexHull");
-        if (!convex || !convex->is_boolean() || !convex->get<bool>()) return false;
+        const bool implicit = keysWithin(*geometry, {"shape"}) && indexMember(*geometry, "shape");
+        if (!implicit && (!convex || !convex->is_boolean() || !convex->get<bool>())) return false;
     }
     if (omi) {
         const Json* collider = member(*omi, "collider");
@@ -78,6 +82,17 @@ bool isOurColliderNode(const Json& node) {
             return false;
     }
     return true;
+}
+
+std::string stringOf(const Json& j, const char* key);
+
+// An OMI shape of the kind our writer gives a --shape primitive: sphere {radius}, box {size}, capsule {radius,
+// height}.
+bool isOurOmiPrimitive(const Json& shape) {
+    const std::string type = stringOf(shape, "type");
+    if (type != "sphere" && type != "box" && type != "capsule") return false;
+    const Json* params = member(shape, type.c_str());
+    return keysWithin(shape, {"type", type.c_str()}) && params && keysWithin(*params, {"radius", "size", "height"});
 }
 
 // A node in the shape of our --collider-ref node helper ("<name>_hull" holding the hull mesh).
@@ -159,8 +174,9 @@ std::string stringOf(const Json& j, const char* key) {
 struct Plan {
     size_t first_node = 0, first_mesh = 0, first_accessor = 0, first_view = 0;
     std::optional<size_t> first_filter, first_shape;
-    std::optional<size_t> erase_buffer;   // our own "proxycook physics" buffer, last in the list
-    std::optional<uint64_t> cut_buffer0;  // GLB BIN chunk length to keep
+    std::optional<size_t> first_implicit;  // KHR_implicit_shapes.shapes tail (--shape primitives)
+    std::optional<size_t> erase_buffer;    // our own "proxycook physics" buffer, last in the list
+    std::optional<uint64_t> cut_buffer0;   // GLB BIN chunk length to keep
     int bodies = 0;
 };
 
@@ -187,7 +203,7 @@ std::string planRemoval(const Json& root, Plan& plan) {
     plan.first_node = start;
     auto in_run = [&](size_t n) { return n >= start && n < node_count; };
 
-    std::set<size_t> colliders, used_meshes, used_filters, used_shapes;
+    std::set<size_t> colliders, used_meshes, used_filters, used_shapes, used_implicit;
     for (size_t n = start; n < node_count; ++n) {
         if (!isOurColliderNode(nodes[n])) {
             if (!named_helpers.count(n)) return "node " + std::to_string(n) + " is not one of its hull nodes";
@@ -204,6 +220,7 @@ std::string planRemoval(const Json& root, Plan& plan) {
                 return "collider node " + std::to_string(n) + " names node " + std::to_string(*g) +
                        " outside its hull nodes";
             if (auto f = indexMember(collider, "collisionFilter")) used_filters.insert(*f);
+            if (auto i = indexMember(geometry, "shape")) used_implicit.insert(*i);
         }
         if (const Json* omi = extension(nodes[n], kOmiBody))
             used_shapes.insert(*indexMember((*omi)["collider"], "shape"));
@@ -248,12 +265,29 @@ std::string planRemoval(const Json& root, Plan& plan) {
         if (!plan.first_shape) return "its OMI shapes are not the last ones";
         for (size_t s : used_shapes) {
             const Json& shape = shapes[s];
+            if (isOurOmiPrimitive(shape)) continue;
             const Json* convex = member(shape, "convex");
             if (!keysWithin(shape, {"type", "convex"}) || stringOf(shape, "type") != "convex" || !convex ||
                 !keysWithin(*convex, {"mesh"}) || !indexMember(*convex, "mesh"))
                 return "OMI shape " + std::to_string(s) + " is not a convex hull shape";
             used_meshes.insert(*indexMember(*convex, "mesh"));
         }
+    }
+    // KHR_implicit_shapes: a tail of its shapes, of the types our writer gives.
+    const Json* root_implicit = extension(root, kKhrImplicitShapes);
+    const Json& implicit_shapes = root_implicit ? arrayOf(*root_implicit, "shapes") : emptyArray();
+    if (!used_implicit.empty()) {
+        plan.first_implicit = tailStart(used_implicit, implicit_shapes.size());
+        if (!plan.first_implicit) return "its implicit shapes are not the last ones";
+        for (size_t n = 0; n < start; ++n)
+            if (const Json* khr = extension(nodes[n], kKhrPhysics))
+                for (const char* part : {"collider", "trigger"}) {
+                    const Json* p = member(*khr, part);
+                    const Json* geometry = p ? member(*p, "geometry") : nullptr;
+                    if (geometry && indexMember(*geometry, "shape") &&
+                        *indexMember(*geometry, "shape") >= *plan.first_implicit)
+                        return "the body on node " + std::to_string(n) + " uses one of its implicit shapes";
+                }
     }
     // Collision filters: a tail of KHR_physics_rigid_bodies.collisionFilters.
     const Json* root_khr = extension(root, kKhrPhysics);
@@ -471,6 +505,10 @@ PreviousCookRemoval removePreviousCook(Json& root) {
         }
         // Our cooks always write the root KHR object (empty without filters); an empty one goes with our bodies.
         if (extensions.contains(kKhrPhysics)) eraseIfEmpty(extensions, kKhrPhysics);
+        if (plan.first_implicit && extensions.contains(kKhrImplicitShapes)) {
+            eraseTail(extensions[kKhrImplicitShapes], "shapes", *plan.first_implicit);
+            eraseIfEmpty(extensions, kKhrImplicitShapes);
+        }
         if (plan.first_shape && extensions.contains(kOmiShape)) {
             eraseTail(extensions[kOmiShape], "shapes", *plan.first_shape);
             eraseIfEmpty(extensions, kOmiShape);
@@ -478,7 +516,7 @@ PreviousCookRemoval removePreviousCook(Json& root) {
         eraseIfEmpty(root, "extensions");
     }
     // Extension names nothing uses any more leave extensionsUsed / extensionsRequired.
-    for (const char* name : {kKhrPhysics, kOmiBody, kOmiShape, kNodeVisibility, kDraco}) {
+    for (const char* name : {kKhrPhysics, kOmiBody, kOmiShape, kNodeVisibility, kDraco, kKhrImplicitShapes}) {
         if (usesExtension(root, name)) continue;
         for (const char* list : {"extensionsUsed", "extensionsRequired"}) {
             if (!root.contains(list) || !root[list].is_array()) continue;

@@ -15,6 +15,7 @@
 #include "common/geometry.h"
 #include "common/result.h"
 #include "hull/hull.h"
+#include "hull/primitives.h"
 #include "mass/mass.h"
 
 namespace proxycook {
@@ -31,6 +32,9 @@ struct BodyQuality {
     double max_outside_distance = 0;  // largest such distance, model units
     int64_t hull_vertices = 0;
     int64_t hull_faces = 0;
+    // Primitive bodies only (written then): the largest distance from the shape's surface to the full hull, model
+    // units (cook/shape_mode.h says how it is measured). Volume over the full hull = hull_volume / full_hull_volume.
+    double shape_gap = 0;
 };
 
 struct ProxyBody {
@@ -45,9 +49,12 @@ struct ProxyBody {
     // "metresPerUnit" and "metricStretch"; `mirrored` is not written (mass does not depend on it).
     MetricFrame metric;
     std::vector<ConvexHull> shapes;  // convex shapes in the joint frame
-    std::vector<Vec3> points;        // the points the shape was built from (joint frame), when the cook kept them
-                                     // for a report; not written
-    MassProperties mass;  // volume joint-local units^3, volume_m3, mass kg, centre joint-local, inertia kg·m^2
+    // --shape: the body's collision shape is this primitive (joint frame) instead; `shapes` is then empty once
+    // the document is complete (cookScene uses the full hull for its overlap test first).
+    std::optional<Primitive> primitive;
+    std::vector<Vec3> points;  // the points the shape was built from (joint frame), when the cook kept them
+                               // for a report; not written
+    MassProperties mass;       // volume joint-local units^3, volume_m3, mass kg, centre joint-local, inertia kg·m^2
     BodyQuality quality;
 };
 

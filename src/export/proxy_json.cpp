@@ -99,6 +99,40 @@ Json buildShape(TreeBuilder& builder, const ConvexHull& hull, const std::string&
     return shape;
 }
 
+// A primitive as KHR_implicit_shapes names its parameters (box size = 2 × half extents, capsule height = the
+// distance between the ball centres), plus its frame in the joint frame: "center" and "rotation" (x y z w; the
+// identity for a sphere).
+Json buildPrimitive(TreeBuilder& builder, const Primitive& primitive, const std::string& prefix) {
+    auto where = [&prefix] { return prefix; };
+    Json shape;
+    shape["type"] = primitiveTypeName(primitiveType(primitive));
+    std::visit(
+        [&](const auto& p) {
+            using T = std::decay_t<decltype(p)>;
+            Quat q;
+            if constexpr (!std::is_same_v<T, SphereShape>) q = p.rotation;
+            shape["center"] = builder.vec3(p.center, where);
+            Json rotation = Json::array();
+            for (double v : {q.x, q.y, q.z, q.w})
+                rotation.push_back(builder.number(v, where));
+            shape["rotation"] = std::move(rotation);
+            if constexpr (std::is_same_v<T, SphereShape>) {
+                shape["radius"] = builder.number(p.radius, where);
+            } else if constexpr (std::is_same_v<T, BoxShape>) {
+                shape["size"] = builder.vec3(p.half_extents * 2.0, where);
+            } else if constexpr (std::is_same_v<T, CapsuleShape>) {
+                shape["height"] = builder.number(2 * p.half_height, where);
+                shape["radius"] = builder.number(p.radius, where);
+            } else {
+                shape["height"] = builder.number(2 * p.half_height, where);
+                shape["radiusTop"] = builder.number(p.radius_top, where);
+                shape["radiusBottom"] = builder.number(p.radius_bottom, where);
+            }
+        },
+        primitive);
+    return shape;
+}
+
 Json buildBody(TreeBuilder& builder, size_t index, const ProxyBody& body) {
     const std::string prefix = describeBody(index, body);
     auto field = [&prefix](const char* name) { return [&prefix, name] { return prefix + " " + name; }; };
@@ -126,6 +160,7 @@ Json buildBody(TreeBuilder& builder, size_t index, const ProxyBody& body) {
     Json shapes = Json::array();
     for (size_t s = 0; s < body.shapes.size(); ++s)
         shapes.push_back(buildShape(builder, body.shapes[s], prefix + " shapes[" + std::to_string(s) + "]"));
+    if (body.primitive) shapes.push_back(buildPrimitive(builder, *body.primitive, prefix + " shapes[0]"));
     b["shapes"] = std::move(shapes);
 
     const MassProperties& m = body.mass;
@@ -159,6 +194,11 @@ Json buildBody(TreeBuilder& builder, size_t index, const ProxyBody& body) {
     quality["maxOutsideDistance"] = builder.number(qu.max_outside_distance, field("quality.maxOutsideDistance"));
     quality["hullVertices"] = qu.hull_vertices;
     quality["hullFaces"] = qu.hull_faces;
+    if (body.primitive) {
+        quality["shapeVolumeOverHull"] =
+            builder.number(qu.hull_volume / qu.full_hull_volume, field("quality.shapeVolumeOverHull"));
+        quality["shapeMaxGap"] = builder.number(qu.shape_gap, field("quality.shapeMaxGap"));
+    }
     b["quality"] = std::move(quality);
     return b;
 }

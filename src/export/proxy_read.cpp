@@ -61,6 +61,22 @@ Vec3 vec3(const Json& value, const std::string& pointer) {
     return {number(value[0], pointer + "/0"), number(value[1], pointer + "/1"), number(value[2], pointer + "/2")};
 }
 
+// A primitive shape object (buildPrimitive in proxy_json.cpp): sizes come back exactly (halving is exact).
+Primitive readPrimitive(const Json& shape, const std::string& p) {
+    const std::string type = text(member(shape, p, "type"), p + "/type");
+    const Vec3 center = vec3(member(shape, p, "center"), p + "/center");
+    const Json& r = array(member(shape, p, "rotation"), p + "/rotation", 4);
+    const Quat q{number(r[0], p + "/rotation/0"), number(r[1], p + "/rotation/1"), number(r[2], p + "/rotation/2"),
+                 number(r[3], p + "/rotation/3")};
+    auto get = [&](const char* key) { return number(member(shape, p, key), p + "/" + key); };
+    if (type == "sphere") return SphereShape{center, get("radius")};
+    if (type == "box") return BoxShape{center, q, vec3(member(shape, p, "size"), p + "/size") * 0.5};
+    if (type == "capsule") return CapsuleShape{center, q, 0.5 * get("height"), get("radius")};
+    if (type == "tapered-capsule")
+        return TaperedCapsuleShape{center, q, 0.5 * get("height"), get("radiusTop"), get("radiusBottom")};
+    fail(p + "/type", "unknown shape type (known: convex, sphere, box, capsule, tapered-capsule)");
+}
+
 ConvexHull readShape(const Json& shape, const std::string& p) {
     if (text(member(shape, p, "type"), p + "/type") != "convex") fail(p + "/type", "only convex shapes are known");
     ConvexHull hull;
@@ -174,7 +190,13 @@ ProxyDocument readDocument(const Json& root) {
         const Json& shapes = array(member(b, p, "shapes"), p + "/shapes");
         if (shapes.empty()) fail(p + "/shapes", "a body needs a shape");
         for (size_t s = 0; s < shapes.size(); ++s) {
-            body.shapes.push_back(readShape(shapes[s], p + "/shapes/" + std::to_string(s)));
+            const std::string sp = p + "/shapes/" + std::to_string(s);
+            if (shapes[s].is_object() && shapes[s].contains("type") && shapes[s]["type"] != "convex") {
+                if (shapes.size() != 1) fail(sp, "a primitive is a body's only shape");
+                body.primitive = readPrimitive(shapes[s], sp);
+            } else {
+                body.shapes.push_back(readShape(shapes[s], sp));
+            }
         }
         body.mass = readMass(member(b, p, "mass"), p + "/mass");
         const Json& q = member(b, p, "quality");
@@ -186,6 +208,7 @@ ProxyDocument readDocument(const Json& root) {
         body.quality.max_outside_distance = number(member(q, qp, "maxOutsideDistance"), qp + "/maxOutsideDistance");
         body.quality.hull_vertices = integer(member(q, qp, "hullVertices"), qp + "/hullVertices");
         body.quality.hull_faces = integer(member(q, qp, "hullFaces"), qp + "/hullFaces");
+        if (body.primitive) body.quality.shape_gap = number(member(q, qp, "shapeMaxGap"), qp + "/shapeMaxGap");
         doc.bodies.push_back(std::move(body));
     }
     const Json& pairs = array(member(root, "", "disabledCollisions"), "/disabledCollisions");

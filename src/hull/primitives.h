@@ -139,6 +139,11 @@ double primitiveContainmentTolerance(std::span<const Vec3> points);
 PrimitiveContainment measurePrimitiveContainment(const Primitive& shape, std::span<const Vec3> points,
                                                  double tolerance);
 
+// A display mesh of the shape in its OWN frame (origin at `center`, axes its local axes; local Y the capsule axis):
+// the full hull of surface points (rings of 8 latitudes × 16 longitudes per ball, the box's 8 corners), so its
+// vertices lie on the surface (inscribed: for viewing, never for collision). Errors as buildFullHull (a zero size).
+Result<ConvexHull> primitiveMeshLocal(const Primitive& shape);
+
 // Rotation matrix (row-major, columns = local axes in the points' frame) of a unit quaternion, and back (the
 // nearest unit quaternion with w >= 0 of an orthonormal right-handed matrix). Shared by the mass code and tests.
 Mat3 quatToMatrix(Quat q);

@@ -32,6 +32,7 @@ inline constexpr const char* kOmiBody = "OMI_physics_body";
 inline constexpr const char* kOmiShape = "OMI_physics_shape";
 inline constexpr const char* kNodeVisibility = "KHR_node_visibility";
 inline constexpr const char* kDraco = "KHR_draco_mesh_compression";
+inline constexpr const char* kKhrImplicitShapes = "KHR_implicit_shapes";  // --shape primitives
 
 inline constexpr uint32_t kGlbMagic = 0x46546C67;   // "glTF"
 inline constexpr uint32_t kChunkJson = 0x4E4F534A;  // "JSON"

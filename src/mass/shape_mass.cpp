@@ -215,4 +215,20 @@ Result<MassProperties> computeShapeMassLocal(const Primitive& shape, double dens
     return finish(*lm, density, {}, {}, true);
 }
 
+Result<MassProperties> computeShapeMassMetric(const Primitive& shape, double density, const MetricFrame& metric) {
+    if (!metric.uniform)
+        return makeError(ErrorKind::Processing, {}, {},
+                         "the metric frame stretches non-uniformly: the primitive would not keep its type in metres",
+                         "non-uniform-metric");
+    const double m = metric.metres_per_unit;
+    auto mass = computeShapeMass(shape, density * m * m * m);
+    if (!mass) return mass.error();
+    mass->volume_m3 = mass->volume * m * m * m;
+    for (auto& row : mass->inertia.m)
+        for (double& v : row)
+            v *= m * m;
+    mass->principal_moments = mass->principal_moments * (m * m);
+    return mass;
+}
+
 }  // namespace proxycook

@@ -19,6 +19,12 @@ namespace proxycook {
 // a negative size, or zero volume: a degenerate fit from primitives.h must be padded or replaced first).
 Result<MassProperties> computeShapeMass(const Primitive& shape, double density);
 
+// computeShapeMass for a body whose joint-local units map to metres by `metric` (mass.h): volume and centre in
+// joint-local units, volume_m3, mass (density × volume_m3) and inertia (kg·m²) of the shape in metres. Exact for
+// a uniform frame (stretch = m·I): the closed forms at density·m³, inertia × m². Error Processing
+// "non-uniform-metric" otherwise: a stretched sphere is an ellipsoid, no longer the primitive (cook keeps the hull).
+Result<MassProperties> computeShapeMassMetric(const Primitive& shape, double density, const MetricFrame& metric);
+
 // The same in the shape's own frame: origin at the shape's `center`, axes its local axes (local Y the capsule
 // axis). For the symmetric shapes the centre of mass is the origin; a tapered capsule's lies on local Y.
 Result<MassProperties> computeShapeMassLocal(const Primitive& shape, double density);

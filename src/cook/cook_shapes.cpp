@@ -1,0 +1,220 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "cook/shape_mode.h"
+#include "mass/shape_mass.h"
+
+namespace proxycook {
+
+namespace {
+
+Vec3 rotate(const Mat3& r, Vec3 l) {
+    return {r.m[0][0] * l.x + r.m[0][1] * l.y + r.m[0][2] * l.z, r.m[1][0] * l.x + r.m[1][1] * l.y + r.m[1][2] * l.z,
+            r.m[2][0] * l.x + r.m[2][1] * l.y + r.m[2][2] * l.z};
+}
+Vec3 unrotate(const Mat3& r, Vec3 u) {
+    return {r.m[0][0] * u.x + r.m[1][0] * u.y + r.m[2][0] * u.z, r.m[0][1] * u.x + r.m[1][1] * u.y + r.m[2][1] * u.z,
+            r.m[0][2] * u.x + r.m[1][2] * u.y + r.m[2][2] * u.z};
+}
+
+// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5): its distance.
+double distanceToTriangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
+    const Vec3 ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return length(p - a);
+    const Vec3 bp = p - b;
+    const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return length(p - b);
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return length(p - (a + ab * (d1 / (d1 - d3))));
+    const Vec3 cp = p - c;
+    const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return length(p - c);
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return length(p - (a + ac * (d2 / (d2 - d6))));
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+        return length(p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)))));
+    const double denom = 1 / (va + vb + vc);
+    return length(p - (a + ab * (vb * denom) + ac * (vc * denom)));
+}
+
+std::vector<Vec3> sampleDirections() {
+    constexpr int n = 642;
+    std::vector<Vec3> dirs;
+    dirs.reserve(n);
+    const double golden = M_PI * (3 - std::sqrt(5.0));
+    for (int i = 0; i < n; ++i) {
+        const double y = 1 - 2 * (i + 0.5) / n;
+        const double r = std::sqrt(std::max(0.0, 1 - y * y));
+        dirs.push_back({r * std::cos(golden * i), y, r * std::sin(golden * i)});
+    }
+    return dirs;
+}
+
+// A capsule or tapered capsule with no length is the sphere it is (KHR_implicit_shapes wants height > 0).
+Primitive normalize(Primitive shape) {
+    if (auto* c = std::get_if<CapsuleShape>(&shape); c && !(c->half_height > 0))
+        return SphereShape{c->center, c->radius};
+    if (auto* t = std::get_if<TaperedCapsuleShape>(&shape); t && !(t->half_height > 0))
+        return SphereShape{t->center, std::max(t->radius_top, t->radius_bottom)};
+    return shape;
+}
+
+double shapeGap(const Primitive& shape, const ConvexHull& hull) {
+    std::vector<Vec3> dirs = sampleDirections();
+    Quat q;
+    std::visit(
+        [&](const auto& s) {
+            if constexpr (!std::is_same_v<std::decay_t<decltype(s)>, SphereShape>) q = s.rotation;
+        },
+        shape);
+    const Mat3 r = quatToMatrix(q);
+    for (Vec3 axis : {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}}) {
+        dirs.push_back(rotate(r, axis));
+        dirs.push_back(rotate(r, -axis));
+    }
+    if (std::holds_alternative<BoxShape>(shape)) {
+        dirs.clear();
+        for (int corner = 0; corner < 8; ++corner)
+            dirs.push_back(rotate(r, Vec3{corner & 1 ? 1.0 : -1.0, corner & 2 ? 1.0 : -1.0, corner & 4 ? 1.0 : -1.0}));
+    }
+    double gap = 0;
+    for (Vec3 u : dirs)
+        gap = std::max(gap, distanceToHull(hull, primitiveSupport(shape, u / length(u))));
+    return gap;
+}
+
+}  // namespace
+
+const char* shapeModeName(ShapeMode mode) {
+    switch (mode) {
+        case ShapeMode::Convex:
+            return "convex";
+        case ShapeMode::Sphere:
+            return "sphere";
+        case ShapeMode::Box:
+            return "box";
+        case ShapeMode::Capsule:
+            return "capsule";
+        case ShapeMode::TaperedCapsule:
+            return "tapered-capsule";
+        case ShapeMode::Auto:
+            return "auto";
+    }
+    return "convex";
+}
+
+std::optional<ShapeMode> parseShapeMode(const std::string& name) {
+    for (ShapeMode m : {ShapeMode::Convex, ShapeMode::Sphere, ShapeMode::Box, ShapeMode::Capsule,
+                        ShapeMode::TaperedCapsule, ShapeMode::Auto})
+        if (name == shapeModeName(m)) return m;
+    return std::nullopt;
+}
+
+double distanceToHull(const ConvexHull& hull, Vec3 p) {
+    bool outside = false;
+    for (const Plane& plane : hull.planes)
+        if (plane.distance(p) > 0) outside = true;
+    if (!outside) return 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& face : hull.faces) {
+        if (face.size() < 3) continue;
+        const Vec3 a = hull.vertices[static_cast<size_t>(face[0])];
+        for (size_t k = 1; k + 1 < face.size(); ++k)
+            best = std::min(best, distanceToTriangle(p, a, hull.vertices[static_cast<size_t>(face[k])],
+                                                     hull.vertices[static_cast<size_t>(face[k + 1])]));
+    }
+    return best;
+}
+
+Vec3 primitiveSupport(const Primitive& shape, Vec3 u) {
+    if (const auto* s = std::get_if<SphereShape>(&shape)) return s->center + u * s->radius;
+    if (const auto* b = std::get_if<BoxShape>(&shape)) {
+        const Mat3 r = quatToMatrix(b->rotation);
+        const Vec3 l = unrotate(r, u);
+        const Vec3 h = b->half_extents;
+        return b->center + rotate(r, Vec3{l.x >= 0 ? h.x : -h.x, l.y >= 0 ? h.y : -h.y, l.z >= 0 ? h.z : -h.z});
+    }
+    if (const auto* c = std::get_if<CapsuleShape>(&shape)) {
+        const Mat3 r = quatToMatrix(c->rotation);
+        const double y = unrotate(r, u).y >= 0 ? c->half_height : -c->half_height;
+        return c->center + rotate(r, Vec3{0, y, 0}) + u * c->radius;
+    }
+    const auto& t = std::get<TaperedCapsuleShape>(shape);
+    const Mat3 r = quatToMatrix(t.rotation);
+    const Vec3 top = t.center + rotate(r, Vec3{0, t.half_height, 0});
+    const Vec3 bottom = t.center + rotate(r, Vec3{0, -t.half_height, 0});
+    // The support function of the hull of two balls is the larger of the two balls' (ties: the top one).
+    if (dot(top, u) + t.radius_top >= dot(bottom, u) + t.radius_bottom) return top + u * t.radius_top;
+    return bottom + u * t.radius_bottom;
+}
+
+std::optional<BodyPrimitive> fitBodyPrimitive(ShapeMode mode, const std::vector<Vec3>& points,
+                                              const ConvexHull& full_hull, double full_hull_volume,
+                                              std::optional<Vec3> preferred_axis, double density,
+                                              const MetricFrame& metric, double auto_max_excess,
+                                              std::vector<Warning>& warnings) {
+    if (mode == ShapeMode::Convex) return std::nullopt;
+    if (!metric.uniform) {
+        warnings.push_back({"shape-fallback", std::string("--shape ") + shapeModeName(mode) +
+                                                  ": the joint's world transform stretches non-uniformly (a "
+                                                  "primitive would become an ellipsoid in metres); kept the convex "
+                                                  "hull"});
+        return std::nullopt;
+    }
+    PrimitiveFitOptions options;
+    options.preferred_axis = preferred_axis;
+    options.full_hull = &full_hull;
+    std::vector<PrimitiveType> types;
+    switch (mode) {
+        case ShapeMode::Sphere:
+            types = {PrimitiveType::Sphere};
+            break;
+        case ShapeMode::Box:
+            types = {PrimitiveType::Box};
+            break;
+        case ShapeMode::Capsule:
+            types = {PrimitiveType::Capsule};
+            break;
+        case ShapeMode::TaperedCapsule:
+            types = {PrimitiveType::TaperedCapsule};
+            break;
+        default:
+            types = {PrimitiveType::Sphere, PrimitiveType::Box, PrimitiveType::Capsule, PrimitiveType::TaperedCapsule};
+    }
+    std::optional<Primitive> best;
+    double best_volume = std::numeric_limits<double>::infinity();
+    for (PrimitiveType type : types) {
+        auto fit = fitPrimitive(type, points, options);
+        if (!fit) {
+            warnings.push_back({"shape-fallback", std::string("the ") + primitiveTypeName(type) + " fit failed (" +
+                                                      fit.error().what + "); kept the convex hull"});
+            return std::nullopt;
+        }
+        const Primitive shape = normalize(*fit);
+        const double volume = primitiveVolume(shape);
+        if (volume < best_volume) best_volume = volume, best = shape;  // ties keep the earlier type
+    }
+    if (mode == ShapeMode::Auto && !(best_volume <= auto_max_excess * full_hull_volume)) {
+        char ratio[64];
+        std::snprintf(ratio, sizeof ratio, "%.3g", best_volume / full_hull_volume);
+        warnings.push_back({"shape-fallback", std::string("--shape auto: the tightest primitive (") +
+                                                  primitiveTypeName(primitiveType(*best)) + ") has " + ratio +
+                                                  " times the full hull's volume, above --auto-max-excess; kept "
+                                                  "the convex hull"});
+        return std::nullopt;
+    }
+    auto mass = computeShapeMassMetric(*best, density, metric);
+    if (!mass) {
+        warnings.push_back({"shape-fallback", std::string("the ") + primitiveTypeName(primitiveType(*best)) +
+                                                  " has no mass (" + mass.error().what + "); kept the convex hull"});
+        return std::nullopt;
+    }
+    BodyPrimitive result{*best, *mass, 0};
+    result.gap = shapeGap(*best, full_hull);
+    return result;
+}
+
+}  // namespace proxycook

@@ -1,0 +1,55 @@
+// cook/shape_mode: which collision shape a body gets (--shape, per-joint "shape"), and the primitive fit of one
+// body (cook_shapes.cpp), so cook.cpp only calls in.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/result.h"
+#include "hull/hull.h"
+#include "hull/primitives.h"
+#include "mass/mass.h"
+
+namespace proxycook {
+
+// Convex = today's --hull family (the default, output unchanged). Auto = per body the primitive with the least
+// volume, when within --auto-max-excess times the full hull's volume, else the convex hull.
+enum class ShapeMode { Convex, Sphere, Box, Capsule, TaperedCapsule, Auto };
+
+// "convex", "sphere", "box", "capsule", "tapered-capsule", "auto".
+const char* shapeModeName(ShapeMode mode);
+// The inverse; nullopt for an unknown name.
+std::optional<ShapeMode> parseShapeMode(const std::string& name);
+
+struct BodyPrimitive {
+    Primitive shape;
+    MassProperties mass;  // kg, kg·m² through the body's metric frame (same convention as computeHullMassMetric)
+    double gap = 0;       // largest distance from the shape's surface to the full hull, model units (see below)
+};
+
+// Fits the primitive `mode` asks for (not Convex) to one body's points. `full_hull` is the exact full hull of the
+// same points; `preferred_axis` the bone direction in the joint frame (or nullopt). Returns:
+//  - a BodyPrimitive, or
+//  - nullopt with a warning appended (code "shape-fallback") when the body keeps its convex hull: Auto found no
+//    primitive within `auto_max_excess` × the hull's volume, or the metric frame is not uniform (a non-uniform
+//    stretch maps a sphere to an ellipsoid, which no KHR_implicit_shapes primitive is), or the fit failed.
+// A capsule or tapered capsule whose balls coincide (height 0) is written as the sphere it is.
+// Mass: the closed forms of mass/shape_mass.h at density × metres_per_unit³, inertia × metres_per_unit² (exact for
+// a uniform frame). `gap`: the shape's support points in 642 fixed directions (a Fibonacci sphere, plus its 6 local
+// axes; for a box its 8 corners, which are exact because the distance to a convex set is convex and peaks at an extreme
+// point), each's exact Euclidean distance to the hull (closest point over the hull's triangulated faces); the max. For
+// the round shapes it is a sample, so a lower bound of the true value within the sampling step.
+std::optional<BodyPrimitive> fitBodyPrimitive(ShapeMode mode, const std::vector<Vec3>& points,
+                                              const ConvexHull& full_hull, double full_hull_volume,
+                                              std::optional<Vec3> preferred_axis, double density,
+                                              const MetricFrame& metric, double auto_max_excess,
+                                              std::vector<Warning>& warnings);
+
+// Exact Euclidean distance from `p` to the solid convex hull (0 inside).
+double distanceToHull(const ConvexHull& hull, Vec3 p);
+
+// The support point of `shape` in unit direction `u` (points' frame): the surface point farthest along u.
+Vec3 primitiveSupport(const Primitive& shape, Vec3 u);
+
+}  // namespace proxycook
