@@ -223,6 +223,7 @@ public:
                       << (b.is_kinematic ? "kinematic" : "dynamic");
             if (b.parent_node >= 0) std::cout << ", child of node " << b.parent_node;
             if (b.has_mass) std::cout << ", mass " << b.mass << " kg";
+            if (!b.implicit_shape.empty()) std::cout << ", shape " << b.implicit_shape;
             std::cout << ", " << b.vertices.size() << " hull vertices" << (b.draco_compressed ? ", Draco" : "")
                       << ")\n";
         }

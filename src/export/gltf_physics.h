@@ -171,6 +171,9 @@ struct PhysicsBodyReadback {
     bool draco_compressed = false;  // the primitive uses KHR_draco_mesh_compression (decoded only with a decoder)
     std::vector<Vec3> vertices;     // POSITION of the mesh's first primitive, in the collider node's frame
     std::vector<uint32_t> triangles;
+    // A KHR_implicit_shapes (geometry.shape) or OMI sphere/box/capsule collider: its type and parameters as
+    // written, e.g. "capsule height 0.3 radiusTop 0.05 radiusBottom 0.04"; empty for mesh colliders.
+    std::string implicit_shape;
 };
 
 struct PhysicsReadback {

@@ -1,6 +1,7 @@
 // Reads glTF physics extensions back (KHR_physics_rigid_bodies, OMI_physics_body/shape): bodies, their motion
 // values and the collider hull's vertices (readGltfPhysics in gltf_physics.h). Only nlohmann; Draco-compressed
 // collider meshes are reported as such, without vertices.
+#include <cstdio>
 #include <cstring>
 #include <map>
 
@@ -203,6 +204,36 @@ std::vector<std::string> stringList(const Json& object, const char* key) {
     return out;
 }
 
+// "type key value ..." of root.extensions[extension].shapes[index] (numbers and number arrays of its parameter
+// object, in file order), or "missing shape N" when there is none.
+std::string describeImplicitShape(const Json& root, const char* extension, size_t index) {
+    const Json* shapes = nullptr;
+    if (root.contains("extensions") && root["extensions"].is_object() && root["extensions"].contains(extension) &&
+        root["extensions"][extension].is_object() && root["extensions"][extension].contains("shapes"))
+        shapes = &root["extensions"][extension]["shapes"];
+    if (!shapes || !shapes->is_array() || index >= shapes->size() || !(*shapes)[index].is_object())
+        return "missing shape " + std::to_string(index);
+    const Json& shape = (*shapes)[index];
+    const std::string type = shape.value("type", std::string());
+    std::string text = type;
+    if (shape.contains(type) && shape[type].is_object())
+        for (auto it = shape[type].begin(); it != shape[type].end(); ++it) {
+            text += " " + it.key();
+            auto put = [&](const Json& v) {
+                if (!v.is_number()) return;
+                char buffer[32];
+                std::snprintf(buffer, sizeof buffer, "%.6g", v.get<double>());
+                text += std::string(" ") + buffer;
+            };
+            if (it->is_array())
+                for (const Json& v : *it)
+                    put(v);
+            else
+                put(*it);
+        }
+    return text;
+}
+
 }  // namespace
 
 Result<PhysicsReadback> readGltfPhysics(const std::filesystem::path& path, const DracoMeshDecoder& draco_decoder) {
@@ -287,6 +318,9 @@ Result<PhysicsReadback> readGltfPhysics(std::string_view bytes, const std::files
                         if (collider.contains("geometry") && collider["geometry"].is_object()) {
                             const Json& geometry = collider["geometry"];
                             body.convex_hull = geometry.value("convexHull", false);
+                            if (geometry.contains("shape") && geometry["shape"].is_number_unsigned())
+                                body.implicit_shape = describeImplicitShape(reader.root, "KHR_implicit_shapes",
+                                                                            geometry["shape"].get<size_t>());
                             if (geometry.contains("mesh")) {
                                 mesh = geometry["mesh"].get<int64_t>();
                             } else if (geometry.contains("node")) {
@@ -302,6 +336,9 @@ Result<PhysicsReadback> readGltfPhysics(std::string_view bytes, const std::files
                         const Json& shape = (*omi_shapes)[static_cast<size_t>(s)];
                         const std::string type = shape.value("type", std::string());
                         body.convex_hull = type == "convex" || type == "hull";
+                        if (type == "sphere" || type == "box" || type == "capsule")
+                            body.implicit_shape =
+                                describeImplicitShape(reader.root, "OMI_physics_shape", static_cast<size_t>(s));
                         if (shape.contains(type) && shape[type].is_object() && shape[type].contains("mesh"))
                             mesh = shape[type]["mesh"].get<int64_t>();
                         else if (shape.contains("mesh"))

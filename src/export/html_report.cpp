@@ -117,6 +117,7 @@ double niceLength(double limit) {
 }
 
 bool isOutside(const ProxyBody& body, Vec3 p, double tolerance) {
+    if (body.primitive) return primitiveSignedDistance(*body.primitive, p) > tolerance;  // the exact shape
     if (body.shapes.empty()) return false;
     for (const ConvexHull& shape : body.shapes) {
         bool above_some_plane = false;
@@ -384,7 +385,37 @@ std::string escapeHtml(const std::string& text) {
     return out;
 }
 
-Result<std::string> renderHtmlReport(const ProxyDocument& document, const std::vector<std::vector<Vec3>>& body_points) {
+namespace {
+
+// A --shape primitive is drawn by the outline of its display mesh (hull/primitives.h primitiveMeshLocal, mapped
+// into the joint frame); the outside test above uses the exact shape.
+ProxyDocument withPrimitiveOutlines(const ProxyDocument& document) {
+    ProxyDocument copy = document;
+    for (ProxyBody& body : copy.bodies) {
+        if (!body.primitive || !body.shapes.empty()) continue;
+        auto mesh = primitiveMeshLocal(*body.primitive);
+        if (!mesh) continue;
+        Vec3 center;
+        Quat rotation;
+        std::visit(
+            [&](const auto& p) {
+                center = p.center;
+                if constexpr (!std::is_same_v<std::decay_t<decltype(p)>, SphereShape>) rotation = p.rotation;
+            },
+            *body.primitive);
+        const Mat4 frame = composeTrs(center, rotation, {1, 1, 1});
+        for (Vec3& v : mesh->vertices)
+            v = transformPoint(frame, v);
+        if (auto placed = buildFullHull(mesh->vertices)) body.shapes.push_back(std::move(*placed));
+    }
+    return copy;
+}
+
+}  // namespace
+
+Result<std::string> renderHtmlReport(const ProxyDocument& document_in,
+                                     const std::vector<std::vector<Vec3>>& body_points) {
+    const ProxyDocument document = withPrimitiveOutlines(document_in);
     if (body_points.size() != document.bodies.size()) {
         return makeError(ErrorKind::Processing, document.source_file, "",
                          "report: " + std::to_string(body_points.size()) + " point sets for " +
