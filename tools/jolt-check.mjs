@@ -142,10 +142,94 @@ try {
 }
 
 const report = { file: positional[0], bodies: 0, rejected: 0, worst: { mass: 0, centerOfMass: 0, inertia: 0 }, failures: [], perBody: [] };
+
+// A KHR_implicit_shapes collider (proxycook --shape): the matching Jolt shape (SphereShape, BoxShape with convex
+// radius 0, CapsuleShape, TaperedCapsuleShape) built in metres. Only a uniform metric scale keeps the primitive
+// (proxycook falls back to a hull otherwise), so the sizes are multiplied by it. The collider node sits at the
+// shape's frame, so Jolt's local centre and inertia compare with motion directly. Jolt's TaperedCapsuleShape
+// approximates its mass properties by a box (TaperedCapsuleShape::GetMassProperties; its GetVolume too: 1.68× our
+// exact mass on CesiumMan's pelvis), so a tapered capsule is only built (Jolt must accept it) and its numbers
+// reported, not judged.
+function checkPrimitive(node, index, khr) {
+  const shapes = (gltf.extensions && gltf.extensions.KHR_implicit_shapes && gltf.extensions.KHR_implicit_shapes.shapes) || [];
+  const spec = shapes[khr.collider.geometry.shape];
+  if (!spec) {
+    report.failures.push({ node: index, name: node.name, why: 'geometry.shape names no KHR_implicit_shapes shape' });
+    return;
+  }
+  ++report.bodies;
+  const p = stretchOf(worldLinear(index));
+  const scale = Math.cbrt(det(p));
+  const offDiagonal = Math.max(Math.abs(p[0][1]), Math.abs(p[0][2]), Math.abs(p[1][2]), ...[0, 1, 2].map((k) => Math.abs(p[k][k] - scale)));
+  if (offDiagonal > 1e-6 * scale) {  // float32 rig rotations: P = m·I within ~1e-7, far below the 1e-5 judged
+    report.failures.push({ node: index, name: node.name, why: `a primitive under a non-uniform scale (${offDiagonal / scale} relative)` });
+    return;
+  }
+  let settings;
+  let tapered = false;
+  const par = spec[spec.type] ?? {};
+  if (spec.type === 'sphere') {
+    settings = new Jolt.SphereShapeSettings(par.radius * scale);
+  } else if (spec.type === 'box') {
+    const half = new Jolt.Vec3(par.size[0] * 0.5 * scale, par.size[1] * 0.5 * scale, par.size[2] * 0.5 * scale);
+    settings = new Jolt.BoxShapeSettings(half, 0);
+    Jolt.destroy(half);
+  } else if (spec.type === 'capsule' && par.radiusTop === par.radiusBottom) {
+    settings = new Jolt.CapsuleShapeSettings(par.height * 0.5 * scale, par.radiusTop * scale);
+  } else if (spec.type === 'capsule') {
+    tapered = true;
+    settings = new Jolt.TaperedCapsuleShapeSettings(par.height * 0.5 * scale, par.radiusTop * scale, par.radiusBottom * scale);
+  } else {
+    report.failures.push({ node: index, name: node.name, why: `shape type ${spec.type} is not checked` });
+    return;
+  }
+  settings.mDensity = density;
+  const result = settings.Create();
+  if (!result.IsValid()) {
+    ++report.rejected;
+    report.failures.push({ node: index, name: node.name, why: `Jolt refused the ${spec.type}: ${result.HasError() ? result.GetError().c_str() : 'invalid'}` });
+    Jolt.destroy(settings);
+    return;
+  }
+  const shape = result.Get();
+  const props = shape.GetMassProperties();
+  const com = shape.GetCenterOfMass();
+  const joltCom = [com.GetX(), com.GetY(), com.GetZ()];
+  const axes = [props.mInertia.GetAxisX(), props.mInertia.GetAxisY(), props.mInertia.GetAxisZ()];
+  const joltInertia = [0, 1, 2].map((r) => axes.map((a) => [a.GetX(), a.GetY(), a.GetZ()][r]));
+  const m = khr.motion;
+  const [qx, qy, qz, qw] = m.inertiaOrientation ?? [0, 0, 0, 1];
+  const rot = [
+    [1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw)],
+    [2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw)],
+    [2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)],
+  ];
+  const d = m.inertiaDiagonal;
+  const fileInertia = mul(mul(rot, [[d[0], 0, 0], [0, d[1], 0], [0, 0, d[2]]]), transpose(rot));
+  const fileCom = apply(p, m.centerOfMass ?? [0, 0, 0]);
+  const bounds = shape.GetLocalBounds();
+  const size = Math.hypot(bounds.mMax.GetX() - bounds.mMin.GetX(), bounds.mMax.GetY() - bounds.mMin.GetY(), bounds.mMax.GetZ() - bounds.mMin.GetZ());
+  const inertiaScale = Math.max(...fileInertia.flat().map(Math.abs));
+  const joltMass = props.mMass;
+  const errors = {
+    mass: Math.abs(joltMass - m.mass) / m.mass,
+    centerOfMass: Math.hypot(...joltCom.map((v, k) => v - fileCom[k])) / size,
+    inertia: Math.max(...joltInertia.flat().map((v, i) => Math.abs(v - fileInertia.flat()[i]))) / inertiaScale,
+  };
+  for (const key of Object.keys(errors)) {
+    if (tapered) continue;  // Jolt's box approximation (mass too, and GetVolume): not comparable
+    report.worst[key] = Math.max(report.worst[key], errors[key]);
+    if (!(errors[key] <= tolerance))
+      report.failures.push({ node: index, name: node.name, why: `${spec.type} ${key} differs by ${errors[key]} relative (tolerance ${tolerance})` });
+  }
+  report.perBody.push({ node: index, name: node.name, shape: tapered ? 'tapered-capsule' : spec.type, mass: m.mass, joltMass, errors, judged: tapered ? [] : ['mass', 'centerOfMass', 'inertia'] });
+  Jolt.destroy(settings);
+}
 nodes.forEach((node, index) => {
   const khr = node.extensions && node.extensions.KHR_physics_rigid_bodies;
   if (!khr || !khr.collider || !khr.motion || khr.motion.mass === undefined) return;
   const geometry = khr.collider.geometry;
+  if (geometry.shape !== undefined) return checkPrimitive(node, index, khr);
   const meshIndex = geometry.mesh ?? (geometry.node !== undefined ? nodes[geometry.node].mesh : undefined);
   if (meshIndex === undefined || !geometry.convexHull) return;
   ++report.bodies;

@@ -171,6 +171,7 @@ Json physicsJson(const PhysicsReadback& physics) {
                   {"dracoCompressed", b.draco_compressed},
                   {"vertices", b.vertices.size()}};
         if (b.has_mass) body["mass"] = b.mass;
+        if (!b.implicit_shape.empty()) body["shape"] = b.implicit_shape;  // --shape primitive colliders
         bodies.push_back(body);
     }
     return bodies;

@@ -157,11 +157,12 @@ std::optional<BodyPrimitive> fitBodyPrimitive(ShapeMode mode, const std::vector<
                                               const MetricFrame& metric, double auto_max_excess,
                                               std::vector<Warning>& warnings) {
     if (mode == ShapeMode::Convex) return std::nullopt;
-    if (!metric.uniform) {
-        warnings.push_back({"shape-fallback", std::string("--shape ") + shapeModeName(mode) +
-                                                  ": the joint's world transform stretches non-uniformly (a "
-                                                  "primitive would become an ellipsoid in metres); kept the convex "
-                                                  "hull"});
+    if (!shapeKeepsTypeInMetres(metric)) {
+        warnings.push_back(
+            {"shape-fallback", std::string("--shape ") + shapeModeName(mode) +
+                                   ": the joint's world transform stretches non-uniformly (more than 1e-6; a "
+                                   "primitive would become an ellipsoid in metres); kept the convex "
+                                   "hull"});
         return std::nullopt;
     }
     PrimitiveFitOptions options;

@@ -32,8 +32,9 @@ struct BodyPrimitive {
 // same points; `preferred_axis` the bone direction in the joint frame (or nullopt). Returns:
 //  - a BodyPrimitive, or
 //  - nullopt with a warning appended (code "shape-fallback") when the body keeps its convex hull: Auto found no
-//    primitive within `auto_max_excess` × the hull's volume, or the metric frame is not uniform (a non-uniform
-//    stretch maps a sphere to an ellipsoid, which no KHR_implicit_shapes primitive is), or the fit failed.
+//    primitive within `auto_max_excess` × the hull's volume, or the metric frame is not uniform within 1e-6
+//    (shapeKeepsTypeInMetres; a non-uniform stretch maps a sphere to an ellipsoid, which no KHR_implicit_shapes
+//    primitive is), or the fit failed.
 // A capsule or tapered capsule whose balls coincide (height 0) is written as the sphere it is.
 // Mass: the closed forms of mass/shape_mass.h at density × metres_per_unit³, inertia × metres_per_unit² (exact for
 // a uniform frame). `gap`: the shape's support points in 642 fixed directions (a Fibonacci sphere, plus its 6 local

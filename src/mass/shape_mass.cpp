@@ -215,8 +215,17 @@ Result<MassProperties> computeShapeMassLocal(const Primitive& shape, double dens
     return finish(*lm, density, {}, {}, true);
 }
 
+bool shapeKeepsTypeInMetres(const MetricFrame& metric) {
+    const double m = metric.metres_per_unit;
+    if (!(m > 0 && std::isfinite(m))) return false;
+    for (size_t r = 0; r < 3; ++r)
+        for (size_t c = 0; c < 3; ++c)
+            if (!(std::fabs(metric.stretch.m[r][c] - (r == c ? m : 0.0)) <= kShapeUniformTolerance * m)) return false;
+    return true;
+}
+
 Result<MassProperties> computeShapeMassMetric(const Primitive& shape, double density, const MetricFrame& metric) {
-    if (!metric.uniform)
+    if (!shapeKeepsTypeInMetres(metric))
         return makeError(ErrorKind::Processing, {}, {},
                          "the metric frame stretches non-uniformly: the primitive would not keep its type in metres",
                          "non-uniform-metric");

@@ -19,10 +19,17 @@ namespace proxycook {
 // a negative size, or zero volume: a degenerate fit from primitives.h must be padded or replaced first).
 Result<MassProperties> computeShapeMass(const Primitive& shape, double density);
 
+// Whether a primitive keeps its type in metres under `metric`: its stretch is m·I (m = metres_per_unit) within
+// kShapeUniformTolerance relative, entry by entry. Float32 rigs (CesiumMan) carry rotations orthonormal only to
+// ~1e-8, so their joints are "non-uniform" at mass.h's 1e-12 snap while any primitive stays one within 1e-7.
+inline constexpr double kShapeUniformTolerance = 1e-6;
+bool shapeKeepsTypeInMetres(const MetricFrame& metric);
+
 // computeShapeMass for a body whose joint-local units map to metres by `metric` (mass.h): volume and centre in
-// joint-local units, volume_m3, mass (density × volume_m3) and inertia (kg·m²) of the shape in metres. Exact for
-// a uniform frame (stretch = m·I): the closed forms at density·m³, inertia × m². Error Processing
-// "non-uniform-metric" otherwise: a stretched sphere is an ellipsoid, no longer the primitive (cook keeps the hull).
+// joint-local units, volume_m3, mass (density × volume_m3) and inertia (kg·m²) of the shape in metres, taking the
+// stretch as metres_per_unit·I: the closed forms at density·m³, inertia × m² (exact for a uniform frame; within
+// ~kShapeUniformTolerance of the stretched solid otherwise). Error Processing "non-uniform-metric" when
+// !shapeKeepsTypeInMetres: a stretched sphere is an ellipsoid, no longer the primitive (cook keeps the hull).
 Result<MassProperties> computeShapeMassMetric(const Primitive& shape, double density, const MetricFrame& metric);
 
 // The same in the shape's own frame: origin at the shape's `center`, axes its local axes (local Y the capsule
