@@ -65,15 +65,25 @@ void checkProxy(const Json& doc, const std::string& shape, const fs::path& input
         }
         ++primitives;
         // A capsule or tapered capsule of zero length is written as a sphere.
-        if (shape == "sphere" || shape == "box") EXPECT_EQ(type, shape) << input << " " << name;
-        if (shape == "capsule") EXPECT_TRUE(type == "capsule" || type == "sphere") << type;
-        if (shape == "tapered-capsule") EXPECT_TRUE(type == "tapered-capsule" || type == "sphere") << type;
+        if (shape == "sphere" || shape == "box") {
+            EXPECT_EQ(type, shape) << input << " " << name;
+        }
+        if (shape == "capsule") {
+            EXPECT_TRUE(type == "capsule" || type == "sphere") << type;
+        }
+        if (shape == "tapered-capsule") {
+            EXPECT_TRUE(type == "tapered-capsule" || type == "sphere") << type;
+        }
         EXPECT_EQ(q["pointsOutside"], 0) << input << " " << name;
         EXPECT_GE(q["shapeVolumeOverHull"].get<double>(), 1 - 1e-9) << input << " " << name;
         EXPECT_GE(q["shapeMaxGap"].get<double>(), 0);
-        if (shape == "auto") EXPECT_LE(q["shapeVolumeOverHull"].get<double>(), 1.5) << input << " " << name;
+        if (shape == "auto") {
+            EXPECT_LE(q["shapeVolumeOverHull"].get<double>(), 1.5) << input << " " << name;
+        }
     }
-    if (shape != "auto") EXPECT_GT(primitives, 0) << input << " " << shape;
+    if (shape != "auto") {
+        EXPECT_GT(primitives, 0) << input << " " << shape;
+    }
 }
 
 TEST(Shapes, EveryCorpusCharacterWithEveryShape) {
@@ -159,9 +169,10 @@ TEST(Shapes, GltfColliderLayout) {
     EXPECT_EQ(next, shapes.size());
     EXPECT_GT(tapered, 0);
     // OMI: sphere, box or capsule only (no tapered capsule in OMI_physics_shape).
-    for (const Json& s : g["extensions"]["OMI_physics_shape"]["shapes"])
+    for (const Json& s : g["extensions"]["OMI_physics_shape"]["shapes"]) {
         EXPECT_TRUE(s["type"] == "convex" || s["type"] == "sphere" || s["type"] == "box" || s["type"] == "capsule")
             << s;
+    }
     // A convex cook of the primitive file gives exactly the convex cook of the input.
     const fs::path convex_a = dir / "a.glb", convex_b = dir / "b.glb";
     ASSERT_EQ(runProxycook({"cook", input.string(), "-o", convex_a.string(), "-q"}).exit_code, 0);
@@ -182,10 +193,11 @@ TEST(Shapes, DeterministicAtAnyJobCount) {
         ASSERT_EQ(runProxycook({"cook", input.string(), "-o", out.string(), "--shape", "auto", "--jobs", jobs, "-q"})
                       .exit_code,
                   0);
-        if (first.empty())
+        if (first.empty()) {
             first = readFile(out);
-        else
+        } else {
             EXPECT_TRUE(readFile(out) == first) << jobs;
+        }
     }
 }
 
@@ -206,10 +218,11 @@ TEST(Shapes, ConfigPerJointShape) {
     for (const Json& body : doc["bodies"]) {
         const std::string name = body["name"].get<std::string>();
         const std::string type = body["shapes"][0]["type"].get<std::string>();
-        if (name.rfind("leg", 0) != 0)
+        if (name.rfind("leg", 0) != 0) {
             EXPECT_EQ(type, "convex") << name;
-        else if (type == "capsule")
+        } else if (type == "capsule") {
             ++capsules;
+        }
     }
     EXPECT_GT(capsules, 0);
     ASSERT_EQ(runProxycook({"validate", out.string()}).exit_code, 0);
