@@ -171,6 +171,7 @@ Json physicsJson(const PhysicsReadback& physics) {
                   {"dracoCompressed", b.draco_compressed},
                   {"vertices", b.vertices.size()}};
         if (b.has_mass) body["mass"] = b.mass;
+        if (!b.implicit_shape.empty()) body["shape"] = b.implicit_shape;  // --shape primitive colliders
         bodies.push_back(body);
     }
     return bodies;
@@ -223,6 +224,7 @@ public:
                       << (b.is_kinematic ? "kinematic" : "dynamic");
             if (b.parent_node >= 0) std::cout << ", child of node " << b.parent_node;
             if (b.has_mass) std::cout << ", mass " << b.mass << " kg";
+            if (!b.implicit_shape.empty()) std::cout << ", shape " << b.implicit_shape;
             std::cout << ", " << b.vertices.size() << " hull vertices" << (b.draco_compressed ? ", Draco" : "")
                       << ")\n";
         }

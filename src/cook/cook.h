@@ -7,6 +7,7 @@
 
 #include "common/result.h"
 #include "cook/coverage_quality.h"
+#include "cook/shape_mode.h"
 #include "export/proxy.h"
 #include "hull/hull.h"
 #include "io/scene.h"
@@ -24,11 +25,14 @@ struct JointOverride {
     std::optional<int> max_vertices;
     std::optional<int> max_planes;
     std::optional<double> tolerance;
+    std::optional<ShapeMode> shape;
 };
 
 struct CookSettings {
     PartitionSettings partition;
     HullSettings hull;
+    ShapeMode shape = ShapeMode::Convex;  // --shape (cook/shape_mode.h)
+    double auto_max_excess = 1.5;         // --auto-max-excess: auto keeps a primitive up to this × hull volume
     double density = 1000;  // kg/m^3, applied to each body's hull mapped to metres (mass/mass.h MetricFrame);
                             // cookScene refuses values outside [kMinDensity, kMaxDensity] (Usage, "bad-density")
     double total_mass = 0;  // != 0: distribute this mass (kg, in [1e-9, 1e12]) over the bodies by metric volume
@@ -45,6 +49,8 @@ struct CookSettings {
 
 // The hull settings for one joint: settings.hull with every matching override applied.
 HullSettings hullSettingsForJoint(const CookSettings& settings, const std::string& joint_name);
+// The shape for one joint: settings.shape with every matching override applied.
+ShapeMode shapeModeForJoint(const CookSettings& settings, const std::string& joint_name);
 bool matchesGlob(const std::string& pattern, const std::string& name);
 
 // Cooks one input into a proxy document (not yet rendered). Errors carry the input file name. Besides the stages'
