@@ -138,6 +138,9 @@ if(PROXYCOOK_TESTS)
   target_include_directories(proxycook_test_support PUBLIC "${CMAKE_SOURCE_DIR}/tests" "${CMAKE_SOURCE_DIR}/src")
   target_compile_options(proxycook_test_support PRIVATE ${PROXYCOOK_WARNINGS})
   target_link_libraries(proxycook_test_support PUBLIC proxycook_common GTest::gtest)
+  if(PROXYCOOK_SANITIZE)
+    target_compile_definitions(proxycook_test_support PRIVATE PROXYCOOK_SANITIZED_TESTS)
+  endif()
   target_compile_definitions(proxycook_test_support PUBLIC
       PROXYCOOK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       PROXYCOOK_DEFAULT_CORPUS_DIR="${PROXYCOOK_CORPUS_DIR}"

@@ -53,7 +53,7 @@ std::vector<MatrixMode> matrixModes() {
 
 TEST(CorpusMatrix, EverySkinnedModelCooksInEveryModeAndValidates) {
     PROXYCOOK_REQUIRE_CORPUS();
-    const std::vector<fs::path> models = skinnedModels();
+    const std::vector<fs::path> models = thinnedInSanitizerBuild(skinnedModels(), 3);
     ASSERT_GE(models.size(), 10u) << "the corpus should hold the skinned Khronos samples";
     for (const MatrixMode& mode : matrixModes()) {
         SCOPED_TRACE(mode.name);

@@ -90,7 +90,7 @@ TEST(Shapes, EveryCorpusCharacterWithEveryShape) {
     PROXYCOOK_REQUIRE_CORPUS();
     const bool node_tools = haveNodeTools();
     const fs::path dir = makeTempDir("shapes-corpus");
-    for (const fs::path& input : corpusCharacters()) {
+    for (const fs::path& input : thinnedInSanitizerBuild(corpusCharacters(), 3)) {
         const int input_errors = node_tools ? validatorErrors(input) : 0;
         for (const std::string& shape : kShapes) {
             const std::string stem = input.stem().string() + "-" + shape;

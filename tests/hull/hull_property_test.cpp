@@ -12,6 +12,7 @@
 #include "hull/budget_hulls.h"
 #include "hull/hull.h"
 #include "point_set_generator.h"
+#include "support/test_env.h"
 
 namespace proxycook {
 namespace {
@@ -50,7 +51,7 @@ std::vector<Mode> allModes() {
 
 int setCount() {
     if (const char* env = std::getenv("PROXYCOOK_HULL_PROPERTY_SETS")) return std::max(1, std::atoi(env));
-    return 60;
+    return proxycook::test::sanitizerBuild() ? 15 : 60;  // the ASan tree: a quarter, the same generator
 }
 
 // Checks one set against every mode; returns the number of failures (each reported through ADD_FAILURE).

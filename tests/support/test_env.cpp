@@ -37,8 +37,8 @@ fs::path nodeModulesDir() {
 
 fs::path makeTempDir(const std::string& label) {
     static std::atomic<int> counter{0};
-    fs::path dir = binaryDir() / "test-tmp" /
-                   (label + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    fs::path dir =
+        binaryDir() / "test-tmp" / (label + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;
@@ -54,9 +54,11 @@ ProcessResult runProcess(const std::vector<std::string>& argv, const std::string
         dup2(in_pipe[0], 0);
         dup2(out_pipe[1], 1);
         dup2(err_pipe[1], 2);
-        for (int fd : {in_pipe[0], in_pipe[1], out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]}) close(fd);
+        for (int fd : {in_pipe[0], in_pipe[1], out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]})
+            close(fd);
         std::vector<char*> args;
-        for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+        for (const auto& a : argv)
+            args.push_back(const_cast<char*>(a.c_str()));
         args.push_back(nullptr);
         execvp(args[0], args.data());
         _exit(127);
@@ -120,6 +122,14 @@ void writeFile(const fs::path& path, const std::string& bytes) {
     std::ofstream out(path, std::ios::binary);
     out << bytes;
     if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+bool sanitizerBuild() {
+#ifdef PROXYCOOK_SANITIZED_TESTS
+    return true;
+#else
+    return false;
+#endif
 }
 
 }  // namespace proxycook::test

@@ -22,9 +22,9 @@ std::filesystem::path nodeModulesDir();
 std::filesystem::path makeTempDir(const std::string& label);
 
 struct ProcessResult {
-    int exit_code = -1;      // the process's exit status, or 128 + signal number if it was killed
-    std::string out;         // stdout
-    std::string err;         // stderr
+    int exit_code = -1;  // the process's exit status, or 128 + signal number if it was killed
+    std::string out;     // stdout
+    std::string err;     // stderr
 };
 
 // Runs argv[0] with the arguments (no shell), optional stdin text, and collects both streams.
@@ -32,15 +32,29 @@ ProcessResult runProcess(const std::vector<std::string>& argv, const std::string
 // Runs the proxycook binary with these arguments.
 ProcessResult runProxycook(const std::vector<std::string>& args);
 
+// True in the ASan + UBSan tree (PROXYCOOK_SANITIZE). The heaviest corpus and property tests run every case in the
+// Release tree and a fixed, evenly spread subset here (thinnedInSanitizerBuild), where the same binary code is
+// 5-10x slower: the sanitizer pass is for memory errors and UB on real inputs, the Release pass for the whole matrix.
+bool sanitizerBuild();
+// Every `keep_every`-th element (from the first) in the sanitizer tree; all of `items` otherwise.
+template <typename T>
+std::vector<T> thinnedInSanitizerBuild(const std::vector<T>& items, size_t keep_every) {
+    if (!sanitizerBuild() || keep_every <= 1) return items;
+    std::vector<T> kept;
+    for (size_t i = 0; i < items.size(); i += keep_every)
+        kept.push_back(items[i]);
+    return kept;
+}
+
 std::string readFile(const std::filesystem::path& path);
 void writeFile(const std::filesystem::path& path, const std::string& bytes);
 
 }  // namespace proxycook::test
 
 // Skips the current test with a clear message when the corpus is absent.
-#define PROXYCOOK_REQUIRE_CORPUS()                                                                   \
-    do {                                                                                             \
-        if (::proxycook::test::corpusDir().empty())                                                  \
+#define PROXYCOOK_REQUIRE_CORPUS()                                                                    \
+    do {                                                                                              \
+        if (::proxycook::test::corpusDir().empty())                                                   \
             GTEST_SKIP() << "corpus folder not found (set PROXYCOOK_CORPUS or the CMake cache entry " \
                             "PROXYCOOK_CORPUS_DIR); skipping corpus test";                            \
     } while (0)
