@@ -68,8 +68,18 @@ bool haveStrace() { return ::access("/usr/bin/strace", X_OK) == 0; }
 // Runs proxycook under strace and returns every path it opened successfully for reading or writing. Paths are
 // as the program passed them (the tests give absolute ones).
 std::vector<std::string> openedPaths(const std::vector<std::string>& args, const fs::path& log, int* exit_code) {
-    std::vector<std::string> argv{"/usr/bin/strace",           "-f", "-qq",        "-e",
-                                  "trace=open,openat,openat2", "-o", log.string(), proxycookBinary().string()};
+    // LeakSanitizer cannot run under ptrace: the ASan tree's binary is traced with leak checking off (ASan and
+    // UBSan still run).
+    std::vector<std::string> argv{"/usr/bin/strace",
+                                  "-f",
+                                  "-qq",
+                                  "-e",
+                                  "trace=open,openat,openat2",
+                                  "-o",
+                                  log.string(),
+                                  "-E",
+                                  "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1",
+                                  proxycookBinary().string()};
     argv.insert(argv.end(), args.begin(), args.end());
     const ProcessResult r = runProcess(argv);
     *exit_code = r.exit_code;

@@ -219,8 +219,10 @@ TEST(PlainMeshCli, ObjMtllibIsNeverOpened) {
     writeFile(dir / "escape.obj", "mtllib ../../../../../../etc/passwd\n" + tetObj().substr(15));
     if (runProcess({"sh", "-c", "command -v strace"}).exit_code != 0) GTEST_SKIP() << "strace not installed";
     const fs::path log = dir / "strace.log";
+    // LeakSanitizer cannot run under ptrace: leak checking off for the traced ASan binary (ASan and UBSan still run).
     ProcessResult traced = runProcess({"strace", "-f", "-qq", "-e", "trace=open,openat,openat2", "-o", log.string(),
-                                       proxycookBinary().string(), "mass", (dir / "escape.obj").string()});
+                                       "-E", "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1", proxycookBinary().string(),
+                                       "mass", (dir / "escape.obj").string()});
     ASSERT_EQ(traced.exit_code, 0) << traced.err;
     const std::string calls = readFile(log);
     EXPECT_TRUE(contains(calls, "escape.obj")) << calls;
