@@ -230,7 +230,8 @@ TEST(Shapes, ConfigPerJointShape) {
     r = runProxycook(
         {"cook", input.string(), "-o", out.string(), "--config", config.string(), "--shape", "sphere", "-q"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    for (const Json& body : Json::parse(readFile(out))["bodies"]) {
+    const Json sphere_doc = Json::parse(readFile(out));  // named: a range-for over a temporary's member dangles
+    for (const Json& body : sphere_doc["bodies"]) {
         const std::string type = body["shapes"][0]["type"].get<std::string>();
         EXPECT_TRUE(type == "sphere" || type == "convex") << type;
     }
