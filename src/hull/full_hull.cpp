@@ -88,18 +88,29 @@ public:
     // The vertices of the exact hull (every vertex of a live triangle, once): a polyhedron within a tolerance of
     // all of them contains every input point within that tolerance.
     std::vector<Vec3> exactVertices() const {
-        std::vector<char> seen(points_.size(), 0);
         std::vector<Vec3> result;
+        for (const int v : exactVertexIndices())
+            result.push_back(points_[v]);
+        return result;
+    }
+    std::vector<int> exactVertexIndices() const {
+        std::vector<char> seen(points_.size(), 0);
+        std::vector<int> result;
         for (const Face& f : faces_) {
             if (!f.alive) continue;
             for (const int v : f.v) {
                 if (seen[static_cast<size_t>(v)]) continue;
                 seen[static_cast<size_t>(v)] = 1;
-                result.push_back(points_[v]);
+                result.push_back(v);
             }
         }
         return result;
     }
+    // Vertices of the exact hull that lie within `distance` of a segment or triangle spanned by their neighbours
+    // on the hull, chosen so that no two are adjacent (each one's distance is to neighbours that stay). Removing
+    // them moves the surface by at most `distance`. In coordinate order, so the choice does not depend on the
+    // input's order.
+    std::vector<int> nearlyRedundantVertices(double distance) const;
 
 private:
     // Exact sign of orient3d(face, q); `height` gets the floating determinant (proportional to the distance).
@@ -474,6 +485,76 @@ void Quickhull::addPoint(int start) {
     }
 }
 
+// Distance from p to the segment ab (a != b), in coordinates relative to p so the result keeps its digits far
+// from the origin.
+double distanceToSegment(Vec3 p, Vec3 a, Vec3 b) {
+    const Vec3 pa = a - p, ab = b - a;
+    const double length2 = dot(ab, ab);
+    if (!(length2 > 0)) return std::sqrt(dot(pa, pa));
+    const double t = std::clamp(-dot(pa, ab) / length2, 0.0, 1.0);
+    const Vec3 closest = pa + ab * t;
+    return std::sqrt(dot(closest, closest));
+}
+
+// Distance from p to the triangle abc when p projects inside it; infinity otherwise (the edges are tested as
+// segments).
+double distanceToTriangleInterior(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
+    const Vec3 pa = a - p, pb = b - p, pc = c - p;
+    const Vec3 n = cross(pb - pa, pc - pa);
+    const double n2 = dot(n, n);
+    if (!(n2 > 0)) return HUGE_VAL;
+    // p's projection is inside when it is on the inner side of all three edges.
+    const double ua = dot(cross(pa, pb), n), ub = dot(cross(pb, pc), n), uc = dot(cross(pc, pa), n);
+    if (!((ua >= 0 && ub >= 0 && uc >= 0) || (ua <= 0 && ub <= 0 && uc <= 0))) return HUGE_VAL;
+    return std::fabs(dot(pa, n)) / std::sqrt(n2);
+}
+
+std::vector<int> Quickhull::nearlyRedundantVertices(double distance) const {
+    // Neighbours on the exact hull: both ends of every edge of a live triangle.
+    std::vector<std::vector<int>> neighbours(points_.size());
+    std::vector<int> vertices;
+    for (const Face& f : faces_) {
+        if (!f.alive) continue;
+        for (int i = 0; i < 3; ++i) {
+            auto& list = neighbours[static_cast<size_t>(f.v[i])];
+            if (list.empty()) vertices.push_back(f.v[i]);
+            list.push_back(f.v[(i + 1) % 3]);  // each edge is run once each way, so each neighbour appears once
+        }
+    }
+    std::sort(vertices.begin(), vertices.end(), [&](int i, int j) {
+        if (points_[i] == points_[j]) return i < j;
+        return lessXyz(points_[i], points_[j]);
+    });
+    // Segments between any two neighbours; triangles only for small stars (a cone's apex may have hundreds of
+    // neighbours, and the segment test is what finds the slivers that break plane fitting).
+    constexpr size_t kMaxSegmentStar = 256, kMaxTriangleStar = 24;
+    std::vector<char> blocked(points_.size(), 0);
+    std::vector<int> result;
+    for (const int v : vertices) {
+        if (blocked[static_cast<size_t>(v)]) continue;
+        const auto& star = neighbours[static_cast<size_t>(v)];
+        const size_t k = std::min(star.size(), kMaxSegmentStar);
+        const Vec3 p = points_[v];
+        bool redundant = false;
+        for (size_t i = 0; i < k && !redundant; ++i)
+            for (size_t j = i + 1; j < k && !redundant; ++j)
+                redundant = distanceToSegment(p, points_[star[i]], points_[star[j]]) <= distance;
+        if (star.size() <= kMaxTriangleStar) {
+            for (size_t i = 0; i < k && !redundant; ++i)
+                for (size_t j = i + 1; j < k && !redundant; ++j)
+                    for (size_t l = j + 1; l < k && !redundant; ++l)
+                        redundant = distanceToTriangleInterior(p, points_[star[i]], points_[star[j]],
+                                                               points_[star[l]]) <= distance;
+        }
+        if (!redundant) continue;
+        result.push_back(v);
+        blocked[static_cast<size_t>(v)] = 1;
+        for (const int w : star)
+            blocked[static_cast<size_t>(w)] = 1;
+    }
+    return result;
+}
+
 bool Quickhull::extract(bool tolerant, ConvexHull& hull) {
     const int face_count = static_cast<int>(faces_.size());
     bool broken = false;
@@ -706,7 +787,11 @@ bool Quickhull::extract(bool tolerant, ConvexHull& hull) {
 
 namespace {
 
-Result<ConvexHull> buildFullHullOnce(std::span<const Vec3> points, std::vector<Vec3>* exact_vertices) {
+// One Quickhull and its extraction. When the tolerant extraction is not used and `pruned` is given, it gets the
+// exact hull's vertices without those within `prune_distance` of the hull of their neighbours (see
+// Quickhull::nearlyRedundantVertices), the set the caller may retry with; empty when there are none.
+Result<ConvexHull> buildFullHullOnce(std::span<const Vec3> points, std::vector<Vec3>* exact_vertices,
+                                     std::vector<Vec3>* pruned = nullptr, double prune_distance = 0) {
     if (points.size() > static_cast<size_t>(std::numeric_limits<int>::max() / 4)) {  // indices are int
         return makeError(ErrorKind::Processing, {}, {},
                          std::to_string(points.size()) + " points are more than a hull can index", "too-many-points");
@@ -768,15 +853,27 @@ Result<ConvexHull> buildFullHullOnce(std::span<const Vec3> points, std::vector<V
     const double tolerance = detail::hullCheckTolerance(points);
     ConvexHull hull;
     const bool merged = quickhull.extract(true, hull);
-    if (merged && (hull.faces.size() < 4 || hull.vertices.size() < 4)) return flatError();
     // The tolerant pass drops vertices; the result must still contain the exact hull's vertices (so every point).
-    if (!merged || !checkHull(hull, tolerance) ||
+    // A merge that leaves fewer than four polygons collapsed a solid (a prism with points on its top edges can
+    // merge its cap into the sides): the exact extraction decides, and flatness is judged on what is written.
+    if (!merged || hull.faces.size() < 4 || hull.vertices.size() < 4 || !checkHull(hull, tolerance) ||
         measureContainment(hull, quickhull.exactVertices(), tolerance).points_outside != 0) {
         const bool closed = quickhull.extract(false, hull);
         if (closed && (hull.faces.size() < 4 || hull.vertices.size() < 4 || hullIsFlat(hull))) return flatError();
         Status check = closed ? checkHull(hull, tolerance)
                               : Status(makeError(ErrorKind::Processing, {}, {},
                                                  "the exact facets do not form closed polygons", "invalid-hull"));
+        if (pruned) {
+            pruned->clear();
+            const std::vector<int> redundant = quickhull.nearlyRedundantVertices(prune_distance);
+            if (!redundant.empty()) {
+                std::vector<char> drop(points.size(), 0);
+                for (const int v : redundant)
+                    drop[static_cast<size_t>(v)] = 1;
+                for (const int v : quickhull.exactVertexIndices())
+                    if (!drop[static_cast<size_t>(v)]) pruned->push_back(points[v]);
+            }
+        }
         if (!check) {
             return makeError(ErrorKind::Processing, {}, {},
                              "internal error: the hull failed its own check: full hull of " +
@@ -794,15 +891,40 @@ Result<ConvexHull> buildFullHullOnce(std::span<const Vec3> points, std::vector<V
 Result<ConvexHull> buildFullHull(std::span<const Vec3> points) { return detail::buildFullHull(points, nullptr); }
 
 Result<ConvexHull> detail::buildFullHull(std::span<const Vec3> points, std::vector<Vec3>* extreme_points) {
-    Result<ConvexHull> hull = buildFullHullOnce(points, extreme_points);
-    if (hull || hull.error().code != hullStatusCode(HullStatus::InternalCheck)) return hull;
-    // Neither extraction passed the check: the exact hull has vertices within rounding of the hull of the others
-    // (points within 1e-15 of a hull edge, which make slivers whose planes no floating point can place). Keep
-    // only the points that matter at the check tolerance: the greedy hull with a stop distance of a fraction of
-    // it adds the farthest point first and never one that lies within that distance of the hull so far, so
-    // every input point is within the stop distance of the hull of the chosen ones. That set's full hull is the
-    // full hull up to the check tolerance: every vertex an input point, every input point inside within it.
+    // When neither extraction passes the check, the exact hull has vertices within rounding of the hull of the
+    // others (a point within 1e-15 of a hull edge makes a sliver triangle whose plane no floating point can
+    // place). Such a vertex is dropped when it lies within a quarter of the check tolerance of a segment or triangle of
+    // its hull neighbours (no two neighbours dropped in one round), and the hull of what remains is built again, for a
+    // few rounds. The result is the full hull up to the check tolerance: every vertex an input point, and every input
+    // point inside it within the tolerance (verified below, not assumed).
     const double tolerance = detail::hullCheckTolerance(points);
+    const double prune_distance = 0.25 * tolerance;
+    std::vector<Vec3> pruned;
+    Result<ConvexHull> hull = buildFullHullOnce(points, extreme_points, &pruned, prune_distance);
+    if (hull ? pruned.empty() : hull.error().code != hullStatusCode(HullStatus::InternalCheck)) return hull;
+    // Also when the exact extraction passed but has such vertices (a prism with points within rounding of its top
+    // edges gets a sliver face per point): the pruned hull is kept when it is valid and has fewer faces.
+    const auto accept = [&](const ConvexHull& candidate) {
+        return static_cast<bool>(checkHull(candidate, tolerance)) &&
+               measureContainment(candidate, points, tolerance).points_outside == 0 &&
+               (!hull || candidate.faces.size() < hull->faces.size());
+    };
+    constexpr int kMaxPruneRounds = 8;
+    for (int round = 0; round < kMaxPruneRounds && !pruned.empty(); ++round) {
+        std::vector<Vec3> current = std::move(pruned);
+        pruned.clear();
+        Result<ConvexHull> reduced = buildFullHullOnce(current, nullptr, &pruned, prune_distance);
+        if (reduced) {
+            if (!accept(*reduced)) break;
+            if (extreme_points) extreme_points->assign(points.begin(), points.end());
+            return reduced;
+        }
+        if (reduced.error().code != hullStatusCode(HullStatus::InternalCheck)) return hull ? hull : reduced;
+    }
+    if (hull) return hull;
+    // Last resort: the greedy hull with a stop distance of a fraction of the tolerance adds the farthest point
+    // first and never one within that distance of the hull so far, so every input point is within the stop
+    // distance of the hull of the chosen ones.
     for (const double fraction : {0.25, 0.5}) {
         detail::GreedyOptions options;
         options.max_vertices = static_cast<int>(points.size());
@@ -820,7 +942,7 @@ Result<ConvexHull> detail::buildFullHull(std::span<const Vec3> points, std::vect
             if (reduced.error().code == hullStatusCode(HullStatus::InternalCheck)) continue;
             return reduced;
         }
-        if (checkHull(*reduced, tolerance) && measureContainment(*reduced, points, tolerance).points_outside == 0) {
+        if (accept(*reduced)) {
             if (extreme_points) extreme_points->assign(points.begin(), points.end());
             return reduced;
         }

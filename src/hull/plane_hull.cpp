@@ -97,16 +97,9 @@ bool lessXyz(Vec3 a, Vec3 b) {
 // each dual vertex one primal face, the ring of dual polygons around it. Before the vertices are computed each
 // h_i is pushed out to the largest n_i·(p - origin) over `points` (as evaluated), so the result contains them.
 // Errors: whatever the dual full hull returns (flat, numeric range), or InternalCheck.
-Result<ConvexHull> intersectHalfSpaces(std::span<const Vec3> points, Vec3 origin, std::vector<Vec3> normals,
-                                       std::vector<double> h, double tolerance) {
+Result<ConvexHull> assembleHalfSpaces(Vec3 origin, const std::vector<Vec3>& normals, const std::vector<double>& h,
+                                      double tolerance) {
     const int count = static_cast<int>(normals.size());
-    for (int i = 0; i < count; ++i) {
-        for (const Vec3& p : points)
-            h[i] = std::max(h[i], dot(normals[i], p - origin));
-        if (!(h[i] > 0))
-            return makeError(ErrorKind::Processing, {}, {},
-                             "the hull is too flat to find a strictly interior point for its planes", "flat");
-    }
     std::vector<Vec3> dual(static_cast<size_t>(count));
     for (int i = 0; i < count; ++i)
         dual[i] = normals[i] / h[i];
@@ -206,6 +199,40 @@ Result<ConvexHull> intersectHalfSpaces(std::span<const Vec3> points, Vec3 origin
     if (checkHull(hull, tolerance)) return hull;
     detail::setNewellPlanes(hull);
     if (Status check = checkHull(hull, tolerance); !check) return check.error();
+    return hull;
+}
+
+Result<ConvexHull> intersectHalfSpaces(std::span<const Vec3> points, Vec3 origin, const std::vector<Vec3>& normals,
+                                       std::vector<double> h, double tolerance) {
+    const int count = static_cast<int>(normals.size());
+    for (int i = 0; i < count; ++i) {
+        for (const Vec3& p : points)
+            h[i] = std::max(h[i], dot(normals[i], p - origin));
+        if (!(h[i] > 0))
+            return makeError(ErrorKind::Processing, {}, {},
+                             "the hull is too flat to find a strictly interior point for its planes", "flat");
+    }
+    // When the chosen planes do not meet in the computed vertices within the tolerance (near-concurrent planes
+    // share one vertex), the planes are refitted to the vertices, which can move a face inward by a few
+    // tolerances: then every plane is pushed out by what the farthest point exceeds plus one tolerance, and the
+    // intersection is computed again. A few rounds of at most a few tolerances each (1e-9 of the size): the
+    // result contains every point, as every plane hull must.
+    constexpr int kMaxPushRounds = 4;
+    Result<ConvexHull> hull = assembleHalfSpaces(origin, normals, h, tolerance);
+    for (int round = 0; hull; ++round) {
+        const HullContainment containment = measureContainment(*hull, points, tolerance);
+        if (containment.points_outside == 0) return hull;
+        if (round == kMaxPushRounds)
+            return makeError(ErrorKind::Processing, {}, {},
+                             "internal error: the plane hull does not contain its points: " +
+                                 std::to_string(containment.points_outside) + " outside by up to " +
+                                 std::to_string(containment.max_outside_distance),
+                             "invalid-hull");
+        const double push = containment.max_outside_distance + tolerance;
+        for (double& hi : h)
+            hi += push;
+        hull = assembleHalfSpaces(origin, normals, h, tolerance);
+    }
     return hull;
 }
 

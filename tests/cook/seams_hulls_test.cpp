@@ -157,11 +157,9 @@ TEST(SeamHullsTest, CylinderHullsMeetAtTheEqualWeightPlane) {
     EXPECT_EQ(after.overlapped, 0u);
 }
 
-// Hull-stage bug found while measuring seams (not fixed here: src/hull is not this change's): a 16-gon prism plus
-// one point on each top edge (points seam cuts produce, up to rounding) is reported "coplanar within rounding"
-// because the tolerant extraction's merged polyhedron has < 4 faces and buildFullHull returns the flat error
-// without trying the exact extraction. 8 sides, or 3 rings with t = 1/2, pass. Enable once hull is fixed.
-TEST(SeamHullsTest, DISABLED_FullHullOfAPrismWithPointsOnItsTopEdges) {
+// A 16-gon prism plus one point on each top edge (points seam cuts produce, up to rounding): the tolerant
+// extraction once merged it to fewer than four polygons and the hull was refused as flat; the exact facets decide.
+TEST(SeamHullsTest, FullHullOfAPrismWithPointsOnItsTopEdges) {
     const int sides = 16;
     std::vector<Vec3> points;
     for (double z : {0.0, 0.5})

@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hull/budget_hulls.h"
@@ -109,6 +110,25 @@ TEST(HullProperty, EveryBuilderEveryBudgetOnGeneratedFloat32Sets) {
     int failures = 0;
     for (int seed = 0; seed < sets && failures < 20; ++seed)
         failures += checkSet(testgen::generatePointSet(static_cast<uint64_t>(seed), 800), modes);
+    EXPECT_EQ(failures, 0);
+}
+
+// Generated sets (generator seed, point budget) that broke earlier builds, found by the fuzz_hull campaign and by
+// sweeps of the generator: points within ~1e-17 of a hull edge next to near-duplicates 1e-9 apart (sliver
+// triangles whose planes no floating point places, so neither extraction passed the check), and plane hulls whose
+// planes, refitted to near-concurrent vertices, left a point a tolerance outside. Every mode on each.
+TEST(HullProperty, SetsThatBrokeEarlierBuilds) {
+    const std::vector<Mode> modes = allModes();
+    const std::pair<uint64_t, size_t> sets[] = {
+        {17960355313969070080ull, 20}, {216172786006122496ull, 8},     {15946908937858379940ull, 68},
+        {2580310599507836693ull, 267}, {16960344748500156577ull, 215}, {7502753386120976946ull, 162},
+        {6736657318961249505ull, 296}, {5356182812953922600ull, 128},  {17323284150919105613ull, 239},
+        {14770808020364814959ull, 71}, {3322692807273565090ull, 47},   {17554627681127506712ull, 236},
+        {8951048819007299511ull, 30},
+    };
+    int failures = 0;
+    for (const auto& [seed, budget] : sets)
+        failures += checkSet(testgen::generatePointSet(seed, budget), modes);
     EXPECT_EQ(failures, 0);
 }
 
