@@ -108,8 +108,9 @@ struct HullContainment {
 // only by triangles coplanar with its (well-shaped) seed, exactly or within the input's double rounding, and the
 // result is checked against the planes written; when that fails, or when the exact facets include slivers (points
 // within 1e-15 of a hull edge), the hull without the vertices within a quarter of the check tolerance of their
-// neighbours' hull is returned instead (every vertex an input point, every input point inside within the tolerance). Errors (HullStatus): "too-few-points", "collinear",
-// "coplanar", "flat" (hullIsFlat), "non-finite", "numeric-range", "too-many-points", "invalid-hull" (a bug).
+// neighbours' hull is returned instead (every vertex an input point, every input point inside within the tolerance).
+// Errors (HullStatus): "too-few-points", "collinear", "coplanar", "flat" (hullIsFlat), "non-finite", "numeric-range",
+// "too-many-points", "invalid-hull" (a bug).
 Result<ConvexHull> buildFullHull(std::span<const Vec3> points);
 
 // The hull that `settings` asks for; warnings (e.g. an engine limit forced a coarser hull) are appended.
