@@ -104,6 +104,13 @@ const std::vector<TopKey>& topKeys() {
              s.shape =
                  *parseShapeMode(getString(v, p, {"convex", "sphere", "box", "capsule", "tapered-capsule", "auto"}));
          }},
+        {"coverage", "--coverage",
+         [](const Json& v, const std::string& p, CookSettings& s) {
+             const std::string mode = getString(v, p, {"auto", "always", "never"});
+             s.coverage = mode == "always"  ? CoverageMode::Always
+                          : mode == "never" ? CoverageMode::Never
+                                            : CoverageMode::Auto;
+         }},
         {"autoMaxExcess", "--auto-max-excess",
          [](const Json& v, const std::string& p, CookSettings& s) { s.auto_max_excess = getNumber(v, p, 1, 1e6); }},
         {"maxVertices", "--max-vertices",

@@ -132,6 +132,7 @@ private:
     }
 
     int allocateFace(int a, int b, int c);
+    void setOrientTerms(Face& f) const;
     void addConflict(int face, const Conflict& c, double height);
     void addPoint(int face);
 
@@ -162,7 +163,19 @@ int Quickhull::allocateFace(int a, int b, int c) {
     Face& f = faces_[index];
     f.v = {a, b, c};
     f.adj = {kNone, kNone, kNone};
-    const Vec3 pa = points_[a], pb = points_[b], pc = points_[c];
+    setOrientTerms(f);
+    f.furthest = kNone;
+    f.furthest_height = 0;
+    f.visit = 0;
+    f.visible = false;
+    f.alive = true;
+    f.conflicts.clear();
+    return index;
+}
+
+// The cross product and permanent orient3d computes for f's corners, cached for side().
+void Quickhull::setOrientTerms(Face& f) const {
+    const Vec3 pa = points_[f.v[0]], pb = points_[f.v[1]], pc = points_[f.v[2]];
     const double ux = pb.x - pa.x, uy = pb.y - pa.y, uz = pb.z - pa.z;
     const double vx = pc.x - pa.x, vy = pc.y - pa.y, vz = pc.z - pa.z;
     const double uyvz = uy * vz, uzvy = uz * vy, uzvx = uz * vx, uxvz = ux * vz, uxvy = ux * vy, uyvx = uy * vx;
@@ -174,13 +187,6 @@ int Quickhull::allocateFace(int a, int b, int c) {
     f.py = std::fabs(uzvx) + std::fabs(uxvz);
     f.pz = std::fabs(uxvy) + std::fabs(uyvx);
     f.filterable = detail::crossProductsFilterable(ux, uy, uz, vx, vy, vz);
-    f.furthest = kNone;
-    f.furthest_height = 0;
-    f.visit = 0;
-    f.visible = false;
-    f.alive = true;
-    f.conflicts.clear();
-    return index;
 }
 
 void Quickhull::addConflict(int face, const Conflict& c, double height) {
@@ -342,21 +348,6 @@ bool Quickhull::flipCollinearTriangles() {
         }
         return false;
     };
-    const auto reset = [&](int index) {  // the cached orient3d terms of allocateFace, for new corners
-        Face& f = faces_[index];
-        const Vec3 pa = points_[f.v[0]], pb = points_[f.v[1]], pc = points_[f.v[2]];
-        const double ux = pb.x - pa.x, uy = pb.y - pa.y, uz = pb.z - pa.z;
-        const double vx = pc.x - pa.x, vy = pc.y - pa.y, vz = pc.z - pa.z;
-        const double uyvz = uy * vz, uzvy = uz * vy, uzvx = uz * vx, uxvz = ux * vz, uxvy = ux * vy, uyvx = uy * vx;
-        f.origin = pa;
-        f.nx = uyvz - uzvy;
-        f.ny = uzvx - uxvz;
-        f.nz = uxvy - uyvx;
-        f.px = std::fabs(uyvz) + std::fabs(uzvy);
-        f.py = std::fabs(uzvx) + std::fabs(uxvz);
-        f.pz = std::fabs(uxvy) + std::fabs(uyvx);
-        f.filterable = detail::crossProductsFilterable(ux, uy, uz, vx, vy, vz);
-    };
     const auto replaceAdj = [&](int face, int from, int to) {
         for (int& a : faces_[face].adj)
             if (a == from) a = to;
@@ -389,8 +380,8 @@ bool Quickhull::flipCollinearTriangles() {
             faces_[g].adj = {f, n_qb, n_bm};
             replaceAdj(n_aq, g, f);
             replaceAdj(n_bm, f, g);
-            reset(f);
-            reset(g);
+            setOrientTerms(faces_[f]);  // new corners: new cached terms
+            setOrientTerms(faces_[g]);
             flipped = true;
         }
         if (!remaining || !flipped) break;

@@ -139,5 +139,28 @@ TEST(SplitCoverageCli, SameBytesAtOneAndTwoJobs) {
     EXPECT_EQ(Json::parse(readFile(never))["quality"]["coverage"]["status"], "not-measured");
 }
 
+// The config key "coverage" mirrors --coverage, and the command line wins over it.
+TEST(SplitCoverageCli, CoverageConfigKey) {
+    const fs::path dir = makeTempDir("coverage-config");
+    const fs::path input = twoBoxes(dir);
+    const fs::path config = dir / "config.json";
+    writeFile(config, R"({"coverage": "never"})");
+    const fs::path from_config = dir / "from_config.json", overridden = dir / "overridden.json";
+    ProcessResult r =
+        runProxycook({"cook", input.string(), "-o", from_config.string(), "-q", "--config", config.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(Json::parse(readFile(from_config))["quality"]["coverage"]["status"], "not-measured");
+    r = runProxycook(
+        {"cook", input.string(), "-o", overridden.string(), "-q", "--config", config.string(), "--coverage", "always"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(Json::parse(readFile(overridden))["quality"]["coverage"]["status"], "measured");
+    // A value outside the enum names the config file's pointer and is an invalid-input error.
+    writeFile(config, R"({"coverage": "sometimes"})");
+    r = runProxycook({"cook", input.string(), "-o", (dir / "bad.json").string(), "-q", "--config", config.string()});
+    EXPECT_EQ(r.exit_code, 3);
+    EXPECT_NE(r.err.find("/coverage"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "bad.json"));
+}
+
 }  // namespace
 }  // namespace proxycook::test
