@@ -64,7 +64,14 @@ Result<ConvexHull> buildPlaneHullOfFullHull(std::span<const Vec3> points, const 
 // buildFullHull that also hands back points whose convex hull is the input's (the exact hull's vertices, or all
 // points on the rebuilt path): plane distance is affine, so the largest distance of any input point above a plane
 // is attained at one of them, and measureContainment over them bounds every point at a fraction of the cost.
-Result<ConvexHull> buildFullHull(std::span<const Vec3> points, std::vector<Vec3>* extreme_points);
+// `containment`, when given, gets measureContainment(hull, *those points*, hullCheckTolerance(points)), which the
+// build computed anyway (callers need not measure it again).
+Result<ConvexHull> buildFullHull(std::span<const Vec3> points, std::vector<Vec3>* extreme_points,
+                                 HullContainment* containment = nullptr);
+
+// checkHull without its convexity pass (every vertex below every plane). For a hull whose vertices are among
+// points that measureContainment finds inside within the same tolerance, the two together are checkHull.
+Status checkHullStructure(const ConvexHull& hull, double tolerance);
 
 // Tolerance for checkHull/measureContainment on a hull built from `points`: relative to size, plus rounding of
 // the coordinates' magnitude (far-from-origin data).

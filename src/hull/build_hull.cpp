@@ -17,8 +17,8 @@ namespace {
 // `mode` is Planes, the only mode that starts from it).
 Result<ConvexHull> buildOnce(std::span<const Vec3> points, HullMode mode, int budget, const HullSettings& settings,
                              const std::optional<ConvexHull>& full, double& quantize_outside,
-                             std::vector<Vec3>* extreme_points) {
-    Result<ConvexHull> hull = mode == HullMode::Full ? detail::buildFullHull(points, extreme_points)
+                             std::vector<Vec3>* extreme_points, HullContainment* containment) {
+    Result<ConvexHull> hull = mode == HullMode::Full ? detail::buildFullHull(points, extreme_points, containment)
                               : mode == HullMode::Simplified
                                   ? buildSimplifiedHull(points, budget, settings.tolerance)
                                   : detail::buildPlaneHullOfFullHull(points, *full, budget, settings.tolerance);
@@ -75,8 +75,9 @@ Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& s
     // hull's vertices: containment is measured on those (identical maximum distance, far fewer points).
     std::vector<Vec3> extreme_points;
     bool have_extreme_points = mode == HullMode::Full;
-    Result<ConvexHull> hull =
-        buildOnce(points, mode, budget, settings, report.full_hull, quantize_outside, &extreme_points);
+    HullContainment full_containment;  // measured by buildFullHull over extreme_points at the report's tolerance
+    Result<ConvexHull> hull = buildOnce(points, mode, budget, settings, report.full_hull, quantize_outside,
+                                        &extreme_points, &full_containment);
     for (;;) {
         if (!hull) return hull.error();
         const std::string violation = describeLimitViolation(*hull, limits);
@@ -107,7 +108,7 @@ Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& s
         budget = cap;
         quantize_outside = 0;
         have_extreme_points = false;
-        hull = buildOnce(points, mode, budget, settings, report.full_hull, quantize_outside, nullptr);
+        hull = buildOnce(points, mode, budget, settings, report.full_hull, quantize_outside, nullptr, nullptr);
     }
     if (!first_violation.empty()) {
         warnings.push_back({"engine-limit", first_violation + ": built a " + hullModeName(mode) +
@@ -134,7 +135,10 @@ Result<ConvexHull> buildHull(std::span<const Vec3> points, const HullSettings& s
     report.vertex_count = static_cast<int>(hull->vertices.size());
     report.plane_count = static_cast<int>(hull->planes.size());
     if (have_extreme_points && !extreme_points.empty()) {
-        report.containment = measureContainment(*hull, extreme_points, report.check_tolerance);
+        // buildFullHull measured it on the hull it returned; quantising changes the hull, so it is measured again.
+        report.containment = settings.quantize_planes <= 0
+                                 ? full_containment
+                                 : measureContainment(*hull, extreme_points, report.check_tolerance);
         // Counting the input points outside needs them all; by construction there are none.
         if (report.containment.points_outside != 0)
             report.containment = measureContainment(*hull, points, report.check_tolerance);

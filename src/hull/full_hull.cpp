@@ -782,7 +782,8 @@ namespace {
 // exact hull's vertices without those within `prune_distance` of the hull of their neighbours (see
 // Quickhull::nearlyRedundantVertices), the set the caller may retry with; empty when there are none.
 Result<ConvexHull> buildFullHullOnce(std::span<const Vec3> points, std::vector<Vec3>* exact_vertices,
-                                     std::vector<Vec3>* pruned = nullptr, double prune_distance = 0) {
+                                     HullContainment* containment = nullptr, std::vector<Vec3>* pruned = nullptr,
+                                     double prune_distance = 0) {
     if (points.size() > static_cast<size_t>(std::numeric_limits<int>::max() / 4)) {  // indices are int
         return makeError(ErrorKind::Processing, {}, {},
                          std::to_string(points.size()) + " points are more than a hull can index", "too-many-points");
@@ -847,13 +848,25 @@ Result<ConvexHull> buildFullHullOnce(std::span<const Vec3> points, std::vector<V
     // The tolerant pass drops vertices; the result must still contain the exact hull's vertices (so every point).
     // A merge that leaves fewer than four polygons collapsed a solid (a prism with points on its top edges can
     // merge its cap into the sides): the exact extraction decides, and flatness is judged on what is written.
-    if (!merged || hull.faces.size() < 4 || hull.vertices.size() < 4 || !checkHull(hull, tolerance) ||
-        measureContainment(hull, quickhull.exactVertices(), tolerance).points_outside != 0) {
+    // Both extractions write only exact-hull vertices, so "every exact vertex within the tolerance below every
+    // plane" (the containment, which the report needs anyway) includes checkHull's convexity pass: the structure
+    // check and the containment together are checkHull, at the cost of one pass over the planes instead of two.
+    const std::vector<Vec3> extreme = quickhull.exactVertices();
+    HullContainment measured;
+    const auto contains = [&] {
+        measured = measureContainment(hull, extreme, tolerance);
+        return measured.points_outside == 0;
+    };
+    if (!merged || hull.faces.size() < 4 || hull.vertices.size() < 4 || !detail::checkHullStructure(hull, tolerance) ||
+        !contains()) {
         const bool closed = quickhull.extract(false, hull);
         if (closed && (hull.faces.size() < 4 || hull.vertices.size() < 4 || hullIsFlat(hull))) return flatError();
-        Status check = closed ? checkHull(hull, tolerance)
+        Status check = closed ? detail::checkHullStructure(hull, tolerance)
                               : Status(makeError(ErrorKind::Processing, {}, {},
                                                  "the exact facets do not form closed polygons", "invalid-hull"));
+        // The exact facets drop only vertices exactly on a facet's boundary line; their hull is accepted when
+        // checkHull passes, and the containment reports what it is.
+        if (check && !contains()) check = checkHull(hull, tolerance);
         if (pruned) {
             pruned->clear();
             const std::vector<int> redundant = quickhull.nearlyRedundantVertices(prune_distance);
@@ -873,7 +886,8 @@ Result<ConvexHull> buildFullHullOnce(std::span<const Vec3> points, std::vector<V
         }
     }
     if (hullIsFlat(hull)) return flatError();
-    if (exact_vertices) *exact_vertices = quickhull.exactVertices();
+    if (exact_vertices) *exact_vertices = extreme;
+    if (containment) *containment = measured;
     return hull;
 }
 
@@ -881,7 +895,8 @@ Result<ConvexHull> buildFullHullOnce(std::span<const Vec3> points, std::vector<V
 
 Result<ConvexHull> buildFullHull(std::span<const Vec3> points) { return detail::buildFullHull(points, nullptr); }
 
-Result<ConvexHull> detail::buildFullHull(std::span<const Vec3> points, std::vector<Vec3>* extreme_points) {
+Result<ConvexHull> detail::buildFullHull(std::span<const Vec3> points, std::vector<Vec3>* extreme_points,
+                                         HullContainment* containment) {
     // When neither extraction passes the check, the exact hull has vertices within rounding of the hull of the
     // others (a point within 1e-15 of a hull edge makes a sliver triangle whose plane no floating point can
     // place). Such a vertex is dropped when it lies within a quarter of the check tolerance of a segment or triangle of
@@ -891,20 +906,22 @@ Result<ConvexHull> detail::buildFullHull(std::span<const Vec3> points, std::vect
     const double tolerance = detail::hullCheckTolerance(points);
     const double prune_distance = 0.25 * tolerance;
     std::vector<Vec3> pruned;
-    Result<ConvexHull> hull = buildFullHullOnce(points, extreme_points, &pruned, prune_distance);
+    Result<ConvexHull> hull = buildFullHullOnce(points, extreme_points, containment, &pruned, prune_distance);
     if (hull ? pruned.empty() : hull.error().code != hullStatusCode(HullStatus::InternalCheck)) return hull;
     // Also when the exact extraction passed but has such vertices (a prism with points within rounding of its top
     // edges gets a sliver face per point): the pruned hull is kept when it is valid and has fewer faces.
     const auto accept = [&](const ConvexHull& candidate) {
-        return static_cast<bool>(checkHull(candidate, tolerance)) &&
-               measureContainment(candidate, points, tolerance).points_outside == 0 &&
-               (!hull || candidate.faces.size() < hull->faces.size());
+        if (!checkHull(candidate, tolerance) || (hull && candidate.faces.size() >= hull->faces.size())) return false;
+        const HullContainment measured = measureContainment(candidate, points, tolerance);
+        if (measured.points_outside != 0) return false;
+        if (containment) *containment = measured;
+        return true;
     };
     constexpr int kMaxPruneRounds = 8;
     for (int round = 0; round < kMaxPruneRounds && !pruned.empty(); ++round) {
         std::vector<Vec3> current = std::move(pruned);
         pruned.clear();
-        Result<ConvexHull> reduced = buildFullHullOnce(current, nullptr, &pruned, prune_distance);
+        Result<ConvexHull> reduced = buildFullHullOnce(current, nullptr, nullptr, &pruned, prune_distance);
         if (reduced) {
             if (!accept(*reduced)) break;
             if (extreme_points) extreme_points->assign(points.begin(), points.end());

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "hull/budget_hulls.h"
 #include "hull/hull.h"
 #include "hull/plane_query.h"
 
@@ -136,7 +137,10 @@ HullContainment measureContainment(const ConvexHull& hull, std::span<const Vec3>
     return result;
 }
 
-Status checkHull(const ConvexHull& hull, double tolerance) {
+namespace {
+
+// checkHull, with or without its O(vertices x log faces) convexity pass (every vertex against every plane).
+Status checkHullParts(const ConvexHull& hull, double tolerance, bool convexity) {
     const int vertex_count = static_cast<int>(hull.vertices.size());
     const int face_count = static_cast<int>(hull.faces.size());
     const std::string tol = " (tolerance " + formatNumber(tolerance) + ")";
@@ -201,8 +205,8 @@ Status checkHull(const ConvexHull& hull, double tolerance) {
 
     // Convexity: every vertex on or below every plane. The first offender in (face, vertex) order is reported, as
     // a scan of every pair would; the query skips only vertices that provably are not above.
-    const PlaneQuery query(hull.vertices);
-    for (int f = 0; f < face_count; ++f) {
+    const PlaneQuery query(convexity ? std::span<const Vec3>(hull.vertices) : std::span<const Vec3>());
+    for (int f = 0; f < face_count && convexity; ++f) {
         int first = vertex_count;
         query.visitAbove(hull.planes[f], tolerance, [&first, tolerance](int v, double) {
             first = std::min(first, v);
@@ -239,6 +243,14 @@ Status checkHull(const ConvexHull& hull, double tolerance) {
                        " + " + std::to_string(face_count) + " = " + std::to_string(euler) + ", not 2");
     }
     return Ok{};
+}
+
+}  // namespace
+
+Status checkHull(const ConvexHull& hull, double tolerance) { return checkHullParts(hull, tolerance, true); }
+
+Status detail::checkHullStructure(const ConvexHull& hull, double tolerance) {
+    return checkHullParts(hull, tolerance, false);
 }
 
 }  // namespace proxycook
