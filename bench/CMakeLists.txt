@@ -35,3 +35,12 @@ if(TARGET bench_cook)
                              PROXYCOOK_GENERATOR="$<TARGET_FILE:proxycook_gen_testdata>"
                              PROXYCOOK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
+
+# bench_simplified_corpus cooks every corpus model with proxycook (--hull full), runs
+# bench/jolt_simplified_volume.mjs (node, jolt-physics from node_modules) and reads both outputs as JSON.
+if(TARGET bench_simplified_corpus)
+  add_dependencies(bench_simplified_corpus proxycook)
+  target_link_libraries(bench_simplified_corpus PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(bench_simplified_corpus PRIVATE PROXYCOOK_BINARY="$<TARGET_FILE:proxycook>"
+                             PROXYCOOK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
