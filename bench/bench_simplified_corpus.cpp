@@ -361,76 +361,97 @@ int main(int argc, char** argv) {
         }
     }
 
-    // 4. Tables.
-    int budget_index_256 = kBudgetCount - 1;
-    std::printf("## Simplified hulls on the corpus: fraction of the full hull's volume kept\n\n");
-    std::printf(
-        "%zu cooked models, %zu bodies; a body counts at N only if its full hull has more than N vertices. "
-        "Jolt: %s.\n\n",
-        cooked.size(), rows.size(), jolt_note.empty() ? "not run" : jolt_note.c_str());
-    std::printf(
-        "| N | bodies | ours mean | ours worst | HullLibrary mean | HullLibrary worst | Jolt mean | Jolt worst | "
-        "ours < HullLibrary | ours < Jolt | mean vertices ours / HullLibrary |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    // 4. Tables. Several corpus files are encodings of one model (glTF, GLB, 2018, Draco), so the summary is given
+    // over every body and over distinct bodies (the first of those with equal full-hull vertex count and volume);
+    // the list of losses names each distinct body once, with how many files hold it.
+    const int budget_index_256 = kBudgetCount - 1;
+    std::map<std::pair<int, double>, int> copies;
+    std::vector<bool> first_copy(rows.size());
+    for (size_t r = 0; r < rows.size(); ++r)
+        first_copy[r] = copies[{rows[r].full_vertices, rows[r].full_volume}]++ == 0;
     struct Loss {
         std::string model, body, peer;
-        int full_vertices, n;
+        int full_vertices, n, copies;
         double ours, theirs;
     };
     std::vector<Loss> losses;
     std::vector<std::string> worst_lines;
-    for (int k = 0; k < kBudgetCount; ++k) {
-        Stat ours, bullet, jolt;
-        int bodies = 0, below_bullet = 0, below_jolt = 0, jolt_bodies = 0;
-        double ours_vertices = 0, bullet_vertices = 0;
-        for (const BodyRow& row : rows) {
-            if (row.full_vertices <= kBudgets[k]) continue;
-            ++bodies;
-            const std::string who = row.model + ": " + row.body;
-            ours.add(row.ours[k].fraction, who);
-            bullet.add(row.bullet[k].fraction, who);
-            ours_vertices += row.ours[k].vertices;
-            bullet_vertices += row.bullet[k].vertices;
-            const double o = std::isnan(row.ours[k].fraction) ? 0 : row.ours[k].fraction;
-            if (!std::isnan(row.bullet[k].fraction) && o < row.bullet[k].fraction - kTie) {
-                ++below_bullet;
-                losses.push_back(
-                    {row.model, row.body, "HullLibrary", row.full_vertices, kBudgets[k], o, row.bullet[k].fraction});
-            }
-            if (k == budget_index_256 && row.jolt) {
-                ++jolt_bodies;
-                jolt.add(row.jolt->fraction, who);
-                if (!std::isnan(row.jolt->fraction) && o < row.jolt->fraction - kTie) {
-                    ++below_jolt;
-                    losses.push_back(
-                        {row.model, row.body, "Jolt", row.full_vertices, kBudgets[k], o, row.jolt->fraction});
+    std::printf("## Simplified hulls on the corpus: fraction of the full hull's volume kept\n\n");
+    std::printf(
+        "%zu cooked models, %zu bodies (%zu distinct); a body counts at N only if its full hull has more than N "
+        "vertices. Jolt: %s.\n",
+        cooked.size(), rows.size(), copies.size(), jolt_note.empty() ? "not run" : jolt_note.c_str());
+    const auto summary = [&](bool distinct) {
+        std::printf("\n### %s\n\n", distinct ? "Distinct bodies" : "Every body of every file");
+        std::printf(
+            "| N | bodies | ours mean | ours worst | HullLibrary mean | HullLibrary worst | Jolt mean | Jolt worst | "
+            "ours < HullLibrary | ours < Jolt | mean vertices ours / HullLibrary / Jolt |\n");
+        std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+        for (int k = 0; k < kBudgetCount; ++k) {
+            Stat ours, bullet, jolt;
+            int bodies = 0, below_bullet = 0, below_jolt = 0, jolt_bodies = 0;
+            double ours_vertices = 0, bullet_vertices = 0, jolt_vertices = 0;
+            for (size_t r = 0; r < rows.size(); ++r) {
+                const BodyRow& row = rows[r];
+                if (row.full_vertices <= kBudgets[k] || (distinct && !first_copy[r])) continue;
+                ++bodies;
+                const std::string who = row.model + ": " + row.body;
+                const int count = copies[{row.full_vertices, row.full_volume}];
+                ours.add(row.ours[k].fraction, who);
+                bullet.add(row.bullet[k].fraction, who);
+                ours_vertices += row.ours[k].vertices;
+                bullet_vertices += row.bullet[k].vertices;
+                const double o = std::isnan(row.ours[k].fraction) ? 0 : row.ours[k].fraction;
+                if (!std::isnan(row.bullet[k].fraction) && o < row.bullet[k].fraction - kTie) {
+                    ++below_bullet;
+                    if (distinct)
+                        losses.push_back({row.model, row.body, "HullLibrary", row.full_vertices, kBudgets[k], count, o,
+                                          row.bullet[k].fraction});
+                }
+                if (k == budget_index_256 && row.jolt) {
+                    ++jolt_bodies;
+                    jolt.add(row.jolt->fraction, who);
+                    jolt_vertices += row.jolt->vertices;
+                    if (!std::isnan(row.jolt->fraction) && o < row.jolt->fraction - kTie) {
+                        ++below_jolt;
+                        if (distinct)
+                            losses.push_back({row.model, row.body, "Jolt", row.full_vertices, kBudgets[k], count, o,
+                                              row.jolt->fraction});
+                    }
                 }
             }
+            if (bodies == 0) continue;
+            const bool has_jolt = k == budget_index_256 && jolt_bodies > 0;
+            char jolt_count[32] = "-";
+            if (has_jolt) std::snprintf(jolt_count, sizeof jolt_count, "%.1f", jolt_vertices / jolt_bodies);
+            std::printf("| %d | %d | %s | %s | %s | %s | %s | %s | %d | %s | %.1f / %.1f / %s |\n", kBudgets[k], bodies,
+                        ours.mean().c_str(), ours.min().c_str(), bullet.mean().c_str(), bullet.min().c_str(),
+                        has_jolt ? jolt.mean().c_str() : "-", has_jolt ? jolt.min().c_str() : "-", below_bullet,
+                        has_jolt ? std::to_string(below_jolt).c_str() : "-", ours_vertices / bodies,
+                        bullet_vertices / bodies, jolt_count);
+            if (distinct)
+                worst_lines.push_back("| " + std::to_string(kBudgets[k]) + " | " + ours.worst_body + " | " +
+                                      bullet.worst_body + " | " + (has_jolt ? jolt.worst_body : std::string("-")) +
+                                      " |");
         }
-        if (bodies == 0) continue;
-        const bool has_jolt = k == budget_index_256 && jolt_bodies > 0;
-        std::printf("| %d | %d | %s | %s | %s | %s | %s | %s | %d | %s | %.1f / %.1f |\n", kBudgets[k], bodies,
-                    ours.mean().c_str(), ours.min().c_str(), bullet.mean().c_str(), bullet.min().c_str(),
-                    has_jolt ? jolt.mean().c_str() : "-", has_jolt ? jolt.min().c_str() : "-", below_bullet,
-                    has_jolt ? std::to_string(below_jolt).c_str() : "-", ours_vertices / bodies,
-                    bullet_vertices / bodies);
-        worst_lines.push_back("| " + std::to_string(kBudgets[k]) + " | " + ours.worst_body + " | " + bullet.worst_body +
-                              " | " + (has_jolt ? jolt.worst_body : std::string("-")) + " |");
-    }
+    };
+    summary(false);
+    summary(true);
     std::printf("\n### Worst bodies\n\n| N | ours | HullLibrary | Jolt |\n|---|---|---|---|\n");
     for (const std::string& line : worst_lines)
         std::printf("%s\n", line.c_str());
 
-    std::printf("\n### Bodies where ours keeps less volume than a peer (by more than %.0e of the full volume)\n\n",
-                kTie);
+    std::printf(
+        "\n### Distinct bodies where ours keeps less volume than a peer (by more than %.0e of the full volume)\n\n",
+        kTie);
     if (losses.empty()) {
         std::printf("None.\n");
     } else {
-        std::printf("| model | body | full vertices | N | peer | ours | peer's | difference |\n");
-        std::printf("|---|---|---|---|---|---|---|---|\n");
+        std::printf("| model (first file) | body | files | full vertices | N | peer | ours | peer's | difference |\n");
+        std::printf("|---|---|---|---|---|---|---|---|---|\n");
         for (const Loss& l : losses)
-            std::printf("| %s | %s | %d | %d | %s | %.6f | %.6f | %.2e |\n", l.model.c_str(), l.body.c_str(),
-                        l.full_vertices, l.n, l.peer.c_str(), l.ours, l.theirs, l.theirs - l.ours);
+            std::printf("| %s | %s | %d | %d | %d | %s | %.6f | %.6f | %.2e |\n", l.model.c_str(), l.body.c_str(),
+                        l.copies, l.full_vertices, l.n, l.peer.c_str(), l.ours, l.theirs, l.theirs - l.ours);
     }
 
     if (options.per_model) {
