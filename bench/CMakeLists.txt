@@ -42,5 +42,5 @@ if(TARGET bench_simplified_corpus)
   add_dependencies(bench_simplified_corpus proxycook)
   target_link_libraries(bench_simplified_corpus PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(bench_simplified_corpus PRIVATE PROXYCOOK_BINARY="$<TARGET_FILE:proxycook>"
-                             PROXYCOOK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+                             PROXYCOOK_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PROXYCOOK_CORPUS_DIR="${PROXYCOOK_CORPUS_DIR}")
 endif()

@@ -15,7 +15,8 @@
 //
 //   bench_simplified_corpus [--corpus DIR] [--cooked DIR] [--proxycook PATH] [--node PATH] [--jolt FILE]
 //                           [--no-jolt] [--no-per-model] [--keep]
-//   --corpus DIR     models to cook (default: ../shared/corpus beside the source tree)
+//   --corpus DIR     models to cook (default: $PROXYCOOK_CORPUS, else the PROXYCOOK_CORPUS_DIR cache entry, which
+//                    defaults to ../shared/corpus beside the source tree)
 //   --cooked DIR     use the *.json already cooked in DIR (full hulls) instead of cooking
 //   --proxycook PATH the proxycook binary (default: the one this tree builds)
 //   --jolt FILE      Jolt's kept vertices, as printed by bench/jolt_simplified_volume.mjs (default: run it)
@@ -45,6 +46,9 @@
 #endif
 #ifndef PROXYCOOK_SOURCE_DIR
 #define PROXYCOOK_SOURCE_DIR "."
+#endif
+#ifndef PROXYCOOK_CORPUS_DIR
+#define PROXYCOOK_CORPUS_DIR PROXYCOOK_SOURCE_DIR "/../shared/corpus"
 #endif
 
 namespace {
@@ -151,7 +155,7 @@ bool readJson(const fs::path& path, Json& out) {
 }
 
 struct Options {
-    fs::path corpus = fs::path(PROXYCOOK_SOURCE_DIR) / ".." / "shared" / "corpus";
+    fs::path corpus = std::getenv("PROXYCOOK_CORPUS") ? std::getenv("PROXYCOOK_CORPUS") : PROXYCOOK_CORPUS_DIR;
     fs::path cooked;
     std::string proxycook = PROXYCOOK_BINARY;
     std::string node = "node";
@@ -191,35 +195,41 @@ int main(int argc, char** argv) {
     // 1. Cooked full hulls: (model label, cooked JSON path).
     std::vector<std::pair<std::string, fs::path>> cooked;
     std::vector<std::pair<std::string, std::string>> skipped;  // model, first line of proxycook's error
-    fs::path work;
+    // Everything this run writes (cooked files, Jolt's output) goes to a fresh temporary folder.
+    std::string pattern = (fs::temp_directory_path() / "proxycook-corpus-XXXXXX").string();
+    if (!mkdtemp(pattern.data())) {
+        std::perror("bench_simplified_corpus: mkdtemp");
+        return 1;
+    }
+    const fs::path work = pattern;
+    const auto finish = [&](int code) {
+        std::error_code ec;
+        if (options.keep)
+            std::printf("\n(temporary files kept in %s)\n", work.c_str());
+        else
+            fs::remove_all(work, ec);
+        return code;
+    };
     if (!options.cooked.empty()) {
         std::error_code ec;
         for (const auto& entry : fs::directory_iterator(options.cooked, ec))
-            if (entry.path().extension() == ".json" && entry.path().filename() != "jolt.json")
-                cooked.emplace_back(entry.path().stem().string(), entry.path());
+            if (entry.path().extension() == ".json") cooked.emplace_back(entry.path().stem().string(), entry.path());
         if (ec) {
             std::fprintf(stderr, "bench_simplified_corpus: cannot list %s: %s\n", options.cooked.c_str(),
                          ec.message().c_str());
-            return 1;
+            return finish(1);
         }
-        work = options.cooked;
     } else {
         std::error_code ec;
         if (!fs::is_directory(options.corpus, ec)) {
             std::printf("corpus folder %s not found: nothing measured (pass --corpus DIR)\n", options.corpus.c_str());
-            return 0;
+            return finish(0);
         }
         if (!fs::exists(options.proxycook)) {
             std::fprintf(stderr, "bench_simplified_corpus: no proxycook binary at %s (pass --proxycook PATH)\n",
                          options.proxycook.c_str());
-            return 1;
+            return finish(1);
         }
-        std::string pattern = (fs::temp_directory_path() / "proxycook-corpus-XXXXXX").string();
-        if (!mkdtemp(pattern.data())) {
-            std::perror("bench_simplified_corpus: mkdtemp");
-            return 1;
-        }
-        work = pattern;
         std::vector<fs::path> models;
         for (const auto& entry : fs::recursive_directory_iterator(options.corpus, ec)) {
             const std::string ext = entry.path().extension().string();
@@ -240,6 +250,9 @@ int main(int argc, char** argv) {
                 std::ifstream in(err);
                 std::string line;
                 std::getline(in, line);
+                const std::string prefix = model.string() + ": ";
+                if (const size_t at = line.find(prefix); at != std::string::npos)
+                    line = line.substr(at + prefix.size());
                 skipped.emplace_back(label, line);
             }
         }
@@ -295,7 +308,7 @@ int main(int argc, char** argv) {
         Json proxy;
         if (!readJson(path, proxy)) {
             std::fprintf(stderr, "bench_simplified_corpus: cannot read %s\n", path.c_str());
-            return 1;
+            return finish(1);
         }
         const Json& bodies = proxy["bodies"];
         for (size_t b = 0; b < bodies.size(); ++b) {
@@ -489,11 +502,5 @@ int main(int argc, char** argv) {
         for (const std::string& p : problems)
             std::printf("- %s\n", p.c_str());
     }
-    if (options.cooked.empty() && !options.keep) {
-        std::error_code ec;
-        fs::remove_all(work, ec);
-    } else if (options.cooked.empty()) {
-        std::printf("\n(cooked files kept in %s)\n", work.c_str());
-    }
-    return 0;
+    return finish(0);
 }
