@@ -7,10 +7,11 @@
 // Steps: every .gltf/.glb under the corpus is cooked with `proxycook cook --hull full` (models without a skin have
 // no bones and are listed as skipped); each body's full hull vertices (bodies[i].shapes[0].vertices, joint frame,
 // model units) are the input of all three reducers, which is what they would see (a reducer keeps only hull
-// vertices anyway). Only bodies with more full-hull vertices than N are measured at N (the others keep everything).
-// Every volume is measured alike: the exact full hull (buildFullHull) of a result's vertex set, its hullVolume,
-// divided by the body's full hull volume. Jolt's vertices come back as float32 and are matched to the nearest input
-// vertex (the script reports the largest snap), so Jolt's choice is measured at our exact coordinates.
+// vertices anyway; on CesiumMan's neck at 256 and torso at 16 the kept fraction equals what `cook --hull simplified`
+// reports from all the bone's points). Only bodies with more full-hull vertices than N are measured at N (the others
+// keep everything). Every volume is measured alike: the exact full hull (buildFullHull) of a result's vertex set, its
+// hullVolume, divided by the body's full hull volume. Jolt's vertices come back as float32 and are matched to the
+// nearest input vertex (the script reports the largest snap), so Jolt's choice is measured at our exact coordinates.
 // "ours < peer" counts a body when ours keeps less volume than the peer by more than 1e-12 of the full volume.
 //
 //   bench_simplified_corpus [--corpus DIR] [--cooked DIR] [--proxycook PATH] [--node PATH] [--jolt FILE]
@@ -22,7 +23,8 @@
 //   --jolt FILE      Jolt's kept vertices, as printed by bench/jolt_simplified_volume.mjs (default: run it)
 //   --no-jolt        leave Jolt out; --no-per-model: only the summary; --keep: keep the temporary folder
 // Other arguments (tools/bench passes its own to every benchmark) are ignored. Exit 0 when the tables were made
-// (whatever they show), 1 on a missing binary, corpus or unreadable file.
+// (whatever they show) or when the corpus folder is absent (it says so), 1 on a missing proxycook binary or an
+// unreadable file.
 #include <LinearMath/btConvexHull.h>
 #include <unistd.h>
 
