@@ -41,6 +41,7 @@ find_package(Eigen3 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(RE2 REQUIRED IMPORTED_TARGET re2)  # linear-time joint-name regexes (common/name_match)
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # libcrypto's SHA-256 of each input (io/sha256)
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb REQUIRED)
 
@@ -85,7 +86,8 @@ set_source_files_properties(src/export/mesh_writer.cpp PROPERTIES COMPILE_OPTION
                             "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 
 proxycook_stage(proxycook_common common PRIVATE PkgConfig::RE2)
-proxycook_stage(proxycook_io io proxycook_common PRIVATE proxycook_tinygltf draco::draco nlohmann_json::nlohmann_json)
+proxycook_stage(proxycook_io io proxycook_common PRIVATE proxycook_tinygltf draco::draco nlohmann_json::nlohmann_json
+                OpenSSL::Crypto)
 proxycook_stage(proxycook_skin skin proxycook_common proxycook_io)
 proxycook_stage(proxycook_hull hull proxycook_common PRIVATE CGAL::CGAL)
 proxycook_stage(proxycook_mass mass proxycook_common proxycook_hull PRIVATE Eigen3::Eigen)

@@ -1,97 +1,28 @@
-// SHA-256 after FIPS 180-4 §6.2: 512-bit blocks, 64 rounds, big-endian words, length padding in bits.
+// SHA-256 through OpenSSL's libcrypto (EVP, one shot): its x86-64 code uses the SHA extensions or AVX2 where the
+// processor has them, several times the speed of a portable implementation, and it is the reference everyone
+// trusts. Errors cannot happen for an in-memory buffer with a built-in digest; if EVP_Digest still reports one,
+// that is a broken library, and the all-zero digest never matches a real input's.
 #include "io/sha256.h"
 
-#include <cstring>
+#include <openssl/evp.h>
 
 namespace proxycook {
-namespace {
-
-constexpr std::array<uint32_t, 64> kRoundConstants = {
-    0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5,
-    0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174,
-    0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da,
-    0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967,
-    0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
-    0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070,
-    0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
-    0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
-
-uint32_t rotateRight(uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
-
-void compressBlock(std::array<uint32_t, 8>& h, const uint8_t* block) {
-    std::array<uint32_t, 64> w{};
-    for (int t = 0; t < 16; ++t)
-        w[t] = (uint32_t(block[4 * t]) << 24) | (uint32_t(block[4 * t + 1]) << 16) | (uint32_t(block[4 * t + 2]) << 8) |
-               uint32_t(block[4 * t + 3]);
-    for (int t = 16; t < 64; ++t) {
-        const uint32_t s0 = rotateRight(w[t - 15], 7) ^ rotateRight(w[t - 15], 18) ^ (w[t - 15] >> 3);
-        const uint32_t s1 = rotateRight(w[t - 2], 17) ^ rotateRight(w[t - 2], 19) ^ (w[t - 2] >> 10);
-        w[t] = w[t - 16] + s0 + w[t - 7] + s1;
-    }
-    uint32_t a = h[0], b = h[1], c = h[2], d = h[3], e = h[4], f = h[5], g = h[6], k = h[7];
-    for (int t = 0; t < 64; ++t) {
-        const uint32_t big_s1 = rotateRight(e, 6) ^ rotateRight(e, 11) ^ rotateRight(e, 25);
-        const uint32_t choose = (e & f) ^ (~e & g);
-        const uint32_t t1 = k + big_s1 + choose + kRoundConstants[t] + w[t];
-        const uint32_t big_s0 = rotateRight(a, 2) ^ rotateRight(a, 13) ^ rotateRight(a, 22);
-        const uint32_t majority = (a & b) ^ (a & c) ^ (b & c);
-        const uint32_t t2 = big_s0 + majority;
-        k = g;
-        g = f;
-        f = e;
-        e = d + t1;
-        d = c;
-        c = b;
-        b = a;
-        a = t1 + t2;
-    }
-    h[0] += a;
-    h[1] += b;
-    h[2] += c;
-    h[3] += d;
-    h[4] += e;
-    h[5] += f;
-    h[6] += g;
-    h[7] += k;
-}
-
-}  // namespace
 
 std::array<uint8_t, 32> computeSha256(const void* data, size_t size) {
-    std::array<uint32_t, 8> h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                 0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-    const auto* bytes = static_cast<const uint8_t*>(data);
-    size_t full = size / 64;
-    for (size_t i = 0; i < full; ++i)
-        compressBlock(h, bytes + 64 * i);
-
-    // Padding: 0x80, zeros, then the message length in bits as a 64-bit big-endian number (one or two blocks).
-    std::array<uint8_t, 128> tail{};
-    const size_t rest = size - 64 * full;
-    if (rest > 0) std::memcpy(tail.data(), bytes + 64 * full, rest);
-    tail[rest] = 0x80;
-    const size_t tail_size = rest + 1 + 8 <= 64 ? 64 : 128;
-    const uint64_t bit_length = uint64_t(size) * 8;
-    for (int i = 0; i < 8; ++i)
-        tail[tail_size - 1 - i] = uint8_t(bit_length >> (8 * i));
-    for (size_t offset = 0; offset < tail_size; offset += 64)
-        compressBlock(h, tail.data() + offset);
-
     std::array<uint8_t, 32> digest{};
-    for (int i = 0; i < 8; ++i)
-        for (int j = 0; j < 4; ++j)
-            digest[4 * i + j] = uint8_t(h[i] >> (24 - 8 * j));
+    unsigned int length = 0;
+    if (EVP_Digest(data, size, digest.data(), &length, EVP_sha256(), nullptr) != 1 || length != digest.size())
+        digest.fill(0);
     return digest;
 }
 
 std::string computeSha256Hex(std::string_view bytes) {
-    static constexpr char kHex[] = "0123456789abcdef";
-    const auto digest = computeSha256(bytes.data(), bytes.size());
-    std::string hex;
-    hex.reserve(64);
-    for (uint8_t b : digest) {
-        hex += kHex[b >> 4];
-        hex += kHex[b & 15];
+    static const char kHex[] = "0123456789abcdef";
+    const std::array<uint8_t, 32> digest = computeSha256(bytes.data(), bytes.size());
+    std::string hex(64, '0');
+    for (size_t i = 0; i < digest.size(); ++i) {
+        hex[2 * i] = kHex[digest[i] >> 4];
+        hex[2 * i + 1] = kHex[digest[i] & 15];
     }
     return hex;
 }
