@@ -51,7 +51,16 @@ const char* coverageStatusName(CoverageStatus status) {
 }
 
 MeshInsideTest::MeshInsideTest(std::span<const Vec3> vertices, std::span<const uint32_t> triangles)
-    : vertices_(vertices.begin(), vertices.end()), triangles_(triangles.begin(), triangles.end()) {
+    : triangles_(triangles.begin(), triangles.end()) {
+    for (const Vec3& v : vertices)
+        input_bounds_.add(v);
+    if (!input_bounds_.empty()) {
+        const Vec3 e = input_bounds_.extent();
+        ray_axis_ = e.x <= e.y && e.x <= e.z ? 0 : (e.y <= e.z ? 1 : 2);
+    }
+    vertices_.reserve(vertices.size());
+    for (const Vec3& v : vertices)
+        vertices_.push_back(rotated(v));
     for (const Vec3& v : vertices_)
         bounds_.add(v);
     const size_t count = triangles_.size() / 3;
@@ -162,7 +171,32 @@ int MeshInsideTest::cellZ(double z) const {
     return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(cells_z_ - 1)));
 }
 
-int MeshInsideTest::winding(Vec3 p) const {
+std::vector<Aabb> MeshInsideTest::candidateVoxels() const {
+    std::vector<Aabb> boxes;
+    const Vec3 extent = bounds_.extent();
+    if (voxel_winding_.empty() || !(extent.x > 0 && extent.y > 0 && extent.z > 0)) return boxes;
+    const auto edge = [&](int axis, int i) {
+        return i == kVoxels ? bounds_.max[axis] : bounds_.min[axis] + i * (extent[axis] / kVoxels);
+    };
+    for (int z = 0; z < kVoxels; ++z)
+        for (int y = 0; y < kVoxels; ++y)
+            for (int x = 0; x < kVoxels; ++x) {
+                if (voxel_winding_[static_cast<size_t>((z * kVoxels + y) * kVoxels + x)] == 0) continue;
+                // Back from the rotated frame: rotated axis k is input axis (ray_axis_ + k) % 3.
+                const int index[3] = {x, y, z};
+                Aabb box;
+                for (int k = 0; k < 3; ++k) {
+                    const int axis = (ray_axis_ + k) % 3;
+                    box.min[axis] = edge(k, index[k]);
+                    box.max[axis] = edge(k, index[k] + 1);
+                }
+                boxes.push_back(box);
+            }
+    return boxes;
+}
+
+int MeshInsideTest::winding(Vec3 input) const {
+    const Vec3 p = rotated(input);
     if (!voxel_winding_.empty()) {
         const int v = voxel(p);
         if (v >= 0 && voxel_winding_[static_cast<size_t>(v)] != kTouched) return voxel_winding_[static_cast<size_t>(v)];
@@ -217,6 +251,7 @@ CoverageResult measureCoverage(const MeshTopology& topology, std::span<const Cov
     const size_t wanted = std::max<size_t>(1, settings.samples);
     const size_t blocks = std::clamp<size_t>(settings.blocks, 1, wanted);
     const Vec3 extent = box.extent();
+    const std::vector<Aabb> candidates = mesh.candidateVoxels();
     struct Block {
         SplitMix64 random{0};
         size_t samples = 0, attempts = 0, covered = 0, overlapped = 0;
@@ -237,10 +272,18 @@ CoverageResult measureCoverage(const MeshTopology& topology, std::span<const Cov
         while (out.samples < block_wanted && out.attempts < max_attempts) {
             ++out.attempts;
             // Drawn in a fixed order (x, y, z) so the sequence does not depend on evaluation order.
+            // A candidate voxel (all of equal volume, so the draw stays uniform over their union, which holds
+            // the interior), then a point in it: far fewer rejected draws than the whole bounding box gives.
+            const Aabb& cell = candidates.empty()
+                                   ? box
+                                   : candidates[std::min(candidates.size() - 1,
+                                                         static_cast<size_t>(out.random.unit() *
+                                                                             static_cast<double>(candidates.size())))];
+            const Vec3 size = candidates.empty() ? extent : cell.extent();
             const double ux = out.random.unit();
             const double uy = out.random.unit();
             const double uz = out.random.unit();
-            const Vec3 p{box.min.x + ux * extent.x, box.min.y + uy * extent.y, box.min.z + uz * extent.z};
+            const Vec3 p{cell.min.x + ux * size.x, cell.min.y + uy * size.y, cell.min.z + uz * size.z};
             if (!mesh.inside(p)) continue;
             ++out.samples;
             int containing = 0;
@@ -280,15 +323,13 @@ CoverageResult measureCoverage(const MeshTopology& topology, std::span<const Cov
         for (std::thread& thread : threads)
             thread.join();
     };
-    // Stages of a quarter, a half and all of the samples: stop early once both fractions are known to
-    // target_half_width (a stage's totals depend only on the seed, so where it stops is deterministic too).
-    std::vector<size_t> stages;
-    if (settings.target_half_width > 0) {
-        for (size_t part : {wanted / 4, wanted / 2})
-            if (part >= blocks) stages.push_back(part);
-    }
-    stages.push_back(wanted);
-    for (size_t stage : stages) {
+    // Sequential stopping: a first stage of a quarter of the samples, then the count the fractions measured so far
+    // need for the target half-width (n = 1.96^2 f (1 - f) / h^2 for the less certain fraction, +10%, rounded up
+    // to 1,000), never more than `samples`. Every stage's totals depend only on the seed, so where it stops is
+    // deterministic too.
+    size_t stage = settings.target_half_width > 0 ? std::max(blocks, wanted / 4) : wanted;
+    for (;;) {
+        stage = std::min(stage, wanted);
         run_stage(stage);
         if (stage == wanted) break;
         size_t n = 0, covered = 0, overlapped = 0;
@@ -297,13 +338,19 @@ CoverageResult measureCoverage(const MeshTopology& topology, std::span<const Cov
             covered += block.covered;
             overlapped += block.overlapped;
         }
-        if (n == 0) continue;
-        auto half_width = [n](size_t k) {
+        if (n < stage) {  // the draws ran out (a thin mesh): the whole budget allows the most draws
+            stage = wanted;
+            continue;
+        }
+        const auto needed = [&](size_t k) {
             const double f = static_cast<double>(k) / static_cast<double>(n);
-            return 1.96 * std::sqrt(f * (1 - f) / static_cast<double>(n));
+            const double h = settings.target_half_width;
+            return 1.96 * 1.96 * f * (1 - f) / (h * h);
         };
-        if (half_width(covered) <= settings.target_half_width && half_width(overlapped) <= settings.target_half_width)
-            break;
+        const double need = std::max(needed(covered), needed(overlapped));
+        if (need <= static_cast<double>(n)) break;
+        const double next = std::ceil(1.1 * need / 1000) * 1000;
+        stage = next >= static_cast<double>(wanted) ? wanted : std::max(stage + 1, static_cast<size_t>(next));
     }
     for (Block& block : results) {
         result.samples += block.samples;

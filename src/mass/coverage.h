@@ -55,8 +55,9 @@ struct CoverageSettings {
     size_t blocks = 16;
     bool keep_uncovered_points = true;  // fill CoverageResult::uncovered_points (for the HTML report)
     size_t jobs = 1;                    // threads running the blocks (clamped to [1, blocks]); never changes the result
-    // > 0: draw in stages of samples / 4, samples / 2 and samples, stopping after a stage where the 95% half-widths
-    // of both the covered and the overlap fraction are <= this (0.005 = ±0.5%); 0: always draw `samples`.
+    // > 0: draw samples / 4 first, then as many as the fractions measured so far need for 95% half-widths of both
+    // the covered and the overlap fraction <= this (0.005 = ±0.5%), plus 10% and rounded up to a multiple of
+    // 1,000, at most `samples`, until both are within it; 0: always draw `samples`.
     double target_half_width = 0;
 };
 
@@ -102,9 +103,20 @@ public:
     // Winding number of the surface around p (see above); 0 outside a closed surface.
     int winding(Vec3 p) const;
     bool inside(Vec3 p) const { return winding(p) != 0; }
-    const Aabb& bounds() const { return bounds_; }
+    const Aabb& bounds() const { return input_bounds_; }
+    // Boxes (input frame) of the coarse voxels that may hold interior points: every voxel except those no
+    // triangle's bounding box reaches whose winding is 0. Their union contains the interior, so drawing from them
+    // instead of the whole bounding box rejects fewer draws. Equal volumes; in voxel index order. Empty when the
+    // grid was not built (no triangles or a flat box): then draw from bounds().
+    std::vector<Aabb> candidateVoxels() const;
 
 private:
+    // The grids work in coordinates cyclically rotated so that their x (the ray direction) is the input's thinnest
+    // axis: a ray across a standing character's depth meets a few triangles, one along its arms a hundred. A
+    // cyclic rotation keeps orientations, and the winding number is exact in any frame.
+    Vec3 rotated(Vec3 p) const { return {p[ray_axis_], p[(ray_axis_ + 1) % 3], p[(ray_axis_ + 2) % 3]}; }
+    int ray_axis_ = 0;
+    Aabb input_bounds_;
     std::vector<Vec3> vertices_;
     std::vector<uint32_t> triangles_;
     std::vector<double> max_x_;  // per triangle

@@ -121,8 +121,16 @@ TEST(CoverageTest, SphereMeshByItsInscribedCubeMatchesTheClosedForm) {
     const CoverageResult r = measureCoverage(sphere.vertices, sphere.triangles, cube);
     ASSERT_EQ(r.status, CoverageStatus::Measured);
     EXPECT_EQ(r.samples, 40000u);
-    // The fraction of box draws inside estimates mesh volume / box volume.
-    EXPECT_NEAR(static_cast<double>(r.samples) / static_cast<double>(r.attempts), mass->volume / 64.0, 0.01);
+    // Draws come from the candidate voxels (a union of equal boxes holding the interior, inside the bounding
+    // box): the fraction of draws inside estimates mesh volume / their volume, and it beats the bounding box's.
+    const MeshInsideTest inside(sphere.vertices, sphere.triangles);
+    const std::vector<Aabb> voxels = inside.candidateVoxels();
+    ASSERT_FALSE(voxels.empty());
+    const Vec3 e = voxels[0].extent();
+    const double drawn_volume = static_cast<double>(voxels.size()) * e.x * e.y * e.z;
+    EXPECT_LT(drawn_volume, 64.0);
+    EXPECT_GE(drawn_volume, mass->volume);
+    EXPECT_NEAR(static_cast<double>(r.samples) / static_cast<double>(r.attempts), mass->volume / drawn_volume, 0.01);
     EXPECT_NEAR(r.covered_fraction, expected, 3 * r.covered_half_width);
     EXPECT_EQ(r.overlapped, 0u);
 }
