@@ -670,8 +670,13 @@ double hullCheckTolerance(std::span<const Vec3> points) {
 
 }  // namespace detail
 
-// Budgets up to this many vertices run the greedy from four starting tetrahedra.
+// Budgets up to this many vertices, and every budget without a tolerance stop (whose starts would differ in
+// vertex count, not only volume) on sets of up to kMultiStartPoints points (every bone of the corpus), run the greedy
+// from four starting tetrahedra and keep the largest. On the corpus that halves to thirds the bodies where Bullet's
+// HullLibrary or Jolt keeps more volume at 64 and 256 vertices (bench_simplified_corpus); on a huge cloud the three
+// extra runs would cost more than the full hull (1e5 sphere points at 256: +1.8 s).
 constexpr int kMultiStartBudget = 32;
+constexpr size_t kMultiStartPoints = 16384;
 
 Result<ConvexHull> buildSimplifiedHull(std::span<const Vec3> points, int max_vertices, double tolerance) {
     if (max_vertices < 4)
@@ -687,9 +692,9 @@ Result<ConvexHull> buildSimplifiedHull(std::span<const Vec3> points, int max_ver
     options.stop_distance = tolerance * box.diagonal();
     Result<detail::GreedyHull> greedy = detail::growGreedyHull(points, options);
     if (!greedy) return greedy.error();
-    // Small budgets depend most on the starting tetrahedron: try the other three starts and keep the largest volume
-    // (first start on ties). Each run costs about one initial assignment of the points.
-    if (max_vertices <= kMultiStartBudget) {
+    // The result depends on the starting tetrahedron, small budgets most: try the other three starts and keep the
+    // largest volume (first start on ties). Each run costs about one initial assignment of the points.
+    if (max_vertices <= kMultiStartBudget || (points.size() <= kMultiStartPoints && tolerance == 0)) {
         double best_volume = detail::greedyVolume(points, *greedy, box.center());
         for (int start = 1; start <= 3; ++start) {
             options.start = start;
