@@ -169,10 +169,18 @@ JointOverride readOverride(const std::string& pattern, const Json& v, const std:
         } else if (key == "tolerance") {
             const double t = getNumber(value, kp, 0, 1);
             if (!given_on_command_line("--tolerance")) o.tolerance = t;
+        } else if (key == "swing") {
+            o.swing_deg = getNumber(value, kp, 0, 180, true);
+        } else if (key == "twist") {
+            if (!value.is_array() || value.size() != 2) fail(kp, "expected [min, max] in degrees");
+            const double lo = getNumber(value[0], kp + "/0", -180, 180);
+            const double hi = getNumber(value[1], kp + "/1", -180, 180);
+            if (!(lo < hi)) fail(kp, "the twist minimum must be below its maximum");
+            o.twist_deg = std::make_pair(lo, hi);
         } else {
             fail(kp,
                  "unknown per-joint setting (known: exclude, mergeChildren, hull, maxVertices, maxPlanes, "
-                 "tolerance)");
+                 "tolerance, swing, twist)");
         }
     }
     return o;

@@ -162,9 +162,24 @@ public:
             ->check(CLI::IsMember({"json", "glb", "gltf"}))
             ->default_str("json");
         sub_->add_option("--bodies", bodies_,
-                         "glTF output: kinematic (hitboxes that follow the animation) or dynamic (ragdoll bodies)")
-            ->check(CLI::IsMember({"kinematic", "dynamic"}))
+                         "kinematic (hitboxes that follow the animation, glTF), dynamic (free bodies, glTF) or "
+                         "ragdoll (dynamic bodies joined by limited joints, glTF and JSON)")
+            ->check(CLI::IsMember({"kinematic", "dynamic", "ragdoll"}))
             ->default_str("kinematic");
+        sub_->add_option("--limit-margin", settings_.ragdoll.limits.margin_deg,
+                         "--bodies ragdoll: degrees added on each side of the range the animations move a joint")
+            ->check(CLI::Range(0.0, 180.0))
+            ->default_val(settings_.ragdoll.limits.margin_deg);
+        sub_->add_option("--swing", settings_.ragdoll.limits.default_swing_deg,
+                         "--bodies ragdoll: cone half-angle (degrees) of a joint no animation moves")
+            ->check(CLI::Range(1e-9, 180.0))
+            ->default_val(settings_.ragdoll.limits.default_swing_deg);
+        sub_->add_option("--twist", twist_,
+                         "--bodies ragdoll: MIN,MAX twist range (degrees) of a joint no animation moves")
+            ->default_str("-30,30");
+        sub_->add_flag("--no-stabilize", no_stabilize_,
+                       "--bodies ragdoll: keep the exact masses in the glTF (no chain mass-ratio and inertia "
+                       "stabilisation)");
         sub_->add_option("--collider-ref", collider_ref_,
                          "glTF output: collider geometry by geometry.mesh (the 2026 draft; the Blender add-on's "
                          "exporter) or geometry.node with an out-of-scene helper node (the published 2025 schema; "
@@ -218,7 +233,8 @@ public:
                                 : gltf_physics_ == "both" ? PhysicsFlavor::Both
                                                           : PhysicsFlavor::Khr;
         gltf_settings_.collider_ref = collider_ref_ == "node" ? ColliderRef::Node : ColliderRef::Mesh;
-        gltf_settings_.motion = bodies_ == "dynamic" ? BodyMotion::Dynamic : BodyMotion::Kinematic;
+        gltf_settings_.motion = bodies_ == "kinematic" ? BodyMotion::Kinematic : BodyMotion::Dynamic;
+        if (Status ragdoll = applyRagdollOptions(); !ragdoll) return reporter_.fail(ragdoll.error());
         gltf_settings_.generator = generatorName();
         if (draco_) {
             // 22 bits over the hull's extent: every vertex decodes within 1.2e-7 of the body's size.
@@ -544,6 +560,25 @@ private:
     std::string report_;
     std::vector<std::string> report_paths_;  // one per input when --report is given
     std::string bodies_ = "kinematic";
+    std::string twist_;
+    bool no_stabilize_ = false;
+
+    // --bodies ragdoll and its options into settings_.ragdoll; --twist parsed as "MIN,MAX" degrees.
+    Status applyRagdollOptions() {
+        settings_.ragdoll.enabled = bodies_ == "ragdoll";
+        settings_.ragdoll.stabilize = !no_stabilize_;
+        if (twist_.empty()) return Ok{};
+        double lo = 0, hi = 0;
+        char tail = 0;
+        if (std::sscanf(twist_.c_str(), "%lf,%lf%c", &lo, &hi, &tail) != 2 || !(lo >= -180) || !(hi <= 180) ||
+            !(lo < hi))
+            return makeError(ErrorKind::Usage, "", "--twist",
+                             "expected MIN,MAX in degrees with -180 <= MIN < MAX <= 180, got '" + twist_ + "'",
+                             "bad-value");
+        settings_.ragdoll.limits.default_twist_min_deg = lo;
+        settings_.ragdoll.limits.default_twist_max_deg = hi;
+        return Ok{};
+    }
     std::string collider_ref_ = "mesh";
     std::string gltf_physics_ = "khr";
     bool draco_ = false;

@@ -1,4 +1,5 @@
 #include "cook/cook.h"
+#include "cook/ragdoll.h"
 
 #include <algorithm>
 #include <atomic>
@@ -477,6 +478,14 @@ SettingsList describeSettings(const CookSettings& settings) {
     } else {
         list.emplace_back("density", settings.density);
     }
+    if (settings.ragdoll.enabled) {
+        list.emplace_back("bodies", std::string("ragdoll"));
+        list.emplace_back("limitMargin", settings.ragdoll.limits.margin_deg);
+        list.emplace_back("swing", settings.ragdoll.limits.default_swing_deg);
+        list.emplace_back("twistMin", settings.ragdoll.limits.default_twist_min_deg);
+        list.emplace_back("twistMax", settings.ragdoll.limits.default_twist_max_deg);
+        list.emplace_back("stabilize", settings.ragdoll.stabilize);
+    }
     if (!settings.config_file.empty()) {
         list.emplace_back("config", std::filesystem::path(settings.config_file).filename().string());
     }
@@ -488,6 +497,9 @@ SettingsList describeSettings(const CookSettings& settings) {
         if (o.max_vertices) list.emplace_back(key + "maxVertices", int64_t{*o.max_vertices});
         if (o.max_planes) list.emplace_back(key + "maxPlanes", int64_t{*o.max_planes});
         if (o.tolerance) list.emplace_back(key + "tolerance", *o.tolerance);
+        if (o.swing_deg) list.emplace_back(key + "swing", *o.swing_deg);
+        if (o.twist_deg) list.emplace_back(key + "twistMin", o.twist_deg->first);
+        if (o.twist_deg) list.emplace_back(key + "twistMax", o.twist_deg->second);
     }
     return list;
 }
@@ -664,6 +676,8 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
     const BodyOverlapReport overlap = findOverlappingBodies(document);
     document.disabled_collisions = mergeBodyPairs(document.disabled_collisions, overlap.overlapping);
     document.overlap_pairs_tested = overlap.pairs_tested;
+    if (settings.ragdoll.enabled)
+        if (Status added = addRagdollJoints(scene, settings, partition, document); !added) return added.error();
     return document;
 }
 

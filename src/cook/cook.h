@@ -10,6 +10,7 @@
 #include "hull/hull.h"
 #include "io/scene.h"
 #include "skin/bones.h"
+#include "skin/joint_limits.h"
 
 namespace proxycook {
 
@@ -23,6 +24,17 @@ struct JointOverride {
     std::optional<int> max_vertices;
     std::optional<int> max_planes;
     std::optional<double> tolerance;
+    // --bodies ragdoll: this joint's limits, replacing what the animations (or the defaults) gave. Degrees.
+    std::optional<double> swing_deg;                     // cone half-angle, in (0, 180]
+    std::optional<std::pair<double, double>> twist_deg;  // [min, max], in [-180, 180], min < max
+};
+
+// --bodies ragdoll (issue 15): one joint per parent/child body pair, limits from the file's animations
+// (skin/joint_limits.h), masses stabilised along each chain (mass/ragdoll_stabilize.h) unless `stabilize` is off.
+struct RagdollSettings {
+    bool enabled = false;
+    bool stabilize = true;      // --no-stabilize turns it off
+    JointLimitSettings limits;  // --limit-margin, --swing, --twist
 };
 
 struct CookSettings {
@@ -38,6 +50,7 @@ struct CookSettings {
     LoadOptions load;
     std::vector<JointOverride> joint_overrides;
     bool keep_points = false;  // copy each body's points into ProxyBody::points (for --report)
+    RagdollSettings ragdoll;
     std::string config_file;   // recorded in the output's settings (file name only); empty when none
 };
 

@@ -20,6 +20,7 @@
 
 #include "common/json_nesting.h"
 #include "export/gltf_container.h"
+#include "export/gltf_joints.h"
 #include "export/gltf_physics.h"
 #include "export/previous_cook.h"
 
@@ -543,7 +544,7 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
         if (want_khr) {
             Json motion = Json::object();
             motion["isKinematic"] = settings.motion == BodyMotion::Kinematic;
-            addMassFields(motion, body.mass);
+            addMassFields(motion, body.stabilized_mass ? *body.stabilized_mass : body.mass);
             Json geometry = Json::object();
             geometry["convexHull"] = true;
             if (helper_nodes)
@@ -561,7 +562,7 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
         if (want_omi) {
             Json motion = Json::object();
             motion["type"] = settings.motion == BodyMotion::Kinematic ? "kinematic" : "dynamic";
-            addMassFields(motion, body.mass);
+            addMassFields(motion, body.stabilized_mass ? *body.stabilized_mass : body.mass);
             Json omi = Json::object();
             omi["motion"] = std::move(motion);
             omi["collider"] = Json::object({{"shape", first_shape + static_cast<int>(b)}});
@@ -583,6 +584,8 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
         Json& joint = nodes[static_cast<size_t>(document.bodies[b].node)];
         arrayMember(joint, "children").push_back(first_node + b);
     }
+    if (want_khr && settings.motion == BodyMotion::Dynamic)
+        appendRagdollJoints(document, nodes, first_node, objectMember(top.object("extensions"), kKhrPhysics));
 
     // --- extension lists ---------------------------------------------------------------------------------------
     Json& used = top.array("extensionsUsed");

@@ -55,7 +55,8 @@ bool hasStringEnding(const Json& j, const char* key, std::string_view suffix) {
 
 // A node in the shape our writer gives a collider node.
 bool isOurColliderNode(const Json& node) {
-    if (!keysWithin(node, {"name", "mesh", "extensions"}) || !hasStringEnding(node, "name", "_collider")) return false;
+    if (!keysWithin(node, {"name", "mesh", "extensions", "children"}) || !hasStringEnding(node, "name", "_collider"))
+        return false;
     const Json* extensions = member(node, "extensions");
     if (!extensions || !keysWithin(*extensions, {kKhrPhysics, kOmiBody, kNodeVisibility})) return false;
     const Json* khr = member(*extensions, kKhrPhysics);
@@ -83,6 +84,20 @@ bool isOurColliderNode(const Json& node) {
 // A node in the shape of our --collider-ref node helper ("<name>_hull" holding the hull mesh).
 bool isOurHelperNode(const Json& node) {
     return keysWithin(node, {"name", "mesh"}) && hasStringEnding(node, "name", "_hull") && indexMember(node, "mesh");
+}
+
+// A node in the shape of our ragdoll joint nodes (gltf_joints.h): "<name>_joint" carrying only a KHR joint, or
+// "<name>_joint_connected" with a transform only.
+bool isOurJointNode(const Json& node) {
+    if (hasStringEnding(node, "name", "_joint_connected")) return keysWithin(node, {"name", "translation", "rotation"});
+    if (!keysWithin(node, {"name", "translation", "rotation", "extensions"}) ||
+        !hasStringEnding(node, "name", "_joint"))
+        return false;
+    const Json* extensions = member(node, "extensions");
+    const Json* khr = extensions ? member(*extensions, kKhrPhysics) : nullptr;
+    const Json* joint = khr ? member(*khr, "joint") : nullptr;
+    return extensions && keysWithin(*extensions, {kKhrPhysics}) && khr && keysWithin(*khr, {"joint"}) && joint &&
+           keysWithin(*joint, {"connectedNode", "joint"}) && indexMember(*joint, "joint");
 }
 
 // Whether any "extensions" object anywhere in `j` has the member `name`.
@@ -158,7 +173,7 @@ std::string stringOf(const Json& j, const char* key) {
 // Why the earlier cook cannot be removed, or empty when it can; fills the plan.
 struct Plan {
     size_t first_node = 0, first_mesh = 0, first_accessor = 0, first_view = 0;
-    std::optional<size_t> first_filter, first_shape;
+    std::optional<size_t> first_filter, first_shape, first_physics_joint;
     std::optional<size_t> erase_buffer;   // our own "proxycook physics" buffer, last in the list
     std::optional<uint64_t> cut_buffer0;  // GLB BIN chunk length to keep
     int bodies = 0;
@@ -174,7 +189,8 @@ std::string planRemoval(const Json& root, Plan& plan) {
 
     // The trailing run of collider and helper nodes; helpers at its front that no collider names are the input's.
     size_t start = node_count;
-    while (start > 0 && (isOurColliderNode(nodes[start - 1]) || isOurHelperNode(nodes[start - 1])))
+    while (start > 0 && (isOurColliderNode(nodes[start - 1]) || isOurHelperNode(nodes[start - 1]) ||
+                         isOurJointNode(nodes[start - 1])))
         --start;
     std::set<size_t> named_helpers;
     for (size_t n = start; n < node_count; ++n) {
@@ -187,8 +203,13 @@ std::string planRemoval(const Json& root, Plan& plan) {
     plan.first_node = start;
     auto in_run = [&](size_t n) { return n >= start && n < node_count; };
 
-    std::set<size_t> colliders, used_meshes, used_filters, used_shapes;
+    std::set<size_t> colliders, used_meshes, used_filters, used_shapes, used_joints;
     for (size_t n = start; n < node_count; ++n) {
+        if (isOurJointNode(nodes[n])) {
+            if (const Json* khr = extension(nodes[n], kKhrPhysics))
+                used_joints.insert(*indexMember((*khr)["joint"], "joint"));
+            continue;
+        }
         if (!isOurColliderNode(nodes[n])) {
             if (!named_helpers.count(n)) return "node " + std::to_string(n) + " is not one of its hull nodes";
             used_meshes.insert(*indexMember(nodes[n], "mesh"));
@@ -261,6 +282,12 @@ std::string planRemoval(const Json& root, Plan& plan) {
     if (!used_filters.empty()) {
         plan.first_filter = tailStart(used_filters, filters.size());
         if (!plan.first_filter) return "its collision filters are not the last ones";
+    }
+    // Ragdoll joints: a tail of KHR_physics_rigid_bodies.physicsJoints.
+    const Json& physics_joints = root_khr ? arrayOf(*root_khr, "physicsJoints") : emptyArray();
+    if (!used_joints.empty()) {
+        plan.first_physics_joint = tailStart(used_joints, physics_joints.size());
+        if (!plan.first_physics_joint) return "its physics joints are not the last ones";
     }
     // Bodies that stay must not use the removed shapes, filters or meshes.
     const auto first_mesh = tailStart(used_meshes, meshes.size());
@@ -469,6 +496,8 @@ PreviousCookRemoval removePreviousCook(Json& root) {
         if (plan.first_filter && extensions.contains(kKhrPhysics)) {
             eraseTail(extensions[kKhrPhysics], "collisionFilters", *plan.first_filter);
         }
+        if (plan.first_physics_joint && extensions.contains(kKhrPhysics))
+            eraseTail(extensions[kKhrPhysics], "physicsJoints", *plan.first_physics_joint);
         // Our cooks always write the root KHR object (empty without filters); an empty one goes with our bodies.
         if (extensions.contains(kKhrPhysics)) eraseIfEmpty(extensions, kKhrPhysics);
         if (plan.first_shape && extensions.contains(kOmiShape)) {

@@ -49,6 +49,25 @@ struct ProxyBody {
                                      // for a report; not written
     MassProperties mass;  // volume joint-local units^3, volume_m3, mass kg, centre joint-local, inertia kg·m^2
     BodyQuality quality;
+    // --bodies ragdoll with stabilisation: the stabilised mass properties (mass/ragdoll_stabilize.h; volume and
+    // centre as in `mass`), written as "stabilizedMass" beside the exact ones; the glTF gets these.
+    std::optional<MassProperties> stabilized_mass;
+};
+
+// One ball-socket joint of a ragdoll (--bodies ragdoll), between body `child` and its parent body `parent`.
+// Frames: the pivot and the frame's orientation (columns twist, swing 1, swing 2; x y z w) in each body's joint
+// frame (model units), the same world pose in the bind pose. Limits in radians in KHR_physics_rigid_bodies'
+// metrics (skin/joint_limits.h): swing = cone half-angle about the twist axis, twist = [min, max] about it.
+struct ProxyJoint {
+    std::string name;  // the child body's name
+    int child = -1;    // index into bodies
+    int parent = -1;   // index into bodies
+    Vec3 pivot_in_child, pivot_in_parent;
+    Quat frame_in_child, frame_in_parent;
+    std::string source;  // "animation", "default" or "config" (a config override replaced some limit)
+    double swing = 0, twist_min = 0, twist_max = 0;
+    int animations = 0, samples = 0;  // animations moving the joint, poses sampled
+    double observed_swing = 0, observed_twist_min = 0, observed_twist_max = 0;  // before the margin; 0 without
 };
 
 struct ProxyDocument {
@@ -59,6 +78,7 @@ struct ProxyDocument {
     std::vector<ProxyBody> bodies;
     std::vector<std::pair<int, int>> disabled_collisions;  // body index pairs, first < second, ascending
     std::vector<Warning> warnings;
+    std::vector<ProxyJoint> joints;    // --bodies ragdoll only, in child body order; written as "joints" when any
     int64_t overlap_pairs_tested = 0;  // body pairs the exact overlap test ran on (for reports; not written)
 };
 

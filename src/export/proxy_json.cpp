@@ -68,6 +68,56 @@ private:
     double failure_value_ = 0;
 };
 
+Json quatJson(TreeBuilder& builder, const Quat& q, const std::string& where) {
+    Json a = Json::array();
+    for (double v : {q.x, q.y, q.z, q.w})
+        a.push_back(builder.number(v, [&] { return where; }));
+    return a;
+}
+
+// --bodies ragdoll: the stabilised mass properties beside the exact ones (volume and centre are the exact ones').
+Json buildStabilizedMass(TreeBuilder& builder, const MassProperties& m, const std::string& prefix) {
+    Json mass;
+    mass["mass"] = builder.number(m.mass, [&] { return prefix + " stabilizedMass.mass"; });
+    Json inertia = Json::array();
+    for (const auto& row : m.inertia.m) {
+        Json r = Json::array();
+        for (double v : row)
+            r.push_back(builder.number(v, [&] { return prefix + " stabilizedMass.inertia"; }));
+        inertia.push_back(std::move(r));
+    }
+    mass["inertia"] = std::move(inertia);
+    mass["inertiaDiagonal"] =
+        builder.vec3(m.principal_moments, [&] { return prefix + " stabilizedMass.inertiaDiagonal"; });
+    mass["inertiaOrientation"] =
+        quatJson(builder, m.principal_orientation, prefix + " stabilizedMass.inertiaOrientation");
+    return mass;
+}
+
+// --bodies ragdoll: one joint (export/proxy.h ProxyJoint).
+Json buildJoint(TreeBuilder& builder, size_t index, const ProxyJoint& joint) {
+    const std::string prefix = "joints[" + std::to_string(index) + "]";
+    auto where = [&] { return prefix; };
+    Json j;
+    j["name"] = joint.name;
+    j["child"] = joint.child;
+    j["parent"] = joint.parent;
+    j["pivot"] = Json{{"child", builder.vec3(joint.pivot_in_child, where)},
+                      {"parent", builder.vec3(joint.pivot_in_parent, where)}};
+    j["frame"] = Json{{"child", quatJson(builder, joint.frame_in_child, prefix)},
+                      {"parent", quatJson(builder, joint.frame_in_parent, prefix)}};
+    j["source"] = joint.source;
+    j["limits"] =
+        Json{{"swing", builder.number(joint.swing, where)},
+             {"twist", Json::array({builder.number(joint.twist_min, where), builder.number(joint.twist_max, where)})}};
+    j["observed"] = Json{{"animations", joint.animations},
+                         {"samples", joint.samples},
+                         {"swing", builder.number(joint.observed_swing, where)},
+                         {"twist", Json::array({builder.number(joint.observed_twist_min, where),
+                                                builder.number(joint.observed_twist_max, where)})}};
+    return j;
+}
+
 std::string describeBody(size_t index, const ProxyBody& body) {
     return "body " + std::to_string(index) + " '" + body.name + "'";
 }
@@ -149,6 +199,7 @@ Json buildBody(TreeBuilder& builder, size_t index, const ProxyBody& body) {
         orientation.push_back(builder.number(v, field("mass.inertiaOrientation")));
     mass["inertiaOrientation"] = std::move(orientation);
     b["mass"] = std::move(mass);
+    if (body.stabilized_mass) b["stabilizedMass"] = buildStabilizedMass(builder, *body.stabilized_mass, prefix);
 
     const BodyQuality& qu = body.quality;
     Json quality;
@@ -229,6 +280,12 @@ Json buildTree(TreeBuilder& builder, const ProxyDocument& document) {
     for (auto [a, b] : document.disabled_collisions)
         disabled.push_back(Json::array({a, b}));
     root["disabledCollisions"] = std::move(disabled);
+    if (!document.joints.empty()) {
+        Json joints = Json::array();
+        for (size_t i = 0; i < document.joints.size(); ++i)
+            joints.push_back(buildJoint(builder, i, document.joints[i]));
+        root["joints"] = std::move(joints);
+    }
 
     Json warnings = Json::array();
     for (const Warning& w : document.warnings)

@@ -662,6 +662,10 @@ Result<Scene> loadScene(const std::string& path, const LoadOptions& options) {
         decodeLimitBytes(options.max_decoded_bytes, uint64_t(bytes->size()) + fs_ctx.bytes_read, &budget.limit_origin);
     SceneBuilder builder(model, scene, budget, int(json_buffer_views));
     if (auto s = builder.build(); !s) return s.error();
+    if (auto animations = readAnimations(model, path, budget, int(json_buffer_views), scene.warnings))
+        scene.animations = std::move(animations).value();
+    else
+        scene.animation_error = animations.error();
     scene.source_bytes = std::move(*bytes);
     scene.buffer_bytes = std::move(fs_ctx.buffers);
     return scene;

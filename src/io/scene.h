@@ -6,11 +6,13 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "common/geometry.h"
 #include "common/result.h"
+#include "io/animation.h"
 
 namespace proxycook {
 
@@ -61,6 +63,11 @@ struct Scene {
     std::vector<SceneMesh> meshes;
     std::vector<SceneSkin> skins;
     std::vector<Warning> warnings;  // e.g. weights-renormalized (one per primitive, with a count)
+    // The file's animations (readAnimations, io/animation.h), for the ragdoll joint limits. An animation that
+    // readAnimations refuses leaves `animations` empty and its error in `animation_error`: only the stages that use
+    // animations (--bodies ragdoll) fail on it, a plain cook does not.
+    std::vector<Animation> animations;
+    std::optional<Error> animation_error;
     // The bytes loadScene read and checked, for writers that copy the input (the glTF writer): the file itself and
     // each buffer's uri data (external file or decoded data: URI) by buffer index (a GLB's BIN chunk is in
     // source_bytes). Nothing reads the input's files a second time, so what is written is what was checked.
