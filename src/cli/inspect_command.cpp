@@ -198,6 +198,21 @@ public:
         if (json_) {
             Json out = inventoryJson(*scene, inventory);
             out["physicsBodies"] = physicsJson(*physics);
+            if (!physics->joints.empty()) {
+                Json joints = Json::array();
+                for (const PhysicsJointReadback& j : physics->joints) {
+                    Json joint{{"node", j.node},
+                               {"name", j.name},
+                               {"bodyNode", j.parent_node},
+                               {"connectedNode", j.connected_node},
+                               {"connectedBodyNode", j.connected_parent},
+                               {"joint", j.joint}};
+                    if (j.has_swing) joint["swing"] = j.swing;
+                    if (j.has_twist) joint["twist"] = Json::array({j.twist_min, j.twist_max});
+                    joints.push_back(joint);
+                }
+                out["physicsJoints"] = joints;
+            }
             std::cout << out.dump(2, ' ', false, Json::error_handler_t::replace) << "\n";
             return 0;
         }
@@ -225,6 +240,16 @@ public:
             if (b.has_mass) std::cout << ", mass " << b.mass << " kg";
             std::cout << ", " << b.vertices.size() << " hull vertices" << (b.draco_compressed ? ", Draco" : "")
                       << ")\n";
+        }
+        if (!physics->joints.empty()) std::cout << "physics joints: " << physics->joints.size() << "\n";
+        for (const PhysicsJointReadback& j : physics->joints) {
+            std::cout << "  node " << j.node << " " << quoted(j.name) << " (body node " << j.parent_node
+                      << ", connected node " << j.connected_node << " on body node " << j.connected_parent;
+            if (j.has_swing) std::cout << ", swing " << j.swing * 180 / 3.141592653589793 << " deg";
+            if (j.has_twist)
+                std::cout << ", twist " << j.twist_min * 180 / 3.141592653589793 << ".."
+                          << j.twist_max * 180 / 3.141592653589793 << " deg";
+            std::cout << ")\n";
         }
         std::cout << "problems: " << (inventory.problems.empty() ? "none" : std::to_string(inventory.problems.size()))
                   << "\n";

@@ -16,6 +16,16 @@ double clean(double v) { return v == 0 ? 0.0 : v; }  // no -0.0 in the output
 Json vec3(Vec3 v) { return Json::array({clean(v.x), clean(v.y), clean(v.z)}); }
 Json quat(const Quat& q) { return Json::array({clean(q.x), clean(q.y), clean(q.z), clean(q.w)}); }
 
+// The child body's collider node name without "_collider" (so unnamed joints get "joint<J>" as their colliders do).
+std::string baseName(const Json& collider) {
+    std::string name =
+        collider.contains("name") && collider["name"].is_string() ? collider["name"].get<std::string>() : std::string();
+    const std::string suffix = "_collider";
+    if (name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+        name.resize(name.size() - suffix.size());
+    return name;
+}
+
 }  // namespace
 
 void appendRagdollJoints(const ProxyDocument& document, Json& nodes, size_t first_collider_node, Json& khr_root) {
@@ -29,7 +39,7 @@ void appendRagdollJoints(const ProxyDocument& document, Json& nodes, size_t firs
     for (size_t j = 0; j < count; ++j) {
         const ProxyJoint& joint = document.joints[j];
         Json node = Json::object();
-        node["name"] = joint.name + "_joint";
+        node["name"] = baseName(nodes[first_collider_node + static_cast<size_t>(joint.child)]) + "_joint";
         node["translation"] = vec3(joint.pivot_in_child);
         node["rotation"] = quat(joint.frame_in_child);
         Json ext = Json::object();
@@ -40,7 +50,7 @@ void appendRagdollJoints(const ProxyDocument& document, Json& nodes, size_t firs
     for (size_t j = 0; j < count; ++j) {
         const ProxyJoint& joint = document.joints[j];
         Json node = Json::object();
-        node["name"] = joint.name + "_joint_connected";
+        node["name"] = baseName(nodes[first_collider_node + static_cast<size_t>(joint.child)]) + "_joint_connected";
         node["translation"] = vec3(joint.pivot_in_parent);
         node["rotation"] = quat(joint.frame_in_parent);
         nodes.push_back(std::move(node));

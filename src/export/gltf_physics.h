@@ -173,8 +173,22 @@ struct PhysicsBodyReadback {
     std::vector<uint32_t> triangles;
 };
 
+// A KHR_physics_rigid_bodies joint node (--bodies ragdoll writes one per parent/child body pair).
+struct PhysicsJointReadback {
+    int node = -1;              // the node carrying the joint
+    int parent_node = -1;       // the node listing it as a child (its body's collider node in our files), or -1
+    std::string name;           // node name
+    int connected_node = -1;    // joint.connectedNode
+    int connected_parent = -1;  // the node listing the connected node as a child, or -1
+    int joint = -1;             // index into physicsJoints
+    // From physicsJoints[joint].limits, radians: the 2D angular limit on axes [1, 2] (cone) and the 1D one on [0].
+    bool has_swing = false, has_twist = false;
+    double swing = 0, twist_min = 0, twist_max = 0;
+};
+
 struct PhysicsReadback {
     std::vector<PhysicsBodyReadback> bodies;  // KHR bodies first (node order), then OMI-only ones
+    std::vector<PhysicsJointReadback> joints;  // KHR joint nodes (node order); not in `bodies`
     // KHR collisionFilters: per filter, its systems and its notCollideWithSystems.
     std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> collision_filters;
     std::vector<std::string> extensions_used;

@@ -213,6 +213,43 @@ Result<PhysicsReadback> readGltfPhysics(const std::filesystem::path& path, const
     return readGltfPhysics(*bytes, path, nullptr, draco_decoder);
 }
 
+namespace {
+
+// One KHR joint node and the limits of its physicsJoints entry (see PhysicsJointReadback).
+PhysicsJointReadback readJoint(const Json& joint, const Json& node, int index, const std::vector<int>& parent,
+                               const Json* root_ext) {
+    PhysicsJointReadback out;
+    out.node = index;
+    out.parent_node = parent[static_cast<size_t>(index)];
+    out.name = node.value("name", std::string());
+    out.connected_node = joint.value("connectedNode", -1);
+    if (out.connected_node >= 0 && static_cast<size_t>(out.connected_node) < parent.size())
+        out.connected_parent = parent[static_cast<size_t>(out.connected_node)];
+    out.joint = joint.value("joint", -1);
+    if (!root_ext || !root_ext->contains("KHR_physics_rigid_bodies")) return out;
+    const Json& khr = (*root_ext)["KHR_physics_rigid_bodies"];
+    if (!khr.contains("physicsJoints") || !khr["physicsJoints"].is_array() || out.joint < 0 ||
+        static_cast<size_t>(out.joint) >= khr["physicsJoints"].size())
+        return out;
+    const Json& description = khr["physicsJoints"][static_cast<size_t>(out.joint)];
+    if (!description.contains("limits") || !description["limits"].is_array()) return out;
+    for (const Json& limit : description["limits"]) {
+        if (!limit.is_object() || !limit.contains("angularAxes") || !limit["angularAxes"].is_array()) continue;
+        const Json& axes = limit["angularAxes"];
+        if (axes == Json::array({0})) {
+            out.has_twist = true;
+            out.twist_min = limit.value("min", -3.141592653589793);
+            out.twist_max = limit.value("max", 3.141592653589793);
+        } else if (axes == Json::array({1, 2})) {
+            out.has_swing = true;
+            out.swing = limit.value("max", 3.141592653589793);
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
 Result<PhysicsReadback> readGltfPhysics(std::string_view bytes, const std::filesystem::path& path,
                                         const std::map<size_t, std::string>* loaded_buffers,
                                         const DracoMeshDecoder& draco_decoder) {
@@ -268,6 +305,11 @@ Result<PhysicsReadback> readGltfPhysics(std::string_view bytes, const std::files
                 // A node with both extensions is listed once, from KHR.
                 if (!khr && node["extensions"].contains("KHR_physics_rigid_bodies")) continue;
                 const Json& ext = node["extensions"][extension];
+                if (khr && ext.is_object() && ext.contains("joint") && !ext.contains("motion") &&
+                    !ext.contains("collider")) {
+                    out.joints.push_back(readJoint(ext["joint"], node, static_cast<int>(i), parent, root_ext));
+                    continue;
+                }
                 PhysicsBodyReadback body;
                 body.node = static_cast<int>(i);
                 body.parent_node = parent[i];

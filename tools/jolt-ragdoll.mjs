@@ -1,0 +1,407 @@
+#!/usr/bin/env node
+// Drops a ragdoll cooked with `proxycook cook --bodies ragdoll` into a real engine (jolt-physics, JoltPhysics in
+// WebAssembly) and checks that it holds together (issue 15).
+//   node tools/jolt-ragdoll.mjs FILE.glb [--seconds S] [--hz HZ] [--drop M] [--max-separation-run R]
+//        [--max-separation-end R] [--max-energy-ratio R] [--max-sink R]
+// Everything comes from the .glb alone, as a loader would read it (the loading code is jolt-check.mjs's):
+//   - every node with KHR_physics_rigid_bodies motion + convex collider becomes a dynamic Jolt body: position and
+//     rotation from the node's world transform at the rest pose (polar decomposition L = U·P of its linear part;
+//     U the rotation), ConvexHullShape from the hull mesh mapped by P (metres), mass and inertia as written
+//     (motion.mass, inertiaDiagonal, inertiaOrientation: EOverrideMassProperties MassAndInertiaProvided);
+//   - every node with a KHR joint becomes a SwingTwistConstraint between its motion ancestor (body 1) and the
+//     connectedNode's motion ancestor (body 2), WorldSpace at the rest pose: positions = the two nodes' world
+//     origins, twist axes = their frames' x columns, plane axes = their y columns, a circular cone with half-angle
+//     the 2D angular limit's max (angularAxes [1, 2]), twist range the 1D angular limit (angularAxes [0]). With
+//     body 1 = the joint node's body Jolt's relative rotation is the spec's q_a* q_b, so the limits carry over;
+//   - collisions: jointed pairs never collide (the spec's default), and the collision filters'
+//     notCollideWithSystems pairs do not either (a GroupFilterTable);
+//   - a static floor whose top lies --drop metres (0.5) below the lowest hull vertex; gravity -9.81 m/s² along -y.
+// Simulated --seconds (4) at --hz (60), one collision step per frame. Checked (thresholds relative to the
+// character's height = the vertical extent of its hulls at the rest pose):
+//   no NaN anywhere; every joint's two attachment points within --max-separation-run (0.02) during the run and
+//   --max-separation-end (0.01) at the end; no hull vertex further than --max-sink (0.02) below the floor's top;
+//   kinetic energy at the end below --max-energy-ratio (0.01) of its peak.
+// Prints JSON { file, bodies, joints, height, peakEnergy, finalEnergy, settleSeconds, worstSeparation,
+// finalSeparation, worstSink, failures: [...] } (separations and sink relative to height; settleSeconds = the
+// last time the kinetic energy was above the ratio times its peak).
+// Exit: 0 all checks pass; 1 a check failed; 2 usage, I/O or format error.
+import { readFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+
+const here = dirname(fileURLToPath(import.meta.url));
+function fail(message) {
+  process.stderr.write(`jolt-ragdoll: ${message}\n`);
+  process.exit(2);
+}
+
+const args = process.argv.slice(2);
+const opt = { seconds: 4, hz: 60, drop: 0.5, maxSeparationRun: 0.02, maxSeparationEnd: 0.01, maxEnergyRatio: 0.01, maxSink: 0.02, gravity: 9.81, velocitySteps: 10, positionSteps: 2, substeps: 1 };
+const names = {
+  '--seconds': 'seconds', '--hz': 'hz', '--drop': 'drop', '--max-separation-run': 'maxSeparationRun',
+  '--max-separation-end': 'maxSeparationEnd', '--max-energy-ratio': 'maxEnergyRatio', '--max-sink': 'maxSink', '--gravity': 'gravity', '--velocity-steps': 'velocitySteps', '--position-steps': 'positionSteps', '--substeps': 'substeps',
+};
+const positional = [];
+for (let i = 0; i < args.length; ++i) {
+  if (names[args[i]]) opt[names[args[i]]] = Number(args[++i]);
+  else if (args[i].startsWith('-')) fail(`unknown option ${args[i]}`);
+  else positional.push(args[i]);
+}
+if (positional.length !== 1 || !Object.values(opt).every((v) => v >= 0 && Number.isFinite(v)) || !(opt.hz > 0))
+  fail('usage: node tools/jolt-ragdoll.mjs FILE.glb [--seconds S] [--hz HZ] [--drop M] [--max-separation-run R] [--max-separation-end R] [--max-energy-ratio R] [--max-sink R]');
+
+// --- the file (as jolt-check.mjs reads it) --------------------------------------------------------------------
+let bytes;
+try {
+  bytes = readFileSync(resolve(positional[0]));
+} catch (e) {
+  fail(`cannot read ${positional[0]}: ${e.message}`);
+}
+if (bytes.length < 20 || bytes.readUInt32LE(0) !== 0x46546c67) fail(`${positional[0]}: not a GLB file`);
+const jsonLength = bytes.readUInt32LE(12);
+const gltf = JSON.parse(bytes.subarray(20, 20 + jsonLength).toString('utf8'));
+const binStart = 20 + jsonLength;
+if (binStart + 8 > bytes.length || bytes.readUInt32LE(binStart + 4) !== 0x004e4942) fail('no BIN chunk');
+const bin = bytes.subarray(binStart + 8, binStart + 8 + bytes.readUInt32LE(binStart));
+
+function positions(meshIndex) {
+  const primitive = gltf.meshes[meshIndex].primitives[0];
+  if (primitive.extensions && primitive.extensions.KHR_draco_mesh_compression)
+    fail(`mesh ${meshIndex}: Draco-compressed hulls are not supported here`);
+  const accessor = gltf.accessors[primitive.attributes.POSITION];
+  if (accessor.componentType !== 5126 || accessor.type !== 'VEC3') fail(`mesh ${meshIndex}: POSITION is not float VEC3`);
+  const view = gltf.bufferViews[accessor.bufferView];
+  if ((view.buffer ?? 0) !== 0) fail(`mesh ${meshIndex}: POSITION is not in the BIN chunk`);
+  const stride = view.byteStride ?? 12;
+  const base = (view.byteOffset ?? 0) + (accessor.byteOffset ?? 0);
+  const out = [];
+  for (let i = 0; i < accessor.count; ++i) {
+    const o = base + i * stride;
+    out.push([bin.readFloatLE(o), bin.readFloatLE(o + 4), bin.readFloatLE(o + 8)]);
+  }
+  return out;
+}
+
+// --- small 3x3 algebra (row-major arrays of rows) ------------------------------------------------------------
+const mul = (a, b) => a.map((row) => [0, 1, 2].map((c) => row[0] * b[0][c] + row[1] * b[1][c] + row[2] * b[2][c]));
+const transpose = (a) => [0, 1, 2].map((r) => [0, 1, 2].map((c) => a[c][r]));
+const apply = (a, v) => a.map((row) => row[0] * v[0] + row[1] * v[1] + row[2] * v[2]);
+const add = (a, b) => a.map((v, k) => v + b[k]);
+const sub = (a, b) => a.map((v, k) => v - b[k]);
+const norm = (a) => Math.hypot(a[0], a[1], a[2]);
+function det(a) {
+  return (
+    a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+    a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+    a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+  );
+}
+function inverse(a) {
+  const d = det(a);
+  const c = (r0, r1, c0, c1) => a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0];
+  return [
+    [c(1, 2, 1, 2) / d, -c(0, 2, 1, 2) / d, c(0, 1, 1, 2) / d],
+    [-c(1, 2, 0, 2) / d, c(0, 2, 0, 2) / d, -c(0, 1, 0, 2) / d],
+    [c(1, 2, 0, 1) / d, -c(0, 2, 0, 1) / d, c(0, 1, 0, 1) / d],
+  ];
+}
+// L = U·P: Newton's iteration for the orthogonal factor U, then P = U^T L, symmetrised.
+function polar(l) {
+  let u = l;
+  for (let k = 0; k < 100; ++k) {
+    const inv = transpose(inverse(u));
+    const next = u.map((row, r) => row.map((v, c) => 0.5 * (v + inv[r][c])));
+    const change = Math.max(...next.flat().map((v, i) => Math.abs(v - u.flat()[i])));
+    u = next;
+    if (change < 1e-15) break;
+  }
+  const p = mul(transpose(u), l);
+  return { u, p: p.map((row, r) => row.map((v, c) => 0.5 * (v + p[c][r]))) };
+}
+function quatToMatrix([x, y, z, w]) {
+  return [
+    [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+    [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+    [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+  ];
+}
+function matrixToQuat(m) {
+  const t = m[0][0] + m[1][1] + m[2][2];
+  let q;
+  if (t > 0) {
+    const s = Math.sqrt(t + 1) * 2;
+    q = [(m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s, 0.25 * s];
+  } else if (m[0][0] > m[1][1] && m[0][0] > m[2][2]) {
+    const s = Math.sqrt(1 + m[0][0] - m[1][1] - m[2][2]) * 2;
+    q = [0.25 * s, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s, (m[2][1] - m[1][2]) / s];
+  } else if (m[1][1] > m[2][2]) {
+    const s = Math.sqrt(1 + m[1][1] - m[0][0] - m[2][2]) * 2;
+    q = [(m[0][1] + m[1][0]) / s, 0.25 * s, (m[1][2] + m[2][1]) / s, (m[0][2] - m[2][0]) / s];
+  } else {
+    const s = Math.sqrt(1 + m[2][2] - m[0][0] - m[1][1]) * 2;
+    q = [(m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, 0.25 * s, (m[1][0] - m[0][1]) / s];
+  }
+  const n = Math.hypot(...q);
+  return q.map((v) => v / n);
+}
+
+// --- node world transforms (rest pose): { linear (rows), translation } ------------------------------------------
+function localTransform(node) {
+  if (node.matrix) {
+    const m = node.matrix;
+    return { linear: [[m[0], m[4], m[8]], [m[1], m[5], m[9]], [m[2], m[6], m[10]]], translation: [m[12], m[13], m[14]] };
+  }
+  const s = node.scale ?? [1, 1, 1];
+  const r = quatToMatrix(node.rotation ?? [0, 0, 0, 1]);
+  return { linear: r.map((row) => row.map((v, c) => v * s[c])), translation: node.translation ?? [0, 0, 0] };
+}
+const nodes = gltf.nodes ?? [];
+const parent = new Array(nodes.length).fill(-1);
+nodes.forEach((n, i) => (n.children ?? []).forEach((c) => (parent[c] = i)));
+function world(index) {
+  let t = localTransform(nodes[index]);
+  for (let p = parent[index]; p >= 0; p = parent[p]) {
+    const up = localTransform(nodes[p]);
+    t = { linear: mul(up.linear, t.linear), translation: add(apply(up.linear, t.translation), up.translation) };
+  }
+  return t;
+}
+const khrOf = (n) => n.extensions && n.extensions.KHR_physics_rigid_bodies;
+function motionAncestor(index) {
+  for (let n = index; n >= 0; n = parent[n]) if (khrOf(nodes[n]) && khrOf(nodes[n]).motion) return n;
+  return -1;
+}
+
+// --- Jolt ----------------------------------------------------------------------------------------------------
+const require = createRequire(join(here, '..', 'node_modules', 'placeholder.js'));
+let Jolt;
+try {
+  const entry = require.resolve('jolt-physics/wasm-compat');
+  Jolt = await (await import(pathToFileURL(entry).href)).default();
+} catch (e) {
+  fail(`cannot load jolt-physics from node_modules (run tools/setup): ${e.message}`);
+}
+
+// Bodies.
+const bodies = [];
+const bodyOfNode = new Map();
+nodes.forEach((node, index) => {
+  const khr = khrOf(node);
+  if (!khr || !khr.collider || !khr.motion || khr.motion.mass === undefined) return;
+  const geometry = khr.collider.geometry;
+  const meshIndex = geometry.mesh ?? (geometry.node !== undefined ? nodes[geometry.node].mesh : undefined);
+  if (meshIndex === undefined || !geometry.convexHull) return;
+  const w = world(index);
+  const { u, p } = polar(w.linear);
+  const local = positions(meshIndex).map((v) => apply(p, v));
+  const worldPoints = local.map((v) => add(apply(u, v), w.translation));
+  bodyOfNode.set(index, bodies.length);
+  bodies.push({ node: index, name: node.name, u, t: w.translation, local, worldPoints, motion: khr.motion, filter: khr.collider.collisionFilter });
+});
+if (bodies.length === 0) fail('no KHR_physics_rigid_bodies body with a motion and a convex hull');
+const allY = bodies.flatMap((b) => b.worldPoints.map((q) => q[1]));
+const minY = Math.min(...allY);
+const height = Math.max(...allY) - minY;
+const floorTop = minY - opt.drop;
+
+// Joints.
+const joints = [];
+nodes.forEach((node, index) => {
+  const khr = khrOf(node);
+  if (!khr || !khr.joint) return;
+  const b1 = bodyOfNode.get(motionAncestor(index));
+  const b2 = bodyOfNode.get(motionAncestor(khr.joint.connectedNode));
+  if (b1 === undefined || b2 === undefined) fail(`joint node ${index}: a side has no body`);
+  const description = gltf.extensions.KHR_physics_rigid_bodies.physicsJoints[khr.joint.joint];
+  let swing = Math.PI, twistMin = -Math.PI, twistMax = Math.PI;
+  for (const limit of description.limits ?? []) {
+    const axes = (limit.angularAxes ?? []).join(',');
+    if (axes === '0') [twistMin, twistMax] = [limit.min ?? -Math.PI, limit.max ?? Math.PI];
+    else if (axes === '1,2') swing = limit.max ?? Math.PI;
+  }
+  const f1 = world(index), f2 = world(khr.joint.connectedNode);
+  const r1 = polar(f1.linear).u, r2 = polar(f2.linear).u;
+  joints.push({ node: index, name: node.name, b1, b2, p1: f1.translation, p2: f2.translation, r1, r2, swing, twistMin, twistMax });
+});
+
+// Collision groups: jointed pairs and the filters' notCollideWithSystems pairs are disabled.
+const groupFilter = new Jolt.GroupFilterTable(bodies.length);
+for (const j of joints) groupFilter.DisableCollision(j.b1, j.b2);
+const filters = (gltf.extensions && gltf.extensions.KHR_physics_rigid_bodies && gltf.extensions.KHR_physics_rigid_bodies.collisionFilters) ?? [];
+const bodiesOfSystem = new Map();
+bodies.forEach((b, i) => {
+  const f = filters[b.filter];
+  for (const s of (f && f.collisionSystems) ?? []) bodiesOfSystem.set(s, [...(bodiesOfSystem.get(s) ?? []), i]);
+});
+bodies.forEach((b, i) => {
+  const f = filters[b.filter];
+  for (const s of (f && f.notCollideWithSystems) ?? []) for (const k of bodiesOfSystem.get(s) ?? []) if (k !== i) groupFilter.DisableCollision(Math.min(i, k), Math.max(i, k));
+});
+
+const LAYER_STATIC = 0, LAYER_MOVING = 1;
+const settings = new Jolt.JoltSettings();
+const pairs = new Jolt.ObjectLayerPairFilterTable(2);
+pairs.EnableCollision(LAYER_STATIC, LAYER_MOVING);
+pairs.EnableCollision(LAYER_MOVING, LAYER_MOVING);
+const bpInterface = new Jolt.BroadPhaseLayerInterfaceTable(2, 2);
+bpInterface.MapObjectToBroadPhaseLayer(LAYER_STATIC, new Jolt.BroadPhaseLayer(0));
+bpInterface.MapObjectToBroadPhaseLayer(LAYER_MOVING, new Jolt.BroadPhaseLayer(1));
+settings.mObjectLayerPairFilter = pairs;
+settings.mBroadPhaseLayerInterface = bpInterface;
+settings.mObjectVsBroadPhaseLayerFilter = new Jolt.ObjectVsBroadPhaseLayerFilterTable(bpInterface, 2, pairs, 2);
+settings.mMaxWorkerThreads = 1;
+const jolt = new Jolt.JoltInterface(settings);
+const system = jolt.GetPhysicsSystem();
+const bi = system.GetBodyInterface();
+system.SetGravity(new Jolt.Vec3(0, -opt.gravity, 0));
+{
+  const ps = system.GetPhysicsSettings();
+  ps.mNumVelocitySteps = opt.velocitySteps;
+  ps.mNumPositionSteps = opt.positionSteps;
+  system.SetPhysicsSettings(ps);
+}
+const v3 = (a) => new Jolt.Vec3(a[0], a[1], a[2]);
+const rv3 = (a) => new Jolt.RVec3(a[0], a[1], a[2]);
+
+const report = { file: positional[0], bodies: bodies.length, joints: joints.length, height, peakEnergy: 0, finalEnergy: 0, settleSeconds: 0, worstSeparation: 0, finalSeparation: 0, worstSink: 0, failures: [] };
+
+// Floor.
+const extent = Math.max(100, 20 * height);
+const floorShape = new Jolt.BoxShape(new Jolt.Vec3(extent, 1, extent), 0.05, null);
+bi.CreateAndAddBody(new Jolt.BodyCreationSettings(floorShape, new Jolt.RVec3(0, floorTop - 1, 0), new Jolt.Quat(0, 0, 0, 1), Jolt.EMotionType_Static, LAYER_STATIC), Jolt.EActivation_DontActivate);
+
+bodies.forEach((b, i) => {
+  const hull = new Jolt.ConvexHullShapeSettings();
+  for (const q of b.local) hull.mPoints.push_back(v3(q));
+  hull.mMaxConvexRadius = 0;
+  hull.mHullTolerance = 1e-6;
+  const result = hull.Create();
+  if (!result.IsValid()) fail(`body ${b.name}: Jolt refused the hull`);
+  const [qx, qy, qz, qw] = matrixToQuat(b.u);
+  const creation = new Jolt.BodyCreationSettings(result.Get(), rv3(b.t), new Jolt.Quat(qx, qy, qz, qw), Jolt.EMotionType_Dynamic, LAYER_MOVING);
+  const m = b.motion;
+  if (m.inertiaDiagonal) {
+    creation.mOverrideMassProperties = Jolt.EOverrideMassProperties_MassAndInertiaProvided;
+    const rot = quatToMatrix(m.inertiaOrientation ?? [0, 0, 0, 1]);
+    const d = m.inertiaDiagonal;
+    const inertia = mul(mul(rot, [[d[0], 0, 0], [0, d[1], 0], [0, 0, d[2]]]), transpose(rot));
+    const mp = creation.mMassPropertiesOverride;
+    mp.mMass = m.mass;
+    const tensor = mp.mInertia;
+    tensor.SetColumn3(0, v3([inertia[0][0], inertia[1][0], inertia[2][0]]));
+    tensor.SetColumn3(1, v3([inertia[0][1], inertia[1][1], inertia[2][1]]));
+    tensor.SetColumn3(2, v3([inertia[0][2], inertia[1][2], inertia[2][2]]));
+    tensor.SetColumn4(3, new Jolt.Vec4(0, 0, 0, 1));
+  }
+  creation.mCollisionGroup = new Jolt.CollisionGroup(groupFilter, 0, i);
+  b.body = bi.CreateBody(creation);
+  b.id = b.body.GetID();
+  bi.AddBody(b.id, Jolt.EActivation_Activate);
+});
+
+for (const j of joints) {
+  const c = new Jolt.SwingTwistConstraintSettings();
+  c.mSpace = Jolt.EConstraintSpace_WorldSpace;
+  c.mPosition1 = rv3(j.p1);
+  c.mPosition2 = rv3(j.p2);
+  const col = (r, k) => [r[0][k], r[1][k], r[2][k]];
+  c.mTwistAxis1 = v3(col(j.r1, 0));
+  c.mPlaneAxis1 = v3(col(j.r1, 1));
+  c.mTwistAxis2 = v3(col(j.r2, 0));
+  c.mPlaneAxis2 = v3(col(j.r2, 1));
+  c.mSwingType = Jolt.ESwingType_Cone;
+  c.mNormalHalfConeAngle = j.swing;
+  c.mPlaneHalfConeAngle = j.swing;
+  c.mTwistMinAngle = j.twistMin;
+  c.mTwistMaxAngle = j.twistMax;
+  system.AddConstraint(c.Create(bodies[j.b1].body, bodies[j.b2].body));
+  // Attachment points in each body's frame (body position + rotation), for the separation.
+  for (const [side, p] of [['a1', j.p1], ['a2', j.p2]]) {
+    const b = bodies[side === 'a1' ? j.b1 : j.b2];
+    j[side] = apply(transpose(b.u), sub(p, b.t));
+  }
+}
+
+const state = (b) => {
+  const p = b.body.GetPosition(), q = b.body.GetRotation();
+  return { t: [p.GetX(), p.GetY(), p.GetZ()], r: quatToMatrix([q.GetX(), q.GetY(), q.GetZ(), q.GetW()]) };
+};
+function kinetic() {
+  let e = 0;
+  for (const b of bodies) {
+    const v = b.body.GetLinearVelocity(), w = b.body.GetAngularVelocity();
+    const lin = [v.GetX(), v.GetY(), v.GetZ()], ang = [w.GetX(), w.GetY(), w.GetZ()];
+    const s = state(b);
+    // I_world = R I_body R^T with I_body from the motion properties' inverse inertia (diagonal in its own frame):
+    // here from what was written, to stay independent of Jolt's internals.
+    const m = b.motion;
+    const rot = mul(s.r, quatToMatrix(m.inertiaOrientation ?? [0, 0, 0, 1]));
+    const local = apply(transpose(rot), ang);
+    const d = m.inertiaDiagonal ?? [0, 0, 0];
+    e += 0.5 * m.mass * (lin[0] ** 2 + lin[1] ** 2 + lin[2] ** 2) + 0.5 * (d[0] * local[0] ** 2 + d[1] * local[1] ** 2 + d[2] * local[2] ** 2);
+  }
+  return e;
+}
+function separation() {
+  let worst = 0;
+  const states = bodies.map(state);
+  for (const j of joints) {
+    const s1 = states[j.b1], s2 = states[j.b2];
+    const w1 = add(apply(s1.r, j.a1), s1.t), w2 = add(apply(s2.r, j.a2), s2.t);
+    const d = norm(sub(w1, w2));
+    if (d / height > (j.worst ?? 0)) j.worstStep = currentStep;
+    j.worst = Math.max(j.worst ?? 0, d / height);
+    j.final = d / height;
+    worst = Math.max(worst, d);
+  }
+  return { worst, states };
+}
+
+const steps = Math.round(opt.seconds * opt.hz);
+const energies = [];
+let nan = false;
+let currentStep = 0;
+for (let step = 1; step <= steps; ++step) {
+  currentStep = step;
+  jolt.Step(1 / opt.hz, opt.substeps);
+  const e = kinetic();
+  const { worst, states } = separation();
+  if (!Number.isFinite(e) || !Number.isFinite(worst) || states.some((s) => !s.t.every(Number.isFinite))) {
+    nan = true;
+    break;
+  }
+  energies.push(e);
+  report.worstSeparation = Math.max(report.worstSeparation, worst / height);
+  if (step === steps) report.finalSeparation = worst / height;
+  let lowest = Infinity;
+  bodies.forEach((b, i) => {
+    for (const q of b.local) lowest = Math.min(lowest, apply(states[i].r, q)[1] + states[i].t[1]);
+  });
+  report.worstSink = Math.max(report.worstSink, (floorTop - lowest) / height);
+}
+if (nan) report.failures.push({ why: 'NaN or infinity in the simulation' });
+report.peakEnergy = Math.max(0, ...energies);
+report.finalEnergy = energies.length ? energies[energies.length - 1] : NaN;
+let last = -1;
+energies.forEach((e, k) => {
+  if (e > opt.maxEnergyRatio * report.peakEnergy) last = k;
+});
+report.settleSeconds = (last + 1) / opt.hz;
+if (!nan) {
+  if (!(report.worstSeparation <= opt.maxSeparationRun))
+    report.failures.push({ why: `a joint's attachment points separated by ${report.worstSeparation} of the height during the run (limit ${opt.maxSeparationRun})` });
+  if (!(report.finalSeparation <= opt.maxSeparationEnd))
+    report.failures.push({ why: `a joint's attachment points are ${report.finalSeparation} of the height apart at the end (limit ${opt.maxSeparationEnd})` });
+  if (!(report.worstSink <= opt.maxSink))
+    report.failures.push({ why: `a hull sank ${report.worstSink} of the height through the floor (limit ${opt.maxSink})` });
+  if (!(report.finalEnergy <= opt.maxEnergyRatio * report.peakEnergy))
+    report.failures.push({ why: `kinetic energy at the end ${report.finalEnergy} J is above ${opt.maxEnergyRatio} of its peak ${report.peakEnergy} J` });
+}
+// The three joints that separated most, for diagnosis.
+report.worstJoints = [...joints]
+  .sort((a, b) => (b.worst ?? 0) - (a.worst ?? 0))
+  .slice(0, 3)
+  .map((j) => ({ name: j.name, bodies: [bodies[j.b1].name, bodies[j.b2].name], atSeconds: (j.worstStep ?? 0) / opt.hz, worst: j.worst ?? 0, final: j.final ?? 0, swing: j.swing, twist: [j.twistMin, j.twistMax] }));
+process.stdout.write(JSON.stringify(report, null, 1) + '\n');
+process.exit(report.failures.length === 0 ? 0 : 1);
