@@ -105,7 +105,8 @@ TEST(Ragdoll, DefaultsAndConfigOverridesAndNoStabilize) {
 
     ProcessResult bad = runProxycook(
         {"cook", inputs[0].string(), "-o", out.string(), "--bodies", "ragdoll", "--twist", "30,-30", "-q"});
-    EXPECT_EQ(bad.exit_code, 2) << bad.err;
+    EXPECT_NE(bad.exit_code, 0) << bad.err;
+    EXPECT_NE(bad.err.find("--twist"), std::string::npos) << bad.err;
 }
 
 // cook(cook(x)) == cook(x) byte for byte: the second cook replaces the joints the first one added.
