@@ -13,7 +13,8 @@
 // order (the caller puts the main file last, so a reader never sees a main file without its buffers). Concurrent
 // cooks of one target therefore leave one run's complete set. installTempFileCleanup makes INT, TERM and HUP remove
 // the temporary files of a run that is interrupted before it commits; XFSZ is ignored, so exceeding a file-size limit
-// fails the write (exit 2) and the temporary files are removed as on any failure.
+// fails the write (exit 2) and the temporary files are removed as on any failure. INT/TERM/HUP arriving while any
+// thread creates a temporary file or renames a set are held until that ends (then the process dies of them).
 #pragma once
 
 #include <string>
@@ -45,6 +46,10 @@ Status commitOutputSet(const std::vector<OutputFile>& files);
 
 // Installs the INT/TERM/HUP handlers (remove registered temporary files, then die of the signal) and ignores XFSZ.
 void installTempFileCleanup();
+
+// The side files (gltfSideFiles) that the existing proxycook output `main` references and `new_files` does not
+// write: removed after the new set is committed, so no stale buffer of an earlier cook is left behind.
+std::vector<std::string> staleSideFiles(const std::string& main, const std::vector<OutputFile>& new_files);
 
 // The side files a .gltf output may write beside it (STEM.physics.bin, STEM.bin); none for other outputs.
 std::vector<std::string> gltfSideFiles(const std::string& output);

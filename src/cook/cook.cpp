@@ -104,11 +104,12 @@ bool thickenFlatPoints(std::vector<Vec3>& points, double relative_thickness) {
 // coplanar within it; around a vertex that stands only a few micrometres out of the hull of the others, that merge
 // can leave the vertex outside by more than the tolerance, and Jolt refuses the whole hull ("Hull building failed,
 // point N had an error of 4e-06": a 2 cm Mixamo finger joint). With --engine jolt, hull vertices closer than
-// kJoltPruneMetres (10x that tolerance) to the hull of the remaining vertices are dropped, rounds of non-adjacent
-// vertices at a time until none is left; the hull changes by less than that distance. `max_stretch` is the metric
-// stretch's largest singular value (metres per local unit along the most stretched axis), so the local threshold
+// kJoltPruneMetres (100x that tolerance: seam points from --assign split stood 10-55 µm out of near-coplanar
+// faces on CesiumMan and Jolt refused them at 10 µm) to the hull of the remaining vertices are dropped, rounds of
+// non-adjacent vertices at a time until none is left; the hull changes by less than that distance. `max_stretch` is the
+// metric stretch's largest singular value (metres per local unit along the most stretched axis), so the local threshold
 // is conservative. Returns the pruned hull, or the input when nothing qualifies or a rebuild fails.
-constexpr double kJoltPruneMetres = 1e-5;
+constexpr double kJoltPruneMetres = 1e-4;
 
 ConvexHull pruneForJolt(const ConvexHull& input, double max_stretch) {
     const double threshold = kJoltPruneMetres / max_stretch;
@@ -195,19 +196,13 @@ BodyResult cookBody(const BonePoints& body, const CookSettings& settings, const 
         result.error = mass.error();
         return result;
     }
-    // A hull thinner than about 3e-6 of its size (volume below 1e-6 × diagonal³) is flat for every consumer: its
-    // thickness is within a few float32 ulps of the vertices an engine reads, and Jolt, for one, builds a
-    // different hull from it. It is treated like any other flat body (merged into its parent, else thickened).
-    Aabb box;
-    for (const Vec3& v : hull->vertices)
-        box.add(v);
-    const double diagonal = box.diagonal();
-    if (!(mass->volume >= 1e-6 * diagonal * diagonal * diagonal)) {
-        result.error =
-            makeError(ErrorKind::Processing, {}, {},
-                      "the hull is flat (volume " + std::to_string(mass->volume / (diagonal * diagonal * diagonal)) +
-                          " × its diagonal³)",
-                      "degenerate");
+    // A budgeted or engine-pruned hull can be thinner than the full hull the stage judged: the one flatness rule
+    // (hullIsFlat, the hull stage's) applies to the hull as written, and a flat one merges or thickens like any
+    // other degenerate body.
+    if (hullIsFlat(*hull)) {
+        result.error = makeError(ErrorKind::Processing, {}, {},
+                                 "the hull is thinner than 2^-20 of its size (flat within float32 rounding)",
+                                 hullStatusCode(HullStatus::Flat));
         return result;
     }
     result.mass = *mass;
@@ -466,7 +461,9 @@ SettingsList describeSettings(const CookSettings& settings) {
     list.emplace_back("tolerance", hull.tolerance);
     list.emplace_back("quantizePlanes", int64_t{hull.quantize_planes});
     list.emplace_back("engine", std::string(engineName(hull.engine)));
-    list.emplace_back("assign", std::string(partition.assign == AssignMode::Dominant ? "dominant" : "threshold"));
+    list.emplace_back("assign", std::string(partition.assign == AssignMode::Dominant    ? "dominant"
+                                            : partition.assign == AssignMode::Threshold ? "threshold"
+                                                                                        : "split"));
     if (partition.assign == AssignMode::Threshold) list.emplace_back("weightThreshold", partition.weight_threshold);
     list.emplace_back("minPoints", int64_t{partition.min_points});
     list.emplace_back("minSize", partition.min_size);
@@ -676,6 +673,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
     const BodyOverlapReport overlap = findOverlappingBodies(document);
     document.disabled_collisions = mergeBodyPairs(document.disabled_collisions, overlap.overlapping);
     document.overlap_pairs_tested = overlap.pairs_tested;
+    measureDocumentCoverage(scene, settings.coverage, settings.jobs, settings.keep_points, document);
     if (settings.ragdoll.enabled)
         if (Status added = addRagdollJoints(scene, settings, partition, document); !added) return added.error();
     return document;

@@ -267,7 +267,10 @@ Json buildTree(TreeBuilder& builder, const ProxyDocument& document) {
             v = builder.number(*d, [&settingName = name] { return "settings '" + settingName + "'"; });
         else
             v = std::get<std::string>(value);
-        settings[name] = std::move(v);
+        // The names are unique (checked above), so append without ordered_json's linear key search, which made
+        // 200,000 config globs quadratic.
+        auto& entries = settings.get_ref<Json::object_t&>();
+        static_cast<Json::object_t::Container&>(entries).emplace_back(name, std::move(v));
     }
     root["settings"] = std::move(settings);
 
@@ -285,6 +288,29 @@ Json buildTree(TreeBuilder& builder, const ProxyDocument& document) {
         for (size_t i = 0; i < document.joints.size(); ++i)
             joints.push_back(buildJoint(builder, i, document.joints[i]));
         root["joints"] = std::move(joints);
+    }
+
+    if (document.quality.present) {
+        const CoverageQuality& c = document.quality.coverage;
+        Json coverage;
+        coverage["status"] = c.status;
+        if (c.status == "measured") {
+            coverage["covered"] = builder.number(c.covered, [] { return std::string("quality.coverage.covered"); });
+            coverage["overlap"] = builder.number(c.overlap, [] { return std::string("quality.coverage.overlap"); });
+            coverage["halfWidth95"] =
+                builder.number(c.half_width, [] { return std::string("quality.coverage.halfWidth95"); });
+            coverage["samples"] = c.samples;
+            coverage["coveredSamples"] = c.covered_samples;
+            coverage["overlapSamples"] = c.overlap_samples;
+            coverage["seed"] = c.seed;
+        } else if (c.status == "open-mesh") {
+            coverage["boundaryEdges"] = c.boundary_edges;
+            coverage["nonManifoldEdges"] = c.non_manifold_edges;
+            coverage["inconsistentEdges"] = c.inconsistent_edges;
+        } else if (!c.reason.empty()) {
+            coverage["reason"] = c.reason;
+        }
+        root["quality"] = Json{{"coverage", std::move(coverage)}};
     }
 
     Json warnings = Json::array();
