@@ -99,6 +99,13 @@ const std::vector<TopKey>& topKeys() {
          [](const Json& v, const std::string& p, CookSettings& s) {
              s.hull.mode = hullMode(getString(v, p, {"full", "simplified", "planes"}));
          }},
+        {"shape", "--shape",
+         [](const Json& v, const std::string& p, CookSettings& s) {
+             s.shape =
+                 *parseShapeMode(getString(v, p, {"convex", "sphere", "box", "capsule", "tapered-capsule", "auto"}));
+         }},
+        {"autoMaxExcess", "--auto-max-excess",
+         [](const Json& v, const std::string& p, CookSettings& s) { s.auto_max_excess = getNumber(v, p, 1, 1e6); }},
         {"maxVertices", "--max-vertices",
          [](const Json& v, const std::string& p, CookSettings& s) { s.hull.max_vertices = getInt(v, p, 4, 100000); }},
         {"maxPlanes", "--max-planes",
@@ -182,10 +189,14 @@ JointOverride readOverride(const std::string& pattern, const Json& v, const std:
             const double hi = getNumber(value[1], kp + "/1", -180, 180);
             if (!(lo < hi)) fail(kp, "the twist minimum must be below its maximum");
             o.twist_deg = std::make_pair(lo, hi);
+        } else if (key == "shape") {
+            const ShapeMode mode = *parseShapeMode(
+                getString(value, kp, {"convex", "sphere", "box", "capsule", "tapered-capsule", "auto"}));
+            if (!given_on_command_line("--shape")) o.shape = mode;
         } else {
             fail(kp,
                  "unknown per-joint setting (known: exclude, mergeChildren, hull, maxVertices, maxPlanes, "
-                 "tolerance, swing, twist)");
+                 "tolerance, shape, swing, twist)");
         }
     }
     return o;

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "common/geometry.h"
 #include "export/gltf_container.h"
 
 namespace proxycook::gltf_detail {
@@ -26,6 +27,37 @@ std::string baseName(const Json& collider) {
     return name;
 }
 
+// A frame given in the body (joint-local units), re-expressed in the collider node's own frame: a --shape
+// primitive's collider node carries the shape's translation and rotation, so a child node of it is placed relative
+// to that. A collider node without a transform (convex hulls) leaves the frame as it is, bit for bit.
+struct LocalFrame {
+    Vec3 position;
+    Quat rotation;
+};
+
+LocalFrame inColliderNode(const Json& collider, Vec3 position, Quat rotation) {
+    const bool has_t = collider.contains("translation"), has_r = collider.contains("rotation");
+    if (!has_t && !has_r) return {position, rotation};
+    Vec3 t;
+    if (has_t) {
+        const Json& a = collider["translation"];
+        t = {a[0].get<double>(), a[1].get<double>(), a[2].get<double>()};
+    }
+    Quat r;
+    if (has_r) {
+        const Json& a = collider["rotation"];
+        r = {a[0].get<double>(), a[1].get<double>(), a[2].get<double>(), a[3].get<double>()};
+    }
+    const Quat inverse{-r.x, -r.y, -r.z, r.w};
+    const Vec3 local = transformPoint(composeTrs({}, inverse, {1, 1, 1}), position - t);
+    // inverse * rotation (Hamilton product, x y z w)
+    const Quat& a = inverse;
+    const Quat& b = rotation;
+    const Quat q{a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y, a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
+                 a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w, a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z};
+    return {local, q};
+}
+
 }  // namespace
 
 void appendRagdollJoints(const ProxyDocument& document, Json& nodes, size_t first_collider_node, Json& khr_root) {
@@ -39,9 +71,11 @@ void appendRagdollJoints(const ProxyDocument& document, Json& nodes, size_t firs
     for (size_t j = 0; j < count; ++j) {
         const ProxyJoint& joint = document.joints[j];
         Json node = Json::object();
-        node["name"] = baseName(nodes[first_collider_node + static_cast<size_t>(joint.child)]) + "_joint";
-        node["translation"] = vec3(joint.pivot_in_child);
-        node["rotation"] = quat(joint.frame_in_child);
+        const Json& collider = nodes[first_collider_node + static_cast<size_t>(joint.child)];
+        const LocalFrame frame = inColliderNode(collider, joint.pivot_in_child, joint.frame_in_child);
+        node["name"] = baseName(collider) + "_joint";
+        node["translation"] = vec3(frame.position);
+        node["rotation"] = quat(frame.rotation);
         Json ext = Json::object();
         ext["joint"] = Json::object({{"connectedNode", first_joint_node + count + j}, {"joint", first_joint + j}});
         node["extensions"] = Json::object({{kKhrPhysics, std::move(ext)}});
@@ -50,9 +84,11 @@ void appendRagdollJoints(const ProxyDocument& document, Json& nodes, size_t firs
     for (size_t j = 0; j < count; ++j) {
         const ProxyJoint& joint = document.joints[j];
         Json node = Json::object();
+        const Json& parent = nodes[first_collider_node + static_cast<size_t>(joint.parent)];
+        const LocalFrame frame = inColliderNode(parent, joint.pivot_in_parent, joint.frame_in_parent);
         node["name"] = baseName(nodes[first_collider_node + static_cast<size_t>(joint.child)]) + "_joint_connected";
-        node["translation"] = vec3(joint.pivot_in_parent);
-        node["rotation"] = quat(joint.frame_in_parent);
+        node["translation"] = vec3(frame.position);
+        node["rotation"] = quat(frame.rotation);
         nodes.push_back(std::move(node));
     }
     for (size_t j = 0; j < count; ++j) {

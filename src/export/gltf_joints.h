@@ -7,6 +7,8 @@
 //     rotation = frame_in_parent, so both attachment frames coincide in the bind pose;
 //   - physicsJoints entry { limits: [ {linearAxes [0,1,2], min 0, max 0} (ball socket), {angularAxes [0], min
 //     twist_min, max twist_max} (twist about the frame's x axis), {angularAxes [1,2], max swing} (a cone about x) ] }.
+// A collider node with a transform of its own (a --shape primitive's, at the shape's frame) gets the joint
+// nodes' translation and rotation re-expressed in that frame, so the attachment frames stay where they were.
 // enableCollision is left out: jointed bodies do not collide (the spec's default). The collider nodes are the
 // bodies' motion nodes and carry the joint frame (joint-local units), so the joint node's transform is the frame
 // in the body. previous_cook.cpp recognises these nodes and the physicsJoints tail when the file is cooked again.

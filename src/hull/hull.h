@@ -106,10 +106,11 @@ struct HullContainment {
 
 // Exact full hull. Facets are planar by construction: exactly collinear triangles are flipped away, a facet grows
 // only by triangles coplanar with its (well-shaped) seed, exactly or within the input's double rounding, and the
-// result is checked against the planes written; when that fails (slivers from points within 1e-15 of a hull edge),
-// the hull of the points that matter at the check tolerance is returned instead (every vertex an input point,
-// every input point inside within the tolerance). Errors (HullStatus): "too-few-points", "collinear",
-// "coplanar", "flat" (hullIsFlat), "non-finite", "numeric-range", "too-many-points", "invalid-hull" (a bug).
+// result is checked against the planes written; when that fails, or when the exact facets include slivers (points
+// within 1e-15 of a hull edge), the hull without the vertices within a quarter of the check tolerance of their
+// neighbours' hull is returned instead (every vertex an input point, every input point inside within the tolerance).
+// Errors (HullStatus): "too-few-points", "collinear", "coplanar", "flat" (hullIsFlat), "non-finite", "numeric-range",
+// "too-many-points", "invalid-hull" (a bug).
 Result<ConvexHull> buildFullHull(std::span<const Vec3> points);
 
 // The hull that `settings` asks for; warnings (e.g. an engine limit forced a coarser hull) are appended.
@@ -177,12 +178,15 @@ EngineLimits engineLimits(Engine engine);
 // The first limit `hull` breaks, as "N vertices > PhysX GPU limit 64", or empty when it fits.
 std::string describeLimitViolation(const ConvexHull& hull, const EngineLimits& limits);
 
-// Points farther than `tolerance` above any plane count as outside.
+// Points farther than `tolerance` above any plane count as outside. Each plane queries a kd-tree over `points`
+// (hull/plane_query.h) and visits only nodes whose box may reach above it, instead of all N·F pairs; the results
+// are bit-identical to scanning every pair.
 HullContainment measureContainment(const ConvexHull& hull, std::span<const Vec3> points, double tolerance);
 
 // Checks the invariants every written hull keeps: finite, >= 4 vertices, faces planar within `tolerance` and
 // counter-clockwise from outside, unit planes, every vertex on or below every plane within `tolerance`, closed
-// 2-manifold with V - E + F = 2. Error kind Processing, code "invalid-hull", naming the first broken invariant.
+// 2-manifold with V - E + F = 2. Error kind Processing, code "invalid-hull", naming the first broken invariant
+// (for convexity the first vertex above the first such plane, in face order; found through hull/plane_query.h).
 Status checkHull(const ConvexHull& hull, double tolerance);
 
 }  // namespace proxycook
