@@ -2,7 +2,8 @@
 // Drops a ragdoll cooked with `proxycook cook --bodies ragdoll` into a real engine (jolt-physics, JoltPhysics in
 // WebAssembly) and checks that it holds together (issue 15).
 //   node tools/jolt-ragdoll.mjs FILE.glb [--seconds S] [--hz HZ] [--drop M] [--max-separation-run R]
-//        [--max-separation-end R] [--max-energy-ratio R] [--max-sink R]
+//        [--max-separation-end R] [--max-energy-ratio R] [--max-sink-end M] [--max-rest-mismatch R]
+//        [--substeps N] [--velocity-steps N] [--position-steps N] [--no-body-collisions]
 // Everything comes from the .glb alone, as a loader would read it (the loading code is jolt-check.mjs's):
 //   - every node with KHR_physics_rigid_bodies motion + convex collider becomes a dynamic Jolt body: position and
 //     rotation from the node's world transform at the rest pose (polar decomposition L = U·P of its linear part;
@@ -16,14 +17,25 @@
 //   - collisions: jointed pairs never collide (the spec's default), and the collision filters'
 //     notCollideWithSystems pairs do not either (a GroupFilterTable);
 //   - a static floor whose top lies --drop metres (0.5) below the lowest hull vertex; gravity -9.81 m/s² along -y.
-// Simulated --seconds (4) at --hz (60), one collision step per frame. Checked (thresholds relative to the
-// character's height = the vertical extent of its hulls at the rest pose):
-//   no NaN anywhere; every joint's two attachment points within --max-separation-run (0.02) during the run and
-//   --max-separation-end (0.01) at the end; no hull vertex further than --max-sink (0.02) below the floor's top;
-//   kinetic energy at the end below --max-energy-ratio (0.01) of its peak.
-// Prints JSON { file, bodies, joints, height, peakEnergy, finalEnergy, settleSeconds, worstSeparation,
-// finalSeparation, worstSink, failures: [...] } (separations and sink relative to height; settleSeconds = the
-// last time the kinetic energy was above the ratio times its peak).
+// Simulated --seconds (4) at --hz (60), --substeps (1) collision steps per frame, Jolt's solver with
+// --velocity-steps (10) and --position-steps (2) iterations (Jolt's defaults; the issue fixes only the frame rate).
+// Checked (relative thresholds are fractions of the character's height = the vertical extent of its hulls at the
+// rest pose; the file's units are metres, as glTF says, so a 79-unit fox is simulated 79 m tall):
+//   - no NaN anywhere;
+//   - in the rest pose every joint's two attachment frames coincide (--max-rest-mismatch, 1e-5 of the height and
+//     1e-5 rad): a writer that misplaces a joint node fails here, before the engine hides it by pulling them together;
+//   - every joint's two attachment points within --max-separation-run (0.02) during the run and
+//     --max-separation-end (0.01) at the end;
+//   - nothing through the floor: no body with every hull vertex deeper than --max-sink-end in it at any step, and at
+//     the end no
+//     hull vertex deeper than --max-sink-end metres (0.03: Jolt's 0.02 m penetration slop + 1 cm) in it; the deepest
+//     penetration during the run (at impact) is reported as worstSink, not checked;
+//   - kinetic energy at the end below --max-energy-ratio (0.01) of its peak.
+// --no-body-collisions is a diagnostic: the bodies collide with the floor only.
+// Prints JSON { file, bodies, joints, height, peakEnergy, finalEnergy, settleSeconds, restSeparation, restAngle,
+// worstSeparation, finalSeparation, worstSink, finalSinkMetres, throughFloor, failures: [...], worstJoints,
+// finalWorstJoints } (separations and worstSink relative to the height; settleSeconds = the last time the kinetic
+// energy was above the ratio times its peak).
 // Exit: 0 all checks pass; 1 a check failed; 2 usage, I/O or format error.
 import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
@@ -37,19 +49,27 @@ function fail(message) {
 }
 
 const args = process.argv.slice(2);
-const opt = { seconds: 4, hz: 60, drop: 0.5, maxSeparationRun: 0.02, maxSeparationEnd: 0.01, maxEnergyRatio: 0.01, maxSink: 0.02, gravity: 9.81, velocitySteps: 10, positionSteps: 2, substeps: 1 };
+// Defaults: the issue's criteria (2% / 1% / 1%), Jolt's default solver (10 velocity, 2 position steps, 1 collision
+// step per frame). maxSinkEnd: the deepest a hull vertex may rest in the floor at the end, in metres: Jolt's default
+// penetration slop (PhysicsSettings::mPenetrationSlop, 0.02 m: contacts are left that deep on purpose) plus 1 cm for
+// the speculative-contact distance (0.02 m) only partly closed at rest. maxRestMismatch: the two attachment frames
+// must coincide in the rest pose to 1e-5 of the height / 1e-5 rad (100x above the float32 rounding of the hulls'
+// and inverse bind matrices' numbers, far below any misplaced joint node).
+const opt = { seconds: 4, hz: 60, drop: 0.5, maxSeparationRun: 0.02, maxSeparationEnd: 0.01, maxEnergyRatio: 0.01, maxSinkEnd: 0.03, maxRestMismatch: 1e-5, gravity: 9.81, velocitySteps: 10, positionSteps: 2, substeps: 1, noBodyCollisions: 0 };
 const names = {
   '--seconds': 'seconds', '--hz': 'hz', '--drop': 'drop', '--max-separation-run': 'maxSeparationRun',
-  '--max-separation-end': 'maxSeparationEnd', '--max-energy-ratio': 'maxEnergyRatio', '--max-sink': 'maxSink', '--gravity': 'gravity', '--velocity-steps': 'velocitySteps', '--position-steps': 'positionSteps', '--substeps': 'substeps',
+  '--max-separation-end': 'maxSeparationEnd', '--max-energy-ratio': 'maxEnergyRatio', '--max-sink-end': 'maxSinkEnd', '--max-rest-mismatch': 'maxRestMismatch', '--gravity': 'gravity', '--velocity-steps': 'velocitySteps', '--position-steps': 'positionSteps', '--substeps': 'substeps',
 };
+const flags = { '--no-body-collisions': 'noBodyCollisions' };
 const positional = [];
 for (let i = 0; i < args.length; ++i) {
   if (names[args[i]]) opt[names[args[i]]] = Number(args[++i]);
+  else if (flags[args[i]]) opt[flags[args[i]]] = 1;
   else if (args[i].startsWith('-')) fail(`unknown option ${args[i]}`);
   else positional.push(args[i]);
 }
 if (positional.length !== 1 || !Object.values(opt).every((v) => v >= 0 && Number.isFinite(v)) || !(opt.hz > 0))
-  fail('usage: node tools/jolt-ragdoll.mjs FILE.glb [--seconds S] [--hz HZ] [--drop M] [--max-separation-run R] [--max-separation-end R] [--max-energy-ratio R] [--max-sink R]');
+  fail('usage: node tools/jolt-ragdoll.mjs FILE.glb [--seconds S] [--hz HZ] [--drop M] [--max-separation-run R] [--max-separation-end R] [--max-energy-ratio R] [--max-sink-end M] [--max-rest-mismatch R] [--substeps N] [--velocity-steps N] [--position-steps N] [--no-body-collisions]');
 
 // --- the file (as jolt-check.mjs reads it) --------------------------------------------------------------------
 let bytes;
@@ -228,6 +248,10 @@ nodes.forEach((node, index) => {
 // Collision groups: jointed pairs and the filters' notCollideWithSystems pairs are disabled.
 const groupFilter = new Jolt.GroupFilterTable(bodies.length);
 for (const j of joints) groupFilter.DisableCollision(j.b1, j.b2);
+// --no-body-collisions (a diagnostic): bodies collide with the floor only, so what is left of a joint's separation
+// comes from the joints and their limits, not from contacts between the character's own bodies.
+if (opt.noBodyCollisions)
+  for (let a = 0; a < bodies.length; ++a) for (let b = a + 1; b < bodies.length; ++b) groupFilter.DisableCollision(a, b);
 const filters = (gltf.extensions && gltf.extensions.KHR_physics_rigid_bodies && gltf.extensions.KHR_physics_rigid_bodies.collisionFilters) ?? [];
 const bodiesOfSystem = new Map();
 bodies.forEach((b, i) => {
@@ -264,7 +288,15 @@ system.SetGravity(new Jolt.Vec3(0, -opt.gravity, 0));
 const v3 = (a) => new Jolt.Vec3(a[0], a[1], a[2]);
 const rv3 = (a) => new Jolt.RVec3(a[0], a[1], a[2]);
 
-const report = { file: positional[0], bodies: bodies.length, joints: joints.length, height, peakEnergy: 0, finalEnergy: 0, settleSeconds: 0, worstSeparation: 0, finalSeparation: 0, worstSink: 0, failures: [] };
+const report = { file: positional[0], bodies: bodies.length, joints: joints.length, height, peakEnergy: 0, finalEnergy: 0, settleSeconds: 0, restSeparation: 0, restAngle: 0, worstSeparation: 0, finalSeparation: 0, worstSink: 0, finalSinkMetres: 0, throughFloor: 0, failures: [] };
+// The rest pose: both attachment frames of every joint must coincide (what the writer promises, before Jolt moves
+// anything): the distance of their origins relative to the height, and the angle between their rotations.
+for (const j of joints) {
+  report.restSeparation = Math.max(report.restSeparation, norm(sub(j.p1, j.p2)) / height);
+  const rel = mul(transpose(j.r1), j.r2);
+  const cos = Math.min(1, Math.max(-1, (rel[0][0] + rel[1][1] + rel[2][2] - 1) / 2));
+  report.restAngle = Math.max(report.restAngle, Math.acos(cos));
+}
 
 // Floor.
 const extent = Math.max(100, 20 * height);
@@ -374,13 +406,29 @@ for (let step = 1; step <= steps; ++step) {
   energies.push(e);
   report.worstSeparation = Math.max(report.worstSeparation, worst / height);
   if (step === steps) report.finalSeparation = worst / height;
+  // Sinking: the deepest hull vertex below the floor's top (contact penetration), and bodies that went through
+  // it (every vertex deeper in the floor than --max-sink-end: more than contacts leave; a finger lying flat may rest
+  // just below the top).
   let lowest = Infinity;
   bodies.forEach((b, i) => {
-    for (const q of b.local) lowest = Math.min(lowest, apply(states[i].r, q)[1] + states[i].t[1]);
+    let low = Infinity, high = -Infinity;
+    for (const q of b.local) {
+      const y = apply(states[i].r, q)[1] + states[i].t[1];
+      low = Math.min(low, y);
+      high = Math.max(high, y);
+    }
+    lowest = Math.min(lowest, low);
+    if (high < floorTop - opt.maxSinkEnd && !b.through) {
+      b.through = true;
+      ++report.throughFloor;
+    }
   });
   report.worstSink = Math.max(report.worstSink, (floorTop - lowest) / height);
+  if (step === steps) report.finalSinkMetres = Math.max(0, floorTop - lowest);
 }
 if (nan) report.failures.push({ why: 'NaN or infinity in the simulation' });
+if (!(report.restSeparation <= opt.maxRestMismatch && report.restAngle <= opt.maxRestMismatch))
+  report.failures.push({ why: `a joint's attachment frames differ in the rest pose by ${report.restSeparation} of the height and ${report.restAngle} rad (limit ${opt.maxRestMismatch})` });
 report.peakEnergy = Math.max(0, ...energies);
 report.finalEnergy = energies.length ? energies[energies.length - 1] : NaN;
 let last = -1;
@@ -393,8 +441,9 @@ if (!nan) {
     report.failures.push({ why: `a joint's attachment points separated by ${report.worstSeparation} of the height during the run (limit ${opt.maxSeparationRun})` });
   if (!(report.finalSeparation <= opt.maxSeparationEnd))
     report.failures.push({ why: `a joint's attachment points are ${report.finalSeparation} of the height apart at the end (limit ${opt.maxSeparationEnd})` });
-  if (!(report.worstSink <= opt.maxSink))
-    report.failures.push({ why: `a hull sank ${report.worstSink} of the height through the floor (limit ${opt.maxSink})` });
+  if (report.throughFloor > 0) report.failures.push({ why: `${report.throughFloor} bodies went through the floor` });
+  if (!(report.finalSinkMetres <= opt.maxSinkEnd))
+    report.failures.push({ why: `a hull vertex rests ${report.finalSinkMetres} m deep in the floor at the end (limit ${opt.maxSinkEnd} m)` });
   if (!(report.finalEnergy <= opt.maxEnergyRatio * report.peakEnergy))
     report.failures.push({ why: `kinetic energy at the end ${report.finalEnergy} J is above ${opt.maxEnergyRatio} of its peak ${report.peakEnergy} J` });
 }
@@ -403,5 +452,10 @@ report.worstJoints = [...joints]
   .sort((a, b) => (b.worst ?? 0) - (a.worst ?? 0))
   .slice(0, 3)
   .map((j) => ({ name: j.name, bodies: [bodies[j.b1].name, bodies[j.b2].name], atSeconds: (j.worstStep ?? 0) / opt.hz, worst: j.worst ?? 0, final: j.final ?? 0, swing: j.swing, twist: [j.twistMin, j.twistMax] }));
+// The three joints furthest apart at the end.
+report.finalWorstJoints = [...joints]
+  .sort((a, b) => (b.final ?? 0) - (a.final ?? 0))
+  .slice(0, 3)
+  .map((j) => ({ name: j.name, bodies: [bodies[j.b1].name, bodies[j.b2].name], final: j.final ?? 0 }));
 process.stdout.write(JSON.stringify(report, null, 1) + '\n');
 process.exit(report.failures.length === 0 ? 0 : 1);
