@@ -90,7 +90,11 @@ struct ValidationProblem {
 // density (settings.density, or settings.totalMass spread over the bodies' volumeM3) × volumeM3, the mass recomputed
 // from the shape mapped by metricStretch at that density equals the stored one (volumeUnits3, volumeM3, centre,
 // inertia; relative 1e-9),
-// principal moments ascending and consistent with the orientation, parents acyclic, disabled pairs valid.
+// principal moments ascending and consistent with the orientation, parents acyclic, disabled pairs valid; for a
+// ragdoll (--bodies ragdoll) one joint per body with a parent, between the two, limits in range and covering what the
+// animations showed (exactly observed + limitMargin when recorded), default limits as recorded, and the stabilised
+// masses keeping each chain's total with parent/child ratios in [0.8, 1.2] and parents' moments raised as
+// mass/ragdoll_stabilize.h says.
 std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& document);
 
 }  // namespace proxycook

@@ -123,6 +123,186 @@ bool checkPrimitive(const Primitive& shape, const std::string& where,
     return ok;
 }
 
+bool finite3(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+bool unitQuat(const Quat& q) {
+    const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+    return close(norm, 1, 1e-12);
+}
+
+double largest(Vec3 v) { return std::max({v.x, v.y, v.z}); }
+
+// --bodies ragdoll: the joints (one per body with a parent, in body order, between it and its parent; limits in
+// the KHR metrics' ranges; a joint whose limits came from animation covers every observed sample and, when the
+// settings record it, exactly by observed + limitMargin clamped to the metric's range; a default joint has the
+// recorded --swing / --twist), and the stabilised masses (mass/ragdoll_stabilize.h: each chain's total mass kept,
+// parent/child ratios in [0.8, 1.2], a leaf's inertia scaled with its mass, a parent's principal moments at least
+// min(2 x its largest, its descendants' largest sum), tensor and principal form consistent).
+void validateRagdoll(const ProxyDocument& document, const std::function<void(std::string, std::string)>& report) {
+    const size_t body_count = document.bodies.size();
+    constexpr double kPi = 3.14159265358979323846;
+    constexpr double kRadiansPerDegree = kPi / 180;
+    // Limits are radians computed from degrees and clamped: 1e-12 absorbs the rounding of that arithmetic only.
+    constexpr double kAngle = 1e-12;
+    if (!document.joints.empty()) {
+        std::vector<int> joint_of(body_count, -1);
+        int previous_child = -1;
+        for (size_t i = 0; i < document.joints.size(); ++i) {
+            const ProxyJoint& joint = document.joints[i];
+            const std::string where = "/joints/" + std::to_string(i);
+            if (joint.child < 0 || joint.parent < 0 || static_cast<size_t>(joint.child) >= body_count ||
+                static_cast<size_t>(joint.parent) >= body_count) {
+                report(where, "child and parent must be body indices");
+                continue;
+            }
+            const ProxyBody& child = document.bodies[static_cast<size_t>(joint.child)];
+            if (joint.child <= previous_child) report(where + "/child", "joints must be in ascending child order");
+            previous_child = std::max(previous_child, joint.child);
+            joint_of[static_cast<size_t>(joint.child)] = static_cast<int>(i);
+            if (child.parent != joint.parent)
+                report(where + "/parent", "body " + std::to_string(joint.child) + "'s parent is " +
+                                              std::to_string(child.parent) + ", not " + std::to_string(joint.parent));
+            if (joint.name != child.name) report(where + "/name", "is not the child body's name '" + child.name + "'");
+            if (!finite3(joint.pivot_in_child) || !finite3(joint.pivot_in_parent))
+                report(where + "/pivot", "not finite");
+            if (!unitQuat(joint.frame_in_child)) report(where + "/frame/child", "not a unit quaternion");
+            if (!unitQuat(joint.frame_in_parent)) report(where + "/frame/parent", "not a unit quaternion");
+            if (!(joint.swing > 0 && joint.swing <= kPi))
+                report(where + "/limits/swing", "must lie in (0, pi] (is " + num(joint.swing) + ")");
+            if (!(joint.twist_min >= -kPi && joint.twist_min < joint.twist_max && joint.twist_max <= kPi))
+                report(where + "/limits/twist", "must be [min, max] with -pi <= min < max <= pi");
+            if (!(joint.observed_swing >= 0 && joint.observed_swing <= kPi) ||
+                !(joint.observed_twist_min <= joint.observed_twist_max) || !std::isfinite(joint.observed_twist_min) ||
+                !std::isfinite(joint.observed_twist_max))
+                report(where + "/observed", "swing must lie in [0, pi] and twist be [min, max]");
+            if (joint.source == "animation") {
+                if (joint.animations <= 0 || joint.samples <= 0)
+                    report(where + "/observed", "limits from animation need animations and samples");
+                // The bind pose always counts as a sample.
+                if (!(joint.observed_twist_min <= 0 && joint.observed_twist_max >= 0))
+                    report(where + "/observed/twist", "does not hold the bind pose (twist 0)");
+                if (joint.swing < joint.observed_swing || joint.twist_min > joint.observed_twist_min ||
+                    joint.twist_max < joint.observed_twist_max)
+                    report(where + "/limits", "do not cover the observed range");
+                if (const std::optional<double> margin = numericSetting(document, "limitMargin")) {
+                    const double m = *margin * kRadiansPerDegree;
+                    if (!close(joint.swing, std::min(kPi, joint.observed_swing + m), kAngle) ||
+                        !close(joint.twist_min, std::max(-kPi, joint.observed_twist_min - m), kAngle) ||
+                        !close(joint.twist_max, std::min(kPi, joint.observed_twist_max + m), kAngle))
+                        report(where + "/limits", "are not the observed range plus limitMargin " + num(*margin) + "°");
+                }
+            } else if (joint.source == "default") {
+                const std::optional<double> swing = numericSetting(document, "swing");
+                const std::optional<double> lo = numericSetting(document, "twistMin");
+                const std::optional<double> hi = numericSetting(document, "twistMax");
+                if (swing && !close(joint.swing, *swing * kRadiansPerDegree, kAngle))
+                    report(where + "/limits/swing", "is not settings.swing " + num(*swing) + "°");
+                if (lo && hi &&
+                    (!close(joint.twist_min, *lo * kRadiansPerDegree, kAngle) ||
+                     !close(joint.twist_max, *hi * kRadiansPerDegree, kAngle)))
+                    report(where + "/limits/twist", "is not settings.twistMin, twistMax");
+            } else if (joint.source != "config") {
+                report(where + "/source", "expected \"animation\", \"default\" or \"config\"");
+            }
+        }
+        for (size_t b = 0; b < body_count; ++b)
+            if (document.bodies[b].parent >= 0 && joint_of[b] < 0)
+                report("/joints", "body " + std::to_string(b) + " has a parent but no joint");
+    }
+
+    size_t stabilized = 0;
+    for (const ProxyBody& body : document.bodies)
+        stabilized += body.stabilized_mass ? 1 : 0;
+    if (stabilized == 0) return;
+    if (stabilized != body_count) {
+        report("/bodies", "stabilizedMass on some bodies only");
+        return;
+    }
+    // Each body's chain root, its children, and its largest principal moment after the ratio step (the exact one
+    // scaled by new mass / old mass, as the rule scales the tensor).
+    std::vector<size_t> root(body_count);
+    std::vector<std::vector<size_t>> children(body_count);
+    std::vector<double> scaled_max(body_count);
+    for (size_t b = 0; b < body_count; ++b) {
+        const ProxyBody& body = document.bodies[b];
+        size_t r = b;
+        for (size_t steps = 0; document.bodies[r].parent >= 0 && steps <= body_count; ++steps)
+            r = static_cast<size_t>(document.bodies[r].parent);
+        root[b] = r;
+        if (body.parent >= 0 && static_cast<size_t>(body.parent) < body_count)
+            children[static_cast<size_t>(body.parent)].push_back(b);
+        scaled_max[b] = largest(body.mass.principal_moments) * body.stabilized_mass->mass / body.mass.mass;
+    }
+    std::vector<double> exact_total(body_count, 0), stable_total(body_count, 0);
+    for (size_t b = 0; b < body_count; ++b) {
+        const ProxyBody& body = document.bodies[b];
+        const MassProperties& s = *body.stabilized_mass;
+        const std::string where = "/bodies/" + std::to_string(b) + "/stabilizedMass";
+        exact_total[root[b]] += body.mass.mass;
+        stable_total[root[b]] += s.mass;
+        if (!(s.mass > 0 && std::isfinite(s.mass))) {
+            report(where + "/mass", "must be positive and finite");
+            continue;
+        }
+        if (body.parent >= 0) {
+            const double ratio = s.mass / document.bodies[static_cast<size_t>(body.parent)].stabilized_mass->mass;
+            // 1e-9: the rule's weights are products of clamped ratios, scaled; only rounding separates the
+            // ratio from the bound.
+            if (!(ratio >= 0.8 * (1 - 1e-9) && ratio <= 1.2 * (1 + 1e-9)))
+                report(where + "/mass", "child/parent mass ratio " + num(ratio) + " is outside [0.8, 1.2]");
+        }
+        double scale = 0;
+        for (const auto& row : s.inertia.m)
+            for (double v : row)
+                scale = std::max(scale, std::fabs(v));
+        for (size_t r = 0; r < 3; ++r)
+            for (size_t c = 0; c < 3; ++c)
+                if (s.inertia.m[r][c] != s.inertia.m[c][r]) report(where + "/inertia", "not symmetric");
+        const Vec3 d = s.principal_moments;
+        if (!(d.x > 0 && d.x <= d.y && d.y <= d.z))
+            report(where + "/inertiaDiagonal", "must be positive and ascending");
+        if (!unitQuat(s.principal_orientation)) {
+            report(where + "/inertiaOrientation", "not a unit quaternion");
+        } else {
+            const Mat3 rebuilt = inertiaFromPrincipal(s.principal_orientation, d);
+            bool same = true;
+            for (size_t r = 0; r < 3; ++r)
+                for (size_t c = 0; c < 3; ++c)
+                    same = same && close(rebuilt.m[r][c], s.inertia.m[r][c], 1e-8 * scale);
+            if (!same)
+                report(where + "/inertiaOrientation", "rotating inertiaDiagonal by it does not give the inertia");
+        }
+        if (children[b].empty()) {
+            // A leaf keeps its tensor's shape: the exact one scaled by new mass / old mass.
+            const double k = s.mass / body.mass.mass;
+            bool same = true;
+            for (size_t r = 0; r < 3; ++r)
+                for (size_t c = 0; c < 3; ++c)
+                    same = same && close(s.inertia.m[r][c], k * body.mass.inertia.m[r][c], 1e-9 * scale);
+            if (!same) report(where + "/inertia", "a leaf's inertia must be its exact one scaled with its mass");
+        } else {
+            // S(b): every descendant's largest moment after the ratio step, once.
+            double sum = 0;
+            std::vector<size_t> stack(children[b].begin(), children[b].end());
+            while (!stack.empty() && stack.size() <= body_count) {
+                const size_t c = stack.back();
+                stack.pop_back();
+                sum += scaled_max[c];
+                stack.insert(stack.end(), children[c].begin(), children[c].end());
+            }
+            const double bound = std::min(2 * scaled_max[b], sum);
+            if (d.x < bound * (1 - 1e-9))
+                report(where + "/inertiaDiagonal", "smallest moment " + num(d.x) + " is below min(2 x own largest, " +
+                                                       "descendants' largest sum) = " + num(bound));
+        }
+    }
+    for (size_t b = 0; b < body_count; ++b)
+        if (root[b] == b && !close(stable_total[b], exact_total[b], 1e-9 * exact_total[b]))
+            report("/bodies/" + std::to_string(b) + "/stabilizedMass/mass",
+                   "the chain from this root weighs " + num(stable_total[b]) + " kg stabilised, " +
+                       num(exact_total[b]) + " kg exact");
+}
+
 }  // namespace
 
 std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& document) {
@@ -275,6 +455,7 @@ std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& docume
             report("/disabledCollisions/" + std::to_string(i), "expected a pair of body indices a < b");
         }
     }
+    validateRagdoll(document, report);
     return problems;
 }
 

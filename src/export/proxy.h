@@ -123,7 +123,8 @@ Result<std::string> renderProxyJson(const ProxyDocument& document);
 
 // Reads a proxy JSON back. Error kind InvalidInput (code "not-json" or "not-a-proxy"; "old-proxy-version" for a
 // version 1 file) with `where` the JSON pointer of the first problem. Settings come back as scalars;
-// ProxyBody::bind_pose is not stored (identity).
+// ProxyBody::bind_pose is not stored (identity). "stabilizedMass" and "joints" (--bodies ragdoll) come back when
+// present; a joint's body indices must name bodies ("not-a-proxy" otherwise), the rest is validate's to check.
 Result<ProxyDocument> parseProxyJson(const std::string& text, const std::string& file);
 
 }  // namespace proxycook

@@ -126,6 +126,64 @@ MassProperties readMass(const Json& m, const std::string& p) {
     return mass;
 }
 
+Quat quat(const Json& value, const std::string& pointer) {
+    array(value, pointer, 4);
+    return {number(value[0], pointer + "/0"), number(value[1], pointer + "/1"), number(value[2], pointer + "/2"),
+            number(value[3], pointer + "/3")};
+}
+
+// --bodies ragdoll: "stabilizedMass" (buildStabilizedMass in proxy_json.cpp) holds mass, inertia and its principal
+// form; volume and centre are the exact mass's, as ProxyBody::stabilized_mass says.
+MassProperties readStabilizedMass(const Json& m, const std::string& p, const MassProperties& exact) {
+    MassProperties mass = exact;
+    mass.mass = number(member(m, p, "mass"), p + "/mass");
+    const Json& inertia = array(member(m, p, "inertia"), p + "/inertia", 3);
+    for (int r = 0; r < 3; ++r) {
+        const Vec3 row = vec3(inertia[static_cast<size_t>(r)], p + "/inertia/" + std::to_string(r));
+        for (int c = 0; c < 3; ++c)
+            mass.inertia.m[static_cast<size_t>(r)][static_cast<size_t>(c)] = row[c];
+    }
+    mass.principal_moments = vec3(member(m, p, "inertiaDiagonal"), p + "/inertiaDiagonal");
+    mass.principal_orientation = quat(member(m, p, "inertiaOrientation"), p + "/inertiaOrientation");
+    return mass;
+}
+
+// One "joints" entry (buildJoint in proxy_json.cpp). Body indices must name bodies; what they must satisfy
+// beyond that (the parent is the child's parent, limits cover what was observed) is validate's.
+ProxyJoint readJoint(const Json& j, const std::string& p, size_t body_count) {
+    ProxyJoint joint;
+    joint.name = text(member(j, p, "name"), p + "/name");
+    joint.child = index(member(j, p, "child"), p + "/child");
+    if (static_cast<size_t>(joint.child) >= body_count) fail(p + "/child", "no such body");
+    joint.parent = index(member(j, p, "parent"), p + "/parent");
+    if (static_cast<size_t>(joint.parent) >= body_count) fail(p + "/parent", "no such body");
+    const Json& pivot = member(j, p, "pivot");
+    joint.pivot_in_child = vec3(member(pivot, p + "/pivot", "child"), p + "/pivot/child");
+    joint.pivot_in_parent = vec3(member(pivot, p + "/pivot", "parent"), p + "/pivot/parent");
+    const Json& frame = member(j, p, "frame");
+    joint.frame_in_child = quat(member(frame, p + "/frame", "child"), p + "/frame/child");
+    joint.frame_in_parent = quat(member(frame, p + "/frame", "parent"), p + "/frame/parent");
+    joint.source = text(member(j, p, "source"), p + "/source");
+    const Json& limits = member(j, p, "limits");
+    joint.swing = number(member(limits, p + "/limits", "swing"), p + "/limits/swing");
+    const Json& twist = array(member(limits, p + "/limits", "twist"), p + "/limits/twist", 2);
+    joint.twist_min = number(twist[0], p + "/limits/twist/0");
+    joint.twist_max = number(twist[1], p + "/limits/twist/1");
+    const Json& observed = member(j, p, "observed");
+    const std::string op = p + "/observed";
+    const int64_t animations = integer(member(observed, op, "animations"), op + "/animations");
+    const int64_t samples = integer(member(observed, op, "samples"), op + "/samples");
+    if (animations < 0 || animations > INT32_MAX) fail(op + "/animations", "expected a count >= 0");
+    if (samples < 0 || samples > INT32_MAX) fail(op + "/samples", "expected a count >= 0");
+    joint.animations = static_cast<int>(animations);
+    joint.samples = static_cast<int>(samples);
+    joint.observed_swing = number(member(observed, op, "swing"), op + "/swing");
+    const Json& seen = array(member(observed, op, "twist"), op + "/twist", 2);
+    joint.observed_twist_min = number(seen[0], op + "/twist/0");
+    joint.observed_twist_max = number(seen[1], op + "/twist/1");
+    return joint;
+}
+
 ProxyDocument readDocument(const Json& root) {
     if (!root.is_object()) fail("", "expected a JSON object");
     if (text(member(root, "", "format"), "/format") != kProxyFormat) {
@@ -199,6 +257,8 @@ ProxyDocument readDocument(const Json& root) {
             }
         }
         body.mass = readMass(member(b, p, "mass"), p + "/mass");
+        if (b.contains("stabilizedMass"))
+            body.stabilized_mass = readStabilizedMass(member(b, p, "stabilizedMass"), p + "/stabilizedMass", body.mass);
         const Json& q = member(b, p, "quality");
         const std::string qp = p + "/quality";
         body.quality.points = integer(member(q, qp, "points"), qp + "/points");
@@ -220,6 +280,11 @@ ProxyDocument readDocument(const Json& root) {
             fail(p, "no such body");
         }
         doc.disabled_collisions.emplace_back(a, b);
+    }
+    if (root.contains("joints")) {
+        const Json& joints = array(member(root, "", "joints"), "/joints");
+        for (size_t i = 0; i < joints.size(); ++i)
+            doc.joints.push_back(readJoint(joints[i], "/joints/" + std::to_string(i), doc.bodies.size()));
     }
     if (root.contains("quality")) {
         const Json& c = member(member(root, "", "quality"), "/quality", "coverage");

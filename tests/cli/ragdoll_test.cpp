@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -124,6 +125,116 @@ TEST(Ragdoll, RecookingACookedRagdollGivesTheSameBytes) {
         const std::string text = readFile(once);
         EXPECT_NE(text.find("\"physicsJoints\""), std::string::npos) << input;
         EXPECT_NE(text.find("\"connectedNode\""), std::string::npos) << input;
+    }
+}
+
+// `validate` knows the ragdoll invariants: the cooked files pass, and each broken invariant is reported at its
+// JSON pointer (exit 4), or refused by the reader (exit 3) when a joint names no body. boxman has no animation (its
+// joints get the --swing/--twist defaults); CesiumMan's limits come from its animation.
+TEST(Ragdoll, ValidateChecksJointsAndStabilizedMasses) {
+    const fs::path dir = makeTempDir("ragdoll-validate");
+    std::vector<fs::path> inputs = {testdataDir() / "boxman.glb"};
+    for (const fs::path& c : corpusCharacters())
+        if (c.stem() == "CesiumMan") inputs.push_back(c);
+    for (const fs::path& input : inputs) {
+        const fs::path out = dir / (input.stem().string() + ".json"), bad = dir / "bad.json";
+        ASSERT_EQ(runProxycook({"cook", input.string(), "-o", out.string(), "--bodies", "ragdoll", "-q"}).exit_code, 0)
+            << input;
+        ProcessResult ok = runProxycook({"validate", out.string()});
+        EXPECT_EQ(ok.exit_code, 0) << input << ok.err;
+        const Json doc = Json::parse(readFile(out));
+        ASSERT_GE(doc["joints"].size(), 2u) << input;
+        const bool animated = doc["joints"][0]["source"] == "animation";
+        EXPECT_EQ(animated, input.stem() == "CesiumMan") << input;
+        // A leaf body (no body names it as parent) and a body with children.
+        size_t leaf = 0, inner = 0;
+        for (size_t b = 0; b < doc["bodies"].size(); ++b) {
+            bool has_child = false;
+            for (const Json& o : doc["bodies"])
+                has_child = has_child || o["parent"] == b;
+            (has_child ? inner : leaf) = b;
+        }
+        ASSERT_FALSE(doc["bodies"][leaf]["parent"].is_null()) << input;
+
+        struct Mutation {
+            const char* what;
+            std::function<void(Json&)> apply;
+            std::string pointer;  // expected in the report
+            int exit_code;
+        };
+        const std::string j0 = "/joints/0";
+        const std::vector<Mutation> mutations = {
+            {"parent is not the child's parent", [](Json& d) { d["joints"][0]["parent"] = d["joints"][0]["child"]; },
+             j0 + "/parent", 4},
+            {"joint names no body", [](Json& d) { d["joints"][0]["child"] = 100000; }, j0 + "/child", 3},
+            {"twist min above max",
+             [](Json& d) {
+                 d["joints"][0]["limits"]["twist"] = Json::array({0.5, 0.1});
+             },
+             j0 + "/limits/twist", 4},
+            {"swing beyond pi", [](Json& d) { d["joints"][0]["limits"]["swing"] = 3.5; }, j0 + "/limits/swing", 4},
+            {"frame not a unit quaternion",
+             [](Json& d) {
+                 d["joints"][0]["frame"]["child"] = Json::array({0, 0, 0, 2});
+             },
+             j0 + "/frame/child", 4},
+            {"unknown source", [](Json& d) { d["joints"][0]["source"] = "guess"; }, j0 + "/source", 4},
+            {"a body with a parent has no joint", [](Json& d) { d["joints"].erase(d["joints"].size() - 1); }, "/joints",
+             4},
+            {"joints out of order", [](Json& d) { std::swap(d["joints"][0], d["joints"][1]); }, "/joints/1/child", 4},
+            {"stabilised mass off its chain's total",
+             [leaf](Json& d) {
+                 d["bodies"][leaf]["stabilizedMass"]["mass"] =
+                     1.05 * d["bodies"][leaf]["stabilizedMass"]["mass"].get<double>();
+             },
+             "/stabilizedMass/mass", 4},
+            {"leaf inertia not scaled with its mass",
+             [leaf](Json& d) {
+                 Json& s = d["bodies"][leaf]["stabilizedMass"];
+                 for (Json& row : s["inertia"])
+                     for (Json& v : row)
+                         v = 2 * v.get<double>();
+                 for (Json& v : s["inertiaDiagonal"])
+                     v = 2 * v.get<double>();
+             },
+             "/bodies/" + std::to_string(leaf) + "/stabilizedMass/inertia", 4},
+            {"parent moments not raised",
+             [inner](Json& d) {
+                 Json& s = d["bodies"][inner]["stabilizedMass"];
+                 for (Json& row : s["inertia"])
+                     for (Json& v : row)
+                         v = 1e-6 * v.get<double>();
+                 for (Json& v : s["inertiaDiagonal"])
+                     v = 1e-6 * v.get<double>();
+             },
+             "/bodies/" + std::to_string(inner) + "/stabilizedMass/inertiaDiagonal", 4},
+            {"stabilizedMass on some bodies only", [leaf](Json& d) { d["bodies"][leaf].erase("stabilizedMass"); },
+             "/bodies", 4},
+        };
+        for (const Mutation& m : mutations) {
+            Json broken = doc;
+            m.apply(broken);
+            writeFile(bad, broken.dump(2));
+            ProcessResult r = runProxycook({"validate", bad.string()});
+            EXPECT_EQ(r.exit_code, m.exit_code) << input << ": " << m.what << "\n" << r.err;
+            EXPECT_NE(r.err.find(m.pointer), std::string::npos) << input << ": " << m.what << "\n" << r.err;
+        }
+        // Limits that no longer cover what was seen (animation), or are not the recorded defaults (boxman).
+        Json broken = doc;
+        Json& limits = broken["joints"][0]["limits"];
+        limits["swing"] = animated ? 0.5 * broken["joints"][0]["observed"]["swing"].get<double>()
+                                   : limits["swing"].get<double>() + 0.01;
+        writeFile(bad, broken.dump(2));
+        ProcessResult r = runProxycook({"validate", bad.string()});
+        EXPECT_EQ(r.exit_code, 4) << input << r.err;
+        EXPECT_NE(r.err.find(animated ? j0 + "/limits" : j0 + "/limits/swing"), std::string::npos) << input << r.err;
+
+        // `diff` compares the joints: a changed limit is named, equal files are equal.
+        ProcessResult same = runProxycook({"diff", out.string(), out.string()});
+        EXPECT_EQ(same.exit_code, 0) << input << same.out << same.err;
+        ProcessResult differ = runProxycook({"diff", out.string(), bad.string()});
+        EXPECT_EQ(differ.exit_code, 6) << input << differ.out << differ.err;
+        EXPECT_NE(differ.out.find(j0 + "/limits/swing"), std::string::npos) << input << differ.out;
     }
 }
 

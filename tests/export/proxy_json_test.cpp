@@ -410,6 +410,77 @@ TEST(ProxyJson, ReaderAndWriterAgree) {
     EXPECT_EQ(json::parse(renderOrFail(*parsed)), json::parse(text));
 }
 
+// --bodies ragdoll: "joints" and "stabilizedMass" come back exactly (the same values render again), and a joint
+// naming a body that does not exist is refused with the pointer to it.
+TEST(ProxyJson, ReaderReadsRagdollJointsAndStabilizedMasses) {
+    ProxyDocument doc = makeDocument();
+    ProxyJoint joint;
+    joint.name = doc.bodies[1].name;
+    joint.child = 1;
+    joint.parent = 0;
+    joint.pivot_in_child = {0, 0, 0};
+    joint.pivot_in_parent = {0.1, -0.25, 1.0 / 3};
+    joint.frame_in_child = {0.5, -0.5, 0.5, 0.5};
+    joint.frame_in_parent = {0, 0.6, 0, 0.8};
+    joint.source = "animation";
+    joint.swing = 0.7;
+    joint.twist_min = -0.3;
+    joint.twist_max = 0.45;
+    joint.animations = 2;
+    joint.samples = 377;
+    joint.observed_swing = 0.525;
+    joint.observed_twist_min = -0.125;
+    joint.observed_twist_max = 0.275;
+    doc.joints.push_back(joint);
+    for (ProxyBody& body : doc.bodies) {
+        MassProperties m = body.mass;
+        m.mass *= 1.0 / 3;
+        for (auto& row : m.inertia.m)
+            for (double& v : row)
+                v *= 1.0 / 3;
+        m.principal_moments = m.principal_moments * (1.0 / 3);
+        body.stabilized_mass = m;
+    }
+    const std::string text = renderOrFail(doc);
+    Result<ProxyDocument> parsed = parseProxyJson(text, "ragdoll.json");
+    ASSERT_TRUE(parsed.ok()) << parsed.error().message();
+    ASSERT_EQ(parsed->joints.size(), 1u);
+    const ProxyJoint& back = parsed->joints[0];
+    EXPECT_EQ(back.name, joint.name);
+    EXPECT_EQ(back.child, 1);
+    EXPECT_EQ(back.parent, 0);
+    EXPECT_EQ(back.pivot_in_parent, joint.pivot_in_parent);
+    EXPECT_EQ(back.frame_in_child, joint.frame_in_child);
+    EXPECT_EQ(back.frame_in_parent, joint.frame_in_parent);
+    EXPECT_EQ(back.source, "animation");
+    EXPECT_EQ(back.swing, 0.7);
+    EXPECT_EQ(back.twist_min, -0.3);
+    EXPECT_EQ(back.twist_max, 0.45);
+    EXPECT_EQ(back.animations, 2);
+    EXPECT_EQ(back.samples, 377);
+    EXPECT_EQ(back.observed_swing, 0.525);
+    EXPECT_EQ(back.observed_twist_min, -0.125);
+    EXPECT_EQ(back.observed_twist_max, 0.275);
+    for (size_t b = 0; b < doc.bodies.size(); ++b) {
+        ASSERT_TRUE(parsed->bodies[b].stabilized_mass.has_value()) << b;
+        EXPECT_EQ(parsed->bodies[b].stabilized_mass->mass, doc.bodies[b].stabilized_mass->mass) << b;
+        EXPECT_EQ(parsed->bodies[b].stabilized_mass->inertia, doc.bodies[b].stabilized_mass->inertia) << b;
+    }
+    EXPECT_EQ(json::parse(renderOrFail(*parsed)), json::parse(text));
+
+    json broken = json::parse(text);
+    broken["joints"][0]["parent"] = 2;
+    Result<ProxyDocument> refused = parseProxyJson(broken.dump(), "ragdoll.json");
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.error().code, "not-a-proxy");
+    EXPECT_EQ(refused.error().where, "/joints/0/parent");
+    broken = json::parse(text);
+    broken["joints"][0]["limits"].erase("twist");
+    refused = parseProxyJson(broken.dump(), "ragdoll.json");
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.error().where, "/joints/0/limits/twist");
+}
+
 // A version 1 file (masses in joint-local units) is refused with its own code and a message saying to cook again,
 // not read as if its numbers were kilograms; the metric frame of a scaled body survives a round trip.
 TEST(ProxyJson, VersionOneIsRefusedAndMetricFrameRoundTrips) {
