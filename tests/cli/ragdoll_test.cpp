@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "common/geometry.h"
 #include "support/test_env.h"
 
 namespace proxycook::test {
@@ -125,6 +126,65 @@ TEST(Ragdoll, RecookingACookedRagdollGivesTheSameBytes) {
         const std::string text = readFile(once);
         EXPECT_NE(text.find("\"physicsJoints\""), std::string::npos) << input;
         EXPECT_NE(text.find("\"connectedNode\""), std::string::npos) << input;
+    }
+}
+
+Mat4 nodeLocal(const Json& node) {
+    if (node.contains("matrix")) {
+        Mat4 m;
+        for (size_t k = 0; k < 16; ++k)
+            m.m[k] = node["matrix"][k].get<double>();
+        return m;
+    }
+    Vec3 t{0, 0, 0}, s{1, 1, 1};
+    Quat q;
+    if (node.contains("translation")) t = {node["translation"][0], node["translation"][1], node["translation"][2]};
+    if (node.contains("scale")) s = {node["scale"][0], node["scale"][1], node["scale"][2]};
+    if (node.contains("rotation"))
+        q = {node["rotation"][0], node["rotation"][1], node["rotation"][2], node["rotation"][3]};
+    return composeTrs(t, q, s);
+}
+
+// A joint node and its connectedNode have the same world pose in the rest pose, also when the collider nodes they
+// hang under carry a --shape primitive's own transform (the joint nodes are then given in that frame).
+TEST(Ragdoll, JointFramesCoincideUnderConvexAndPrimitiveColliders) {
+    const fs::path dir = makeTempDir("ragdoll-shapes");
+    for (const char* shape : {"convex", "box", "capsule"}) {
+        const fs::path out = dir / (std::string(shape) + ".gltf");
+        ProcessResult cook = runProxycook({"cook", (testdataDir() / "boxman.glb").string(), "-o", out.string(),
+                                           "--bodies", "ragdoll", "--shape", shape, "-q"});
+        ASSERT_EQ(cook.exit_code, 0) << shape << cook.err;
+        const Json gltf = Json::parse(readFile(out));
+        const Json& nodes = gltf["nodes"];
+        std::vector<int> parent(nodes.size(), -1);
+        for (size_t n = 0; n < nodes.size(); ++n)
+            if (nodes[n].contains("children"))
+                for (const Json& c : nodes[n]["children"])
+                    parent[c.get<size_t>()] = static_cast<int>(n);
+        auto world = [&](size_t n) {
+            Mat4 m = nodeLocal(nodes[n]);
+            for (int p = parent[n]; p >= 0; p = parent[static_cast<size_t>(p)])
+                m = multiply(nodeLocal(nodes[static_cast<size_t>(p)]), m);
+            return m;
+        };
+        int joints = 0, moved_colliders = 0;
+        for (size_t n = 0; n < nodes.size(); ++n) {
+            const Json* khr =
+                nodes[n].contains("extensions") && nodes[n]["extensions"].contains("KHR_physics_rigid_bodies")
+                    ? &nodes[n]["extensions"]["KHR_physics_rigid_bodies"]
+                    : nullptr;
+            if (khr && khr->contains("collider") && nodes[n].contains("translation")) ++moved_colliders;
+            if (!khr || !khr->contains("joint")) continue;
+            ++joints;
+            const Mat4 a = world(n), b = world((*khr)["joint"]["connectedNode"].get<size_t>());
+            // boxman's numbers are short binary fractions: only rounding separates the two poses.
+            for (size_t k = 0; k < 16; ++k)
+                EXPECT_NEAR(a.m[k], b.m[k], 1e-9) << shape << " node " << n << " element " << k;
+        }
+        EXPECT_EQ(joints, 7) << shape;  // boxman: 8 bodies in one tree
+        if (std::string(shape) != "convex") {
+            EXPECT_GT(moved_colliders, 0) << shape << ": the case is not exercised";
+        }
     }
 }
 
