@@ -284,7 +284,8 @@ void validateRagdoll(const ProxyDocument& document, const std::function<void(std
             // S(b): every descendant's largest moment after the ratio step, once.
             double sum = 0;
             std::vector<size_t> stack(children[b].begin(), children[b].end());
-            while (!stack.empty() && stack.size() <= body_count) {
+            // At most body_count visits: a parent cycle (reported above) must not loop forever.
+            for (size_t visits = 0; !stack.empty() && visits < body_count; ++visits) {
                 const size_t c = stack.back();
                 stack.pop_back();
                 sum += scaled_max[c];

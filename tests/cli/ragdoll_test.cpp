@@ -268,6 +268,12 @@ TEST(Ragdoll, ValidateChecksJointsAndStabilizedMasses) {
                      v = 1e-6 * v.get<double>();
              },
              "/bodies/" + std::to_string(inner) + "/stabilizedMass/inertiaDiagonal", 4},
+            {"a parent cycle (validate must still finish)",
+             [inner](Json& d) {
+                 for (size_t b = 0; b < d["bodies"].size(); ++b)
+                     if (d["bodies"][b]["parent"] == inner) d["bodies"][inner]["parent"] = b;
+             },
+             "/bodies/" + std::to_string(inner) + "/parent", 4},
             {"stabilizedMass on some bodies only", [leaf](Json& d) { d["bodies"][leaf].erase("stabilizedMass"); },
              "/bodies", 4},
         };
