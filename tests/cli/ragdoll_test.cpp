@@ -320,10 +320,11 @@ TEST(Ragdoll, ValidateChecksJointsAndStabilizedMasses) {
 //     and Jolt's swing-twist cone above 90° gives way at impact (an experiment capping the cones at 86° in the
 //     loader gave 2.3% / 0.000%); at the end its left leg lies wedged against the right one and the contacts
 //     overpower the knee (with body-body collisions off it ends at 0.001%).
-// What is asserted everywhere: no NaN; both attachment frames of every joint coincide in the rest pose (1e-5, the
-// tool's default: the writer placed the joint nodes right); one joint per non-root body; nothing through the floor
-// (no body entirely more than 3 cm in it at any step, no vertex deeper than 3 cm at the end: the tool's defaults,
-// Jolt's 2 cm penetration slop + 1 cm); with body-body collisions off every joint ends within the 1%.
+// Asserted for every run (stabilised, --no-stabilize, floor contacts only): no NaN; both attachment frames of every
+// joint coincide in the rest pose (1e-5, the tool's default: the writer placed the joint nodes right); one joint
+// per non-root body; no body entirely more than 3 cm inside the floor at any step (the tool's default: Jolt's 2 cm
+// penetration slop + 1 cm). For the stabilised file also: no vertex deeper than those 3 cm at the end, and with
+// body-body collisions off every joint ends within the 1%.
 struct JoltExpectation {
     const char* stem;
     bool separation_holds;  // the 2% during the run and 1% at the end
