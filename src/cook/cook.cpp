@@ -1,4 +1,5 @@
 #include "cook/cook.h"
+#include "cook/ragdoll.h"
 
 #include <algorithm>
 #include <atomic>
@@ -510,6 +511,14 @@ SettingsList describeSettings(const CookSettings& settings) {
     } else {
         list.emplace_back("density", settings.density);
     }
+    if (settings.ragdoll.enabled) {
+        list.emplace_back("bodies", std::string("ragdoll"));
+        list.emplace_back("limitMargin", settings.ragdoll.limits.margin_deg);
+        list.emplace_back("swing", settings.ragdoll.limits.default_swing_deg);
+        list.emplace_back("twistMin", settings.ragdoll.limits.default_twist_min_deg);
+        list.emplace_back("twistMax", settings.ragdoll.limits.default_twist_max_deg);
+        list.emplace_back("stabilize", settings.ragdoll.stabilize);
+    }
     if (!settings.config_file.empty()) {
         list.emplace_back("config", std::filesystem::path(settings.config_file).filename().string());
     }
@@ -522,6 +531,9 @@ SettingsList describeSettings(const CookSettings& settings) {
         if (o.max_planes) list.emplace_back(key + "maxPlanes", int64_t{*o.max_planes});
         if (o.tolerance) list.emplace_back(key + "tolerance", *o.tolerance);
         if (o.shape) list.emplace_back(key + "shape", std::string(shapeModeName(*o.shape)));
+        if (o.swing_deg) list.emplace_back(key + "swing", *o.swing_deg);
+        if (o.twist_deg) list.emplace_back(key + "twistMin", o.twist_deg->first);
+        if (o.twist_deg) list.emplace_back(key + "twistMax", o.twist_deg->second);
     }
     return list;
 }
@@ -713,6 +725,8 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
     document.disabled_collisions = mergeBodyPairs(document.disabled_collisions, overlap.overlapping);
     document.overlap_pairs_tested = overlap.pairs_tested;
     measureDocumentCoverage(scene, settings.coverage, settings.jobs, settings.keep_points, document);
+    if (settings.ragdoll.enabled)
+        if (Status added = addRagdollJoints(scene, settings, partition, document); !added) return added.error();
     return document;
 }
 

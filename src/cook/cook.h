@@ -12,6 +12,7 @@
 #include "hull/hull.h"
 #include "io/scene.h"
 #include "skin/bones.h"
+#include "skin/joint_limits.h"
 
 namespace proxycook {
 
@@ -26,6 +27,17 @@ struct JointOverride {
     std::optional<int> max_planes;
     std::optional<double> tolerance;
     std::optional<ShapeMode> shape;
+    // --bodies ragdoll: this joint's limits, replacing what the animations (or the defaults) gave. Degrees.
+    std::optional<double> swing_deg;                     // cone half-angle, in (0, 180]
+    std::optional<std::pair<double, double>> twist_deg;  // [min, max], in [-180, 180], min < max
+};
+
+// --bodies ragdoll (issue 15): one joint per parent/child body pair, limits from the file's animations
+// (skin/joint_limits.h), masses stabilised along each chain (mass/ragdoll_stabilize.h) unless `stabilize` is off.
+struct RagdollSettings {
+    bool enabled = false;
+    bool stabilize = true;      // --no-stabilize turns it off
+    JointLimitSettings limits;  // --limit-margin, --swing, --twist
 };
 
 struct CookSettings {
@@ -45,6 +57,7 @@ struct CookSettings {
     bool keep_points = false;                    // copy each body's points into ProxyBody::points (for --report)
     std::string config_file;                     // recorded in the output's settings (file name only); empty when none
     CoverageMode coverage = CoverageMode::Auto;  // document-level quality.coverage (cook/coverage_quality.h)
+    RagdollSettings ragdoll;                     // --bodies ragdoll
 };
 
 // The hull settings for one joint: settings.hull with every matching override applied.
@@ -77,7 +90,11 @@ struct ValidationProblem {
 // density (settings.density, or settings.totalMass spread over the bodies' volumeM3) × volumeM3, the mass recomputed
 // from the shape mapped by metricStretch at that density equals the stored one (volumeUnits3, volumeM3, centre,
 // inertia; relative 1e-9),
-// principal moments ascending and consistent with the orientation, parents acyclic, disabled pairs valid.
+// principal moments ascending and consistent with the orientation, parents acyclic, disabled pairs valid; for a
+// ragdoll (--bodies ragdoll) one joint per body with a parent, between the two, limits in range and covering what the
+// animations showed (exactly observed + limitMargin when recorded), default limits as recorded, and the stabilised
+// masses keeping each chain's total with parent/child ratios in [0.8, 1.2] and parents' moments raised as
+// mass/ragdoll_stabilize.h says.
 std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& document);
 
 }  // namespace proxycook

@@ -20,6 +20,7 @@
 
 #include "common/json_nesting.h"
 #include "export/gltf_container.h"
+#include "export/gltf_joints.h"
 #include "export/gltf_physics.h"
 #include "export/previous_cook.h"
 
@@ -643,14 +644,16 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
         Json node = Json::object();
         node["name"] = nodeBaseName(body) + "_collider";
         if (settings.mesh_on_collider_node) node["mesh"] = mesh_index;
-        MassProperties mass = body.mass;
+        // A ragdoll's bodies carry their stabilised masses in the glTF (the proxy JSON keeps both).
+        const MassProperties& exact_or_stabilized = body.stabilized_mass ? *body.stabilized_mass : body.mass;
+        MassProperties mass = exact_or_stabilized;
         if (body.primitive) {
             const PrimitiveFrame frame = primitiveFrame(*body.primitive);
             node["translation"] = vec3Json(frame.center);
             const Quat& q = frame.rotation;
             node["rotation"] =
                 Json::array({q.x == 0 ? 0.0 : q.x, q.y == 0 ? 0.0 : q.y, q.z == 0 ? 0.0 : q.z, q.w == 0 ? 0.0 : q.w});
-            mass = massInShapeFrame(body.mass, frame);
+            mass = massInShapeFrame(exact_or_stabilized, frame);
         }
         Json extensions = Json::object();
         if (want_khr) {
@@ -700,6 +703,8 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
         Json& joint = nodes[static_cast<size_t>(document.bodies[b].node)];
         arrayMember(joint, "children").push_back(first_node + b);
     }
+    if (want_khr && settings.motion == BodyMotion::Dynamic)
+        appendRagdollJoints(document, nodes, first_node, objectMember(top.object("extensions"), kKhrPhysics));
 
     // --- extension lists ---------------------------------------------------------------------------------------
     Json& used = top.array("extensionsUsed");

@@ -96,11 +96,12 @@ std::vector<std::string> openedPaths(const std::vector<std::string>& args, const
     return paths;
 }
 
-// True for what the dynamic loader and the C library open (shared libraries, locale, /proc/self).
+// True for what the dynamic loader and the C library open (shared libraries, locale, /proc/self; glibc's free()
+// reads /proc/sys/vm/overcommit_memory when it shrinks a thread's heap, as the coverage sampler's frees now make it).
 bool isSystemPath(const std::string& path) {
     for (const char* prefix :
          {"/lib", "/usr/lib", "/usr/share/locale", "/etc/ld.so", "/proc/self/", "/sys/devices/system/cpu", "/usr/lib64",
-          "/lib64", "/etc/localtime", "/usr/share/zoneinfo"})
+          "/lib64", "/etc/localtime", "/usr/share/zoneinfo", "/proc/sys/vm/overcommit_memory"})
         if (path.rfind(prefix, 0) == 0) return true;
     return false;
 }
