@@ -306,13 +306,15 @@ TEST(Ragdoll, ValidateChecksJointsAndStabilizedMasses) {
 
 // The real engine (issue 15's test): every corpus character cooked with --bodies ragdoll (--engine jolt, so Jolt's
 // float hull builder accepts every hull) is dropped 0.5 m onto a floor for 4 s at 60 Hz by tools/jolt-ragdoll.mjs,
-// which loads the .glb alone (a SwingTwistConstraint per joint). The solver runs 8 collision steps per frame with 30
-// velocity and 15 position iterations: the issue fixes the frame rate, a loader chooses its iterations, and with
-// Jolt's defaults (1 step, 10/2) even CesiumMan separates 5.9% of its height at impact (numbers in the README).
+// which loads the .glb alone (a SwingTwistConstraint per joint). The solver runs 12 collision steps per frame with
+// 30 velocity and 15 position iterations: the issue fixes the frame rate, a loader chooses its iterations, and with
+// Jolt's defaults (1 step, 10/2) even CesiumMan separates 5.9% of its height at impact (numbers in the README). At
+// 8 steps CesiumMan's impact separation is 1.6% or 3.4% depending on which 256-vertex neck hull the engine preset
+// gave it (a chaotic contact): 12 keeps it at 0.8-1.0% for either.
 //
 // Measured with these settings, stabilised masses (run / end separation, % of height; KE at the end / its peak):
-//   CesiumMan    1.58 / 0.000, 0.000%      RiggedFigure 0.02 / 0.000, 0.000%
-//   Fox          0.84 / 0.053, 25.5%       Xbot         8.17 / 3.62,  0.050%
+//   CesiumMan    0.84 / 0.000, 0.000%      RiggedFigure 0.01 / 0.000, 0.000%
+//   Fox          0.73 / 0.035, 28.5%       Xbot         4.05 / 2.43,  0.053%
 // so two of the issue's criteria do not hold on two characters, and are not asserted there (kExpect below):
 //   - Fox is 79 units tall, i.e. 79 m in glTF's metres: it takes ~7x longer than a human to fall over
 //     (time ~ sqrt(height / g)), and at 4 s it is still toppling; "energy under 1% of its peak at 4 s" cannot hold.
@@ -335,7 +337,7 @@ constexpr JoltExpectation kExpect[] = {
 
 Json runJoltRagdoll(const fs::path& glb, const std::vector<std::string>& extra, int* exit_code) {
     std::vector<std::string> argv = {"node", (sourceDir() / "tools" / "jolt-ragdoll.mjs").string(), glb.string()};
-    for (const char* arg : {"--substeps", "8", "--velocity-steps", "30", "--position-steps", "15"})
+    for (const char* arg : {"--substeps", "12", "--velocity-steps", "30", "--position-steps", "15"})
         argv.push_back(arg);
     argv.insert(argv.end(), extra.begin(), extra.end());
     ProcessResult run = runProcess(argv);
