@@ -245,16 +245,26 @@ MassProperties massInShapeFrame(const MassProperties& mass, const PrimitiveFrame
     return local;
 }
 
-// The KHR_implicit_shapes shape object (a tapered capsule is a capsule with radiusTop != radiusBottom).
-Json khrImplicitShape(const Primitive& shape) {
-    Json out = Json::object();
+// Sphere {radius} and box {size}, which KHR_implicit_shapes and OMI_physics_shape write alike; false for capsules.
+bool sphereOrBoxShape(const Primitive& shape, Json& out) {
     if (const auto* s = std::get_if<SphereShape>(&shape)) {
         out["type"] = "sphere";
         out["sphere"] = Json::object({{"radius", s->radius}});
-    } else if (const auto* b = std::get_if<BoxShape>(&shape)) {
+        return true;
+    }
+    if (const auto* b = std::get_if<BoxShape>(&shape)) {
         out["type"] = "box";
         out["box"] = Json::object({{"size", vec3Json(b->half_extents * 2.0)}});
-    } else if (const auto* c = std::get_if<CapsuleShape>(&shape)) {
+        return true;
+    }
+    return false;
+}
+
+// The KHR_implicit_shapes shape object (a tapered capsule is a capsule with radiusTop != radiusBottom).
+Json khrImplicitShape(const Primitive& shape) {
+    Json out = Json::object();
+    if (sphereOrBoxShape(shape, out)) return out;
+    if (const auto* c = std::get_if<CapsuleShape>(&shape)) {
         out["type"] = "capsule";
         out["capsule"] =
             Json::object({{"height", 2 * c->half_height}, {"radiusBottom", c->radius}, {"radiusTop", c->radius}});
@@ -272,13 +282,7 @@ Json khrImplicitShape(const Primitive& shape) {
 // the same segment, which contains it (conservative, looser than the KHR shape).
 Json omiShape(const Primitive& shape) {
     Json out = Json::object();
-    if (const auto* s = std::get_if<SphereShape>(&shape)) {
-        out["type"] = "sphere";
-        out["sphere"] = Json::object({{"radius", s->radius}});
-    } else if (const auto* b = std::get_if<BoxShape>(&shape)) {
-        out["type"] = "box";
-        out["box"] = Json::object({{"size", vec3Json(b->half_extents * 2.0)}});
-    } else {
+    if (!sphereOrBoxShape(shape, out)) {
         double half_height = 0, radius = 0;
         if (const auto* c = std::get_if<CapsuleShape>(&shape)) {
             half_height = c->half_height, radius = c->radius;
