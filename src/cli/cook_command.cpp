@@ -57,13 +57,14 @@ std::string escapeForMake(const std::string& path) {
     return out;
 }
 
-// "coverage: 99.12% ±0.09% of the interior in a body, 5.10% in two or more (40000 samples)", or why not.
+// "coverage: 99.12% ±0.09% of the interior in a body, 5.10% ±0.61% in two or more (5000 samples)", or why not.
 void printCoverageLine(const ProxyDocument& document) {
     if (!document.quality.present) return;
     const CoverageQuality& c = document.quality.coverage;
     if (c.status == "measured") {
-        std::printf("coverage: %.2f%% ±%.2f%% of the interior in a body, %.2f%% in two or more (%" PRId64 " samples)\n",
-                    100 * c.covered, 100 * c.half_width, 100 * c.overlap, c.samples);
+        std::printf("coverage: %.2f%% ±%.2f%% of the interior in a body, %.2f%% ±%.2f%% in two or more (%" PRId64
+                    " samples)\n",
+                    100 * c.covered, 100 * c.half_width, 100 * c.overlap, 100 * c.overlap_half_width, c.samples);
     } else if (c.status == "open-mesh") {
         std::printf("coverage: cannot be measured, the mesh is open (%" PRId64 " boundary, %" PRId64
                     " non-manifold, %" PRId64 " inconsistently wound edges)\n",

@@ -53,7 +53,10 @@ void measureDocumentCoverage(const Scene& scene, CoverageMode mode, int jobs, bo
 
     CoverageSettings settings;
     settings.keep_uncovered_points = keep_points;
-    settings.target_half_width = 0.005;  // ±0.5% at 95% on both fractions: 10,000 samples often suffice
+    // ±0.5% at 95% on the covered fraction, ±1% on the overlap: from 4,000 samples, about 5,000 for a corpus
+    // character (its overlap near 0.1 sets the count; ±0.5% on it too would take 15,000-20,000).
+    settings.target_half_width = 0.005;
+    settings.overlap_target_half_width = 0.01;
     const unsigned threads = jobs > 0 ? static_cast<unsigned>(jobs) : std::thread::hardware_concurrency();
     settings.jobs = std::max(1u, threads);
     const CoverageResult r = measureCoverage(analyzeMeshTopology(positions, triangles), bodies, settings);
@@ -68,6 +71,7 @@ void measureDocumentCoverage(const Scene& scene, CoverageMode mode, int jobs, bo
             q.covered = r.covered_fraction;
             q.overlap = r.overlap_fraction;
             q.half_width = r.covered_half_width;
+            q.overlap_half_width = r.overlap_half_width;
             q.seed = seed;
             if (keep_points) document.uncovered_points = r.uncovered_points;
             break;

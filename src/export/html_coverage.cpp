@@ -71,8 +71,9 @@ std::string renderCoverageSection(const ProxyDocument& document) {
     std::string html = "<section class=\"panel\" id=\"coverage\"><h2>Coverage</h2>\n<p class=\"facts\">";
     if (c.status == "measured") {
         html += percent(c.covered) + " &plusmn;" + percent(c.half_width) + " of the interior in a body, " +
-                percent(c.overlap) + " in two or more (" + std::to_string(c.samples) + " samples); " +
-                std::to_string(document.uncovered_points.size()) + " uncovered samples in red (mesh space, bind pose)";
+                percent(c.overlap) + " &plusmn;" + percent(c.overlap_half_width) + " in two or more (" +
+                std::to_string(c.samples) + " samples); " + std::to_string(document.uncovered_points.size()) +
+                " uncovered samples in red (mesh space, bind pose)";
     } else if (c.status == "open-mesh") {
         html += "cannot be measured: the mesh is open (" + std::to_string(c.boundary_edges) + " boundary, " +
                 std::to_string(c.non_manifold_edges) + " non-manifold, " + std::to_string(c.inconsistent_edges) +

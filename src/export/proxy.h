@@ -83,10 +83,11 @@ struct CoverageQuality {
     std::string status;  // "measured", "open-mesh", "empty-interior", or "not-measured" (reason says why)
     std::string reason;  // for "not-measured"
     int64_t samples = 0, covered_samples = 0, overlap_samples = 0;
-    double covered = 0;     // fraction of the interior samples in at least one body
-    double overlap = 0;     // fraction in two or more bodies
-    double half_width = 0;  // 95% confidence half-width of `covered`
-    std::string seed;       // the sampler's fixed seed, "0x" + 16 hex digits
+    double covered = 0;             // fraction of the interior samples in at least one body
+    double overlap = 0;             // fraction in two or more bodies
+    double half_width = 0;          // 95% confidence half-width of `covered` (Wilson score interval)
+    double overlap_half_width = 0;  // the same for `overlap` (0 when read from a file without it)
+    std::string seed;               // the sampler's fixed seed, "0x" + 16 hex digits
     int64_t boundary_edges = 0, non_manifold_edges = 0, inconsistent_edges = 0;  // for "open-mesh"
 };
 

@@ -339,6 +339,8 @@ Json buildTree(TreeBuilder& builder, const ProxyDocument& document) {
             coverage["overlap"] = builder.number(c.overlap, [] { return std::string("quality.coverage.overlap"); });
             coverage["halfWidth95"] =
                 builder.number(c.half_width, [] { return std::string("quality.coverage.halfWidth95"); });
+            coverage["overlapHalfWidth95"] =
+                builder.number(c.overlap_half_width, [] { return std::string("quality.coverage.overlapHalfWidth95"); });
             coverage["samples"] = c.samples;
             coverage["coveredSamples"] = c.covered_samples;
             coverage["overlapSamples"] = c.overlap_samples;
@@ -371,10 +373,15 @@ void appendDouble(std::string& out, double value) {
         text.remove_prefix(1);
     }
     const size_t e = text.find('e');
-    std::string digits;
+    // The significant digits without the point, and the exponent of the first one (no allocation: this runs for
+    // every number of the document).
+    char digit_buffer[32];
+    size_t digit_count = 0;
     for (char c : text.substr(0, e))
-        if (c != '.') digits += c;
-    const int exponent = std::atoi(std::string(text.substr(e + 1)).c_str());  // of the first digit
+        if (c != '.') digit_buffer[digit_count++] = c;
+    const std::string_view digits(digit_buffer, digit_count);
+    int exponent = 0;
+    std::from_chars(text.data() + e + 1 + (text[e + 1] == '+' ? 1 : 0), text.data() + text.size(), exponent);
     const int k = static_cast<int>(digits.size());
     const int n = exponent + 1;  // position of the decimal point relative to the start of digits
     constexpr int kMinExp = -4, kMaxExp = 15;
@@ -383,9 +390,9 @@ void appendDouble(std::string& out, double value) {
         out.append(static_cast<size_t>(n - k), '0');
         out += ".0";
     } else if (0 < n && n <= kMaxExp) {
-        out.append(digits, 0, static_cast<size_t>(n));
+        out.append(digits.substr(0, static_cast<size_t>(n)));
         out += '.';
-        out.append(digits, static_cast<size_t>(n));
+        out.append(digits.substr(static_cast<size_t>(n)));
     } else if (kMinExp < n && n <= 0) {
         out += "0.";
         out.append(static_cast<size_t>(-n), '0');
@@ -394,7 +401,7 @@ void appendDouble(std::string& out, double value) {
         out += digits[0];
         if (k > 1) {
             out += '.';
-            out.append(digits, 1);
+            out.append(digits.substr(1));
         }
         char exp_text[16];
         std::snprintf(exp_text, sizeof exp_text, "e%c%02d", exponent < 0 ? '-' : '+', std::abs(exponent));
@@ -402,9 +409,32 @@ void appendDouble(std::string& out, double value) {
     }
 }
 
+// A JSON string as nlohmann's dump writes it: printable ASCII without '"' or '\\' is copied between quotes; anything
+// else (escapes, UTF-8, invalid bytes replaced by U+FFFD) goes through dump, so the bytes are the same either way.
+void appendString(std::string& out, const std::string& text) {
+    for (char c : text) {
+        const auto u = static_cast<unsigned char>(c);
+        if (u < 0x20 || u >= 0x7F || c == '"' || c == '\\') {
+            out += Json(text).dump(-1, ' ', false, Json::error_handler_t::replace);
+            return;
+        }
+    }
+    out += '"';
+    out += text;
+    out += '"';
+}
+
 void appendScalar(std::string& out, const Json& value) {
     if (value.is_number_float()) {
         appendDouble(out, value.get<double>());
+    } else if (value.is_number_integer()) {  // signed or unsigned: the same digits as dump
+        char buffer[32];
+        const auto result = value.is_number_unsigned()
+                                ? std::to_chars(buffer, buffer + sizeof buffer, value.get<uint64_t>())
+                                : std::to_chars(buffer, buffer + sizeof buffer, value.get<int64_t>());
+        out.append(buffer, result.ptr);
+    } else if (value.is_string()) {
+        appendString(out, value.get_ref<const std::string&>());
     } else {
         out += value.dump(-1, ' ', false, Json::error_handler_t::replace);
     }
@@ -422,7 +452,7 @@ void appendValue(std::string& out, const Json& value, int indent) {
         size_t i = 0;
         for (const auto& [key, child] : value.items()) {
             appendIndent(out, indent + 2);
-            out += Json(key).dump(-1, ' ', false, Json::error_handler_t::replace);
+            appendString(out, key);
             out += ": ";
             appendValue(out, child, indent + 2);
             out += ++i < value.size() ? ",\n" : "\n";

@@ -296,6 +296,8 @@ ProxyDocument readDocument(const Json& root) {
             q.covered = number(member(c, cp, "covered"), cp + "/covered");
             q.overlap = number(member(c, cp, "overlap"), cp + "/overlap");
             q.half_width = number(member(c, cp, "halfWidth95"), cp + "/halfWidth95");
+            if (c.contains("overlapHalfWidth95"))
+                q.overlap_half_width = number(member(c, cp, "overlapHalfWidth95"), cp + "/overlapHalfWidth95");
             q.samples = integer(member(c, cp, "samples"), cp + "/samples");
             q.covered_samples = integer(member(c, cp, "coveredSamples"), cp + "/coveredSamples");
             q.overlap_samples = integer(member(c, cp, "overlapSamples"), cp + "/overlapSamples");

@@ -36,6 +36,13 @@ int perturbedOrient(Vec3 a, Vec3 b, Vec3 p) {
     return 0;
 }
 
+// Half-width of the 95% Wilson score interval of k successes in n > 0 trials: z/(1 + z^2/n) sqrt(p(1-p)/n +
+// z^2/(4n^2)), p = k/n, z = 1.96.
+double wilsonHalfWidth(size_t k, size_t n) {
+    const double z = 1.96, nn = static_cast<double>(n), p = static_cast<double>(k) / nn;
+    return z / (1 + z * z / nn) * std::sqrt(p * (1 - p) / nn + z * z / (4 * nn * nn));
+}
+
 }  // namespace
 
 const char* coverageStatusName(CoverageStatus status) {
@@ -65,6 +72,15 @@ MeshInsideTest::MeshInsideTest(std::span<const Vec3> vertices, std::span<const u
         bounds_.add(v);
     const size_t count = triangles_.size() / 3;
     max_x_.resize(count);
+    facing_.resize(count);
+    box_yz_.resize(count);
+    for (size_t t = 0; t < count; ++t) {
+        const Vec3 a = vertices_[triangles_[3 * t]], b = vertices_[triangles_[3 * t + 1]],
+                   c = vertices_[triangles_[3 * t + 2]];
+        facing_[t] = static_cast<int8_t>(orient2dProjected(a, b, c, 0));
+        box_yz_[t] = {std::min({a.y, b.y, c.y}), std::max({a.y, b.y, c.y}), std::min({a.z, b.z, c.z}),
+                      std::max({a.z, b.z, c.z})};
+    }
     if (count == 0 || bounds_.empty()) return;
     const Vec3 extent = bounds_.extent();
     // About one triangle per cell and at least 128 x 128 cells (small meshes have large triangles), roughly square.
@@ -123,9 +139,12 @@ MeshInsideTest::MeshInsideTest(std::span<const Vec3> vertices, std::span<const u
                     voxel_winding_[static_cast<size_t>((z * kVoxels + y) * kVoxels + x)] = kTouched;
     }
     // Along x, an untouched voxel next to an untouched one has its winding: the segment between their centres
-    // stays inside the two voxels, which no triangle's box reaches. One ray per run instead of one per voxel.
+    // stays inside the two voxels, which no triangle's box reaches. The other runs read theirs from one line per
+    // row (see lineHits): exact, since no hit triangle's x range reaches an untouched voxel's centre.
+    std::vector<std::pair<double, int>> hits;
     for (int z = 0; z < kVoxels; ++z)
-        for (int y = 0; y < kVoxels; ++y)
+        for (int y = 0; y < kVoxels; ++y) {
+            bool have_hits = false;
             for (int x = 0; x < kVoxels; ++x) {
                 const size_t v = static_cast<size_t>((z * kVoxels + y) * kVoxels + x);
                 if (voxel_winding_[v] == kTouched) continue;
@@ -143,8 +162,41 @@ MeshInsideTest::MeshInsideTest(std::span<const Vec3> vertices, std::span<const u
                     voxel_winding_[v] = kTouched;
                     continue;
                 }
-                voxel_winding_[v] = rayWinding(centre);
+                if (!have_hits) {
+                    lineHits(centre.y, centre.z, hits);
+                    have_hits = true;
+                }
+                int winding = 0;
+                for (const auto& [hit_x, facing] : hits)
+                    if (hit_x > centre.x) winding += facing;
+                voxel_winding_[v] = winding;
             }
+        }
+}
+
+void MeshInsideTest::lineHits(double y, double z, std::vector<std::pair<double, int>>& hits) const {
+    hits.clear();
+    const Vec3 p{bounds_.min.x, y, z};
+    if (cell_offsets_.empty() || !isFinite(p)) return;
+    if (p.y < bounds_.min.y || p.y >= bounds_.max.y || p.z < bounds_.min.z || p.z >= bounds_.max.z) return;
+    const size_t cell =
+        static_cast<size_t>(cellZ(p.z)) * static_cast<size_t>(cells_y_) + static_cast<size_t>(cellY(p.y));
+    for (uint32_t i = cell_offsets_[cell]; i < cell_offsets_[cell + 1]; ++i) {
+        const uint32_t t = cell_triangles_[i];
+        const int facing = facing_[t];
+        if (facing == 0) continue;
+        const std::array<double, 4>& yz = box_yz_[t];
+        if (p.y < yz[0] || p.y >= yz[1] || p.z < yz[2] || p.z >= yz[3]) continue;
+        const Vec3 a = vertices_[triangles_[3 * t]], b = vertices_[triangles_[3 * t + 1]],
+                   c = vertices_[triangles_[3 * t + 2]];
+        if (perturbedOrient(a, b, p) != facing || perturbedOrient(b, c, p) != facing ||
+            perturbedOrient(c, a, p) != facing)
+            continue;
+        // Where the line meets the triangle's plane, clamped to the triangle's x range (the true hit lies in it).
+        const Vec3 n = cross(b - a, c - a);
+        const double x = a.x - (n.y * (y - a.y) + n.z * (z - a.z)) / n.x;
+        hits.emplace_back(std::clamp(std::isfinite(x) ? x : a.x, std::min({a.x, b.x, c.x}), max_x_[t]), facing);
+    }
 }
 
 int MeshInsideTest::voxelAxis(double c, int axis) const {
@@ -171,27 +223,36 @@ int MeshInsideTest::cellZ(double z) const {
     return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(cells_z_ - 1)));
 }
 
-std::vector<Aabb> MeshInsideTest::candidateVoxels() const {
-    std::vector<Aabb> boxes;
+std::vector<uint32_t> MeshInsideTest::candidateVoxelIndices() const {
+    std::vector<uint32_t> indices;
     const Vec3 extent = bounds_.extent();
-    if (voxel_winding_.empty() || !(extent.x > 0 && extent.y > 0 && extent.z > 0)) return boxes;
+    if (voxel_winding_.empty() || !(extent.x > 0 && extent.y > 0 && extent.z > 0)) return indices;
+    for (size_t v = 0; v < voxel_winding_.size(); ++v)
+        if (voxel_winding_[v] != 0) indices.push_back(static_cast<uint32_t>(v));
+    return indices;
+}
+
+Aabb MeshInsideTest::voxelBox(uint32_t v) const {
+    const Vec3 extent = bounds_.extent();
     const auto edge = [&](int axis, int i) {
         return i == kVoxels ? bounds_.max[axis] : bounds_.min[axis] + i * (extent[axis] / kVoxels);
     };
-    for (int z = 0; z < kVoxels; ++z)
-        for (int y = 0; y < kVoxels; ++y)
-            for (int x = 0; x < kVoxels; ++x) {
-                if (voxel_winding_[static_cast<size_t>((z * kVoxels + y) * kVoxels + x)] == 0) continue;
-                // Back from the rotated frame: rotated axis k is input axis (ray_axis_ + k) % 3.
-                const int index[3] = {x, y, z};
-                Aabb box;
-                for (int k = 0; k < 3; ++k) {
-                    const int axis = (ray_axis_ + k) % 3;
-                    box.min[axis] = edge(k, index[k]);
-                    box.max[axis] = edge(k, index[k] + 1);
-                }
-                boxes.push_back(box);
-            }
+    const int index[3] = {static_cast<int>(v % kVoxels), static_cast<int>(v / kVoxels % kVoxels),
+                          static_cast<int>(v / (kVoxels * kVoxels))};
+    Aabb box;
+    for (int k = 0; k < 3; ++k) {
+        // Back from the rotated frame: rotated axis k is input axis (ray_axis_ + k) % 3.
+        const int axis = (ray_axis_ + k) % 3;
+        box.min[axis] = edge(k, index[k]);
+        box.max[axis] = edge(k, index[k] + 1);
+    }
+    return box;
+}
+
+std::vector<Aabb> MeshInsideTest::candidateVoxels() const {
+    std::vector<Aabb> boxes;
+    for (uint32_t v : candidateVoxelIndices())
+        boxes.push_back(voxelBox(v));
     return boxes;
 }
 
@@ -215,10 +276,14 @@ int MeshInsideTest::rayWinding(Vec3 p) const {
     for (uint32_t i = cell_offsets_[cell]; i < cell_offsets_[cell + 1]; ++i) {
         const uint32_t t = cell_triangles_[i];
         if (max_x_[t] < p.x) continue;  // entirely behind p
+        const int facing = facing_[t];  // sign of the normal's x
+        if (facing == 0) continue;      // parallel to the ray: a generic ray never hits it
+        // Outside the triangle's (y, z) box the perturbed point is outside it too, except on the box's low edges,
+        // where the perturbation (+e, +e^2) can move it in: only a strict reject there.
+        const std::array<double, 4>& yz = box_yz_[t];
+        if (p.y < yz[0] || p.y >= yz[1] || p.z < yz[2] || p.z >= yz[3]) continue;
         const Vec3 a = vertices_[triangles_[3 * t]], b = vertices_[triangles_[3 * t + 1]],
                    c = vertices_[triangles_[3 * t + 2]];
-        const int facing = orient2dProjected(a, b, c, 0);  // sign of the normal's x
-        if (facing == 0) continue;                         // parallel to the ray: a generic ray never hits it
         if (perturbedOrient(a, b, p) != facing || perturbedOrient(b, c, p) != facing ||
             perturbedOrient(c, a, p) != facing)
             continue;
@@ -251,7 +316,7 @@ CoverageResult measureCoverage(const MeshTopology& topology, std::span<const Cov
     const size_t wanted = std::max<size_t>(1, settings.samples);
     const size_t blocks = std::clamp<size_t>(settings.blocks, 1, wanted);
     const Vec3 extent = box.extent();
-    const std::vector<Aabb> candidates = mesh.candidateVoxels();
+    const std::vector<uint32_t> candidates = mesh.candidateVoxelIndices();
     struct Block {
         SplitMix64 random{0};
         size_t samples = 0, attempts = 0, covered = 0, overlapped = 0;
@@ -274,11 +339,12 @@ CoverageResult measureCoverage(const MeshTopology& topology, std::span<const Cov
             // Drawn in a fixed order (x, y, z) so the sequence does not depend on evaluation order.
             // A candidate voxel (all of equal volume, so the draw stays uniform over their union, which holds
             // the interior), then a point in it: far fewer rejected draws than the whole bounding box gives.
-            const Aabb& cell = candidates.empty()
-                                   ? box
-                                   : candidates[std::min(candidates.size() - 1,
-                                                         static_cast<size_t>(out.random.unit() *
-                                                                             static_cast<double>(candidates.size())))];
+            const Aabb cell =
+                candidates.empty()
+                    ? box
+                    : mesh.voxelBox(candidates[std::min(
+                          candidates.size() - 1,
+                          static_cast<size_t>(out.random.unit() * static_cast<double>(candidates.size())))]);
             const Vec3 size = candidates.empty() ? extent : cell.extent();
             const double ux = out.random.unit();
             const double uy = out.random.unit();
@@ -323,11 +389,14 @@ CoverageResult measureCoverage(const MeshTopology& topology, std::span<const Cov
         for (std::thread& thread : threads)
             thread.join();
     };
-    // Sequential stopping: a first stage of a quarter of the samples, then the count the fractions measured so far
-    // need for the target half-width (n = 1.96^2 f (1 - f) / h^2 for the less certain fraction, +10%, rounded up
-    // to 1,000), never more than `samples`. Every stage's totals depend only on the seed, so where it stops is
-    // deterministic too.
-    size_t stage = settings.target_half_width > 0 ? std::max(blocks, wanted / 4) : wanted;
+    // Sequential stopping: a first stage (`first_stage` samples), then the count the fractions measured so far
+    // need for their target half-widths (the Wilson half-width shrinks as 1/sqrt(n): n h_now^2 / h_target^2 for
+    // the less certain fraction, +10%, rounded up to 1,000), never more than `samples`. Every stage's totals
+    // depend only on the seed, so where it stops is deterministic too.
+    const double covered_target = settings.target_half_width;
+    const double overlap_target =
+        settings.overlap_target_half_width > 0 ? settings.overlap_target_half_width : settings.target_half_width;
+    size_t stage = covered_target > 0 ? std::clamp(settings.first_stage, blocks, wanted) : wanted;
     for (;;) {
         stage = std::min(stage, wanted);
         run_stage(stage);
@@ -342,12 +411,11 @@ CoverageResult measureCoverage(const MeshTopology& topology, std::span<const Cov
             stage = wanted;
             continue;
         }
-        const auto needed = [&](size_t k) {
-            const double f = static_cast<double>(k) / static_cast<double>(n);
-            const double h = settings.target_half_width;
-            return 1.96 * 1.96 * f * (1 - f) / (h * h);
+        const auto needed = [&](size_t k, double target) {
+            const double h = wilsonHalfWidth(k, n);
+            return static_cast<double>(n) * (h * h) / (target * target);
         };
-        const double need = std::max(needed(covered), needed(overlapped));
+        const double need = std::max(needed(covered, covered_target), needed(overlapped, overlap_target));
         if (need <= static_cast<double>(n)) break;
         const double next = std::ceil(1.1 * need / 1000) * 1000;
         stage = next >= static_cast<double>(wanted) ? wanted : std::max(stage + 1, static_cast<size_t>(next));
@@ -364,7 +432,8 @@ CoverageResult measureCoverage(const MeshTopology& topology, std::span<const Cov
     const double n = static_cast<double>(result.samples);
     result.covered_fraction = static_cast<double>(result.covered) / n;
     result.overlap_fraction = static_cast<double>(result.overlapped) / n;
-    result.covered_half_width = 1.96 * std::sqrt(result.covered_fraction * (1 - result.covered_fraction) / n);
+    result.covered_half_width = wilsonHalfWidth(result.covered, result.samples);
+    result.overlap_half_width = wilsonHalfWidth(result.overlapped, result.samples);
     return result;
 }
 

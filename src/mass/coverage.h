@@ -23,13 +23,17 @@
 // 1M-triangle mesh this is about a microsecond per query (building the grids and, in the first overload, the topology
 // analysis dominate; figures below).
 //
-// Precision: with n interior samples the 95% half-width of a fraction p is 1.96 sqrt(p (1 - p) / n); the default
-// 40,000 samples give at most ±0.49% (p = 1/2) and ±0.17% near p = 0.97. The result carries the half-width.
+// Precision: the result carries the 95% half-width of each fraction, from the Wilson score interval (unlike the
+// normal approximation it is not 0 when every sample is covered: about 1.92/n then). With n samples it is at most
+// 1.96 sqrt(1/(4n)): ±0.49% at the default 40,000 (p = 1/2), ±0.17% near p = 0.97. With a target half-width the
+// sampler stops as soon as both fractions are within their targets (see CoverageSettings).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "common/geometry.h"
@@ -55,10 +59,13 @@ struct CoverageSettings {
     size_t blocks = 16;
     bool keep_uncovered_points = true;  // fill CoverageResult::uncovered_points (for the HTML report)
     size_t jobs = 1;                    // threads running the blocks (clamped to [1, blocks]); never changes the result
-    // > 0: draw samples / 4 first, then as many as the fractions measured so far need for 95% half-widths of both
-    // the covered and the overlap fraction <= this (0.005 = ±0.5%), plus 10% and rounded up to a multiple of
-    // 1,000, at most `samples`, until both are within it; 0: always draw `samples`.
+    // > 0: draw `first_stage` samples first, then as many as the fractions measured so far need for the 95%
+    // half-width of the covered fraction <= this (0.005 = ±0.5%) and of the overlap fraction <= the overlap target,
+    // plus 10% and rounded up to a multiple of 1,000, at most `samples`, until both are within them; 0: always draw
+    // `samples`.
     double target_half_width = 0;
+    double overlap_target_half_width = 0;  // the overlap fraction's target; 0: the same as target_half_width
+    size_t first_stage = 4000;             // samples of the first stage when a target is set (clamped to samples)
 };
 
 enum class CoverageStatus {
@@ -80,7 +87,8 @@ struct CoverageResult {
     size_t overlapped = 0;               // in two or more bodies
     double covered_fraction = 0;         // covered / samples (0 when not measured)
     double overlap_fraction = 0;         // overlapped / samples
-    double covered_half_width = 0;       // 95% confidence half-width of covered_fraction (normal approximation)
+    double covered_half_width = 0;       // 95% confidence half-width of covered_fraction (Wilson score interval)
+    double overlap_half_width = 0;       // the same for overlap_fraction
     std::vector<Vec3> uncovered_points;  // interior samples in no body, in block then draw order (mesh space)
 };
 
@@ -109,6 +117,10 @@ public:
     // instead of the whole bounding box rejects fewer draws. Equal volumes; in voxel index order. Empty when the
     // grid was not built (no triangles or a flat box): then draw from bounds().
     std::vector<Aabb> candidateVoxels() const;
+    // The same as voxel indices (ascending), with voxelBox(index) giving each box: what the sampler draws from
+    // (4 bytes a voxel instead of a 48-byte box for each of up to 32,768).
+    std::vector<uint32_t> candidateVoxelIndices() const;
+    Aabb voxelBox(uint32_t index) const;
 
 private:
     // The grids work in coordinates cyclically rotated so that their x (the ray direction) is the input's thinnest
@@ -120,6 +132,10 @@ private:
     std::vector<Vec3> vertices_;
     std::vector<uint32_t> triangles_;
     std::vector<double> max_x_;  // per triangle
+    // Per triangle: the sign of its normal's x (0: parallel to the rays, never hit) and its (y, z) bounding box, a
+    // floating-point reject before the exact orientations (the box is exact: min/max of the vertices' coordinates).
+    std::vector<int8_t> facing_;
+    std::vector<std::array<double, 4>> box_yz_;  // min y, max y, min z, max z
     Aabb bounds_;
     int cells_y_ = 1, cells_z_ = 1;
     double cell_y_ = 1, cell_z_ = 1;  // cell sizes
@@ -133,6 +149,10 @@ private:
     int voxel(Vec3 p) const;  // index into voxel_winding_, or -1 outside bounds_
     int voxelAxis(double c, int axis) const;
     int rayWinding(Vec3 p) const;
+    // Every triangle the line {(t, y, z)} (rotated frame) crosses, with the same perturbation and exact inside test
+    // as rayWinding, as (x of the hit, clamped to the triangle's x range; the sign of its normal's x). Only the
+    // side of the hit is exact, and only for points outside the triangle's x range: what the voxel cache needs.
+    void lineHits(double y, double z, std::vector<std::pair<double, int>>& hits) const;
     int cellY(double y) const;
     int cellZ(double z) const;
 };

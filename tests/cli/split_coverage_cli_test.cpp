@@ -77,7 +77,7 @@ TEST(SplitCoverageCli, TwoBoxesWithASharedSeamTouchAndDoNotIntersect) {
     const ProcessResult r = runProxycook({"cook", input.string(), "-o", out.string(), "-q", "--summary"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("coverage: 100.00%"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("0.00% in two or more"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("of the interior in a body, 0.00% ±"), std::string::npos) << r.out;
     const Json doc = Json::parse(readFile(out));
     ASSERT_EQ(doc["bodies"].size(), 2u);
     EXPECT_EQ(doc["settings"]["assign"], "split");

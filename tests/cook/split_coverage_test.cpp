@@ -123,7 +123,11 @@ TEST(SplitAssignTest, CylinderSkinnedLinearlyToTwoBonesMeetsAtTheEqualWeightPlan
     ASSERT_EQ(c.status, "measured");
     EXPECT_EQ(c.covered_samples, c.samples);
     EXPECT_EQ(c.overlap_samples, 0);
-    EXPECT_GE(c.samples, 10000);  // staged: 10,000 already pin both fractions to ±0.5% here
+    // Staged: the first 4,000 samples already pin covered within ±0.5% and overlap within ±1% (Wilson, 95%).
+    EXPECT_GE(c.samples, 4000);
+    EXPECT_LE(c.half_width, 0.005);
+    EXPECT_LE(c.overlap_half_width, 0.01);
+    EXPECT_GT(c.half_width, 0);  // Wilson: never 0, even when every sample is covered
     EXPECT_EQ(c.seed, "0x9e3779b97f4a7c15");
 
     // Dominant alone leaves the band 1.2 < z < 2.1 (0.9 of 3, less the prism's polygon factor, which cancels).

@@ -100,6 +100,36 @@ TEST(CoverageTest, OneHalfBoxCoversHalfAndOverlapIsMeasured) {
     EXPECT_NEAR(o.overlap_fraction, 0.5, 0.015);
 }
 
+TEST(CoverageTest, StagedSamplingStopsWhenBothHalfWidthsAreWithinTheirTargets) {
+    Mesh cube;
+    addBox(cube, {0, 0, 0}, {1, 1, 1});
+    // Covered 0.9 and overlap 0.2: the overlap's ±1% needs about 1.96^2 0.16 / 1e-4 = 6,150 samples, the covered
+    // fraction's ±0.5% about 13,800, so the sampler runs past its first 4,000 and stops between them and 40,000.
+    const std::vector<CoverageBody> bodies{boxBody({0, 0, 0}, {0.5, 1, 1}), boxBody({0.3, 0, 0}, {0.9, 1, 1})};
+    CoverageSettings settings;
+    settings.target_half_width = 0.005;
+    settings.overlap_target_half_width = 0.01;
+    const CoverageResult r = measureCoverage(cube.vertices, cube.triangles, bodies, settings);
+    ASSERT_EQ(r.status, CoverageStatus::Measured);
+    EXPECT_GT(r.samples, 4000u);
+    EXPECT_LT(r.samples, 40000u);
+    EXPECT_EQ(r.samples % 1000, 0u);
+    EXPECT_LE(r.covered_half_width, 0.005);
+    EXPECT_LE(r.overlap_half_width, 0.01);
+    EXPECT_NEAR(r.covered_fraction, 0.9, 3 * r.covered_half_width);
+    EXPECT_NEAR(r.overlap_fraction, 0.2, 3 * r.overlap_half_width);
+    // Stopping where it does is part of the sample: the same settings give the same count.
+    EXPECT_EQ(measureCoverage(cube.vertices, cube.triangles, bodies, settings).samples, r.samples);
+
+    // Everything covered: the first stage suffices, and the Wilson half-width is z^2 / (2 (n + z^2)), not 0.
+    const std::vector<CoverageBody> whole{boxBody({0, 0, 0}, {1, 1, 1})};
+    const CoverageResult all = measureCoverage(cube.vertices, cube.triangles, whole, settings);
+    EXPECT_EQ(all.samples, 4000u);
+    const double z2 = 1.96 * 1.96;
+    EXPECT_NEAR(all.covered_half_width, z2 / (2 * (4000 + z2)), 1e-12);
+    EXPECT_NEAR(all.overlap_half_width, z2 / (2 * (4000 + z2)), 1e-12);  // none overlapped: the same width
+}
+
 TEST(CoverageTest, SphereMeshByItsInscribedCubeMatchesTheClosedForm) {
     const Mesh sphere = uvSphere(2.0, 48, 96);
     // The mesh is convex: its in-radius is the smallest face-plane distance from the centre, and the cube inscribed
