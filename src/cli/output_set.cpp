@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cerrno>
 #include <csignal>
@@ -171,29 +172,98 @@ bool endsWithCi(const std::string& s, const std::string& suffix) {
 
 constexpr uint64_t kRecogniseCap = uint64_t(1) << 30;  // existing outputs are read at most this far to recognise them
 
-// The JSON of an existing glTF/GLB or proxy file, or null when it cannot be read as one.
-nlohmann::json existingJson(const std::string& path) {
+// What an existing output says of itself: whether its generator names proxycook (a collision-proxy file's root
+// "generator", a glTF's "asset.generator"), and the "uri" of each of its "buffers".
+struct ExistingOutput {
+    bool ours = false;
+    std::vector<std::string> buffer_uris;
+};
+
+// Reads what ExistingOutput needs as the parser goes, without building the document, and stops as soon as it is
+// known: a proxycook proxy file names its generator in its first lines, a glTF in "asset", which writers put first.
+// A file that is not a JSON object, or breaks before the answer is known, is not ours.
+class RecogniseSax : public nlohmann::json_sax<nlohmann::json> {
+public:
+    explicit RecogniseSax(bool need_buffers) : need_buffers_(need_buffers) {}
+    ExistingOutput result;
+    bool stopped = false;  // stopped on purpose, with the answer
+
+    bool null() override { return value(); }
+    bool boolean(bool) override { return value(); }
+    bool number_integer(number_integer_t) override { return value(); }
+    bool number_unsigned(number_unsigned_t) override { return value(); }
+    bool number_float(number_float_t, const string_t&) override { return value(); }
+    bool binary(binary_t&) override { return value(); }
+    bool string(string_t& text) override {
+        const size_t depth = stack_.size();
+        const bool names_us = text.find("proxycook") != std::string::npos;
+        if (depth == 1 && key_[0] == "generator" && names_us) found_generator_ = true;
+        if (depth == 2 && key_[0] == "asset" && stack_[1] == '{' && key_[1] == "generator" && names_us)
+            found_generator_ = true;
+        if (depth == 3 && key_[0] == "buffers" && stack_[1] == '[' && stack_[2] == '{' && key_[2] == "uri")
+            result.buffer_uris.push_back(text);
+        return value();
+    }
+    bool start_object(std::size_t) override { return open('{'); }
+    bool end_object() override { return close(); }
+    bool start_array(std::size_t) override { return open('['); }
+    bool end_array() override { return close(); }
+    bool key(string_t& name) override {
+        if (stack_.size() <= 3) key_[stack_.size() - 1] = name;
+        return true;
+    }
+    bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+        failed_ = true;  // malformed (or trailing bytes after the root): as the whole-document parse refused it
+        return false;
+    }
+    bool finished() const { return !stopped && !failed_ && stack_.empty() && root_seen_; }
+    bool answer() const { return found_generator_; }
+
+private:
+    bool open(char type) {
+        if (stack_.empty()) {
+            if (type != '{' || root_seen_) return false;  // the root must be an object
+            root_seen_ = true;
+        }
+        stack_.push_back(type);
+        if (stack_.size() <= 3) key_[stack_.size() - 1].clear();
+        return true;
+    }
+    bool close() {
+        const bool closing_buffers = stack_.size() == 2 && key_[0] == "buffers";
+        stack_.pop_back();
+        if (closing_buffers) buffers_done_ = true;
+        return value();
+    }
+    // After each value: stop once the answer cannot change.
+    bool value() {
+        if (found_generator_ && (!need_buffers_ || buffers_done_)) {
+            stopped = true;
+            return false;
+        }
+        return true;
+    }
+    bool need_buffers_;
+    bool root_seen_ = false, found_generator_ = false, buffers_done_ = false, failed_ = false;
+    std::string stack_;               // '{' or '[' per open container
+    std::array<std::string, 3> key_;  // the current key at depths 1-3
+};
+
+// An existing glTF/GLB or proxy file, read only as far as needed (need_buffers: its buffers' URIs too). Not ours
+// when it cannot be read as one.
+ExistingOutput existingOutput(const std::string& path, bool need_buffers) {
     InputFileOptions options;
     options.max_bytes = kRecogniseCap;
     auto bytes = readInputFile(path, options);
-    if (!bytes) return nullptr;
+    if (!bytes) return {};
     auto parts = gltf_container::splitGlb(*bytes, path);
-    if (!parts) return nullptr;
-    try {
-        return nlohmann::json::parse(parts->json.begin(), parts->json.end());
-    } catch (const nlohmann::json::exception&) {
-        return nullptr;
-    }
-}
-
-bool generatorIsOurs(const nlohmann::json& root) {
-    if (!root.is_object()) return false;
-    auto has = [](const nlohmann::json& v) {
-        return v.is_string() && v.get<std::string>().find("proxycook") != std::string::npos;
-    };
-    if (root.contains("generator") && has(root["generator"])) return true;  // a collision-proxy file
-    return root.contains("asset") && root["asset"].is_object() && root["asset"].contains("generator") &&
-           has(root["asset"]["generator"]);
+    if (!parts) return {};
+    RecogniseSax sax(need_buffers);
+    nlohmann::json::sax_parse(parts->json.begin(), parts->json.end(), &sax);
+    if (!sax.stopped && !sax.finished()) return {};  // malformed before the answer was known
+    if (!sax.answer()) return {};
+    sax.result.ours = true;
+    return sax.result;
 }
 
 // Why an existing output is not one proxycook wrote (empty when it is, or when it does not exist).
@@ -205,15 +275,14 @@ std::string notOurs(const PlannedOutput& out) {
     if (!S_ISREG(info.st_mode)) return "exists and is not a regular file (a device, pipe or socket)";
     switch (out.role) {
         case OutputRole::Main:
-            if (!generatorIsOurs(existingJson(out.path)))
+            if (!existingOutput(out.path, false).ours)
                 return "exists and was not written by proxycook (its generator does not name proxycook)";
             return {};
         case OutputRole::Side: {
-            const nlohmann::json main = existingJson(out.main_path);
+            const ExistingOutput main = existingOutput(out.main_path, true);
             const std::string uri = gltf_container::pathToUri(fs::path(out.path).filename());
-            if (generatorIsOurs(main) && main.contains("buffers") && main["buffers"].is_array())
-                for (const auto& buffer : main["buffers"])
-                    if (buffer.is_object() && buffer.contains("uri") && buffer["uri"] == uri) return {};
+            if (main.ours && std::find(main.buffer_uris.begin(), main.buffer_uris.end(), uri) != main.buffer_uris.end())
+                return {};
             return "exists and is not a buffer of a proxycook output " + out.main_path + " (proxycook would write " +
                    "its data there)";
         }
@@ -277,13 +346,11 @@ std::vector<std::string> gltfSideFiles(const std::string& output) {
 
 std::vector<std::string> staleSideFiles(const std::string& main, const std::vector<OutputFile>& new_files) {
     std::vector<std::string> stale;
-    const nlohmann::json old = existingJson(main);
-    if (!generatorIsOurs(old) || !old.contains("buffers") || !old["buffers"].is_array()) return stale;
+    const ExistingOutput old = existingOutput(main, true);
+    if (!old.ours) return stale;
     for (const std::string& side : gltfSideFiles(main)) {
         const std::string uri = gltf_container::pathToUri(fs::path(side).filename());
-        const bool referenced = std::any_of(old["buffers"].begin(), old["buffers"].end(), [&](const nlohmann::json& b) {
-            return b.is_object() && b.contains("uri") && b["uri"] == uri;
-        });
+        const bool referenced = std::find(old.buffer_uris.begin(), old.buffer_uris.end(), uri) != old.buffer_uris.end();
         const bool rewritten = std::any_of(new_files.begin(), new_files.end(),
                                            [&](const OutputFile& f) { return sameFile(f.path, side); });
         if (referenced && !rewritten) stale.push_back(side);
