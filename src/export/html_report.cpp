@@ -134,7 +134,40 @@ bool isOutside(const ProxyBody& body, Vec3 p, double tolerance) {
 
 // The three SVG views of one body.
 // `stride` receives k: every k-th point is drawn.
-std::string renderViews(const ProxyBody& body, const std::vector<Vec3>& points, size_t& stride) {
+// A ragdoll joint's limits drawn in the child body's frame: the swing cone (apex at the pivot, about the twist axis,
+// column 0 of the joint frame; the circle of directions at the swing angle, at a length of `reach`, and four of its
+// generators) and the twist arc (from twist min to max about the twist axis, measured from swing axis 1, at half
+// the reach, with its two end radii). Polylines in model units; the views project them like the hull.
+std::vector<std::vector<Vec3>> jointLimitPolylines(const ProxyJoint& joint, double reach, bool twist) {
+    const Mat4 frame = composeTrs(joint.pivot_in_child, joint.frame_in_child, {1, 1, 1});
+    auto at = [&](double along, double across, double angle) {
+        return transformPoint(frame, {along, across * std::cos(angle), across * std::sin(angle)});
+    };
+    constexpr int kSegments = 48;
+    constexpr double kPi = 3.14159265358979323846;
+    std::vector<std::vector<Vec3>> lines;
+    if (!twist) {
+        const double along = reach * std::cos(joint.swing), across = reach * std::sin(joint.swing);
+        std::vector<Vec3> circle;
+        for (int i = 0; i <= kSegments; ++i)
+            circle.push_back(at(along, across, 2 * kPi * i / kSegments));
+        lines.push_back(std::move(circle));
+        for (int k = 0; k < 4; ++k)
+            lines.push_back({joint.pivot_in_child, at(along, across, kPi / 2 * k)});
+        return lines;
+    }
+    const double radius = 0.5 * reach;
+    std::vector<Vec3> arc;
+    for (int i = 0; i <= kSegments; ++i)
+        arc.push_back(at(0, radius, joint.twist_min + (joint.twist_max - joint.twist_min) * i / kSegments));
+    lines.push_back({joint.pivot_in_child, arc.front()});
+    lines.push_back({joint.pivot_in_child, arc.back()});
+    lines.push_back(std::move(arc));
+    return lines;
+}
+
+std::string renderViews(const ProxyBody& body, const std::vector<Vec3>& points, const ProxyJoint* joint,
+                        size_t& stride) {
     Aabb box;
     for (const Vec3& p : points)
         box.add(p);
@@ -231,6 +264,17 @@ std::string renderViews(const ProxyBody& body, const std::vector<Vec3>& points, 
             out += "<path class=\"out\" style=\"stroke-width:" + px(dot + 1.4) + "\" d=\"" + outside_path + "\"/>\n";
         }
 
+        // The joint to the parent (ragdolls): its swing cone and twist arc, at 40% of the body's largest extent.
+        if (joint) {
+            for (const bool twist : {false, true}) {
+                std::string path;
+                for (const std::vector<Vec3>& line : jointLimitPolylines(*joint, 0.4 * largest, twist))
+                    for (size_t k = 0; k < line.size(); ++k)
+                        path += (k ? "L" : "M") + px(sx(line[k])) + " " + px(sy(line[k]));
+                out += std::string("<path class=\"") + (twist ? "twist" : "cone") + "\" d=\"" + path + "\"/>\n";
+            }
+        }
+
         const Vec3 origin{0, 0, 0};
         const double ox = sx(origin), oy = sy(origin);
         if (ox >= 0 && ox <= kViewSize && oy >= 0 && oy <= kViewSize) {
@@ -321,6 +365,10 @@ svg .edges { fill: none; stroke: rgba(25, 118, 210, 0.38); stroke-width: 0.8; }
 svg .pts { fill: none; stroke: #37474f; stroke-width: 2.2; stroke-linecap: round; }
 svg .out { fill: none; stroke: #d32f2f; stroke-width: 3.4; stroke-linecap: round; }
 svg .origin { fill: none; stroke: #ef6c00; stroke-width: 1.6; }
+svg .cone { fill: none; stroke: #2e7d32; stroke-width: 1.3; stroke-linejoin: round; }
+svg .twist { fill: none; stroke: #8e24aa; stroke-width: 1.6; stroke-linejoin: round; }
+.legend .l-cone::before { height: 0; border-top: 2px solid #2e7d32; vertical-align: 3px; }
+.legend .l-twist::before { height: 0; border-top: 2px solid #8e24aa; vertical-align: 3px; }
 svg .axes { fill: none; stroke: #7b8794; stroke-width: 1.2; }
 svg text { font: 11px system-ui, -apple-system, "Segoe UI", Roboto, Arial, sans-serif; fill: #616e7c; }
 svg text.vname { font-weight: 700; font-size: 12px; fill: #3e4c59; }
@@ -527,16 +575,24 @@ Result<std::string> renderHtmlReport(const ProxyDocument& document_in,
     html +=
         "<div class=\"legend\"><span class=\"l-pts\">points (joint frame)</span><span class=\"l-out\">points "
         "outside the hull</span><span class=\"l-sil\">hull silhouette</span><span class=\"l-edge\">hull "
-        "edges</span><span class=\"l-org\">joint origin</span><span>views share one scale per body; "
+        "edges</span><span class=\"l-org\">joint origin</span>" +
+        std::string(document.joints.empty() ? ""
+                                            : "<span class=\"l-cone\">joint swing cone (at the pivot, about the twist "
+                                              "axis)</span><span class=\"l-twist\">joint twist range</span>") +
+        "<span>views share one scale per body; "
         "units of the input (glTF: metres)</span></div>\n";
     html += "</section>\n";
     html += renderCoverageSection(document);
 
+    std::vector<const ProxyJoint*> joint_of(body_count, nullptr);  // the joint whose child each body is
+    for (const ProxyJoint& joint : document.joints)
+        if (joint.child >= 0 && static_cast<size_t>(joint.child) < body_count)
+            joint_of[static_cast<size_t>(joint.child)] = &joint;
     for (size_t i = 0; i < body_count; ++i) {
         const ProxyBody& body = document.bodies[i];
         const std::vector<Vec3>& points = body_points[i];
         size_t stride = 1;
-        const std::string views = renderViews(body, points, stride);
+        const std::string views = renderViews(body, points, joint_of[i], stride);
         std::string merged;
         for (int node : body.merged_nodes)
             merged += (merged.empty() ? "" : ", ") + std::to_string(node);
@@ -556,6 +612,23 @@ Result<std::string> renderHtmlReport(const ProxyDocument& document_in,
             html += " (" +
                     formatChars(100 * body.mass.volume / body.quality.full_hull_volume, std::chars_format::fixed, 1) +
                     "% of the full hull)";
+        }
+        if (const ProxyJoint* joint = joint_of[i]) {
+            constexpr double kDegrees = 57.29577951308232;
+            std::string parent = "?";
+            if (joint->parent >= 0 && static_cast<size_t>(joint->parent) < body_count)
+                parent = "<a href=\"#body-" + std::to_string(joint->parent) + "\">" +
+                         escapeHtml(document.bodies[static_cast<size_t>(joint->parent)].name) + "</a>";
+            html += "<br>joint to " + parent + ": swing &le; " +
+                    formatChars(joint->swing * kDegrees, std::chars_format::fixed, 1) + "&deg;, twist " +
+                    formatChars(joint->twist_min * kDegrees, std::chars_format::fixed, 1) + "&deg; to " +
+                    formatChars(joint->twist_max * kDegrees, std::chars_format::fixed, 1) + "&deg; (" +
+                    escapeHtml(joint->source) +
+                    (joint->animations > 0
+                         ? ", " + std::to_string(joint->samples) + " poses of " + std::to_string(joint->animations) +
+                               (joint->animations == 1 ? " animation" : " animations")
+                         : std::string()) +
+                    ")";
         }
         html += "</p>\n<div class=\"views\">\n" + views + "</div>\n</section>\n";
     }

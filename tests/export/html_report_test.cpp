@@ -303,6 +303,82 @@ TEST(HtmlReport, BoxSilhouetteIsItsRectangleAtOneSharedScale) {
     }
 }
 
+// The points of every subpath of an SVG path made of "Mx y" and "Lx y" commands.
+std::vector<std::vector<std::array<double, 2>>> parsePath(const std::string& d) {
+    std::vector<std::vector<std::array<double, 2>>> paths;
+    size_t i = 0;
+    while (i < d.size()) {
+        const char command = d[i++];
+        char* end = nullptr;
+        const double x = std::strtod(d.c_str() + i, &end);
+        const double y = std::strtod(end, &end);
+        i = static_cast<size_t>(end - d.c_str());
+        if (command == 'M') paths.emplace_back();
+        paths.back().push_back({x, y});
+    }
+    return paths;
+}
+
+TEST(HtmlReport, JointsDrawTheirSwingConeAndTwistArcInTheChildsViews) {
+    Fixture f = makeFixture();
+    constexpr double kDeg = 3.14159265358979323846 / 180;
+    ProxyJoint joint;
+    joint.name = "upperarm_l";
+    joint.child = 1;
+    joint.parent = 0;
+    joint.source = "animation";
+    joint.swing = 30 * kDeg;  // about the twist axis, column 0 of the (identity) frame: +x from the pivot at 0
+    joint.twist_min = -20 * kDeg;
+    joint.twist_max = 40 * kDeg;
+    joint.animations = 1;
+    joint.samples = 12;
+    f.document.joints = {joint};
+    auto html = renderHtmlReport(f.document, f.points);
+    ASSERT_TRUE(html.ok()) << html.error().message();
+    EXPECT_EQ(countOf(*html, "<path class=\"cone\""), 3u);  // the child's three views only
+    EXPECT_EQ(countOf(*html, "<path class=\"twist\""), 3u);
+    const std::string child = between(*html, "id=\"body-1\"", "</section>");
+    EXPECT_NE(child.find("swing &le; 30.0&deg;, twist -20.0&deg; to 40.0&deg; (animation, 12 poses of 1 animation)"),
+              std::string::npos);
+    EXPECT_EQ(between(*html, "id=\"body-0\"", "</section>").find("class=\"cone\""), std::string::npos);
+
+    // Views XY, XZ, YZ in order. In XY the cone's circle (x = reach cos 30, |y| <= reach sin 30) is a segment
+    // whose offset from the pivot over its half-length is cot 30; in YZ the twist arc runs from -20 to 40 degrees
+    // about +x, seen from +x (y right, z up).
+    std::vector<std::string> cones, twists;
+    for (size_t at = child.find("<path class=\"cone\" d=\""); at != std::string::npos;
+         at = child.find("<path class=\"cone\" d=\"", at + 1)) {
+        const size_t start = at + std::string("<path class=\"cone\" d=\"").size();
+        cones.push_back(child.substr(start, child.find('"', start) - start));
+    }
+    for (size_t at = child.find("<path class=\"twist\" d=\""); at != std::string::npos;
+         at = child.find("<path class=\"twist\" d=\"", at + 1)) {
+        const size_t start = at + std::string("<path class=\"twist\" d=\"").size();
+        twists.push_back(child.substr(start, child.find('"', start) - start));
+    }
+    ASSERT_EQ(cones.size(), 3u);
+    ASSERT_EQ(twists.size(), 3u);
+    const auto xy = parsePath(cones[0]);
+    ASSERT_EQ(xy.size(), 5u);  // the circle and four generators from the pivot
+    const std::array<double, 2> pivot = xy[1][0];
+    double min_y = 1e9, max_y = -1e9;
+    for (const auto& q : xy[0]) {
+        EXPECT_NEAR(q[0] - pivot[0], xy[0][0][0] - pivot[0], 0.011);  // one x for the whole circle
+        min_y = std::min(min_y, q[1]);
+        max_y = std::max(max_y, q[1]);
+    }
+    EXPECT_GT(xy[0][0][0], pivot[0]);  // ahead of the pivot along +x
+    EXPECT_NEAR((xy[0][0][0] - pivot[0]) / ((max_y - min_y) / 2), 1 / std::tan(30 * kDeg), 0.01);
+    const auto yz = parsePath(twists[2]);
+    ASSERT_EQ(yz.size(), 3u);  // two end radii and the arc
+    const auto angle = [&](const std::array<double, 2>& q) {
+        return std::atan2(-(q[1] - yz[0][0][1]), q[0] - yz[0][0][0]) / kDeg;
+    };
+    EXPECT_NEAR(angle(yz[2].front()), -20, 0.5);
+    EXPECT_NEAR(angle(yz[2].back()), 40, 0.5);
+    EXPECT_NEAR(angle(yz[2][yz[2].size() / 2]), 10, 0.5);
+}
+
 TEST(HtmlReport, DeterministicBytes) {
     const Fixture f = makeFixture();
     auto first = renderHtmlReport(f.document, f.points);
