@@ -324,6 +324,11 @@ ProxyDocument readDocument(const Json& root) {
 }  // namespace
 
 Result<ProxyDocument> parseProxyJson(const std::string& json_text, const std::string& file) {
+    // A binary glTF given where a proxy file belongs: say what it is, not what its binary chunk looks like as text.
+    if (json_text.size() >= 4 && json_text.compare(0, 4, "glTF") == 0)
+        return makeError(ErrorKind::InvalidInput, file, "",
+                         "a binary glTF (GLB), not a collision-proxy JSON file (inspect reads glTF physics)",
+                         "not-a-proxy");
     if (Status nesting = checkJsonNesting(json_text, file, ""); !nesting) return nesting.error();
     Json root = Json::parse(json_text, nullptr, false);
     if (root.is_discarded()) return makeError(ErrorKind::InvalidInput, file, "", "not valid JSON", "not-json");

@@ -313,15 +313,15 @@ TEST(Ragdoll, ValidateChecksJointsAndStabilizedMasses) {
 // gave it (a chaotic contact): 12 keeps it at 0.8-1.0% for either.
 //
 // Measured with these settings, stabilised masses (run / end separation, % of height; KE at the end / its peak):
-//   CesiumMan    0.84 / 0.000, 0.000%      RiggedFigure 0.01 / 0.000, 0.000%
-//   Fox          0.73 / 0.035, 28.5%       Xbot         4.05 / 2.43,  0.053%
-// so two of the issue's criteria do not hold on two characters, and are not asserted there (kExpect below):
+//   CesiumMan    1.83 / 0.000, 0.000%      RiggedFigure 0.01 / 0.000, 0.000%
+//   Fox          0.35 / 0.000, 28.6%       Xbot         2.91 / 0.000, 0.000%
+// (with grandparent-grandchild pairs disabled in ragdolls; before, Xbot's folded right arm ended 2.43% apart), so
+// two of the issue's criteria do not hold on two characters, and are not asserted there (kExpect below):
 //   - Fox is 79 units tall, i.e. 79 m in glTF's metres: it takes ~7x longer than a human to fall over
 //     (time ~ sqrt(height / g)), and at 4 s it is still toppling; "energy under 1% of its peak at 4 s" cannot hold.
 //   - Xbot: its knee and forearm cones are 115-142° (one-sided animated ranges, a cone centred on the bind pose),
 //     and Jolt's swing-twist cone above 90° gives way at impact (an experiment capping the cones at 86° in the
-//     loader gave 2.3% / 0.000%); at the end its left leg lies wedged against the right one and the contacts
-//     overpower the knee (with body-body collisions off it ends at 0.001%).
+//     loader gave 2.3% / 0.000%): 2.9% during the run; at the end every joint holds.
 // Asserted for every run (stabilised, --no-stabilize, floor contacts only): no NaN; both attachment frames of every
 // joint coincide in the rest pose (1e-5, the tool's default: the writer placed the joint nodes right); one joint
 // per non-root body; no body entirely more than 3 cm inside the floor at any step (the tool's default: Jolt's 2 cm
@@ -329,11 +329,14 @@ TEST(Ragdoll, ValidateChecksJointsAndStabilizedMasses) {
 // body-body collisions off every joint ends within the issue's 1%.
 struct JoltExpectation {
     const char* stem;
-    bool separation_holds;  // the issue's 2% during the run and 1% at the end
-    bool settles;           // the issue's "kinetic energy at the end under 1% of its peak"
+    bool run_separation_holds;  // the issue's 2% during the run
+    bool end_separation_holds;  // the issue's 1% at the end
+    bool settles;               // the issue's "kinetic energy at the end under 1% of its peak"
 };
-constexpr JoltExpectation kExpect[] = {
-    {"CesiumMan", true, true}, {"RiggedFigure", true, true}, {"Fox", true, false}, {"Xbot", false, true}};
+constexpr JoltExpectation kExpect[] = {{"CesiumMan", true, true, true},
+                                       {"RiggedFigure", true, true, true},
+                                       {"Fox", true, true, false},
+                                       {"Xbot", false, true, true}};
 
 Json runJoltRagdoll(const fs::path& glb, const std::vector<std::string>& extra, int* exit_code) {
     std::vector<std::string> argv = {"node", (sourceDir() / "tools" / "jolt-ragdoll.mjs").string(), glb.string()};
@@ -384,15 +387,18 @@ TEST(Ragdoll, JoltDropTestHoldsTogether) {
         expectSoundRun(report, input, "");
         if (!report.is_object()) continue;
         EXPECT_LE(report["finalSinkMetres"].get<double>(), 0.03) << input;
-        if (expect->separation_holds) {
+        if (expect->run_separation_holds) {
             EXPECT_LE(report["worstSeparation"].get<double>(), 0.02) << input;
+        }
+        if (expect->end_separation_holds) {
             EXPECT_LE(report["finalSeparation"].get<double>(), 0.01) << input;
         }
         if (expect->settles) {
             EXPECT_LE(report["finalEnergy"].get<double>(), 0.01 * report["peakEnergy"].get<double>()) << input;
         }
         // The tool's exit code is 0 exactly when every one of the issue's criteria holds.
-        EXPECT_EQ(exit_code == 0, expect->separation_holds && expect->settles) << input << report.dump(1);
+        EXPECT_EQ(exit_code == 0, expect->run_separation_holds && expect->end_separation_holds && expect->settles)
+            << input << report.dump(1);
 
         // Body-body collisions off (floor only): what separation is left comes from the joints and their limits.
         const Json floor_only = runJoltRagdoll(out, {"--no-body-collisions"}, &exit_code);
@@ -402,7 +408,7 @@ TEST(Ragdoll, JoltDropTestHoldsTogether) {
         }
 
         // Without stabilisation: measured and printed (the issue asks for the difference), checked for soundness only
-        // (Fox without it rests 0.45 m deep in the floor at the end and Xbot ends 2% apart: see the README).
+        // (Fox without it rests 0.45 m deep in the floor at the end and Xbot separates 6% during the run: see the README).
         ASSERT_EQ(runProxycook({"cook", input.string(), "-o", unstable.string(), "--bodies", "ragdoll", "--engine",
                                 "jolt", "--no-stabilize", "-q"})
                       .exit_code,

@@ -401,6 +401,17 @@ TEST(ProxyJson, DeepNestingIsRefusedBeforeParsing) {
     EXPECT_EQ(parsed.error().file, "deep.json");
 }
 
+TEST(ProxyJson, ABinaryGltfIsNamedAsSuch) {
+    // A GLB's bytes ("glTF", version 2, length, then a JSON chunk and a binary one full of brackets).
+    std::string glb("glTF\x02\x00\x00\x00\x40\x00\x00\x00", 12);
+    glb += std::string(64, '[');
+    Result<ProxyDocument> parsed = parseProxyJson(glb, "hero.glb");
+    ASSERT_FALSE(parsed.ok());
+    EXPECT_EQ(parsed.error().code, "not-a-proxy");
+    EXPECT_NE(parsed.error().message().find("hero.glb"), std::string::npos);
+    EXPECT_NE(parsed.error().message().find("binary glTF"), std::string::npos) << parsed.error().message();
+}
+
 // The stage's own reader (parseProxyJson) gets back a document that renders to the same values. (Compared as
 // values, not bytes: parseProxyJson currently reads "settings" into a sorted map, so their order is not kept.)
 TEST(ProxyJson, ReaderAndWriterAgree) {
