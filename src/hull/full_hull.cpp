@@ -111,6 +111,18 @@ public:
     // them moves the surface by at most `distance`. In coordinate order, so the choice does not depend on the
     // input's order.
     std::vector<int> nearlyRedundantVertices(double distance) const;
+    // measureContainment(hull, exactVertices(), tolerance) for the hull the last extract() wrote, without testing
+    // every exact vertex against every plane: from each face's own vertices, a search over the exact hull's vertex
+    // graph that enters only vertices at most tau below the face's plane. Same result, bit for bit, because every
+    // vertex above a plane is reached: for a linear function on a convex polytope, the vertices of its
+    // triangulated boundary at or above any level induce a connected subgraph (each one but a maximum has a
+    // neighbour strictly higher: follow those to a maximum, and the maxima form a face of the polytope). The search
+    // level is lowered by twice a bound on the rounding of plane.distance, so a vertex the exact function puts in
+    // that connected set always passes the floating test, and the face's own vertices are in it. Linear in the
+    // hull's size for a well-shaped hull (a search enters little more than its face) instead of vertices x log
+    // faces through the point kd-tree, which boxes on a sphere's surface defeat. False (nothing measured) for a
+    // non-finite plane or a tolerance that is not a positive number: the caller scans.
+    bool containmentByWalk(const ConvexHull& hull, double tolerance, HullContainment& result) const;
 
 private:
     // Exact sign of orient3d(face, q); `height` gets the floating determinant (proportional to the distance).
@@ -149,7 +161,78 @@ private:
     std::vector<int> new_faces_;
     std::vector<int> cone_;
     std::vector<int> face_starting_at_;  // per point: the new face whose horizon edge starts there
+    std::vector<int> extracted_points_;  // the point index of each vertex of the hull extract() wrote last
 };
+
+bool Quickhull::containmentByWalk(const ConvexHull& hull, double tolerance, HullContainment& result) const {
+    if (!(tolerance > 0) || !std::isfinite(tolerance) || extracted_points_.size() != hull.vertices.size() ||
+        hull.planes.size() != hull.faces.size())
+        return false;
+    for (const Plane& plane : hull.planes)
+        if (!isFinite(plane.normal) || !std::isfinite(plane.d)) return false;
+    // The vertex graph of the exact hull: every directed edge of a live triangle, so each neighbour once per end.
+    const size_t n = points_.size();
+    std::vector<int> offsets(n + 1, 0);
+    for (const Face& f : faces_)
+        if (f.alive)
+            for (const int v : f.v)
+                ++offsets[static_cast<size_t>(v) + 1];
+    for (size_t i = 0; i < n; ++i)
+        offsets[i + 1] += offsets[i];
+    std::vector<int> neighbours(static_cast<size_t>(offsets[n]));
+    std::vector<int> cursor(offsets.begin(), offsets.end() - 1);
+    double largest = 0;  // of any coordinate of an exact vertex
+    for (const Face& f : faces_) {
+        if (!f.alive) continue;
+        for (int i = 0; i < 3; ++i) {
+            const int v = f.v[static_cast<size_t>(i)];
+            neighbours[static_cast<size_t>(cursor[static_cast<size_t>(v)]++)] = f.v[static_cast<size_t>((i + 1) % 3)];
+            const Vec3& p = points_[v];
+            largest = std::max({largest, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+        }
+    }
+    std::vector<std::uint32_t> visited(n, 0);  // face index + 1 of the last search that entered the vertex
+    std::vector<unsigned char> outside(n, 0);
+    std::vector<int> queue;
+    double best = 0;
+    for (size_t f = 0; f < hull.faces.size(); ++f) {
+        const Plane& plane = hull.planes[f];
+        // |plane.distance(p) - (n.p + d)| <= 4u (|n|_1 |p|_inf + |d|) for its four roundings; 1e-15 > 8u covers
+        // it with room to spare.
+        const double rounding =
+            1e-15 * ((std::fabs(plane.normal.x) + std::fabs(plane.normal.y) + std::fabs(plane.normal.z)) * largest +
+                     std::fabs(plane.d));
+        const auto stamp = static_cast<std::uint32_t>(f + 1);
+        queue.clear();
+        double lowest_start = 0;
+        for (const int v : hull.faces[f]) {
+            if (v < 0 || static_cast<size_t>(v) >= extracted_points_.size()) return false;
+            const int q = extracted_points_[static_cast<size_t>(v)];
+            lowest_start = std::min(lowest_start, plane.distance(points_[q]));
+            if (visited[static_cast<size_t>(q)] != stamp) {
+                visited[static_cast<size_t>(q)] = stamp;
+                queue.push_back(q);
+            }
+        }
+        const double floor = -(std::max(tolerance, -lowest_start) + 2 * rounding);
+        for (size_t k = 0; k < queue.size(); ++k) {
+            const int q = queue[k];
+            const double distance = plane.distance(points_[q]);
+            if (distance > tolerance) outside[static_cast<size_t>(q)] = 1;
+            best = std::max(best, distance);
+            for (int e = offsets[static_cast<size_t>(q)]; e < offsets[static_cast<size_t>(q) + 1]; ++e) {
+                const int r = neighbours[static_cast<size_t>(e)];
+                if (visited[static_cast<size_t>(r)] == stamp) continue;
+                visited[static_cast<size_t>(r)] = stamp;
+                if (plane.distance(points_[r]) >= floor) queue.push_back(r);
+            }
+        }
+    }
+    result = HullContainment{};
+    result.points_outside = static_cast<int>(std::count(outside.begin(), outside.end(), 1));
+    result.max_outside_distance = best;
+    return true;
+}
 
 int Quickhull::allocateFace(int a, int b, int c) {
     int index;
@@ -755,6 +838,7 @@ bool Quickhull::extract(bool tolerant, ConvexHull& hull) {
         return lessXyz(points_[i], points_[j]);
     });
     hull = ConvexHull{};
+    extracted_points_ = used;
     hull.vertices.reserve(used.size());
     for (size_t k = 0; k < used.size(); ++k) {
         number[used[k]] = static_cast<int>(k);
@@ -854,7 +938,8 @@ Result<ConvexHull> buildFullHullOnce(std::span<const Vec3> points, std::vector<V
     const std::vector<Vec3> extreme = quickhull.exactVertices();
     HullContainment measured;
     const auto contains = [&] {
-        measured = measureContainment(hull, extreme, tolerance);
+        if (!quickhull.containmentByWalk(hull, tolerance, measured))
+            measured = measureContainment(hull, extreme, tolerance);
         return measured.points_outside == 0;
     };
     if (!merged || hull.faces.size() < 4 || hull.vertices.size() < 4 || !detail::checkHullStructure(hull, tolerance) ||

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "hull/budget_hulls.h"
 #include "hull/hull.h"
 #include "hull/predicates.h"
 
@@ -481,6 +482,40 @@ TEST(FullHull, CylinderRingsAllPointsAreVertices) {
     const ConvexHull hull = expectExactHull(c);
     EXPECT_EQ(static_cast<int>(hull.vertices.size()), cgalVertexCount(c));
     EXPECT_EQ(hull.vertices.size(), c.size());
+}
+
+// The full hull measures its containment by a search over the exact hull's vertex graph from each face (not every
+// vertex against every plane): on sets whose every point is a hull vertex that must be, bit for bit, what the scan
+// of every point against every plane gives, including the largest positive distance (written to the report).
+TEST(FullHull, ContainmentByGraphSearchEqualsTheFullScan) {
+    std::mt19937_64 rng(0x5ea4c4);
+    std::normal_distribution<double> normal(0, 1);
+    std::uniform_real_distribution<double> uniform(-1, 1);
+    int compared = 0, with_positive_distance = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+        const size_t n = trial % 3 == 0 ? 40 : (trial % 3 == 1 ? 700 : 6000);
+        const Vec3 radii{1 + uniform(rng) * 0.5, 1 + uniform(rng) * 0.5, 1 + uniform(rng) * 0.5};
+        const Vec3 offset{uniform(rng) * 1000, uniform(rng) * 1000, uniform(rng) * 1000};
+        std::vector<Vec3> points;
+        for (size_t i = 0; i < n; ++i) {
+            Vec3 d{normal(rng), normal(rng), normal(rng)};
+            d = d * (1 / length(d));
+            Vec3 p = offset + Vec3{d.x * radii.x, d.y * radii.y, d.z * radii.z};
+            if (trial % 2) p = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
+            points.push_back(p);
+        }
+        HullContainment walked;
+        auto hull = detail::buildFullHull(points, nullptr, &walked);
+        ASSERT_TRUE(hull.ok()) << trial << ": " << hull.error().message();
+        if (hull->vertices.size() != n) continue;  // a point rounded inside: the scan would see more than vertices
+        const HullContainment scanned = measureContainment(*hull, points, detail::hullCheckTolerance(points));
+        EXPECT_EQ(walked.points_outside, scanned.points_outside) << trial;
+        EXPECT_EQ(walked.max_outside_distance, scanned.max_outside_distance) << trial;
+        ++compared;
+        if (scanned.max_outside_distance > 0) ++with_positive_distance;
+    }
+    EXPECT_GE(compared, 40);                // most sets keep every point
+    EXPECT_GE(with_positive_distance, 20);  // and rounding puts some vertex above some plane: the maximum is tested
 }
 
 TEST(FullHull, TranslationKeepsCombinatoricsAndPlanes) {
