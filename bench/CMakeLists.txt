@@ -44,3 +44,11 @@ if(TARGET bench_simplified_corpus)
   target_compile_definitions(bench_simplified_corpus PRIVATE PROXYCOOK_BINARY="$<TARGET_FILE:proxycook>"
                              PROXYCOOK_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PROXYCOOK_CORPUS_DIR="${PROXYCOOK_CORPUS_DIR}")
 endif()
+
+# bench_primitives cooks every corpus character in-process (keeping each body's points) and times the primitive
+# fits against the full hull of the same points.
+if(TARGET bench_primitives)
+  target_link_libraries(bench_primitives PRIVATE proxycook_cook proxycook_io)
+  target_compile_definitions(bench_primitives PRIVATE PROXYCOOK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                             PROXYCOOK_CORPUS_DIR="${PROXYCOOK_CORPUS_DIR}")
+endif()
