@@ -75,9 +75,9 @@ double timeMs(int runs, F f) {
 // One file per character: the binary glTF where there is one, every AssetGenerator skin file.
 std::vector<fs::path> corpusModels(const fs::path& corpus) {
     std::vector<fs::path> out;
-    for (const char* rel : {"CesiumMan/glTF-Binary/CesiumMan.glb", "Fox/glTF-Binary/Fox.glb",
-                            "RiggedFigure/glTF-Binary/RiggedFigure.glb", "RiggedSimple/glTF-Binary/RiggedSimple.glb",
-                            "Xbot/Xbot.glb", "SimpleSkin/glTF-Embedded/SimpleSkin.gltf"})
+    for (const char* rel :
+         {"CesiumMan/glTF-Binary/CesiumMan.glb", "Fox/glTF-Binary/Fox.glb", "RiggedFigure/glTF-Binary/RiggedFigure.glb",
+          "RiggedSimple/glTF-Binary/RiggedSimple.glb", "Xbot/Xbot.glb", "SimpleSkin/glTF-Embedded/SimpleSkin.gltf"})
         if (fs::exists(corpus / rel)) out.push_back(corpus / rel);
     std::vector<fs::path> generated;
     std::error_code ec;
@@ -204,9 +204,9 @@ int main(int argc, char** argv) {
         for (int t = 0; t < 4; ++t) {
             const Row& row = rows[t];
             if (row.bodies == 0) continue;
-            std::printf("%-34s %-16s %6d %10.4f %10.4f %7.2f %9.4f %9.4f\n", model.c_str(),
-                        primitiveTypeName(types[t]), row.bodies, row.fit_ms / row.bodies, row.hull_ms / row.bodies,
-                        row.fit_ms / row.hull_ms, row.ratio_sum / row.bodies, row.ratio_max);
+            std::printf("%-34s %-16s %6d %10.4f %10.4f %7.2f %9.4f %9.4f\n", model.c_str(), primitiveTypeName(types[t]),
+                        row.bodies, row.fit_ms / row.bodies, row.hull_ms / row.bodies, row.fit_ms / row.hull_ms,
+                        row.ratio_sum / row.bodies, row.ratio_max);
         }
         std::fflush(stdout);
         (void)bodies;

@@ -13,6 +13,7 @@
 #include <array>
 #include <cfloat>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <vector>
 
@@ -138,8 +139,11 @@ struct Prepared {
     std::vector<Vec3> local;       // every input point minus origin
     std::vector<Vec3> candidates;  // hull vertices (local), or all local points when the hull is degenerate
     std::vector<Plane> faces;      // hull planes (local); empty when degenerate
-    double size = 0;               // bounding-box diagonal
-    double margin = 0;             // rounding margin the final growth adds
+    std::vector<Vec3> face_area;   // per face: its vector area (Newell, model units^2, along the outward normal)
+    std::vector<Vec3> face_point;  // per face: its first vertex (local)
+    std::vector<std::vector<int>> face_vertices;  // per face: indices into candidates (hull order)
+    double size = 0;                              // bounding-box diagonal
+    double margin = 0;                            // rounding margin the final growth adds
 };
 
 Result<Prepared> prepare(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
@@ -175,6 +179,19 @@ Result<Prepared> prepare(std::span<const Vec3> points, const PrimitiveFitOptions
         for (Vec3 v : hull->vertices)
             out.candidates.push_back(v - out.origin);
         out.faces = hull->planes;  // only the unit normals are used
+        out.face_area.reserve(hull->faces.size());
+        out.face_point.reserve(hull->faces.size());
+        for (const auto& face : hull->faces) {
+            Vec3 area;
+            const Vec3 a = face.empty() ? Vec3{} : out.candidates[static_cast<size_t>(face[0])];
+            for (size_t k = 1; k + 1 < face.size(); ++k)
+                area += cross(out.candidates[static_cast<size_t>(face[k])] - a,
+                              out.candidates[static_cast<size_t>(face[k + 1])] - a) *
+                        0.5;
+            out.face_vertices.push_back(face);
+            out.face_area.push_back(area);
+            out.face_point.push_back(a);
+        }
     } else {
         out.candidates = out.local;
     }
@@ -536,15 +553,16 @@ double boxVolumeFor(std::span<const Vec3> pts, const Mat3& r, double eps) {
     return (hi[0] - lo[0] + eps) * (hi[1] - lo[1] + eps) * (hi[2] - lo[2] + eps);
 }
 
-// 2-D convex hull (Andrew's monotone chain), counter-clockwise, no collinear points.
-std::vector<std::array<double, 2>> hull2d(std::vector<std::array<double, 2>> p) {
+// 2-D convex hull (Andrew's monotone chain), counter-clockwise, no collinear points, in place of `p`.
+void hull2dInPlace(std::vector<std::array<double, 2>>& p) {
     std::sort(p.begin(), p.end());
     p.erase(std::unique(p.begin(), p.end()), p.end());
-    if (p.size() < 3) return p;
+    if (p.size() < 3) return;
     auto turn = [](const std::array<double, 2>& o, const std::array<double, 2>& a, const std::array<double, 2>& b) {
         return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
     };
-    std::vector<std::array<double, 2>> h(2 * p.size());
+    thread_local std::vector<std::array<double, 2>> h;
+    h.resize(2 * p.size());
     size_t k = 0;
     for (size_t i = 0; i < p.size(); ++i) {
         while (k >= 2 && turn(h[k - 2], h[k - 1], p[i]) <= 0)
@@ -556,39 +574,112 @@ std::vector<std::array<double, 2>> hull2d(std::vector<std::array<double, 2>> p) 
             --k;
         h[k++] = p[i - 1];
     }
-    h.resize(k - 1);
-    return h;
+    p.assign(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(k - 1));
 }
 
 // The frame whose third axis is `n` and whose first is the edge direction of the minimum-area rectangle of the
-// candidates projected onto the plane orthogonal to n.
-Mat3 bestFrameForNormal(std::span<const Vec3> pts, Vec3 n) {
+// candidates projected onto the plane orthogonal to n. Rotating calipers: for each edge of the projection's hull
+// (counter-clockwise, strictly convex) the extreme vertices along the edge and its inward normal only move forward
+// as the edge does, so all edges cost O(h) together (the areas are the same as scanning every vertex per edge).
+// `proj` is scratch space, reused across calls.
+Mat3 bestFrameForNormal(std::span<const Vec3> pts, Vec3 n, std::vector<std::array<double, 2>>& proj) {
     Vec3 e1, e2;
     completeFrame(n, e1, e2);
-    std::vector<std::array<double, 2>> proj(pts.size());
+    proj.resize(pts.size());
     for (size_t i = 0; i < pts.size(); ++i)
         proj[i] = {dot(pts[i], e1), dot(pts[i], e2)};
-    const auto h = hull2d(std::move(proj));
+    hull2dInPlace(proj);
+    const std::vector<std::array<double, 2>>& h = proj;
+    const size_t m = h.size();
     double best_area = HUGE_VAL;
     double best_cos = 1, best_sin = 0;
-    for (size_t i = 0; i < h.size(); ++i) {
+    size_t iu1 = 0, iv1 = 0, iu0 = 0;  // caliper vertices: max along the edge, max across it, min along it
+    bool started = false;
+    for (size_t i = 0; i < m; ++i) {
         const auto& a = h[i];
-        const auto& b = h[(i + 1) % h.size()];
+        const auto& b = h[(i + 1) % m];
         double dx = b[0] - a[0], dy = b[1] - a[1];
         const double l = std::hypot(dx, dy);
         if (l == 0) continue;
         dx /= l, dy /= l;
-        double u0 = HUGE_VAL, u1 = -HUGE_VAL, v0 = HUGE_VAL, v1 = -HUGE_VAL;
-        for (const auto& q : h) {
-            const double u = q[0] * dx + q[1] * dy, v = -q[0] * dy + q[1] * dx;
-            u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+        auto u = [&](size_t k) { return h[k % m][0] * dx + h[k % m][1] * dy; };
+        auto v = [&](size_t k) { return -h[k % m][0] * dy + h[k % m][1] * dx; };
+        if (!started) {  // the first edge: a full scan
+            started = true;
+            for (size_t k = 0; k < m; ++k) {
+                if (u(k) > u(iu1)) iu1 = k;
+                if (v(k) > v(iv1)) iv1 = k;
+                if (u(k) < u(iu0)) iu0 = k;
+            }
+        } else {
+            for (size_t s = 0; s < m && u(iu1 + 1) >= u(iu1); ++s)
+                iu1 = (iu1 + 1) % m;
+            for (size_t s = 0; s < m && v(iv1 + 1) >= v(iv1); ++s)
+                iv1 = (iv1 + 1) % m;
+            for (size_t s = 0; s < m && u(iu0 + 1) <= u(iu0); ++s)
+                iu0 = (iu0 + 1) % m;
         }
-        const double area = (u1 - u0) * (v1 - v0);
+        const double v0 = std::min(v(i), v(i + 1));  // the edge supports the polygon: the least v
+        const double area = (u(iu1) - u(iu0)) * (v(iv1) - v0);
         if (area < best_area) best_area = area, best_cos = dx, best_sin = dy;
     }
     const Vec3 x = normalized(e1 * best_cos + e2 * best_sin);
     const Vec3 y = cross(n, x);
     return fromColumns(x, y, n);
+}
+
+// The hull's edges as (face, face) pairs, and the vertex pair of each (local candidate indices).
+struct HullEdges {
+    std::vector<std::array<int, 2>> faces, vertices;
+};
+
+HullEdges hullEdges(const Prepared& p) {
+    std::vector<std::array<int, 3>> half;  // (low vertex, high vertex, face)
+    for (size_t f = 0; f < p.face_vertices.size(); ++f) {
+        const auto& fv = p.face_vertices[f];
+        for (size_t k = 0; k < fv.size(); ++k) {
+            const int a = fv[k], b = fv[(k + 1) % fv.size()];
+            half.push_back({std::min(a, b), std::max(a, b), static_cast<int>(f)});
+        }
+    }
+    std::sort(half.begin(), half.end());
+    HullEdges e;
+    for (size_t i = 0; i + 1 < half.size(); ++i)
+        if (half[i][0] == half[i + 1][0] && half[i][1] == half[i + 1][1]) {
+            e.faces.push_back({half[i][2], half[i + 1][2]});
+            e.vertices.push_back({half[i][0], half[i][1]});
+            ++i;
+        }
+    return e;
+}
+
+// The outline vertices of the hull seen along `n`: both ends of every edge between a face facing n (n . n_f > 0)
+// and one that does not, and every vertex of a face within 1e-9 of parallel to n (so rounding in that sign cannot
+// lose an outline vertex). The faces facing n cover the projection, so the boundary of their union projects onto
+// the projection's boundary: these vertices have the same 2-D hull as all of them, found from O(edges) work
+// instead of sorting every vertex. `mark` is scratch (one flag per candidate).
+void outlineVertices(const Prepared& p, const HullEdges& edges, Vec3 n, std::vector<char>& front,
+                     std::vector<char>& mark, std::vector<Vec3>& out) {
+    const size_t nf = p.faces.size();
+    front.resize(nf);
+    mark.assign(p.candidates.size(), 0);
+    out.clear();
+    auto take = [&](int v) {
+        if (!mark[static_cast<size_t>(v)])
+            mark[static_cast<size_t>(v)] = 1, out.push_back(p.candidates[static_cast<size_t>(v)]);
+    };
+    for (size_t f = 0; f < nf; ++f) {
+        const double d = dot(n, p.faces[f].normal);
+        front[f] = d > 0;
+        if (std::fabs(d) <= 1e-9)
+            for (int v : p.face_vertices[f])
+                take(v);
+    }
+    for (size_t e = 0; e < edges.faces.size(); ++e)
+        if (front[static_cast<size_t>(edges.faces[e][0])] != front[static_cast<size_t>(edges.faces[e][1])]) {
+            take(edges.vertices[e][0]);
+            take(edges.vertices[e][1]);
+        }
 }
 
 }  // namespace
@@ -731,26 +822,114 @@ Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions&
     const std::span<const Vec3> pts = p.candidates;
     const double eps = 1e-9 * p.size;
     std::vector<Mat3> frames{Mat3::identity(), principalAxes(covariance(pts))};
-    if (p.faces.empty()) {
-        frames.push_back(bestFrameForNormal(pts, column(frames[1], 2)));  // flat: the plane's normal
-    } else {
-        for (const Plane& f : p.faces)
-            frames.push_back(bestFrameForNormal(pts, f.normal));
-    }
+    std::vector<std::array<double, 2>> scratch;
+    if (p.faces.empty()) frames.push_back(bestFrameForNormal(pts, column(frames[1], 2), scratch));  // flat: its normal
     Mat3 best = frames[0];
     double best_v = boxVolumeFor(pts, best, eps);
     for (size_t i = 1; i < frames.size(); ++i) {
         const double v = boxVolumeFor(pts, frames[i], eps);
         if (v < best_v) best_v = v, best = frames[i];
     }
+    // The hull-face frames, each costing a 2-D hull of the projection, in the order of a lower bound on their box
+    // volume, stopping once that bound passes the best box: the same box as trying every face in face order (the
+    // earliest face wins ties, as before). The bound: the extent along the normal from the face's own plane to the
+    // least of a few extreme vertices, times the projection's area by Cauchy's formula (half the sum of |a_f . n|
+    // over the faces' vector areas a_f) with the faces summed in direction bins first (triangle inequality: never
+    // above the area). Each box's rectangle holds the projection and its depth the extent, so the bound is below
+    // its volume; the 1e-9 slack covers rounding.
+    if (!p.faces.empty()) {
+        constexpr int kBins = 64;
+        const double golden = kPi * (3 - std::sqrt(5.0));
+        std::array<Vec3, kBins> bin_dir;
+        for (int i = 0; i < kBins; ++i) {
+            const double y = 1 - 2 * (i + 0.5) / kBins, r = std::sqrt(std::max(0.0, 1 - y * y));
+            bin_dir[static_cast<size_t>(i)] = {r * std::cos(golden * i), y, r * std::sin(golden * i)};
+        }
+        std::array<Vec3, kBins> bin_area{};
+        for (size_t f = 0; f < p.faces.size(); ++f) {
+            size_t best_bin = 0;
+            double best_dot = -HUGE_VAL;
+            for (size_t b = 0; b < kBins; ++b)
+                if (const double d = dot(p.faces[f].normal, bin_dir[b]); d > best_dot) best_dot = d, best_bin = b;
+            bin_area[best_bin] += p.face_area[f];
+        }
+        std::vector<Vec3> extremes;  // the vertices extreme along +- every bin direction
+        for (const Vec3& d : bin_dir) {
+            size_t lo = 0, hi = 0;
+            for (size_t k = 1; k < pts.size(); ++k) {
+                if (dot(pts[k], d) < dot(pts[lo], d)) lo = k;
+                if (dot(pts[k], d) > dot(pts[hi], d)) hi = k;
+            }
+            extremes.push_back(pts[lo]);
+            extremes.push_back(pts[hi]);
+        }
+        std::vector<std::pair<double, size_t>> order;
+        order.reserve(p.faces.size());
+        for (size_t f = 0; f < p.faces.size(); ++f) {
+            const Vec3 n = p.faces[f].normal;
+            double area = 0;
+            for (const Vec3& a : bin_area)
+                area += std::fabs(dot(a, n));
+            const double top = dot(n, p.face_point[f]);
+            double bottom = top;
+            for (const Vec3& e : extremes)
+                bottom = std::min(bottom, dot(n, e));
+            order.emplace_back(0.5 * area * (top - bottom), f);
+        }
+        std::sort(order.begin(), order.end());
+        const HullEdges edges = hullEdges(p);
+        std::vector<char> front, mark;
+        std::vector<Vec3> outline;
+        size_t best_face = SIZE_MAX;  // frames before the faces win ties over every face
+        for (const auto& [bound, f] : order) {
+            if (bound * (1 - 1e-9) > best_v) break;
+            outlineVertices(p, edges, p.faces[f].normal, front, mark, outline);
+            const Mat3 r = bestFrameForNormal(outline, p.faces[f].normal, scratch);
+            const double v = boxVolumeFor(pts, r, eps);
+            if (v < best_v || (v == best_v && best_face != SIZE_MAX && f < best_face))
+                best_v = v, best = r, best_face = f;
+        }
+    }
     // Local refinement: rotations about each of the box's own axes, halving the angle when nothing improves.
+    // Each trial rotates `best` by at most `step`, which moves every projection p . a by at most |p| step, so only
+    // the vertices within 2 R step (R = the largest |p|, plus a rounding margin) of one of the box's six faces in
+    // `best` can be extreme in a trial: the trials run over those alone (the same extremes, so the same volumes as
+    // over every vertex), re-selected whenever `best` or the step changes. Skipped when the box already has the
+    // hull's own volume (to 1e-13): no rotation can be smaller.
+    double radius = 0;
+    for (Vec3 q : pts)
+        radius = std::max(radius, length(q));
+    double hull_volume = 0;  // divergence theorem over the faces
+    for (size_t f = 0; f < p.face_area.size(); ++f)
+        hull_volume += dot(p.face_area[f], p.face_point[f]) / 3;
+    const double unpadded = boxVolumeFor(pts, best, 0);
+    const bool exact = !p.face_area.empty() && unpadded <= hull_volume * (1 + 1e-13);
+    std::vector<Vec3> active;
+    auto select = [&](double step) {
+        const double band = 2.02 * radius * step + 1e-12 * (radius + p.size);
+        const Vec3 a[3] = {column(best, 0), column(best, 1), column(best, 2)};
+        double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+        for (Vec3 q : pts)
+            for (int k = 0; k < 3; ++k)
+                lo[k] = std::min(lo[k], dot(q, a[k])), hi[k] = std::max(hi[k], dot(q, a[k]));
+        active.clear();
+        for (Vec3 q : pts)
+            for (int k = 0; k < 3; ++k) {
+                const double d = dot(q, a[k]);
+                if (d <= lo[k] + band || d >= hi[k] - band) {
+                    active.push_back(q);
+                    break;
+                }
+            }
+    };
     int evaluations = 0;
-    for (double step = 0.05; step > 1e-10 && evaluations < kMaxEvaluations;) {
+    for (double step = 0.05; !exact && step > 1e-10 && evaluations < kMaxEvaluations;) {
+        select(step);
         bool improved = false;
         for (int k = 0; k < 3 && !improved; ++k)
             for (double s : {1.0, -1.0}) {
                 const Mat3 r = rotateLocal(best, k, s * step);
-                const double v = boxVolumeFor(pts, r, eps);
+                const double v = boxVolumeFor(active, r, eps);
                 ++evaluations;
                 if (v < best_v * (1 - kMinGain)) {
                     best_v = v, best = r, improved = true;
