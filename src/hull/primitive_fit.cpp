@@ -233,8 +233,8 @@ struct Circle {
 };
 
 Circle minCircle(const std::vector<std::array<double, 2>>& pts) {
-    std::vector<Traits2::Sphere> spheres;
-    spheres.reserve(pts.size());
+    thread_local std::vector<Traits2::Sphere> spheres;  // scratch, reused: the axis search calls this ~500 times
+    spheres.clear();
     for (const auto& p : pts)
         spheres.emplace_back(K::Point_2(p[0], p[1]), 0.0);
     MinBall2 ball(spheres.begin(), spheres.end());
@@ -282,58 +282,66 @@ struct Meridian {
 
 Meridian meridian(std::span<const Vec3> pts, AxisFit& f) {
     completeFrame(f.axis, f.e1, f.e2);
-    std::vector<std::array<double, 2>> proj(pts.size());
-    Meridian m;
-    m.t.resize(pts.size());
-    m.rho.resize(pts.size());
+    // Scratch reused across calls (the axis search makes hundreds): no allocation but the returned chain.
+    thread_local std::vector<std::array<double, 2>> proj;
+    thread_local std::vector<double> t, rho;
+    thread_local std::vector<int> order, chain;
+    proj.resize(pts.size());
+    t.resize(pts.size());
+    rho.resize(pts.size());
     for (size_t i = 0; i < pts.size(); ++i) {
         proj[i] = {dot(pts[i], f.e1), dot(pts[i], f.e2)};
-        m.t[i] = dot(pts[i], f.axis);
+        t[i] = dot(pts[i], f.axis);
     }
     const Circle c = minCircle(proj);
     f.cx = c.x;
     f.cy = c.y;
-    m.r0 = c.r;
-    for (size_t i = 0; i < pts.size(); ++i)
-        m.rho[i] = std::hypot(proj[i][0] - c.x, proj[i][1] - c.y);
+    for (size_t i = 0; i < pts.size(); ++i) {
+        rho[i] = std::hypot(proj[i][0] - c.x, proj[i][1] - c.y);
+    }
     // Only the upper convex hull of the (t, rho) points matters: the shape's meridian section is convex and
     // symmetric about the axis, so containing those vertices contains every (t, +-rho). Monotone chain over t.
-    std::vector<int> order(pts.size());
+    order.resize(pts.size());
     for (size_t i = 0; i < order.size(); ++i)
         order[i] = static_cast<int>(i);
     std::sort(order.begin(), order.end(), [&](int a, int b) {
-        if (m.t[a] != m.t[b]) return m.t[a] < m.t[b];
-        if (m.rho[a] != m.rho[b]) return m.rho[a] > m.rho[b];
+        if (t[a] != t[b]) return t[a] < t[b];
+        if (rho[a] != rho[b]) return rho[a] > rho[b];
         return a < b;
     });
-    std::vector<int> chain;
+    chain.clear();
     for (int i : order) {
-        if (!chain.empty() && m.t[chain.back()] == m.t[i]) continue;  // same t, smaller rho
+        if (!chain.empty() && t[chain.back()] == t[i]) continue;  // same t, smaller rho
         while (chain.size() >= 2) {
             const int a = chain[chain.size() - 2], b = chain.back();
-            const double turn = (m.t[b] - m.t[a]) * (m.rho[i] - m.rho[a]) - (m.rho[b] - m.rho[a]) * (m.t[i] - m.t[a]);
+            const double turn = (t[b] - t[a]) * (rho[i] - rho[a]) - (rho[b] - rho[a]) * (t[i] - t[a]);
             if (turn < 0) break;  // b stays a strict right turn (upper chain)
             chain.pop_back();
         }
         chain.push_back(i);
     }
     Meridian reduced;
-    reduced.r0 = m.r0;
+    reduced.r0 = c.r;
+    reduced.t.reserve(chain.size());
+    reduced.rho.reserve(chain.size());
     for (int i : chain) {
-        reduced.t.push_back(m.t[i]);
-        reduced.rho.push_back(m.rho[i]);
+        reduced.t.push_back(t[i]);
+        reduced.rho.push_back(rho[i]);
     }
     return reduced;
 }
 
 // The shortest segment [lo, hi] on the line whose radius-r balls cover every point (r >= every rho).
+// The chain's t increase strictly and 0 <= h <= r, so t_i + h_i >= t_i: once t_i reaches the least end found, no
+// later point can lower it (and likewise from the top for the other end). The same minimum and maximum as
+// visiting every point, from the ends' points only.
 void segmentFor(const Meridian& m, double r, double& lo, double& hi) {
     double a = HUGE_VAL, b = -HUGE_VAL;
-    for (size_t i = 0; i < m.t.size(); ++i) {
-        const double h = std::sqrt(std::max(r * r - m.rho[i] * m.rho[i], 0.0));
-        a = std::min(a, m.t[i] + h);
-        b = std::max(b, m.t[i] - h);
-    }
+    const size_t n = m.t.size();
+    for (size_t i = 0; i < n && m.t[i] < a; ++i)
+        a = std::min(a, m.t[i] + std::sqrt(std::max(r * r - m.rho[i] * m.rho[i], 0.0)));
+    for (size_t i = n; i > 0 && m.t[i - 1] > b; --i)
+        b = std::max(b, m.t[i - 1] - std::sqrt(std::max(r * r - m.rho[i - 1] * m.rho[i - 1], 0.0)));
     if (a > b) a = b = 0.5 * (a + b);  // one ball suffices: any point of [b, a]; the middle
     lo = a;
     hi = b;
@@ -433,13 +441,21 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
         for (size_t i = 0; i < n; ++i)
             alpha = std::max(alpha, m.rho[i] - beta * m.t[i]);
         const double q = 1 + beta * beta, inv = 1 / std::sqrt(q);
+        // As in segmentFor: b grows with t (q > 0) and root >= 0, so each end is found from its side's points only.
         double c1 = HUGE_VAL, c2 = -HUGE_VAL;
+        auto root_at = [&](size_t i, double b) {
+            const double c = q * (m.t[i] * m.t[i] + m.rho[i] * m.rho[i]) - alpha * alpha;
+            return std::sqrt(std::max(b * b - c, 0.0));
+        };
         for (size_t i = 0; i < n; ++i) {
             const double b = m.t[i] * q + alpha * beta;
-            const double c = q * (m.t[i] * m.t[i] + m.rho[i] * m.rho[i]) - alpha * alpha;
-            const double root = std::sqrt(std::max(b * b - c, 0.0));
-            c1 = std::min(c1, b + root);
-            c2 = std::max(c2, b - root);
+            if (!(b < c1)) break;
+            c1 = std::min(c1, b + root_at(i, b));
+        }
+        for (size_t i = n; i > 0; --i) {
+            const double b = m.t[i - 1] * q + alpha * beta;
+            if (!(b > c2)) break;
+            c2 = std::max(c2, b - root_at(i - 1, b));
         }
         auto radius = [&](double c) { return std::max(alpha + beta * c, 0.0) * inv; };
         if (c1 > c2) {  // one inscribed disk holds everything: the smaller end of [c2, c1]
