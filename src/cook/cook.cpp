@@ -717,8 +717,8 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
     // Bodies whose hulls already touch in the bind pose would fight from the first simulation step: disable
     // those pairs too (exact separating-axis test after an AABB broad phase, in model space).
     if (settings.hull.engine == Engine::None) warnEngineLimits(document, document.warnings);
-    // Primitive bodies are tested by their hull (contained in the primitive: an overlap the primitives add on top
-    // is not found), then keep only the primitive.
+    // Primitive bodies are tested as their primitive (findOverlappingBodies: exact for round shapes and boxes), then
+    // keep only the primitive.
     const BodyOverlapReport overlap = findOverlappingBodies(document);
     for (ProxyBody& body : document.bodies)
         if (body.primitive) body.shapes.clear();

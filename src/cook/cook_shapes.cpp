@@ -18,28 +18,6 @@ Vec3 unrotate(const Mat3& r, Vec3 u) {
             r.m[0][2] * u.x + r.m[1][2] * u.y + r.m[2][2] * u.z};
 }
 
-// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5): its distance.
-double distanceToTriangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
-    const Vec3 ab = b - a, ac = c - a, ap = p - a;
-    const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-    if (d1 <= 0 && d2 <= 0) return length(p - a);
-    const Vec3 bp = p - b;
-    const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-    if (d3 >= 0 && d4 <= d3) return length(p - b);
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return length(p - (a + ab * (d1 / (d1 - d3))));
-    const Vec3 cp = p - c;
-    const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-    if (d6 >= 0 && d5 <= d6) return length(p - c);
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return length(p - (a + ac * (d2 / (d2 - d6))));
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-        return length(p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)))));
-    const double denom = 1 / (va + vb + vc);
-    return length(p - (a + ab * (vb * denom) + ac * (vc * denom)));
-}
-
 std::vector<Vec3> sampleDirections() {
     constexpr int n = 642;
     std::vector<Vec3> dirs;
@@ -111,22 +89,6 @@ std::optional<ShapeMode> parseShapeMode(const std::string& name) {
                         ShapeMode::TaperedCapsule, ShapeMode::Auto})
         if (name == shapeModeName(m)) return m;
     return std::nullopt;
-}
-
-double distanceToHull(const ConvexHull& hull, Vec3 p) {
-    bool outside = false;
-    for (const Plane& plane : hull.planes)
-        if (plane.distance(p) > 0) outside = true;
-    if (!outside) return 0;
-    double best = std::numeric_limits<double>::infinity();
-    for (const auto& face : hull.faces) {
-        if (face.size() < 3) continue;
-        const Vec3 a = hull.vertices[static_cast<size_t>(face[0])];
-        for (size_t k = 1; k + 1 < face.size(); ++k)
-            best = std::min(best, distanceToTriangle(p, a, hull.vertices[static_cast<size_t>(face[k])],
-                                                     hull.vertices[static_cast<size_t>(face[k + 1])]));
-    }
-    return best;
 }
 
 Vec3 primitiveSupport(const Primitive& shape, Vec3 u) {

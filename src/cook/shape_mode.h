@@ -47,8 +47,7 @@ std::optional<BodyPrimitive> fitBodyPrimitive(ShapeMode mode, const std::vector<
                                               const MetricFrame& metric, double auto_max_excess,
                                               std::vector<Warning>& warnings);
 
-// Exact Euclidean distance from `p` to the solid convex hull (0 inside).
-double distanceToHull(const ConvexHull& hull, Vec3 p);
+// distanceToHull (exact Euclidean distance to the solid hull) is in hull/primitives.h.
 
 // The support point of `shape` in unit direction `u` (points' frame): the surface point farthest along u.
 Vec3 primitiveSupport(const Primitive& shape, Vec3 u);

@@ -1,9 +1,11 @@
 // Bind-pose overlap search between proxy bodies (see findOverlappingBodies in gltf_physics.h).
 #include <algorithm>
+#include <optional>
 #include <set>
 
 #include "export/gltf_physics.h"
 #include "hull/hull_intersect.h"
+#include "hull/primitives.h"
 
 namespace proxycook {
 
@@ -20,7 +22,23 @@ BodyOverlapReport findOverlappingBodies(const ProxyDocument& document, double ga
     std::vector<std::vector<Aabb>> boxes(n);
     std::vector<Aabb> body_boxes(n);
     const double slack_gap = std::max(gap, 0.0);
+    // A body with a primitive is tested as that primitive (it is what engines collide, and it is larger than the
+    // hull it contains), mapped to model space exactly (round shapes under a similarity, boxes always) or by a
+    // polytope containing it (primitiveCollider); its convex shapes are not used.
+    std::vector<std::optional<PrimitiveCollider>> colliders(n);
     for (size_t b = 0; b < n; ++b) {
+        if (!document.bodies[b].primitive) continue;
+        auto collider = primitiveCollider(*document.bodies[b].primitive, document.bodies[b].bind_pose);
+        if (!collider) continue;  // a zero-size shape (not written by cook): the hulls, if any, stand in
+        Aabb box = colliderBounds(*collider);
+        const double pad = slack_gap + kHullOverlapRelativeSlack * box.diagonal();
+        box.min -= Vec3{pad, pad, pad};
+        box.max += Vec3{pad, pad, pad};
+        body_boxes[b] = box;
+        colliders[b] = std::move(collider).value();
+    }
+    for (size_t b = 0; b < n; ++b) {
+        if (colliders[b]) continue;
         for (const ConvexHull& hull : document.bodies[b].shapes) {
             ConvexHull model = transformHull(hull, document.bodies[b].bind_pose);
             Aabb box = hullBounds(model);
@@ -49,6 +67,13 @@ BodyOverlapReport findOverlappingBodies(const ProxyDocument& document, double ga
             if (!boxesOverlap(body_boxes[i], body_boxes[j])) continue;
             ++report.pairs_tested;
             bool overlap = false;
+            if (colliders[i] && colliders[j]) {
+                overlap = collidersOverlap(*colliders[i], *colliders[j], gap);
+            } else if (colliders[i] || colliders[j]) {
+                const size_t p = colliders[i] ? i : j, h = colliders[i] ? j : i;
+                for (size_t sh = 0; sh < shapes[h].size() && !overlap; ++sh)
+                    overlap = colliderHullOverlap(*colliders[p], shapes[h][sh], gap);
+            }
             for (size_t si = 0; si < shapes[i].size() && !overlap; ++si)
                 for (size_t sj = 0; sj < shapes[j].size() && !overlap; ++sj)
                     if (boxesOverlap(boxes[i][si], boxes[j][sj]))

@@ -143,7 +143,10 @@ struct BodyOverlapReport {
 };
 
 // Every pair of bodies whose shapes (each mapped to model space by its bind_pose) overlap or touch, or lie closer
-// than `gap` model units (hullsOverlap in hull/hull_intersect.h). Pairs already listed in
+// than `gap` model units (hullsOverlap in hull/hull_intersect.h). A body with a primitive is tested as the
+// primitive, not its hulls (collidersOverlap / colliderHullOverlap in hull/primitives.h: exact for spheres, capsules,
+// tapered capsules and boxes under a bind pose that is a uniform scale; a round shape under a non-uniform one by a
+// polytope containing it, so an overlap is never missed). Pairs already listed in
 // document.disabled_collisions are skipped. Deterministic; O(n^2) bounding-box broad phase.
 BodyOverlapReport findOverlappingBodies(const ProxyDocument& document, double gap = 0);
 

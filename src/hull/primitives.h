@@ -19,10 +19,9 @@
 
 #include "common/geometry.h"
 #include "common/result.h"
+#include "hull/hull.h"
 
 namespace proxycook {
-
-struct ConvexHull;  // hull.h
 
 // Ball |x - center| <= radius. KHR_implicit_shapes sphere.radius = radius.
 struct SphereShape {
@@ -143,6 +142,48 @@ PrimitiveContainment measurePrimitiveContainment(const Primitive& shape, std::sp
 // the full hull of surface points (rings of 8 latitudes × 16 longitudes per ball, the box's 8 corners), so its
 // vertices lie on the surface (inscribed: for viewing, never for collision). Errors as buildFullHull (a zero size).
 Result<ConvexHull> primitiveMeshLocal(const Primitive& shape);
+
+// ---- bind-pose overlap (cook disables the collision of bodies that already touch) ----------------------------
+
+// Exact Euclidean distance from `p` to the solid convex hull (0 inside). The hull needs faces and planes.
+double distanceToHull(const ConvexHull& hull, Vec3 p);
+
+// A convex polytope CONTAINING the shape, in the points' frame: the box itself (exact); for a round shape the hull
+// of each ball's 16 x 32 latitude/longitude directions scaled out by 1/(that direction hull's inradius), so every
+// ball lies inside (its vertices 1% of the radius beyond the surface). Errors as buildFullHull (a zero size).
+Result<ConvexHull> primitiveBoundingPolytope(const Primitive& shape);
+
+// A primitive mapped into another frame (e.g. a body's bind pose, joint frame -> model space) for overlap tests.
+// Round shapes (sphere, capsule, tapered capsule) under a map that is a uniform scale times a rotation or mirror
+// (within 1e-9) stay exact: the hull of the balls (a, ra) and (b, rb) (a sphere twice the same ball). Boxes under
+// any affine map, and round shapes under a non-uniform one, become `polytope`: the box exactly, a round shape by
+// primitiveBoundingPolytope (conservative: contains the mapped shape).
+struct PrimitiveCollider {
+    bool round = false;
+    Vec3 a, b;              // round: the two ball centres (the top one first)
+    double ra = 0, rb = 0;  // round: their radii
+    ConvexHull polytope;    // otherwise
+};
+
+Result<PrimitiveCollider> primitiveCollider(const Primitive& shape, const Mat4& transform);
+Aabb colliderBounds(const PrimitiveCollider& collider);
+
+// Distance between two colliders (<= 0 when they overlap; then its magnitude is not a penetration depth):
+//   round-round: exact for spheres and capsules (closest points of the two segments, minus the radii); with a taper
+//     the least over both shapes' ball families of |centre - centre| - radius - radius, a convex function of the two
+//     family parameters, minimised by nested golden-section searches (to ~1e-15 of the parameter range: exact up to
+//     rounding);
+//   round-polytope: the least over the round shape's balls of the polytope's signed distance to the centre minus
+//     the radius (convex in the family parameter; golden section): exact up to rounding for the polytope given;
+//   polytope-polytope: hullSeparation (hull_intersect.h: the separating-axis lower bound of the distance, the same
+//     test hullsOverlap uses).
+double colliderDistance(const PrimitiveCollider& x, const PrimitiveCollider& y);
+double colliderHullDistance(const PrimitiveCollider& x, const ConvexHull& hull);
+
+// Overlap as hullsOverlap defines it: the distance above is at most gap + kHullOverlapRelativeSlack × the larger
+// bounding-box diagonal (touching counts). A hull without faces overlaps nothing.
+bool collidersOverlap(const PrimitiveCollider& x, const PrimitiveCollider& y, double gap = 0);
+bool colliderHullOverlap(const PrimitiveCollider& x, const ConvexHull& hull, double gap = 0);
 
 // Rotation matrix (row-major, columns = local axes in the points' frame) of a unit quaternion, and back (the
 // nearest unit quaternion with w >= 0 of an orthonormal right-handed matrix). Shared by the mass code and tests.
