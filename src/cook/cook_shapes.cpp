@@ -18,19 +18,6 @@ Vec3 unrotate(const Mat3& r, Vec3 u) {
             r.m[0][2] * u.x + r.m[1][2] * u.y + r.m[2][2] * u.z};
 }
 
-std::vector<Vec3> sampleDirections() {
-    constexpr int n = 642;
-    std::vector<Vec3> dirs;
-    dirs.reserve(n);
-    const double golden = M_PI * (3 - std::sqrt(5.0));
-    for (int i = 0; i < n; ++i) {
-        const double y = 1 - 2 * (i + 0.5) / n;
-        const double r = std::sqrt(std::max(0.0, 1 - y * y));
-        dirs.push_back({r * std::cos(golden * i), y, r * std::sin(golden * i)});
-    }
-    return dirs;
-}
-
 // A capsule or tapered capsule with no length is the sphere it is (KHR_implicit_shapes wants height > 0).
 Primitive normalize(Primitive shape) {
     if (auto* c = std::get_if<CapsuleShape>(&shape); c && !(c->half_height > 0))
@@ -40,31 +27,40 @@ Primitive normalize(Primitive shape) {
     return shape;
 }
 
+}  // namespace
+
+// The largest distance from the shape's surface to the hull H inside it, exactly (shape_mode.h says why). The
+// distance to a convex set is convex, so over the shape it peaks at an extreme point: a box corner, or a point on
+// one of the (at most two) balls whose hull the round shape is. Over the ball B(c, r) it is r + sd_H(c) (sd_H: the
+// signed distance, negative inside, where it is the largest face-plane distance): max over |p - c| <= r of
+// dist(p, H) = max over unit v of (v . c + r - h_H(v)) = r - min_v (h_H(v) - v . c), and that least support value of
+// H seen from c is minus the distance from c to H when c is outside, its depth below the nearest face inside.
 double shapeGap(const Primitive& shape, const ConvexHull& hull) {
-    std::vector<Vec3> dirs = sampleDirections();
-    Quat q;
-    std::visit(
-        [&](const auto& s) {
-            if constexpr (!std::is_same_v<std::decay_t<decltype(s)>, SphereShape>) q = s.rotation;
-        },
-        shape);
-    const Mat3 r = quatToMatrix(q);
-    for (Vec3 axis : {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}}) {
-        dirs.push_back(rotate(r, axis));
-        dirs.push_back(rotate(r, -axis));
-    }
-    if (std::holds_alternative<BoxShape>(shape)) {
-        dirs.clear();
-        for (int corner = 0; corner < 8; ++corner)
-            dirs.push_back(rotate(r, Vec3{corner & 1 ? 1.0 : -1.0, corner & 2 ? 1.0 : -1.0, corner & 4 ? 1.0 : -1.0}));
-    }
     double gap = 0;
-    for (Vec3 u : dirs)
-        gap = std::max(gap, distanceToHull(hull, primitiveSupport(shape, u / length(u))));
+    if (const auto* b = std::get_if<BoxShape>(&shape)) {
+        const Mat3 r = quatToMatrix(b->rotation);
+        for (int corner = 0; corner < 8; ++corner) {
+            const Vec3 h = b->half_extents;
+            const Vec3 l{corner & 1 ? h.x : -h.x, corner & 2 ? h.y : -h.y, corner & 4 ? h.z : -h.z};
+            gap = std::max(gap, distanceToHull(hull, b->center + rotate(r, l)));
+        }
+        return gap;
+    }
+    auto ball = [&](Vec3 c, double radius) { gap = std::max(gap, radius + signedDistanceToHull(hull, c)); };
+    if (const auto* s = std::get_if<SphereShape>(&shape)) {
+        ball(s->center, s->radius);
+    } else if (const auto* c = std::get_if<CapsuleShape>(&shape)) {
+        const Vec3 axis = rotate(quatToMatrix(c->rotation), Vec3{0, c->half_height, 0});
+        ball(c->center + axis, c->radius);
+        ball(c->center - axis, c->radius);
+    } else {
+        const auto& t = std::get<TaperedCapsuleShape>(shape);
+        const Vec3 axis = rotate(quatToMatrix(t.rotation), Vec3{0, t.half_height, 0});
+        ball(t.center + axis, t.radius_top);
+        ball(t.center - axis, t.radius_bottom);
+    }
     return gap;
 }
-
-}  // namespace
 
 const char* shapeModeName(ShapeMode mode) {
     switch (mode) {

@@ -37,15 +37,19 @@ struct BodyPrimitive {
 //    primitive is), or the fit failed.
 // A capsule or tapered capsule whose balls coincide (height 0) is written as the sphere it is.
 // Mass: the closed forms of mass/shape_mass.h at density × metres_per_unit³, inertia × metres_per_unit² (exact for
-// a uniform frame). `gap`: the shape's support points in 642 fixed directions (a Fibonacci sphere, plus its 6 local
-// axes; for a box its 8 corners, which are exact because the distance to a convex set is convex and peaks at an extreme
-// point), each's exact Euclidean distance to the hull (closest point over the hull's triangulated faces); the max. For
-// the round shapes it is a sample, so a lower bound of the true value within the sampling step.
+// a uniform frame). `gap`: the largest Euclidean distance from a point of the shape's surface to the full hull,
+// EXACT (up to rounding) for every type: the distance to a convex set is convex, so it peaks at an extreme point of
+// the shape; for a box that is a corner (its exact distance to the hull over the triangulated faces), for a sphere,
+// capsule or tapered capsule a point of one of its (one or two) balls B(c, r), where the peak is r plus the hull's
+// signed distance to c (the distance outside, minus the depth below the nearest face inside).
 std::optional<BodyPrimitive> fitBodyPrimitive(ShapeMode mode, const std::vector<Vec3>& points,
                                               const ConvexHull& full_hull, double full_hull_volume,
                                               std::optional<Vec3> preferred_axis, double density,
                                               const MetricFrame& metric, double auto_max_excess,
                                               std::vector<Warning>& warnings);
+
+// BodyPrimitive::gap of `shape` around `hull` (the full hull, inside the shape): exact, as fitBodyPrimitive says.
+double shapeGap(const Primitive& shape, const ConvexHull& hull);
 
 // distanceToHull (exact Euclidean distance to the solid hull) is in hull/primitives.h.
 

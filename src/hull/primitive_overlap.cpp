@@ -34,16 +34,6 @@ double distanceToTriangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
     return length(p - (a + ab * (vb * denom) + ac * (vc * denom)));
 }
 
-// Signed distance from p to the solid hull: the Euclidean distance outside, the largest plane distance (<= 0, minus
-// the depth below the nearest face) inside. Convex in p, like every signed distance to a convex set.
-double signedDistanceToHull(const ConvexHull& hull, Vec3 p) {
-    double worst = -std::numeric_limits<double>::infinity();
-    for (const Plane& plane : hull.planes)
-        worst = std::max(worst, plane.distance(p));
-    if (worst <= 0) return worst;
-    return distanceToHull(hull, p);
-}
-
 // Golden-section minimum of a convex function on [0, 1] (both ends tried too): the least value seen.
 template <typename F>
 double minimizeConvex(F f, int iterations = 90) {
@@ -173,6 +163,14 @@ double distanceToHull(const ConvexHull& hull, Vec3 p) {
                                                      hull.vertices[static_cast<size_t>(face[k + 1])]));
     }
     return best;
+}
+
+double signedDistanceToHull(const ConvexHull& hull, Vec3 p) {
+    double worst = -std::numeric_limits<double>::infinity();
+    for (const Plane& plane : hull.planes)
+        worst = std::max(worst, plane.distance(p));
+    if (worst <= 0) return worst;
+    return distanceToHull(hull, p);
 }
 
 Result<ConvexHull> primitiveBoundingPolytope(const Primitive& shape) {

@@ -147,6 +147,9 @@ Result<ConvexHull> primitiveMeshLocal(const Primitive& shape);
 
 // Exact Euclidean distance from `p` to the solid convex hull (0 inside). The hull needs faces and planes.
 double distanceToHull(const ConvexHull& hull, Vec3 p);
+// Signed: that distance outside; inside the largest face-plane distance (<= 0: minus the depth below the nearest
+// face, exact for a convex hull). Convex in p.
+double signedDistanceToHull(const ConvexHull& hull, Vec3 p);
 
 // A convex polytope CONTAINING the shape, in the points' frame: the box itself (exact); for a round shape the hull
 // of each ball's 16 x 32 latitude/longitude directions scaled out by 1/(that direction hull's inradius), so every

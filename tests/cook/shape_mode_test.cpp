@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "cook/shape_mode.h"
@@ -135,6 +136,65 @@ TEST(ShapeMode, BindPoseOverlapUsesThePrimitive) {
     EXPECT_EQ(findOverlappingBodies(mixed).overlapping, pair);
     mixed.bodies[1].bind_pose.at(0, 3) = 0.65;
     EXPECT_TRUE(findOverlappingBodies(mixed).overlapping.empty());
+}
+
+// shapeGap is exact: on random bodies (points in a stretched, rotated ball) every primitive's gap is at least the
+// largest distance to the hull over 40,000 surface samples (support points, plus points on every box face grid) and
+// within 1% (plus rounding) of it. The old estimate (support points in 648 directions) fails the first part for the
+// round shapes whenever it misses the peak.
+TEST(ShapeMode, GapIsExactAgainstDenseSampling) {
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> g;
+    std::vector<Vec3> dirs;
+    constexpr int kDirs = 40000;
+    const double golden = M_PI * (3 - std::sqrt(5.0));
+    for (int i = 0; i < kDirs; ++i) {
+        const double y = 1 - 2 * (i + 0.5) / kDirs, r = std::sqrt(1 - y * y);
+        dirs.push_back({r * std::cos(golden * i), y, r * std::sin(golden * i)});
+    }
+    int round_cases = 0;
+    for (int trial = 0; trial < 6; ++trial) {
+        std::vector<Vec3> points;
+        const Vec3 stretch{1 + 2.0 * trial / 5, 1, 0.5 + 0.1 * trial};
+        for (int i = 0; i < 60; ++i) {
+            Vec3 p{g(rng), g(rng), g(rng)};
+            p = p / length(p) * std::cbrt(std::uniform_real_distribution<double>(0.2, 1)(rng));
+            points.push_back(Vec3{p.x * stretch.x + p.y * 0.3, p.y * stretch.y, p.z * stretch.z + p.x * 0.2});
+        }
+        auto hull = buildFullHull(points);
+        ASSERT_TRUE(hull);
+        for (PrimitiveType type :
+             {PrimitiveType::Sphere, PrimitiveType::Box, PrimitiveType::Capsule, PrimitiveType::TaperedCapsule}) {
+            auto shape = fitPrimitive(type, points, {});
+            ASSERT_TRUE(shape);
+            const double gap = shapeGap(*shape, *hull);
+            double dense = 0;
+            for (Vec3 u : dirs)
+                dense = std::max(dense, distanceToHull(*hull, primitiveSupport(*shape, u)));
+            if (const auto* b = std::get_if<BoxShape>(&*shape)) {  // the box's faces too, on a 40 x 40 grid each
+                const Mat3 r = quatToMatrix(b->rotation);
+                for (int axis = 0; axis < 3; ++axis)
+                    for (double side : {-1.0, 1.0})
+                        for (int i = 0; i <= 40; ++i)
+                            for (int j = 0; j <= 40; ++j) {
+                                Vec3 l;
+                                l[axis] = side * b->half_extents[axis];
+                                l[(axis + 1) % 3] = (2.0 * i / 40 - 1) * b->half_extents[(axis + 1) % 3];
+                                l[(axis + 2) % 3] = (2.0 * j / 40 - 1) * b->half_extents[(axis + 2) % 3];
+                                const Vec3 w{r.m[0][0] * l.x + r.m[0][1] * l.y + r.m[0][2] * l.z,
+                                             r.m[1][0] * l.x + r.m[1][1] * l.y + r.m[1][2] * l.z,
+                                             r.m[2][0] * l.x + r.m[2][1] * l.y + r.m[2][2] * l.z};
+                                dense = std::max(dense, distanceToHull(*hull, b->center + w));
+                            }
+            } else {
+                ++round_cases;
+            }
+            EXPECT_GE(gap, dense - 1e-12) << trial << " " << primitiveTypeName(type);
+            EXPECT_LE(gap, dense * 1.01 + 1e-12) << trial << " " << primitiveTypeName(type);
+            EXPECT_GT(gap, 0);
+        }
+    }
+    EXPECT_EQ(round_cases, 18);
 }
 
 }  // namespace
