@@ -120,10 +120,10 @@ Mat3 covariance(std::span<const Vec3> pts) {
 }
 
 // Rotation of `r` by angle `a` about its own local axis k (right-multiplied), re-orthonormalised.
-Mat3 rotateLocal(const Mat3& r, int k, double a) {
+// (c, s) = (cos a, sin a), computed once by a caller that rotates by the same angle about several axes.
+Mat3 rotateLocal(const Mat3& r, int k, double c, double s) {
     const int i = (k + 1) % 3, j = (k + 2) % 3;
     const Vec3 ci = column(r, i), cj = column(r, j);
-    const double c = std::cos(a), s = std::sin(a);
     Vec3 cols[3] = {column(r, 0), column(r, 1), column(r, 2)};
     cols[i] = ci * c + cj * s;
     cols[j] = cj * c - ci * s;
@@ -853,7 +853,13 @@ Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions&
     // over the faces' vector areas a_f) with the faces summed in direction bins first (triangle inequality: never
     // above the area). Each box's rectangle holds the projection and its depth the extent, so the bound is below
     // its volume; the 1e-9 slack covers rounding.
-    if (!p.faces.empty()) {
+    if (!p.faces.empty() && p.faces.size() <= 48) {  // few faces: every one, in face order (the bound costs more)
+        for (const Plane& f : p.faces) {
+            const Mat3 r = bestFrameForNormal(pts, f.normal, scratch);
+            const double v = boxVolumeFor(pts, r, eps);
+            if (v < best_v) best_v = v, best = r;
+        }
+    } else if (!p.faces.empty()) {
         constexpr int kBins = 64;
         const double golden = kPi * (3 - std::sqrt(5.0));
         std::array<Vec3, kBins> bin_dir;
@@ -942,9 +948,10 @@ Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions&
     for (double step = 0.05; !exact && step > 1e-10 && evaluations < kMaxEvaluations;) {
         select(step);
         bool improved = false;
+        const double cosine[2] = {std::cos(step), std::cos(-step)}, sine[2] = {std::sin(step), std::sin(-step)};
         for (int k = 0; k < 3 && !improved; ++k)
-            for (double s : {1.0, -1.0}) {
-                const Mat3 r = rotateLocal(best, k, s * step);
+            for (int sign = 0; sign < 2; ++sign) {
+                const Mat3 r = rotateLocal(best, k, cosine[sign], sine[sign]);
                 const double v = boxVolumeFor(active, r, eps);
                 ++evaluations;
                 if (v < best_v * (1 - kMinGain)) {
