@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -316,6 +317,73 @@ TEST(PrimitiveFit, BoxBeatsAxisAlignedAndRandomRotations) {
         }
         EXPECT_LE(v, best * 1.01) << "trial " << trial;
         expectContained(*b, pts);
+    }
+}
+
+// The box search tries the hull faces in the order of a lower bound and stops early, and builds each face's
+// projection from the hull's outline edges: it must still find a box at least as small as the best face-flush box
+// found the slow way (every face; its normal, then the minimum-area rectangle over every edge of the 2-D hull of
+// ALL vertices projected), on sets with far more than 48 hull faces (where the shortcut applies), including a
+// rounded one where many faces give nearly the same box.
+TEST(PrimitiveFit, BoxFaceSearchMatchesEveryFaceBruteForce) {
+    std::mt19937 rng(5);
+    std::normal_distribution<double> g(0, 1);
+    for (int trial = 0; trial < 4; ++trial) {
+        std::vector<Vec3> pts;
+        const Mat3 r = quatToMatrix(axisAngle({1, -2, 0.5}, 0.4 + trial));
+        for (int i = 0; i < 400; ++i) {
+            Vec3 d{g(rng), g(rng), g(rng)};
+            if (trial % 2 == 0) d = unit(d);  // on an ellipsoid: every point a hull vertex
+            pts.push_back(Vec3{3, -7, 11} + apply(r, {d.x * (1 + trial), d.y * 0.6, d.z * 0.3}));
+        }
+        auto hull = buildFullHull(pts);
+        ASSERT_TRUE(hull.ok());
+        ASSERT_GT(hull->faces.size(), 48u);
+        double best = HUGE_VAL;
+        for (const Plane& f : hull->planes) {
+            const Vec3 n = f.normal;
+            const Vec3 a = unit(std::fabs(n.x) < 0.9 ? cross(n, {1, 0, 0}) : cross(n, {0, 1, 0})), b = cross(n, a);
+            std::vector<std::array<double, 2>> q;
+            double nlo = HUGE_VAL, nhi = -HUGE_VAL;
+            for (Vec3 v : hull->vertices) {
+                q.push_back({dot(v, a), dot(v, b)});
+                nlo = std::min(nlo, dot(v, n)), nhi = std::max(nhi, dot(v, n));
+            }
+            std::sort(q.begin(), q.end());
+            std::vector<std::array<double, 2>> h;
+            auto turn = [](auto& o, auto& x, auto& y) {
+                return (x[0] - o[0]) * (y[1] - o[1]) - (x[1] - o[1]) * (y[0] - o[0]);
+            };
+            for (int pass = 0; pass < 2; ++pass) {
+                const size_t start = h.size();
+                for (size_t i = 0; i < q.size(); ++i) {
+                    const auto& p = pass == 0 ? q[i] : q[q.size() - 1 - i];
+                    while (h.size() >= start + 2 && turn(h[h.size() - 2], h.back(), p) <= 0)
+                        h.pop_back();
+                    h.push_back(p);
+                }
+                h.pop_back();
+            }
+            for (size_t i = 0; i < h.size(); ++i) {
+                const auto& e0 = h[i];
+                const auto& e1 = h[(i + 1) % h.size()];
+                const double l = std::hypot(e1[0] - e0[0], e1[1] - e0[1]);
+                if (l == 0) continue;
+                const double dx = (e1[0] - e0[0]) / l, dy = (e1[1] - e0[1]) / l;
+                double u0 = HUGE_VAL, u1 = -HUGE_VAL, v0 = HUGE_VAL, v1 = -HUGE_VAL;
+                for (const auto& p : h) {
+                    const double u = p[0] * dx + p[1] * dy, v = -p[0] * dy + p[1] * dx;
+                    u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+                }
+                best = std::min(best, (u1 - u0) * (v1 - v0) * (nhi - nlo));
+            }
+        }
+        PrimitiveFitOptions options;
+        options.full_hull = &*hull;
+        Result<BoxShape> box = fitBox(pts, options);
+        ASSERT_TRUE(box.ok());
+        EXPECT_LE(primitiveVolume(*box), best * (1 + 1e-9)) << "trial " << trial;
+        expectContained(*box, pts);
     }
 }
 
