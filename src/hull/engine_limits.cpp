@@ -43,12 +43,14 @@ std::string describeLimitViolation(const ConvexHull& hull, const EngineLimits& l
         return std::to_string(polygons) + " polygons exceed the " + engine + " limit of " +
                std::to_string(limits.max_polygons);
     int triangles = 0, widest = 0;
-    std::map<int, int> faces_at;
+    std::map<int, int> faces_at;  // only for an engine that limits it: a map insert per corner of a 1e5-vertex hull
+    const bool count_faces_at = limits.max_polygons_per_vertex > 0;
     for (const auto& face : hull.faces) {
         triangles += static_cast<int>(face.size()) - 2;
         widest = std::max(widest, static_cast<int>(face.size()));
-        for (int v : face)
-            ++faces_at[v];
+        if (count_faces_at)
+            for (int v : face)
+                ++faces_at[v];
     }
     if (limits.max_vertices_per_polygon > 0 && widest > limits.max_vertices_per_polygon)
         return "a polygon with " + std::to_string(widest) + " vertices exceeds the " + engine + " limit of " +
