@@ -17,6 +17,7 @@
 #include <numbers>
 #include <vector>
 
+#include "hull/golden_section.h"
 #include "hull/hull.h"
 #include "hull/primitives.h"
 
@@ -351,22 +352,11 @@ void segmentFor(const Meridian& m, double r, double& lo, double& hi) {
 // the best value seen in (best_x, best_v) when it beats them (ties keep the earlier).
 template <typename F>
 void goldenSection(double a, double b, double tol, F f, double& best_x, double& best_v) {
-    const double g = 0.5 * (std::sqrt(5.0) - 1);
-    double x1 = b - g * (b - a), x2 = a + g * (b - a);
-    double v1 = f(x1), v2 = f(x2);
-    for (int it = 0; it < 80 && b - a > tol; ++it) {
-        if (v1 <= v2) {
-            b = x2, x2 = x1, v2 = v1;
-            x1 = b - g * (b - a);
-            v1 = f(x1);
-        } else {
-            a = x1, x1 = x2, v1 = v2;
-            x2 = a + g * (b - a);
-            v2 = f(x2);
-        }
-    }
-    if (v1 < best_v) best_v = v1, best_x = x1;
-    if (v2 < best_v) best_v = v2, best_x = x2;
+    detail::GoldenBracket s(a, b, f);
+    for (int it = 0; it < 80 && s.b - s.a > tol; ++it)
+        s.step(f);
+    if (s.v1 < best_v) best_v = s.v1, best_x = s.x1;
+    if (s.v2 < best_v) best_v = s.v2, best_x = s.x2;
 }
 
 // `fine`: the 1-D searches down to 1e-12 relative (the final evaluation) instead of 1e-6 (inside the axis search).

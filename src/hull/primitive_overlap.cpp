@@ -4,6 +4,7 @@
 #include <limits>
 #include <vector>
 
+#include "hull/golden_section.h"
 #include "hull/hull.h"
 #include "hull/hull_intersect.h"
 #include "hull/primitives.h"
@@ -37,22 +38,11 @@ double distanceToTriangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
 // Golden-section minimum of a convex function on [0, 1] (both ends tried too): the least value seen.
 template <typename F>
 double minimizeConvex(F f, int iterations = 90) {
-    const double g = 0.5 * (std::sqrt(5.0) - 1);
-    double a = 0, b = 1;
-    double x1 = b - g * (b - a), x2 = a + g * (b - a);
-    double v1 = f(x1), v2 = f(x2);
-    double best = std::min({f(0.0), f(1.0), v1, v2});
+    detail::GoldenBracket s(0, 1, f);
+    double best = std::min({f(0.0), f(1.0), s.v1, s.v2});
     for (int it = 0; it < iterations; ++it) {
-        if (v1 <= v2) {
-            b = x2, x2 = x1, v2 = v1;
-            x1 = b - g * (b - a);
-            v1 = f(x1);
-        } else {
-            a = x1, x1 = x2, v1 = v2;
-            x2 = a + g * (b - a);
-            v2 = f(x2);
-        }
-        best = std::min({best, v1, v2});
+        s.step(f);
+        best = std::min({best, s.v1, s.v2});
     }
     return best;
 }

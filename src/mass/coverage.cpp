@@ -183,15 +183,10 @@ void MeshInsideTest::lineHits(double y, double z, std::vector<std::pair<double, 
         static_cast<size_t>(cellZ(p.z)) * static_cast<size_t>(cells_y_) + static_cast<size_t>(cellY(p.y));
     for (uint32_t i = cell_offsets_[cell]; i < cell_offsets_[cell + 1]; ++i) {
         const uint32_t t = cell_triangles_[i];
-        const int facing = facing_[t];
+        const int facing = lineCrosses(t, p);
         if (facing == 0) continue;
-        const std::array<double, 4>& yz = box_yz_[t];
-        if (p.y < yz[0] || p.y >= yz[1] || p.z < yz[2] || p.z >= yz[3]) continue;
         const Vec3 a = vertices_[triangles_[3 * t]], b = vertices_[triangles_[3 * t + 1]],
                    c = vertices_[triangles_[3 * t + 2]];
-        if (perturbedOrient(a, b, p) != facing || perturbedOrient(b, c, p) != facing ||
-            perturbedOrient(c, a, p) != facing)
-            continue;
         // Where the line meets the triangle's plane, clamped to the triangle's x range (the true hit lies in it).
         const Vec3 n = cross(b - a, c - a);
         const double x = a.x - (n.y * (y - a.y) + n.z * (z - a.z)) / n.x;
@@ -265,6 +260,20 @@ int MeshInsideTest::winding(Vec3 input) const {
     return rayWinding(p);
 }
 
+int MeshInsideTest::lineCrosses(uint32_t t, Vec3 p) const {
+    const int facing = facing_[t];  // sign of the normal's x
+    if (facing == 0) return 0;      // parallel to the ray: a generic ray never hits it
+    // Outside the triangle's (y, z) box the perturbed point is outside it too, except on the box's low edges,
+    // where the perturbation (+e, +e^2) can move it in: only a strict reject there.
+    const std::array<double, 4>& yz = box_yz_[t];
+    if (p.y < yz[0] || p.y >= yz[1] || p.z < yz[2] || p.z >= yz[3]) return 0;
+    const Vec3 a = vertices_[triangles_[3 * t]], b = vertices_[triangles_[3 * t + 1]],
+               c = vertices_[triangles_[3 * t + 2]];
+    if (perturbedOrient(a, b, p) != facing || perturbedOrient(b, c, p) != facing || perturbedOrient(c, a, p) != facing)
+        return 0;
+    return facing;
+}
+
 int MeshInsideTest::rayWinding(Vec3 p) const {
     if (cell_offsets_.empty() || !isFinite(p)) return 0;
     // The perturbed point is above p in y and z by infinitesimals: outside the (y, z) box only if p is.
@@ -276,17 +285,10 @@ int MeshInsideTest::rayWinding(Vec3 p) const {
     for (uint32_t i = cell_offsets_[cell]; i < cell_offsets_[cell + 1]; ++i) {
         const uint32_t t = cell_triangles_[i];
         if (max_x_[t] < p.x) continue;  // entirely behind p
-        const int facing = facing_[t];  // sign of the normal's x
-        if (facing == 0) continue;      // parallel to the ray: a generic ray never hits it
-        // Outside the triangle's (y, z) box the perturbed point is outside it too, except on the box's low edges,
-        // where the perturbation (+e, +e^2) can move it in: only a strict reject there.
-        const std::array<double, 4>& yz = box_yz_[t];
-        if (p.y < yz[0] || p.y >= yz[1] || p.z < yz[2] || p.z >= yz[3]) continue;
+        const int facing = lineCrosses(t, p);
+        if (facing == 0) continue;
         const Vec3 a = vertices_[triangles_[3 * t]], b = vertices_[triangles_[3 * t + 1]],
                    c = vertices_[triangles_[3 * t + 2]];
-        if (perturbedOrient(a, b, p) != facing || perturbedOrient(b, c, p) != facing ||
-            perturbedOrient(c, a, p) != facing)
-            continue;
         // orient3d = n·(p - a) = n.x (p.x - hit.x): the hit is ahead when that has the sign opposite to n.x.
         const int side = orient3d(a, b, c, p);
         if (side != 0 && side == facing) continue;  // behind

@@ -149,6 +149,8 @@ private:
     int voxel(Vec3 p) const;  // index into voxel_winding_, or -1 outside bounds_
     int voxelAxis(double c, int axis) const;
     int rayWinding(Vec3 p) const;
+    // The sign of triangle t's normal x when the perturbed line through p along x crosses it (exact), else 0.
+    int lineCrosses(uint32_t t, Vec3 p) const;
     // Every triangle the line {(t, y, z)} (rotated frame) crosses, with the same perturbation and exact inside test
     // as rayWinding, as (x of the hit, clamped to the triangle's x range; the sign of its normal's x). Only the
     // side of the hit is exact, and only for points outside the triangle's x range: what the voxel cache needs.
