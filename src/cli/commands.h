@@ -32,7 +32,14 @@ public:
     virtual int run() = 0;  // exit code
 };
 
+// The subcommands, in the order `proxycook --help` lists them (commands.cpp); each factory lives with its command.
 std::vector<std::unique_ptr<Command>> makeCommands();
+std::unique_ptr<Command> makeCookCommand();      // cook_command.cpp
+std::unique_ptr<Command> makeInspectCommand();   // inspect_command.cpp
+std::unique_ptr<Command> makeHullCommand();      // mesh_commands.cpp
+std::unique_ptr<Command> makeMassCommand();      // mesh_commands.cpp
+std::unique_ptr<Command> makeValidateCommand();  // proxy_commands.cpp
+std::unique_ptr<Command> makeDiffCommand();      // proxy_commands.cpp
 
 // `text` with control characters (below 0x20, and DEL) written as \xHH: names from a file (joint names, URIs) cannot
 // forge lines such as "proxycook: error: ..." or move the terminal's cursor. Every message printed goes through it.

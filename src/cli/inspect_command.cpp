@@ -12,12 +12,6 @@
 
 namespace proxycook::cli {
 
-std::unique_ptr<Command> makeCookCommand();
-std::unique_ptr<Command> makeHullCommand();
-std::unique_ptr<Command> makeMassCommand();
-std::unique_ptr<Command> makeValidateCommand();
-std::unique_ptr<Command> makeDiffCommand();
-
 namespace {
 
 using Json = nlohmann::ordered_json;
@@ -270,15 +264,6 @@ private:
 
 }  // namespace
 
-std::vector<std::unique_ptr<Command>> makeCommands() {
-    std::vector<std::unique_ptr<Command>> commands;
-    commands.push_back(makeCookCommand());
-    commands.push_back(std::make_unique<InspectCommand>());
-    commands.push_back(makeHullCommand());
-    commands.push_back(makeMassCommand());
-    commands.push_back(makeValidateCommand());
-    commands.push_back(makeDiffCommand());
-    return commands;
-}
+std::unique_ptr<Command> makeInspectCommand() { return std::make_unique<InspectCommand>(); }
 
 }  // namespace proxycook::cli

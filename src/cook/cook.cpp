@@ -314,7 +314,7 @@ bool overrideFlag(const CookSettings& settings, const std::string& name, std::op
 }
 
 // Every descendant of a mergeChildren body merges into it (deepest first, so chains carry their points up).
-void mergeChildrenBodies(const Scene& scene, const CookSettings& settings, Partition& partition) {
+void mergeChildrenBodies(const CookSettings& settings, Partition& partition) {
     // Each body's flag once (bodies x globs matches), not once per descendant: 200,000 globs stay fast.
     std::vector<char> merging(partition.bodies.size());
     for (size_t b = 0; b < partition.bodies.size(); ++b)
@@ -328,7 +328,7 @@ void mergeChildrenBodies(const Scene& scene, const CookSettings& settings, Parti
                 break;
             }
         }
-        if (under_merging_ancestor) mergeBodyIntoParent(scene, partition, i, "an ancestor has mergeChildren");
+        if (under_merging_ancestor) mergeBodyIntoParent(partition, i, "an ancestor has mergeChildren");
     }
 }
 
@@ -563,7 +563,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
         return error;
     }
     Partition partition = std::move(partitioned).value();
-    mergeChildrenBodies(scene, settings, partition);
+    mergeChildrenBodies(settings, partition);
     auto frames_found = metricFrames(scene, partition);
     if (!frames_found) return frames_found.error();
     const std::map<int, MetricFrame> frames = std::move(frames_found).value();
@@ -611,7 +611,7 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
             const bool thickened_before =
                 std::find(thickened_nodes.begin(), thickened_nodes.end(), body.node) != thickened_nodes.end();
             BonePoints& failed_body = partition.bodies[static_cast<size_t>(*it)];
-            if (mergeBodyIntoParent(scene, partition, *it, why)) {
+            if (mergeBodyIntoParent(partition, *it, why)) {
                 reprocess_nodes.push_back(parent_node);
             } else if (!thickened_before && settings.flat_thickness > 0 &&
                        thickenFlatPoints(failed_body.points, settings.flat_thickness)) {

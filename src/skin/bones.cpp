@@ -481,7 +481,7 @@ Result<Partition> partitionBones(const Scene& scene, const PartitionSettings& se
     return partition;
 }
 
-bool mergeBodyIntoParent(const Scene& /*scene*/, Partition& partition, int index, const std::string& why) {
+bool mergeBodyIntoParent(Partition& partition, int index, const std::string& why) {
     if (index < 0 || static_cast<size_t>(index) >= partition.bodies.size()) return false;
     const int parent = partition.bodies[static_cast<size_t>(index)].parent_body;
     if (parent < 0 || static_cast<size_t>(parent) >= partition.bodies.size() || parent == index) return false;

@@ -88,7 +88,6 @@ Result<Partition> partitionBones(const Scene& scene, const PartitionSettings& se
 // into that body's frame, re-links the parents of its children and erases it. Returns false, changing nothing,
 // when the body has no ancestor body (or `index` is out of range). `why` goes into the "bone-merged" warning added
 // to `partition.warnings`. Points carried by IBM_parent * IBM_body^-1; parent_body indices above `index` shift down.
-// `scene` is not consulted (kept for callers' symmetry with partitionBones).
-bool mergeBodyIntoParent(const Scene& scene, Partition& partition, int index, const std::string& why);
+bool mergeBodyIntoParent(Partition& partition, int index, const std::string& why);
 
 }  // namespace proxycook

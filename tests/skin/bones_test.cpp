@@ -495,12 +495,12 @@ TEST(BonesTest, MergeBodyIntoParentCarriesPointsAndRelinks) {
     ASSERT_TRUE(result.ok());
     Partition p = *result;
     const size_t warnings_before = p.warnings.size();
-    EXPECT_FALSE(mergeBodyIntoParent(scene, p, 0, "no parent"));  // hips has no ancestor body
+    EXPECT_FALSE(mergeBodyIntoParent(p, 0, "no parent"));  // hips has no ancestor body
     EXPECT_EQ(p.bodies.size(), 3u);
     EXPECT_EQ(p.warnings.size(), warnings_before);
 
     // Spine into hips: head must re-link to hips and shift down to index 1.
-    ASSERT_TRUE(mergeBodyIntoParent(scene, p, 1, "flat hull"));
+    ASSERT_TRUE(mergeBodyIntoParent(p, 1, "flat hull"));
     ASSERT_EQ(p.bodies.size(), 2u);
     EXPECT_EQ(p.bodies[0].merged_nodes, (std::vector<int>{kSpine}));
     expectPoints(p.bodies[0].points, {{0, -0.5, 0}, {1, 0.5, 0}, {0, 1, 1}, {2, 2, 0}, {1, 1, 3}, {1, 1, 10}}, 0.0);
@@ -512,7 +512,7 @@ TEST(BonesTest, MergeBodyIntoParentCarriesPointsAndRelinks) {
                                           "'hips'"}));
 
     // Head into hips: its own node and nothing else joins merged_nodes, ascending.
-    ASSERT_TRUE(mergeBodyIntoParent(scene, p, 1, "too small"));
+    ASSERT_TRUE(mergeBodyIntoParent(p, 1, "too small"));
     ASSERT_EQ(p.bodies.size(), 1u);
     EXPECT_EQ(p.bodies[0].merged_nodes, (std::vector<int>{kSpine, kHead}));
     EXPECT_EQ(p.bodies[0].points.size(), 11u);
