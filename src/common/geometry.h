@@ -47,6 +47,12 @@ struct Mat3 {
     friend bool operator==(const Mat3&, const Mat3&) = default;
 };
 
+// m * v (rows of m dotted with v, left to right).
+inline Vec3 multiply(const Mat3& m, Vec3 v) {
+    return {m.m[0][0] * v.x + m.m[0][1] * v.y + m.m[0][2] * v.z, m.m[1][0] * v.x + m.m[1][1] * v.y + m.m[1][2] * v.z,
+            m.m[2][0] * v.x + m.m[2][1] * v.y + m.m[2][2] * v.z};
+}
+
 // Unit quaternion (x, y, z, w) as glTF writes rotations.
 struct Quat {
     double x = 0, y = 0, z = 0, w = 1;

@@ -724,19 +724,6 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
         if (body.primitive) body.shapes.clear();
     document.disabled_collisions = mergeBodyPairs(document.disabled_collisions, overlap.overlapping);
     document.overlap_pairs_tested = overlap.pairs_tested;
-    if (settings.ragdoll.enabled) {
-        // A ragdoll body and its grandparent do not collide either: when an elbow or knee folds as far as the
-        // animations take it, the hand meets the upper arm and the contact fights the two joints between them
-        // (in Jolt, Xbot's folded right arm ended 2.4% of its height apart; 0.0001% without these pairs).
-        std::vector<std::pair<int, int>> grandparents;
-        for (size_t i = 0; i < document.bodies.size(); ++i) {
-            const int parent = document.bodies[i].parent;
-            if (parent < 0) continue;
-            const int grandparent = document.bodies[static_cast<size_t>(parent)].parent;
-            if (grandparent >= 0) grandparents.emplace_back(grandparent, static_cast<int>(i));
-        }
-        document.disabled_collisions = mergeBodyPairs(document.disabled_collisions, grandparents);
-    }
     measureDocumentCoverage(scene, settings.coverage, settings.jobs, settings.keep_points, document);
     if (settings.ragdoll.enabled)
         if (Status added = addRagdollJoints(scene, settings, partition, document); !added) return added.error();

@@ -9,10 +9,6 @@ namespace proxycook {
 
 namespace {
 
-Vec3 rotate(const Mat3& r, Vec3 l) {
-    return {r.m[0][0] * l.x + r.m[0][1] * l.y + r.m[0][2] * l.z, r.m[1][0] * l.x + r.m[1][1] * l.y + r.m[1][2] * l.z,
-            r.m[2][0] * l.x + r.m[2][1] * l.y + r.m[2][2] * l.z};
-}
 Vec3 unrotate(const Mat3& r, Vec3 u) {
     return {r.m[0][0] * u.x + r.m[1][0] * u.y + r.m[2][0] * u.z, r.m[0][1] * u.x + r.m[1][1] * u.y + r.m[2][1] * u.z,
             r.m[0][2] * u.x + r.m[1][2] * u.y + r.m[2][2] * u.z};
@@ -42,7 +38,7 @@ double shapeGap(const Primitive& shape, const ConvexHull& hull) {
         for (int corner = 0; corner < 8; ++corner) {
             const Vec3 h = b->half_extents;
             const Vec3 l{corner & 1 ? h.x : -h.x, corner & 2 ? h.y : -h.y, corner & 4 ? h.z : -h.z};
-            gap = std::max(gap, distanceToHull(hull, b->center + rotate(r, l)));
+            gap = std::max(gap, distanceToHull(hull, b->center + multiply(r, l)));
         }
         return gap;
     }
@@ -50,12 +46,12 @@ double shapeGap(const Primitive& shape, const ConvexHull& hull) {
     if (const auto* s = std::get_if<SphereShape>(&shape)) {
         ball(s->center, s->radius);
     } else if (const auto* c = std::get_if<CapsuleShape>(&shape)) {
-        const Vec3 axis = rotate(quatToMatrix(c->rotation), Vec3{0, c->half_height, 0});
+        const Vec3 axis = multiply(quatToMatrix(c->rotation), Vec3{0, c->half_height, 0});
         ball(c->center + axis, c->radius);
         ball(c->center - axis, c->radius);
     } else {
         const auto& t = std::get<TaperedCapsuleShape>(shape);
-        const Vec3 axis = rotate(quatToMatrix(t.rotation), Vec3{0, t.half_height, 0});
+        const Vec3 axis = multiply(quatToMatrix(t.rotation), Vec3{0, t.half_height, 0});
         ball(t.center + axis, t.radius_top);
         ball(t.center - axis, t.radius_bottom);
     }
@@ -93,17 +89,17 @@ Vec3 primitiveSupport(const Primitive& shape, Vec3 u) {
         const Mat3 r = quatToMatrix(b->rotation);
         const Vec3 l = unrotate(r, u);
         const Vec3 h = b->half_extents;
-        return b->center + rotate(r, Vec3{l.x >= 0 ? h.x : -h.x, l.y >= 0 ? h.y : -h.y, l.z >= 0 ? h.z : -h.z});
+        return b->center + multiply(r, Vec3{l.x >= 0 ? h.x : -h.x, l.y >= 0 ? h.y : -h.y, l.z >= 0 ? h.z : -h.z});
     }
     if (const auto* c = std::get_if<CapsuleShape>(&shape)) {
         const Mat3 r = quatToMatrix(c->rotation);
         const double y = unrotate(r, u).y >= 0 ? c->half_height : -c->half_height;
-        return c->center + rotate(r, Vec3{0, y, 0}) + u * c->radius;
+        return c->center + multiply(r, Vec3{0, y, 0}) + u * c->radius;
     }
     const auto& t = std::get<TaperedCapsuleShape>(shape);
     const Mat3 r = quatToMatrix(t.rotation);
-    const Vec3 top = t.center + rotate(r, Vec3{0, t.half_height, 0});
-    const Vec3 bottom = t.center + rotate(r, Vec3{0, -t.half_height, 0});
+    const Vec3 top = t.center + multiply(r, Vec3{0, t.half_height, 0});
+    const Vec3 bottom = t.center + multiply(r, Vec3{0, -t.half_height, 0});
     // The support function of the hull of two balls is the larger of the two balls' (ties: the top one).
     if (dot(top, u) + t.radius_top >= dot(bottom, u) + t.radius_bottom) return top + u * t.radius_top;
     return bottom + u * t.radius_bottom;

@@ -3,8 +3,10 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <vector>
 
+#include "export/gltf_physics.h"
 #include "mass/ragdoll_stabilize.h"
 
 namespace proxycook {
@@ -67,6 +69,17 @@ Status addRagdollJoints(const Scene& scene, const CookSettings& settings, const 
         }
         document.joints.push_back(std::move(joint));
     }
+    // A body and its grandparent do not collide either: when an elbow or knee folds as far as the animations take
+    // it, the hand meets the upper arm and the contact fights the two joints between them (in Jolt, Xbot's folded
+    // right arm ended 2.4% of its height apart; 0.0001% without these pairs).
+    std::vector<std::pair<int, int>> grandparents;
+    for (size_t i = 0; i < document.bodies.size(); ++i) {
+        const int parent = document.bodies[i].parent;
+        if (parent < 0) continue;
+        const int grandparent = document.bodies[static_cast<size_t>(parent)].parent;
+        if (grandparent >= 0) grandparents.emplace_back(grandparent, static_cast<int>(i));
+    }
+    document.disabled_collisions = mergeBodyPairs(document.disabled_collisions, grandparents);
     if (!settings.ragdoll.stabilize) return Ok{};
     std::vector<RagdollMass> masses;
     masses.reserve(document.bodies.size());

@@ -7,7 +7,8 @@
 
 namespace proxycook {
 
-// Fills document.joints (one per body with a parent body, in body order) and, unless settings.ragdoll.stabilize is
+// Fills document.joints (one per body with a parent body, in body order), adds every (grandparent, body) pair to
+// document.disabled_collisions, and, unless settings.ragdoll.stabilize is
 // off, every body's stabilized_mass. `partition` is the one the document's bodies came from (same order).
 // Frames: skin/joint_limits.h; the leaf fallback twist axis is the body's longest principal axis (the axis of its
 // smallest principal moment). Config overrides (JointOverride::swing_deg / twist_deg) matching the child body's

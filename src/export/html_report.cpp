@@ -138,31 +138,32 @@ bool isOutside(const ProxyBody& body, Vec3 p, double tolerance) {
 // column 0 of the joint frame; the circle of directions at the swing angle, at a length of `reach`, and four of its
 // generators) and the twist arc (from twist min to max about the twist axis, measured from swing axis 1, at half
 // the reach, with its two end radii). Polylines in model units; the views project them like the hull.
-std::vector<std::vector<Vec3>> jointLimitPolylines(const ProxyJoint& joint, double reach, bool twist) {
+struct JointLimitLines {
+    std::vector<std::vector<Vec3>> cone, twist;
+};
+
+JointLimitLines jointLimitPolylines(const ProxyJoint& joint, double reach) {
     const Mat4 frame = composeTrs(joint.pivot_in_child, joint.frame_in_child, {1, 1, 1});
     auto at = [&](double along, double across, double angle) {
         return transformPoint(frame, {along, across * std::cos(angle), across * std::sin(angle)});
     };
     constexpr int kSegments = 48;
     constexpr double kPi = 3.14159265358979323846;
-    std::vector<std::vector<Vec3>> lines;
-    if (!twist) {
-        const double along = reach * std::cos(joint.swing), across = reach * std::sin(joint.swing);
-        std::vector<Vec3> circle;
-        for (int i = 0; i <= kSegments; ++i)
-            circle.push_back(at(along, across, 2 * kPi * i / kSegments));
-        lines.push_back(std::move(circle));
-        for (int k = 0; k < 4; ++k)
-            lines.push_back({joint.pivot_in_child, at(along, across, kPi / 2 * k)});
-        return lines;
-    }
+    JointLimitLines lines;
+    const double along = reach * std::cos(joint.swing), across = reach * std::sin(joint.swing);
+    std::vector<Vec3> circle;
+    for (int i = 0; i <= kSegments; ++i)
+        circle.push_back(at(along, across, 2 * kPi * i / kSegments));
+    lines.cone.push_back(std::move(circle));
+    for (int k = 0; k < 4; ++k)
+        lines.cone.push_back({joint.pivot_in_child, at(along, across, kPi / 2 * k)});
     const double radius = 0.5 * reach;
     std::vector<Vec3> arc;
     for (int i = 0; i <= kSegments; ++i)
         arc.push_back(at(0, radius, joint.twist_min + (joint.twist_max - joint.twist_min) * i / kSegments));
-    lines.push_back({joint.pivot_in_child, arc.front()});
-    lines.push_back({joint.pivot_in_child, arc.back()});
-    lines.push_back(std::move(arc));
+    lines.twist.push_back({joint.pivot_in_child, arc.front()});
+    lines.twist.push_back({joint.pivot_in_child, arc.back()});
+    lines.twist.push_back(std::move(arc));
     return lines;
 }
 
@@ -206,6 +207,10 @@ std::string renderViews(const ProxyBody& body, const std::vector<Vec3>& points, 
     // Scale bar: a round length of at most 30% of the drawing width.
     const double bar_length = niceLength(0.3 * largest);
     const double bar_px = bar_length * scale;
+
+    // The joint to the parent (ragdolls): its swing cone and twist arc, at 40% of the body's largest extent, drawn
+    // in every view.
+    const JointLimitLines joint_lines = joint ? jointLimitPolylines(*joint, 0.4 * largest) : JointLimitLines{};
 
     const std::string size = px(kViewSize);
     std::string out;
@@ -264,14 +269,13 @@ std::string renderViews(const ProxyBody& body, const std::vector<Vec3>& points, 
             out += "<path class=\"out\" style=\"stroke-width:" + px(dot + 1.4) + "\" d=\"" + outside_path + "\"/>\n";
         }
 
-        // The joint to the parent (ragdolls): its swing cone and twist arc, at 40% of the body's largest extent.
         if (joint) {
-            for (const bool twist : {false, true}) {
+            for (const auto& [name, lines] : {std::pair{"cone", &joint_lines.cone}, {"twist", &joint_lines.twist}}) {
                 std::string path;
-                for (const std::vector<Vec3>& line : jointLimitPolylines(*joint, 0.4 * largest, twist))
+                for (const std::vector<Vec3>& line : *lines)
                     for (size_t k = 0; k < line.size(); ++k)
                         path += (k ? "L" : "M") + px(sx(line[k])) + " " + px(sy(line[k]));
-                out += std::string("<path class=\"") + (twist ? "twist" : "cone") + "\" d=\"" + path + "\"/>\n";
+                out += std::string("<path class=\"") + name + "\" d=\"" + path + "\"/>\n";
             }
         }
 

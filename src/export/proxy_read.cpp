@@ -107,36 +107,14 @@ ConvexHull readShape(const Json& shape, const std::string& p) {
     return hull;
 }
 
-MassProperties readMass(const Json& m, const std::string& p) {
-    MassProperties mass;
-    mass.volume = number(member(m, p, "volumeUnits3"), p + "/volumeUnits3");
-    mass.volume_m3 = number(member(m, p, "volumeM3"), p + "/volumeM3");
-    mass.mass = number(member(m, p, "mass"), p + "/mass");
-    mass.center_of_mass = vec3(member(m, p, "centerOfMass"), p + "/centerOfMass");
-    const Json& inertia = array(member(m, p, "inertia"), p + "/inertia", 3);
-    for (int r = 0; r < 3; ++r) {
-        const Vec3 row = vec3(inertia[static_cast<size_t>(r)], p + "/inertia/" + std::to_string(r));
-        for (int c = 0; c < 3; ++c)
-            mass.inertia.m[static_cast<size_t>(r)][static_cast<size_t>(c)] = row[c];
-    }
-    mass.principal_moments = vec3(member(m, p, "inertiaDiagonal"), p + "/inertiaDiagonal");
-    const Json& q = array(member(m, p, "inertiaOrientation"), p + "/inertiaOrientation", 4);
-    mass.principal_orientation = {number(q[0], p + "/inertiaOrientation/0"), number(q[1], p + "/inertiaOrientation/1"),
-                                  number(q[2], p + "/inertiaOrientation/2"), number(q[3], p + "/inertiaOrientation/3")};
-    return mass;
-}
-
 Quat quat(const Json& value, const std::string& pointer) {
     array(value, pointer, 4);
     return {number(value[0], pointer + "/0"), number(value[1], pointer + "/1"), number(value[2], pointer + "/2"),
             number(value[3], pointer + "/3")};
 }
 
-// --bodies ragdoll: "stabilizedMass" (buildStabilizedMass in proxy_json.cpp) holds mass, inertia and its principal
-// form; volume and centre are the exact mass's, as ProxyBody::stabilized_mass says.
-MassProperties readStabilizedMass(const Json& m, const std::string& p, const MassProperties& exact) {
-    MassProperties mass = exact;
-    mass.mass = number(member(m, p, "mass"), p + "/mass");
+// "inertia" (3 rows), "inertiaDiagonal" and "inertiaOrientation" of a mass object at pointer p, into `mass`.
+void readInertia(const Json& m, const std::string& p, MassProperties& mass) {
     const Json& inertia = array(member(m, p, "inertia"), p + "/inertia", 3);
     for (int r = 0; r < 3; ++r) {
         const Vec3 row = vec3(inertia[static_cast<size_t>(r)], p + "/inertia/" + std::to_string(r));
@@ -145,6 +123,24 @@ MassProperties readStabilizedMass(const Json& m, const std::string& p, const Mas
     }
     mass.principal_moments = vec3(member(m, p, "inertiaDiagonal"), p + "/inertiaDiagonal");
     mass.principal_orientation = quat(member(m, p, "inertiaOrientation"), p + "/inertiaOrientation");
+}
+
+MassProperties readMass(const Json& m, const std::string& p) {
+    MassProperties mass;
+    mass.volume = number(member(m, p, "volumeUnits3"), p + "/volumeUnits3");
+    mass.volume_m3 = number(member(m, p, "volumeM3"), p + "/volumeM3");
+    mass.mass = number(member(m, p, "mass"), p + "/mass");
+    mass.center_of_mass = vec3(member(m, p, "centerOfMass"), p + "/centerOfMass");
+    readInertia(m, p, mass);
+    return mass;
+}
+
+// --bodies ragdoll: "stabilizedMass" (buildStabilizedMass in proxy_json.cpp) holds mass, inertia and its principal
+// form; volume and centre are the exact mass's, as ProxyBody::stabilized_mass says.
+MassProperties readStabilizedMass(const Json& m, const std::string& p, const MassProperties& exact) {
+    MassProperties mass = exact;
+    mass.mass = number(member(m, p, "mass"), p + "/mass");
+    readInertia(m, p, mass);
     return mass;
 }
 

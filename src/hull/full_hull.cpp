@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -162,7 +163,43 @@ private:
     std::vector<int> cone_;
     std::vector<int> face_starting_at_;  // per point: the new face whose horizon edge starts there
     std::vector<int> extracted_points_;  // the point index of each vertex of the hull extract() wrote last
+    // The exact hull's vertex graph (CSR over point indices: neighbours[offsets[p] .. offsets[p + 1])) and the
+    // largest coordinate magnitude of its vertices; built once, on the first containmentByWalk (the triangles do
+    // not change after build(), and both extractions are measured against the same graph).
+    struct VertexGraph {
+        std::vector<int> offsets, neighbours;
+        double largest = 0;
+    };
+    const VertexGraph& vertexGraph() const;
+    mutable std::optional<VertexGraph> graph_;
 };
+
+const Quickhull::VertexGraph& Quickhull::vertexGraph() const {
+    if (graph_) return *graph_;
+    // Every directed edge of a live triangle, so each neighbour once per end.
+    VertexGraph g;
+    const size_t n = points_.size();
+    g.offsets.assign(n + 1, 0);
+    for (const Face& f : faces_)
+        if (f.alive)
+            for (const int v : f.v)
+                ++g.offsets[static_cast<size_t>(v) + 1];
+    for (size_t i = 0; i < n; ++i)
+        g.offsets[i + 1] += g.offsets[i];
+    g.neighbours.resize(static_cast<size_t>(g.offsets[n]));
+    std::vector<int> cursor(g.offsets.begin(), g.offsets.end() - 1);
+    for (const Face& f : faces_) {
+        if (!f.alive) continue;
+        for (int i = 0; i < 3; ++i) {
+            const int v = f.v[static_cast<size_t>(i)];
+            g.neighbours[static_cast<size_t>(cursor[static_cast<size_t>(v)]++)] = f.v[static_cast<size_t>((i + 1) % 3)];
+            const Vec3& p = points_[v];
+            g.largest = std::max({g.largest, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+        }
+    }
+    graph_ = std::move(g);
+    return *graph_;
+}
 
 bool Quickhull::containmentByWalk(const ConvexHull& hull, double tolerance, HullContainment& result) const {
     if (!(tolerance > 0) || !std::isfinite(tolerance) || extracted_points_.size() != hull.vertices.size() ||
@@ -170,27 +207,11 @@ bool Quickhull::containmentByWalk(const ConvexHull& hull, double tolerance, Hull
         return false;
     for (const Plane& plane : hull.planes)
         if (!isFinite(plane.normal) || !std::isfinite(plane.d)) return false;
-    // The vertex graph of the exact hull: every directed edge of a live triangle, so each neighbour once per end.
+    const VertexGraph& graph = vertexGraph();
+    const std::vector<int>& offsets = graph.offsets;
+    const std::vector<int>& neighbours = graph.neighbours;
+    const double largest = graph.largest;
     const size_t n = points_.size();
-    std::vector<int> offsets(n + 1, 0);
-    for (const Face& f : faces_)
-        if (f.alive)
-            for (const int v : f.v)
-                ++offsets[static_cast<size_t>(v) + 1];
-    for (size_t i = 0; i < n; ++i)
-        offsets[i + 1] += offsets[i];
-    std::vector<int> neighbours(static_cast<size_t>(offsets[n]));
-    std::vector<int> cursor(offsets.begin(), offsets.end() - 1);
-    double largest = 0;  // of any coordinate of an exact vertex
-    for (const Face& f : faces_) {
-        if (!f.alive) continue;
-        for (int i = 0; i < 3; ++i) {
-            const int v = f.v[static_cast<size_t>(i)];
-            neighbours[static_cast<size_t>(cursor[static_cast<size_t>(v)]++)] = f.v[static_cast<size_t>((i + 1) % 3)];
-            const Vec3& p = points_[v];
-            largest = std::max({largest, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
-        }
-    }
     std::vector<std::uint32_t> visited(n, 0);  // face index + 1 of the last search that entered the vertex
     std::vector<unsigned char> outside(n, 0);
     std::vector<int> queue;

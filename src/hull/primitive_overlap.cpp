@@ -116,11 +116,6 @@ Mat3 linearPart(const Mat4& m) {
     return l;
 }
 
-Vec3 apply(const Mat3& r, Vec3 v) {
-    return {r.m[0][0] * v.x + r.m[0][1] * v.y + r.m[0][2] * v.z, r.m[1][0] * v.x + r.m[1][1] * v.y + r.m[1][2] * v.z,
-            r.m[2][0] * v.x + r.m[2][1] * v.y + r.m[2][2] * v.z};
-}
-
 // The uniform scale s of a linear map that is s times an orthogonal one (columns orthogonal, equal lengths, within
 // 1e-9 relative); 0 otherwise.
 double similarityScale(const Mat3& l) {
@@ -183,16 +178,16 @@ Result<ConvexHull> primitiveBoundingPolytope(const Primitive& shape) {
         ball(s->center, s->radius);
     } else if (const auto* b = std::get_if<BoxShape>(&shape)) {
         for (int corner = 0; corner < 8; ++corner)
-            points.push_back(b->center + apply(r, {corner & 1 ? b->half_extents.x : -b->half_extents.x,
-                                                   corner & 2 ? b->half_extents.y : -b->half_extents.y,
-                                                   corner & 4 ? b->half_extents.z : -b->half_extents.z}));
+            points.push_back(b->center + multiply(r, {corner & 1 ? b->half_extents.x : -b->half_extents.x,
+                                                      corner & 2 ? b->half_extents.y : -b->half_extents.y,
+                                                      corner & 4 ? b->half_extents.z : -b->half_extents.z}));
     } else if (const auto* c = std::get_if<CapsuleShape>(&shape)) {
-        ball(c->center + apply(r, {0, c->half_height, 0}), c->radius);
-        ball(c->center - apply(r, {0, c->half_height, 0}), c->radius);
+        ball(c->center + multiply(r, {0, c->half_height, 0}), c->radius);
+        ball(c->center - multiply(r, {0, c->half_height, 0}), c->radius);
     } else {
         const auto& t = std::get<TaperedCapsuleShape>(shape);
-        ball(t.center + apply(r, {0, t.half_height, 0}), t.radius_top);
-        ball(t.center - apply(r, {0, t.half_height, 0}), t.radius_bottom);
+        ball(t.center + multiply(r, {0, t.half_height, 0}), t.radius_top);
+        ball(t.center - multiply(r, {0, t.half_height, 0}), t.radius_bottom);
     }
     return buildFullHull(points);
 }
@@ -209,12 +204,12 @@ Result<PrimitiveCollider> primitiveCollider(const Primitive& shape, const Mat4& 
             a = b = s->center;
             ra = rb = s->radius;
         } else if (const auto* k = std::get_if<CapsuleShape>(&shape)) {
-            const Vec3 axis = apply(quatToMatrix(k->rotation), {0, k->half_height, 0});
+            const Vec3 axis = multiply(quatToMatrix(k->rotation), {0, k->half_height, 0});
             a = k->center + axis, b = k->center - axis;
             ra = rb = k->radius;
         } else {
             const auto& t = std::get<TaperedCapsuleShape>(shape);
-            const Vec3 axis = apply(quatToMatrix(t.rotation), {0, t.half_height, 0});
+            const Vec3 axis = multiply(quatToMatrix(t.rotation), {0, t.half_height, 0});
             a = t.center + axis, b = t.center - axis;
             ra = t.radius_top, rb = t.radius_bottom;
         }

@@ -78,6 +78,7 @@ MeshInsideTest::MeshInsideTest(std::span<const Vec3> vertices, std::span<const u
         const Vec3 a = vertices_[triangles_[3 * t]], b = vertices_[triangles_[3 * t + 1]],
                    c = vertices_[triangles_[3 * t + 2]];
         facing_[t] = static_cast<int8_t>(orient2dProjected(a, b, c, 0));
+        max_x_[t] = std::max({a.x, b.x, c.x});
         box_yz_[t] = {std::min({a.y, b.y, c.y}), std::max({a.y, b.y, c.y}), std::min({a.z, b.z, c.z}),
                       std::max({a.z, b.z, c.z})};
     }
@@ -105,11 +106,9 @@ MeshInsideTest::MeshInsideTest(std::span<const Vec3> vertices, std::span<const u
             cursor.assign(cell_offsets_.begin(), cell_offsets_.end() - 1);
         }
         for (size_t t = 0; t < count; ++t) {
-            const Vec3 a = vertices_[triangles_[3 * t]], b = vertices_[triangles_[3 * t + 1]],
-                       c = vertices_[triangles_[3 * t + 2]];
-            max_x_[t] = std::max({a.x, b.x, c.x});
-            const int y0 = cellY(std::min({a.y, b.y, c.y})), y1 = cellY(std::max({a.y, b.y, c.y}));
-            const int z0 = cellZ(std::min({a.z, b.z, c.z})), z1 = cellZ(std::max({a.z, b.z, c.z}));
+            const std::array<double, 4>& yz = box_yz_[t];
+            const int y0 = cellY(yz[0]), y1 = cellY(yz[1]);
+            const int z0 = cellZ(yz[2]), z1 = cellZ(yz[3]);
             for (int z = z0; z <= z1; ++z)
                 for (int y = y0; y <= y1; ++y) {
                     const size_t cell = static_cast<size_t>(z) * static_cast<size_t>(cells_y_) + static_cast<size_t>(y);
