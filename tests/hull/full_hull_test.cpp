@@ -624,17 +624,21 @@ TEST(CheckHull, NamesTheBrokenInvariant) {
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-// Fuzz regressions (fuzz/regressions/fuzz_hull, fuzz_gltf_load), the decoded point sets inline. Each must either be
-// refused with a named error (and then the budgeted modes refuse it too) or give a hull that passes checkHull at
-// the audit tolerance and contains every point.
+// Fuzz regressions (fuzz/regressions/fuzz_hull, fuzz_gltf_load), the decoded point sets inline. Each case pins its
+// outcome: `kHull` (a hull that passes checkHull at the audit tolerance and contains every point) or the error
+// code it is refused with (and then the budgeted modes refuse it with the same code). A change of outcome either
+// way is a behaviour change to look at, not a pass.
 
-void expectValidOrRefused(const Cloud& points, const std::string& name) {
+constexpr const char* kHull = "hull";
+
+void expectOutcome(const Cloud& points, const std::string& name, const std::string& expected) {
     SCOPED_TRACE(name);
     std::vector<Warning> warnings;
     HullReport report;
     const Result<ConvexHull> full = buildFullHull(points);
     const Result<ConvexHull> audited = buildHull(points, HullSettings{}, warnings, report);
     ASSERT_EQ(bool(full), bool(audited));
+    EXPECT_EQ(full ? std::string(kHull) : full.error().code, expected);
     if (full) {
         EXPECT_GE(full->vertices.size(), 4u);
         EXPECT_GE(full->faces.size(), 4u);
@@ -671,7 +675,7 @@ TEST(FullHullFuzz, SpanIndexOverflowExtract) {
                        {0x1.b00000000005ep-847, 0x0p+0, 0x0p+0},
                        {0x0p+0, 0x1.000b43fp+993, 0x0.000080000003fp-1022},
                        {0x1.4p-1012, 0x0p+0, 0x0p+0}};
-    expectValidOrRefused(points, "span_index_overflow_extract");
+    expectOutcome(points, "span_index_overflow_extract", "numeric-range");
 }
 
 TEST(FullHullFuzz, UnderflowedProductFilterSign) {
@@ -702,7 +706,7 @@ TEST(FullHullFuzz, UnderflowedProductFilterSign) {
                        {0x0p+0, 0x1.7009ap-1021, 0x1p+129},
                        {0x0.0000000000c0cp-1022, 0x1.9595959405959p+406, 0x1.95959595959a6p+406},
                        {-0x1.6a6a6a6a6a759p-405, 0x1.959515959080cp+406, 0x0.0000000000c0cp-1022}};
-    expectValidOrRefused(points, "underflowed_product_filter_sign");
+    expectOutcome(points, "underflowed_product_filter_sign", kHull);
 }
 
 TEST(FullHullFuzz, SubnormalPointsNanPlane) {
@@ -712,14 +716,14 @@ TEST(FullHullFuzz, SubnormalPointsNanPlane) {
                        {0x0.000003ffp-1022, 0x0p+0, 0x0p+0},
                        {0x0p+0, 0x0.000003ffp-1022, 0x0p+0},
                        {0x0p+0, 0x0p+0, 0x0.000001e0808p-1022}};
-    expectValidOrRefused(points, "subnormal_points_nan_plane");
+    expectOutcome(points, "subnormal_points_nan_plane", "numeric-range");
 }
 
 TEST(FullHullFuzz, HugeCoordinateEmptyHull) {
     // huge coordinates: full hull flat, the budgeted modes used to succeed.
     const Cloud points{{0x1p+2, 0x0p+0, 0x0p+0},  {-0x1p+2, 0x0p+0, 0x0p+0}, {0x0p+0, 0x1p+2, 0x0p+0},
                        {0x0p+0, -0x1p+2, 0x0p+0}, {0x0p+0, 0x0p+0, 0x1p+2},  {0x0p+0, 0x1p+593, -0x1p+2}};
-    expectValidOrRefused(points, "huge_coordinate_empty_hull");
+    expectOutcome(points, "huge_coordinate_empty_hull", "numeric-range");
 }
 
 TEST(FullHullFuzz, Float32SubnormalThreeFaces) {
@@ -728,7 +732,7 @@ TEST(FullHullFuzz, Float32SubnormalThreeFaces) {
                        {0x1.f8p-144, 0x1.68081p-126, 0x0p+0}, {0x1.fe083cp-126, 0x0p+0, 0x0p+0},
                        {0x1.04p-143, 0x0p+0, 0x0p+0},         {0x1.bcp-134, 0x0p+0, 0x0p+0},
                        {0x0p+0, 0x0p+0, 0x1.76p+0},           {0x1.0028p-55, 0x0p+0, 0x0p+0}};
-    expectValidOrRefused(points, "float32_subnormal_three_faces");
+    expectOutcome(points, "float32_subnormal_three_faces", "flat");
 }
 
 TEST(FullHullFuzz, LatticeFarOffset062912b5) {
@@ -745,7 +749,7 @@ TEST(FullHullFuzz, LatticeFarOffset062912b5) {
                        {0x1.81c800002p+13, -0x1.09327ffffcp+16, 0x1.312dp+23},
                        {0x1.81c800002p+13, -0x1.09327ffffcp+16, 0x1.312dp+23},
                        {0x1.81c800002p+13, -0x1.09327ffffcp+16, 0x1.312d00000008p+23}};
-    expectValidOrRefused(points, "lattice_far_offset_062912b5");
+    expectOutcome(points, "lattice_far_offset_062912b5", kHull);
 }
 
 TEST(FullHullFuzz, LatticeFarOffset85ea4379) {
@@ -773,7 +777,7 @@ TEST(FullHullFuzz, LatticeFarOffset85ea4379) {
                        {0x1.81c8000008p+13, -0x1.09328p+16, 0x1.312d00000002p+23},
                        {0x1.81c8000008p+13, -0x1.09328p+16, 0x1.312d00000002p+23},
                        {0x1.81c8000008p+13, -0x1.09327fffffp+16, 0x1.312cfffffffcp+23}};
-    expectValidOrRefused(points, "lattice_far_offset_85ea4379");
+    expectOutcome(points, "lattice_far_offset_85ea4379", kHull);
 }
 
 TEST(FullHullFuzz, HeapOverflowSetNewellPlanes) {
@@ -838,7 +842,7 @@ TEST(FullHullFuzz, HeapOverflowSetNewellPlanes) {
                        {0x1.e847fffa9ab21p+19, -0x1.954c90a825481p-12, -0x1.86a00015277f1p+17},
                        {0x1.e8480001b2d11p+19, -0x1.5a120f1000005p-11, -0x1.869fffe85746cp-447},
                        {0x1.e8480002abdb1p+19, -0x1.817c29096b261p-11, -0x1.869fffec8787bp+17}};
-    expectValidOrRefused(points, "heap_overflow_set_newell_planes");
+    expectOutcome(points, "heap_overflow_set_newell_planes", "numeric-range");
 }
 
 TEST(FullHullFuzz, TolerantMergeMustKeepEveryPointInside) {
@@ -853,12 +857,13 @@ TEST(FullHullFuzz, TolerantMergeMustKeepEveryPointInside) {
         {0x1.282828p-87, 0x1.282828p-87, 0x1.282828p-87},   {0x1.282828p-87, 0x1.282828p-87, 0x1.282828p-87},
         {0x1.28p-87, 0x1.2c0cp-130, 0x1.c0c0cp+65},         {0x1.c0c0cp+65, 0x1.c1fc08p+65, 0x1.18092p-119},
         {0x1.180818p-103, 0x1.c0e0cp+65, 0x1.c0c0cp+65},    {0x1.c0c0cp+65, 0x1.180818p-103, 0x1.181818p-111}};
-    expectValidOrRefused(points, "crash-a70ade61");
+    expectOutcome(points, "crash-a70ade61", kHull);
 }
 
-TEST(FullHullFuzz, BoxWithFarSpikeKeepsItsFaces) {
+TEST(FullHullFuzz, BoxWithFarSpikeIsFlatAtItsScale) {
     // fuzz_gltf_load/gltf_body_sliver_hull_hole: a box plus one point 4.4e16 along x. The old merge tolerance
-    // (16 eps * the largest coordinate, ~156 here) flattened faces of the 0.19-wide box and left a hole.
+    // (16 eps * the largest coordinate, ~156 here) flattened faces of the 0.19-wide box and left a hole. The set is
+    // 0.16 thick and 4.4e16 long, a relative thickness of 4e-18, below double precision: refused as flat.
     const Cloud points{{43980052794169584, 0, -0.078125},
                        {0.09375, 0, -0.078125},
                        {-0.09375, 0.25, -0.078125},
@@ -868,7 +873,7 @@ TEST(FullHullFuzz, BoxWithFarSpikeKeepsItsFaces) {
                        {-0.09375, 0, 0.078125},
                        {0.09375, 0, 0.078125},
                        {-0.09375, 0.25, 0.078125}};
-    expectValidOrRefused(points, "gltf_body_sliver_hull_hole");
+    expectOutcome(points, "gltf_body_sliver_hull_hole", "flat");
 }
 
 TEST(FullHullFuzz, RefusesCoordinatesOutOfRange) {
