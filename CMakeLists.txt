@@ -61,11 +61,6 @@ endif()
 function(proxycook_stage name dir)
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/${dir}/*.cpp")
   list(FILTER sources EXCLUDE REGEX "/tinygltf_impl\\.cpp$")
-  if(NOT sources)  # a stage still being written: headers only, so the other stages still configure
-    add_library(${name} INTERFACE)
-    target_include_directories(${name} INTERFACE "${CMAKE_SOURCE_DIR}/src")
-    return()
-  endif()
   add_library(${name} STATIC ${sources})
   target_include_directories(${name} PUBLIC "${CMAKE_SOURCE_DIR}/src")
   target_compile_options(${name} PRIVATE ${PROXYCOOK_WARNINGS})
@@ -95,38 +90,27 @@ proxycook_stage(proxycook_export export proxycook_common proxycook_hull proxycoo
                 PRIVATE nlohmann_json::nlohmann_json OpenMeshCore)
 proxycook_stage(proxycook_cook cook proxycook_io proxycook_skin proxycook_hull proxycook_mass proxycook_export
                 Threads::Threads)
-if(TARGET proxycook_cook AND NOT CMAKE_VERSION VERSION_LESS 3.25)
-  get_target_property(cook_type proxycook_cook TYPE)
-  if(NOT cook_type STREQUAL "INTERFACE_LIBRARY")
-    target_compile_definitions(proxycook_cook PRIVATE PROXYCOOK_VERSION="${PROJECT_VERSION}")
-  endif()
-endif()
+# Only version.cpp sees the version, so that a version bump recompiles one file.
+set_source_files_properties(src/common/version.cpp PROPERTIES COMPILE_DEFINITIONS
+                            PROXYCOOK_VERSION="${PROJECT_VERSION}")
 
 file(GLOB cli_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/cli/*.cpp")
-if(cli_sources)
-  add_executable(proxycook ${cli_sources})
-  target_compile_options(proxycook PRIVATE ${PROXYCOOK_WARNINGS})
-  target_link_libraries(proxycook PRIVATE proxycook_cook CLI11::CLI11 nlohmann_json::nlohmann_json)
-  set(proxycook_binary "$<TARGET_FILE:proxycook>")
-else()
-  set(proxycook_binary "${CMAKE_BINARY_DIR}/proxycook")
-endif()
+add_executable(proxycook ${cli_sources})
+target_compile_options(proxycook PRIVATE ${PROXYCOOK_WARNINGS})
+target_link_libraries(proxycook PRIVATE proxycook_cook CLI11::CLI11 nlohmann_json::nlohmann_json)
+set(proxycook_binary "$<TARGET_FILE:proxycook>")
 
 # Test-data generator (writes testdata/; see tools/gen-testdata).
 file(GLOB gen_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tools/gen_testdata/*.cpp")
-if(gen_sources)
-  add_executable(proxycook_gen_testdata ${gen_sources})
-  target_compile_options(proxycook_gen_testdata PRIVATE ${PROXYCOOK_WARNINGS})
-  target_link_libraries(proxycook_gen_testdata PRIVATE proxycook_common nlohmann_json::nlohmann_json)
-endif()
+add_executable(proxycook_gen_testdata ${gen_sources})
+target_compile_options(proxycook_gen_testdata PRIVATE ${PROXYCOOK_WARNINGS})
+target_link_libraries(proxycook_gen_testdata PRIVATE proxycook_common nlohmann_json::nlohmann_json)
 
 # Malformed-input generator (writes tests/bad/; see tools/gen-bad).
 file(GLOB gen_bad_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tools/gen_bad/*.cpp")
-if(gen_bad_sources)
-  add_executable(proxycook_gen_bad ${gen_bad_sources})
-  target_compile_options(proxycook_gen_bad PRIVATE ${PROXYCOOK_WARNINGS})
-  target_link_libraries(proxycook_gen_bad PRIVATE proxycook_common nlohmann_json::nlohmann_json)
-endif()
+add_executable(proxycook_gen_bad ${gen_bad_sources})
+target_compile_options(proxycook_gen_bad PRIVATE ${PROXYCOOK_WARNINGS})
+target_link_libraries(proxycook_gen_bad PRIVATE proxycook_common nlohmann_json::nlohmann_json)
 
 # ---------------------------------------------------------------------------------------------------------------
 if(PROXYCOOK_TESTS)
@@ -152,9 +136,6 @@ if(PROXYCOOK_TESTS)
 
   foreach(stage common io skin hull mass export cook cli bad)
     file(GLOB test_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tests/${stage}/*.cpp")
-    if(NOT test_sources)
-      continue()
-    endif()
     add_executable(test_${stage} ${test_sources})
     target_compile_options(test_${stage} PRIVATE ${PROXYCOOK_WARNINGS})
     target_link_libraries(test_${stage} PRIVATE proxycook_test_support GTest::gtest_main
@@ -165,25 +146,17 @@ if(PROXYCOOK_TESTS)
       target_link_libraries(test_${stage} PRIVATE proxycook_cook)
     endif()
     # Tests that run the binary or the generators need them built first.
-    foreach(tool proxycook proxycook_gen_testdata proxycook_gen_bad)
-      if(TARGET ${tool} AND stage MATCHES "^(cli|bad|cook)$")
-        add_dependencies(test_${stage} ${tool})
-      endif()
-    endforeach()
+    if(stage MATCHES "^(cli|bad|cook)$")
+      add_dependencies(test_${stage} proxycook proxycook_gen_testdata proxycook_gen_bad)
+    endif()
     gtest_discover_tests(test_${stage} DISCOVERY_MODE PRE_TEST
                          PROPERTIES ENVIRONMENT "PROXYCOOK_BINARY_DIR=${CMAKE_BINARY_DIR}")
   endforeach()
-  if(TARGET test_bad)
-    # The case list comes from the manifest: re-discover the tests when tools/gen-bad rewrites it.
-    set_property(SOURCE tests/bad/bad_input_test.cpp APPEND PROPERTY OBJECT_DEPENDS
-                 "${CMAKE_SOURCE_DIR}/tests/bad/cases.json")
-  endif()
-  if(TARGET test_io)
-    target_link_libraries(test_io PRIVATE proxycook_tinygltf draco::draco)
-  endif()
-  if(TARGET test_hull)
-    target_link_libraries(test_hull PRIVATE CGAL::CGAL)  # CGAL's convex_hull_3 is the test's reference
-  endif()
+  # The case list comes from the manifest: re-discover the tests when tools/gen-bad rewrites it.
+  set_property(SOURCE tests/bad/bad_input_test.cpp APPEND PROPERTY OBJECT_DEPENDS
+               "${CMAKE_SOURCE_DIR}/tests/bad/cases.json")
+  target_link_libraries(test_io PRIVATE proxycook_tinygltf draco::draco)
+  target_link_libraries(test_hull PRIVATE CGAL::CGAL)  # CGAL's convex_hull_3 is the test's reference
 endif()
 
 if(PROXYCOOK_BENCH AND EXISTS "${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt")

@@ -13,6 +13,7 @@
 #include <string>
 #include <string_view>
 
+#include "common/version.h"
 #include "cook/cook.h"
 #include "export/gltf_physics.h"
 #include "fuzz_support.h"
@@ -57,7 +58,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!document) return 0;
 
     GltfPhysicsSettings physics;
-    physics.flavor = (flags & 6) == 2 ? PhysicsFlavor::Omi : (flags & 6) == 4 ? PhysicsFlavor::Both : PhysicsFlavor::Khr;
+    physics.flavor = (flags & 6) == 2   ? PhysicsFlavor::Omi
+                     : (flags & 6) == 4 ? PhysicsFlavor::Both
+                                        : PhysicsFlavor::Khr;
     physics.collider_ref = (flags & 8) ? ColliderRef::Node : ColliderRef::Mesh;
     physics.motion = (flags & 16) ? BodyMotion::Dynamic : BodyMotion::Kinematic;
     physics.generator = generatorName();
@@ -72,8 +75,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     Result<ProxyDocument> second_document = cookScene(*again, cook);
     if (!second_document) failInvariant("the cooked output does not cook: " + second_document.error().message());
     const auto second_path = scratchDir() / "recooked.glb";
-    Result<GltfPhysicsOutput> second = writeGltfPhysics(*second_document, first_path, again->source_bytes,
-                                                        second_path, physics, &again->buffer_bytes);
+    Result<GltfPhysicsOutput> second =
+        writeGltfPhysics(*second_document, first_path, again->source_bytes, second_path, physics, &again->buffer_bytes);
     if (!second) failInvariant("the cooked output cannot be written again: " + second.error().message());
     if (second->files.front().bytes != first->files.front().bytes)
         failInvariant("re-cooking a cooked file changed its bytes (cook(cook(x)) != cook(x))");

@@ -20,6 +20,7 @@
 #include "cli/commands.h"
 #include "cli/config.h"
 #include "cli/output_set.h"
+#include "common/version.h"
 #include "cook/cook.h"
 #include "export/gltf_physics.h"
 #include "export/html_report.h"

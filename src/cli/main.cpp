@@ -8,7 +8,7 @@
 
 #include "cli/commands.h"
 #include "cli/output_set.h"
-#include "cook/cook.h"
+#include "common/version.h"
 
 namespace {
 

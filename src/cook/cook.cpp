@@ -1,4 +1,5 @@
 #include "cook/cook.h"
+#include "common/version.h"
 #include "cook/ragdoll.h"
 
 #include <algorithm>
@@ -16,10 +17,6 @@
 #include "common/name_match.h"
 #include "export/gltf_physics.h"
 #include "mass/mass.h"
-
-#ifndef PROXYCOOK_VERSION
-#define PROXYCOOK_VERSION "0.0.0"
-#endif
 
 namespace proxycook {
 
@@ -482,8 +479,6 @@ ShapeMode shapeModeForJoint(const CookSettings& settings, const std::string& joi
         if (o.shape && matchesGlob(o.pattern, joint_name)) mode = *o.shape;
     return mode;
 }
-
-std::string generatorName() { return std::string("proxycook ") + PROXYCOOK_VERSION; }
 
 SettingsList describeSettings(const CookSettings& settings) {
     SettingsList list;

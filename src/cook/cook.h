@@ -77,9 +77,6 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
 // The settings as written under "settings" in the proxy file.
 SettingsList describeSettings(const CookSettings& settings);
 
-// "proxycook X.Y.Z"
-std::string generatorName();
-
 struct ValidationProblem {
     std::string where;  // JSON pointer into the proxy file
     std::string what;
