@@ -10,6 +10,8 @@ option(PROXYCOOK_BENCH "Build the benchmark (needs qhull and Bullet)" OFF)
 option(PROXYCOOK_FUZZ "Build libFuzzer targets (clang only)" OFF)
 set(PROXYCOOK_CORPUS_DIR "${CMAKE_SOURCE_DIR}/../shared/corpus" CACHE PATH
     "Folder of third-party glTF models for corpus tests (env PROXYCOOK_CORPUS overrides it at run time)")
+set(PROXYCOOK_SPECS_DIR "${CMAKE_SOURCE_DIR}/../shared/specs" CACHE PATH
+    "Folder of the glTF core and physics-extension schemas for schema tests (env PROXYCOOK_SPECS overrides it)")
 set(PROXYCOOK_NODE_MODULES "${CMAKE_SOURCE_DIR}/node_modules" CACHE PATH
     "node_modules holding gltf-validator and ajv (installed by tools/setup)")
 
@@ -130,6 +132,7 @@ if(PROXYCOOK_TESTS)
   target_compile_definitions(proxycook_test_support PUBLIC
       PROXYCOOK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       PROXYCOOK_DEFAULT_CORPUS_DIR="${PROXYCOOK_CORPUS_DIR}"
+      PROXYCOOK_DEFAULT_SPECS_DIR="${PROXYCOOK_SPECS_DIR}"
       PROXYCOOK_NODE_MODULES="${PROXYCOOK_NODE_MODULES}"
       PROXYCOOK_BINARY="${proxycook_binary}"
       PROXYCOOK_BINARY_DIR="${CMAKE_BINARY_DIR}")

@@ -36,9 +36,9 @@ void cookAndCheck(const fs::path& input, const fs::path& dir, const std::vector<
         ProcessResult r = runProxycook(args);
         ASSERT_EQ(r.exit_code, 0) << input << " -> " << ext << "\n" << r.err;
         EXPECT_LE(validatorErrors(out), std::max(input_errors, 0)) << out << " (input had " << input_errors << ")";
-        ProcessResult physics =
-            runProcess({"node", (sourceDir() / "tools/validate-physics.mjs").string(), out.string()});
-        EXPECT_EQ(physics.exit_code, 0) << out << "\n" << physics.out << physics.err;
+        if (const std::optional<ProcessResult> physics = runPhysicsSchemaCheck(out)) {
+            EXPECT_EQ(physics->exit_code, 0) << out << "\n" << physics->out << physics->err;
+        }
         // Read back with our own reader: one body per proxy body, same masses (written as doubles in JSON).
         ProcessResult inspect =
             runProxycook({"inspect", out.string(), "--json", "--allow-path", input.parent_path().string()});

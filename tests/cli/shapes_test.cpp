@@ -121,9 +121,9 @@ TEST(Shapes, EveryCorpusCharacterWithEveryShape) {
             EXPECT_TRUE(readFile(again) == bytes) << glb << ": cook(cook(x)) != cook(x)";
             if (!node_tools) continue;
             EXPECT_LE(validatorErrors(glb), std::max(input_errors, 0)) << glb;
-            ProcessResult physics =
-                runProcess({"node", (sourceDir() / "tools/validate-physics.mjs").string(), glb.string()});
-            EXPECT_EQ(physics.exit_code, 0) << glb << "\n" << physics.out << physics.err;
+            if (const std::optional<ProcessResult> physics = runPhysicsSchemaCheck(glb)) {
+                EXPECT_EQ(physics->exit_code, 0) << glb << "\n" << physics->out << physics->err;
+            }
             ProcessResult jolt = runProcess({"node", (sourceDir() / "tools/jolt-check.mjs").string(), glb.string()});
             EXPECT_EQ(jolt.exit_code, 0) << glb << "\n" << jolt.out.substr(0, 3000) << jolt.err;
             const Json report = Json::parse(jolt.out, nullptr, false);

@@ -171,6 +171,19 @@ std::multiset<std::string> errorCodes(const json& report) {
     return codes;
 }
 
+// The KHR physics and implicit-shape schemas accept the file (skipped, with a note, when the specs are absent).
+void expectPhysicsSchemasAccept(const fs::path& file, bool expect_checked) {
+    const std::optional<test::ProcessResult> r = test::runPhysicsSchemaCheck(file);
+    if (!r) return;
+    EXPECT_EQ(r->exit_code, 0) << file << "\n" << r->out << r->err;
+    const json physics = json::parse(r->out, nullptr, false);
+    ASSERT_FALSE(physics.is_discarded()) << "not JSON from validate-physics: " << r->out << r->err;
+    EXPECT_EQ(physics.value("numErrors", -1), 0) << physics.dump(1);
+    if (expect_checked) {
+        EXPECT_GT(physics.value("numChecked", 0), 0);
+    }
+}
+
 // 0 validator errors, or for an input that already has some (the corpus Fox), exactly the input's errors.
 void expectValid(const fs::path& file, const json* input_report = nullptr) {
     const bool input_clean = !input_report || input_report->value("numErrors", -1) == 0;
@@ -179,9 +192,7 @@ void expectValid(const fs::path& file, const json* input_report = nullptr) {
         EXPECT_EQ(gltf.value("numErrors", -1), 0) << gltf.dump(1);
     else
         EXPECT_EQ(errorCodes(gltf), errorCodes(*input_report));
-    json physics = runTool("validate-physics.mjs", file);
-    EXPECT_EQ(physics.value("numErrors", -1), 0) << physics.dump(1);
-    EXPECT_GT(physics.value("numChecked", 0), 0);
+    expectPhysicsSchemasAccept(file, /*expect_checked=*/true);
 }
 
 // The input's nodes, meshes, skins, animations, materials, accessors and bufferViews survive; joints gain exactly
@@ -491,8 +502,7 @@ TEST(GltfPhysics, DracoPlumbing) {
     auto out = writeGltfPhysics(doc, f.in_glb, f.glb_bytes, out_path, settings);
     ASSERT_TRUE(out.ok()) << out.error().message();
     writeAll(*out);
-    json physics = runTool("validate-physics.mjs", out_path);
-    EXPECT_EQ(physics.value("numErrors", -1), 0) << physics.dump(1);
+    expectPhysicsSchemasAccept(out_path, /*expect_checked=*/false);
     json o = parseGltfJson(out->files[0].bytes);
     EXPECT_EQ(o["extensionsRequired"], json::array({"KHR_draco_mesh_compression"}));
     const json& primitive = o["meshes"][1]["primitives"][0];
@@ -525,6 +535,7 @@ TEST(GltfPhysics, DracoPlumbing) {
 
 TEST(GltfPhysics, PhysicsValidatorRejectsBadObjects) {
     REQUIRE_NODE_TOOLS();
+    PROXYCOOK_REQUIRE_SPECS();
     // The checker must be able to fail: geometry with both mesh and node, a filter index out of range, and the
     // physics extension in extensionsRequired.
     fs::path dir = test::makeTempDir("gltf-bad");
@@ -537,10 +548,10 @@ TEST(GltfPhysics, PhysicsValidatorRejectsBadObjects) {
                       {{"collider", {{"geometry", {{"mesh", 0}, {"node", 0}}}, {"collisionFilter", 3}}},
                        {"motion", {{"mass", 0}}}}}}}}}}};
     test::writeFile(dir / "bad.gltf", bad.dump());
-    auto r = test::runProcess(
-        {"node", (test::sourceDir() / "tools" / "validate-physics.mjs").string(), (dir / "bad.gltf").string()});
-    EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
-    json report = json::parse(r.out);
+    const std::optional<test::ProcessResult> r = test::runPhysicsSchemaCheck(dir / "bad.gltf");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->exit_code, 1) << r->out << r->err;
+    json report = json::parse(r->out);
     EXPECT_GE(report.value("numErrors", 0), 4) << report.dump(1);  // oneOf, mass, filter index, required
 }
 

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -19,6 +20,14 @@ namespace fs = std::filesystem;
 fs::path corpusDir() {
     const char* env = std::getenv("PROXYCOOK_CORPUS");
     fs::path dir = env && *env ? fs::path(env) : fs::path(PROXYCOOK_DEFAULT_CORPUS_DIR);
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) return {};
+    return fs::weakly_canonical(dir, ec);
+}
+
+fs::path specsDir() {
+    const char* env = std::getenv("PROXYCOOK_SPECS");
+    fs::path dir = env && *env ? fs::path(env) : fs::path(PROXYCOOK_DEFAULT_SPECS_DIR);
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) return {};
     return fs::weakly_canonical(dir, ec);
@@ -107,6 +116,20 @@ ProcessResult runProxycook(const std::vector<std::string>& args) {
     std::vector<std::string> argv{proxycookBinary().string()};
     argv.insert(argv.end(), args.begin(), args.end());
     return runProcess(argv);
+}
+
+std::optional<ProcessResult> runPhysicsSchemaCheck(const fs::path& file) {
+    const fs::path specs = specsDir();
+    if (specs.empty()) {
+        static std::atomic<bool> said{false};
+        if (!said.exchange(true))
+            std::fprintf(stderr,
+                         "note: specs folder not found (set PROXYCOOK_SPECS or the CMake cache entry "
+                         "PROXYCOOK_SPECS_DIR); skipping the KHR physics schema checks\n");
+        return std::nullopt;
+    }
+    return runProcess(
+        {"node", (sourceDir() / "tools/validate-physics.mjs").string(), file.string(), "--specs", specs.string()});
 }
 
 std::string readFile(const fs::path& path) {

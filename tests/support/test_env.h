@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,9 @@ namespace proxycook::test {
 
 // ../shared/corpus beside the checkout, or $PROXYCOOK_CORPUS. Empty path when the folder does not exist.
 std::filesystem::path corpusDir();
+// ../shared/specs beside the checkout (gltf-core-schema/, gltf-physics/schema/), or $PROXYCOOK_SPECS. Empty path
+// when the folder does not exist.
+std::filesystem::path specsDir();
 // The checkout's testdata/ folder.
 std::filesystem::path testdataDir();
 std::filesystem::path sourceDir();
@@ -31,6 +35,10 @@ struct ProcessResult {
 ProcessResult runProcess(const std::vector<std::string>& argv, const std::string& stdin_text = {});
 // Runs the proxycook binary with these arguments.
 ProcessResult runProxycook(const std::vector<std::string>& args);
+// Runs tools/validate-physics.mjs (the KHR physics and implicit-shape schemas, by ajv) on a .gltf/.glb. Returns
+// nothing when the specs folder is absent, after printing once that those checks are skipped; the caller's other
+// checks still run.
+std::optional<ProcessResult> runPhysicsSchemaCheck(const std::filesystem::path& file);
 
 // True in the ASan + UBSan tree (PROXYCOOK_SANITIZE). The heaviest corpus and property tests run every case in the
 // Release tree and a fixed, evenly spread subset here (thinnedInSanitizerBuild), where the same binary code is
@@ -50,6 +58,14 @@ std::string readFile(const std::filesystem::path& path);
 void writeFile(const std::filesystem::path& path, const std::string& bytes);
 
 }  // namespace proxycook::test
+
+// Skips the current test with a clear message when the specs folder is absent.
+#define PROXYCOOK_REQUIRE_SPECS()                                                                   \
+    do {                                                                                            \
+        if (::proxycook::test::specsDir().empty())                                                  \
+            GTEST_SKIP() << "specs folder not found (set PROXYCOOK_SPECS or the CMake cache entry " \
+                            "PROXYCOOK_SPECS_DIR); skipping schema test";                           \
+    } while (0)
 
 // Skips the current test with a clear message when the corpus is absent.
 #define PROXYCOOK_REQUIRE_CORPUS()                                                                    \
