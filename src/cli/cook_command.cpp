@@ -2,10 +2,8 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cinttypes>
-#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,18 +13,16 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
-#include <thread>
 
 #include "cli/commands.h"
 #include "cli/config.h"
 #include "cli/output_set.h"
+#include "common/parallel.h"
 #include "common/version.h"
 #include "cook/cook.h"
+#include "cook/cook_file.h"
 #include "export/gltf_physics.h"
-#include "export/html_report.h"
 #include "export/proxy.h"
-#include "io/draco_encode.h"
-#include "io/scene.h"
 
 namespace proxycook::cli {
 
@@ -276,20 +272,6 @@ public:
         gltf_settings_.motion = bodies_ == "kinematic" ? BodyMotion::Kinematic : BodyMotion::Dynamic;
         if (Status ragdoll = applyRagdollOptions(); !ragdoll) return reporter_.fail(ragdoll.error());
         gltf_settings_.generator = generatorName();
-        if (draco_) {
-            // 22 bits over the hull's extent: every vertex decodes within 1.2e-7 of the body's size.
-            gltf_settings_.draco_encoder = [](std::span<const float> positions,
-                                              std::span<const uint32_t> indices) -> Result<DracoEncodedMesh> {
-                auto encoded = encodeDracoTriangles(positions, indices, 22);
-                if (!encoded) return encoded.error();
-                return DracoEncodedMesh{std::move(encoded->bytes),
-                                        encoded->position_attribute_id,
-                                        static_cast<int64_t>(encoded->positions.size() / 3),
-                                        static_cast<int64_t>(encoded->indices.size()),
-                                        encoded->min,
-                                        encoded->max};
-            };
-        }
         if (to_directory) {
             std::error_code ec;
             fs::create_directories(output_, ec);
@@ -346,7 +328,6 @@ public:
             outputs.push_back(to_directory ? (fs::path(output_) / (bases[i] + suffix)).string() : output_);
         }
         if (!report_.empty()) {
-            settings_.keep_points = true;
             if (to_directory) {
                 std::error_code ec;
                 fs::create_directories(report_, ec);
@@ -409,57 +390,40 @@ private:
         std::optional<ProxyDocument> document;  // kept for --summary
     };
 
-    // Files in parallel when there are several (each cooked on one thread), bodies in parallel otherwise.
+    // Files in parallel when there are several (each cooked on one thread), bodies in parallel otherwise. Each
+    // file is reported as soon as it and every file before it are done, in input order, so logs do not depend on
+    // scheduling.
     int cookAll(const std::vector<std::string>& outputs) {
         const size_t n = inputs_.size();
-        unsigned jobs =
-            settings_.jobs > 0 ? static_cast<unsigned>(settings_.jobs) : std::thread::hardware_concurrency();
-        jobs = std::clamp<unsigned>(jobs, 1, static_cast<unsigned>(n));
         CookSettings file_settings = settings_;
         if (n > 1) file_settings.jobs = 1;
-        std::vector<FileOutcome> outcomes(n);
-        std::vector<bool> done(n, false);
-        std::mutex mutex;
-        std::condition_variable finished;
-        std::atomic<size_t> next{0};
-        auto worker = [&] {
-            for (size_t i = next++; i < n; i = next++) {
-                FileOutcome outcome;
-                try {
-                    outcome = cookOne(inputs_[i], outputs[i], file_settings);
-                } catch (const std::exception& e) {  // e.g. out of memory: this file fails, the batch goes on
-                    outcome.code = static_cast<int>(ErrorKind::Processing);
-                    outcome.error = inputs_[i] + ": internal error: " + e.what();
-                }
-                std::lock_guard<std::mutex> lock(mutex);
-                outcomes[i] = std::move(outcome);
-                done[i] = true;
-                finished.notify_all();
-            }
-        };
-        std::vector<std::thread> threads;
-        for (unsigned t = 0; t < jobs; ++t)
-            threads.emplace_back(worker);
-
+        std::vector<std::optional<FileOutcome>> outcomes(n);
         const bool progress = n > 1 && !reporter_.quiet && !json_log_ && ::isatty(2);
+        std::mutex mutex;
+        size_t reported = 0;
         int worst = 0;
         std::string depfile_text;
-        for (size_t i = 0; i < n; ++i) {
-            {
-                std::unique_lock<std::mutex> lock(mutex);
-                finished.wait(lock, [&] { return done[i]; });
+        parallelFor(n, resolveJobs(settings_.jobs), [&](size_t i) {
+            FileOutcome outcome;
+            try {
+                outcome = cookOne(inputs_[i], outputs[i], file_settings);
+            } catch (const std::exception& e) {  // e.g. out of memory: this file fails, the batch goes on
+                outcome.code = static_cast<int>(ErrorKind::Processing);
+                outcome.error = inputs_[i] + ": internal error: " + e.what();
             }
-            const FileOutcome& o = outcomes[i];
-            if (progress) std::cerr << "\r\033[K";
-            report(inputs_[i], o, n);
-            if (progress && i + 1 < n) {
-                std::cerr << "[" << (i + 1) << "/" << n << "] cooking " << inputs_[i + 1] << std::flush;
+            std::lock_guard<std::mutex> lock(mutex);
+            outcomes[i] = std::move(outcome);
+            for (; reported < n && outcomes[reported]; ++reported) {
+                const FileOutcome& o = *outcomes[reported];
+                if (progress) std::cerr << "\r\033[K";
+                report(inputs_[reported], o, n);
+                if (progress && reported + 1 < n)
+                    std::cerr << "[" << (reported + 2) << "/" << n << "] cooking " << inputs_[reported + 1]
+                              << std::flush;
+                worst = std::max(worst, o.code);
+                depfile_text += o.depfile_rule;
             }
-            worst = std::max(worst, o.code);
-            depfile_text += o.depfile_rule;
-        }
-        for (auto& thread : threads)
-            thread.join();
+        });
         if (n > 1 && !reporter_.quiet && !json_log_) printBatchTable(outcomes);
         if (!depfile_.empty() && !depfile_text.empty() && n > 1) {
             auto written = writeFileAtomically(depfile_, depfile_text);
@@ -500,11 +464,11 @@ private:
         if (summary_ && o.document) printSummary(*o.document);
     }
 
-    void printBatchTable(const std::vector<FileOutcome>& outcomes) const {
+    void printBatchTable(const std::vector<std::optional<FileOutcome>>& outcomes) const {
         std::fprintf(stderr, "%-40s %6s %8s %9s  %s\n", "file", "bodies", "warnings", "seconds", "result");
         double total = 0;
         for (size_t i = 0; i < outcomes.size(); ++i) {
-            const FileOutcome& o = outcomes[i];
+            const FileOutcome& o = *outcomes[i];
             total += o.seconds;
             std::fprintf(stderr, "%-40s %6zu %8zu %9.3f  %s\n", fs::path(inputs_[i]).filename().string().c_str(),
                          o.bodies, o.warnings.size(), o.seconds,
@@ -523,77 +487,46 @@ private:
             outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             return outcome;
         };
-        auto scene = loadScene(input, settings.load);
-        if (!scene) return finish(scene.error());
         const auto at = static_cast<size_t>(std::find(inputs_.begin(), inputs_.end(), input) - inputs_.begin());
-        {
-            // The input's own buffers are inputs too: no output may replace one.
-            std::vector<std::string> read_files = scene->files_read;
+        CookFileRequest request;
+        request.input = input;
+        request.output = output;
+        request.settings = settings;
+        request.gltf = gltf_settings_;
+        request.draco = draco_;
+        if (!report_paths_.empty()) request.report_path = report_paths_[at];
+        request.config_file = config_file_;
+        request.keep_document = summary_;
+        // The input's own buffers are inputs too: no output may replace one.
+        auto check_reads = [&](const std::vector<std::string>& files_read) -> Status {
+            std::vector<std::string> read_files = files_read;
             if (!config_file_.empty()) read_files.push_back(config_file_);
             std::vector<std::string> outputs(inputs_.size());
             outputs[at] = output;
-            if (Status plan = checkOutputPlan(plannedOutputs(outputs, at), read_files); !plan)
-                return finish(plan.error());
-        }
-        auto document = cookScene(*scene, settings);
-        if (!document) return finish(document.error());
-        // The whole set (side buffers, report, depfile, then the main file) is committed at once below.
-        std::vector<OutputFile> files;
-        OutputFile main_file{output, {}};
-        if (endsWith(output, ".json")) {
-            auto text = renderProxyJson(*document);
-            if (!text) {
-                Error error = text.error();
-                error.file = input;
-                return finish(error);
-            }
-            main_file.bytes = std::move(*text);
-        } else {
-            // The bytes the loader checked, never the file again (it may have changed since, or its URIs be read
-            // by other rules).
-            auto gltf =
-                writeGltfPhysics(*document, input, scene->source_bytes, output, gltf_settings_, &scene->buffer_bytes);
-            if (!gltf) {
-                Error error = gltf.error();
-                if (error.file.empty()) error.file = input;
-                return finish(error);
-            }
-            for (const Warning& w : gltf->summary.warnings)
-                outcome.warnings.push_back(input + ": " + w.message);
-            main_file.bytes = std::move(gltf->files[0].bytes);
-            for (size_t k = 1; k < gltf->files.size(); ++k)
-                files.push_back({gltf->files[k].path.string(), std::move(gltf->files[k].bytes)});
-        }
-        if (!report_paths_.empty()) {
-            std::vector<std::vector<Vec3>> body_points;
-            for (const ProxyBody& body : document->bodies)
-                body_points.push_back(body.points);
-            auto page = renderHtmlReport(*document, body_points);
-            if (!page) {
-                Error error = page.error();
-                error.file = input;
-                return finish(error);
-            }
-            files.push_back({report_paths_[at], std::move(*page)});
-        }
+            return checkOutputPlan(plannedOutputs(outputs, at), read_files);
+        };
+        auto cooked = cookFile(request, check_reads);
+        if (!cooked) return finish(cooked.error());
+        outcome.warnings = std::move(cooked->warnings);
         outcome.depfile_rule = escapeForMake(output) + ":";
-        for (const std::string& file : scene->files_read)
+        for (const std::string& file : cooked->dependencies)
             outcome.depfile_rule += " " + escapeForMake(file);
-        if (!config_file_.empty()) outcome.depfile_rule += " " + escapeForMake(config_file_);
         outcome.depfile_rule += "\n";
+        // The whole set (side buffers, report, depfile, then the main file) is committed at once.
+        std::vector<OutputFile> files;
+        for (CookedFileBytes& file : cooked->files)
+            files.push_back({std::move(file.path), std::move(file.bytes)});
         // One input: its depfile is part of its set (a depfile that cannot be written leaves no new output).
-        if (!depfile_.empty() && inputs_.size() == 1) files.push_back({depfile_, outcome.depfile_rule});
-        files.push_back(std::move(main_file));
+        if (!depfile_.empty() && inputs_.size() == 1)
+            files.insert(files.end() - 1, OutputFile{depfile_, outcome.depfile_rule});
         const std::vector<std::string> stale = staleSideFiles(output, files);
         if (Status written = commitOutputSet(files); !written) return finish(written.error());
         // Side files the old output referenced and the new one does not (x.bin of an earlier GLB input).
         for (const std::string& path : stale)
             ::unlink(path.c_str());
-        for (const Warning& w : document->warnings)
-            outcome.warnings.push_back(input + ": " + w.message);
-        outcome.bodies = document->bodies.size();
+        outcome.bodies = cooked->bodies;
         outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        if (summary_) outcome.document = std::move(document).value();
+        if (summary_) outcome.document = std::move(cooked->document);
         return outcome;
     }
 

@@ -5,49 +5,13 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
-#include "export/gltf_physics.h"
-#include "io/draco_encode.h"
-#include "io/scene.h"
-#include "skin/bones.h"
+#include "cook/cook_file.h"
 
 namespace proxycook::cli {
 
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-struct JointUse {
-    int skin = 0;
-    int joint = 0;
-};
-
-struct Inventory {
-    std::map<int, std::vector<JointUse>> joint_uses;  // node -> the skins that list it
-    std::map<int, size_t> points_per_node;            // joint node -> dominant-assigned points
-    std::vector<Warning> problems;
-};
-
-Inventory takeInventory(const Scene& scene) {
-    Inventory inventory;
-    for (size_t s = 0; s < scene.skins.size(); ++s) {
-        for (size_t j = 0; j < scene.skins[s].joints.size(); ++j) {
-            inventory.joint_uses[scene.skins[s].joints[j]].push_back({static_cast<int>(s), static_cast<int>(j)});
-        }
-    }
-    inventory.problems = scene.warnings;
-    // Per-joint counts as a cook with no merging would see them.
-    PartitionSettings raw;
-    raw.min_points = 0;
-    auto partition = partitionBones(scene, raw);
-    if (partition) {
-        for (const BonePoints& body : partition->bodies)
-            inventory.points_per_node[body.node] = body.points.size();
-        inventory.problems.insert(inventory.problems.end(), partition->warnings.begin(), partition->warnings.end());
-    } else {
-        inventory.problems.push_back({"partition-failed", partition.error().message()});
-    }
-    return inventory;
-}
 
 size_t vertexCount(const SceneMesh& mesh) {
     size_t n = 0;
@@ -67,7 +31,7 @@ size_t triangleCount(const SceneMesh& mesh) {
 std::string quoted(const std::string& name) { return "'" + escapeControl(name) + "'"; }
 
 // Depth-first, with an explicit stack: a hostile file may chain a million nodes.
-void printTree(const Scene& scene, const Inventory& inventory, int root) {
+void printTree(const Scene& scene, const SceneInventory& inventory, int root) {
     std::vector<std::pair<int, int>> stack{{root, 0}};
     while (!stack.empty()) {
         const auto [node, depth] = stack.back();
@@ -95,7 +59,7 @@ void printTree(const Scene& scene, const Inventory& inventory, int root) {
     }
 }
 
-Json inventoryJson(const Scene& scene, const Inventory& inventory) {
+Json inventoryJson(const Scene& scene, const SceneInventory& inventory) {
     Json out;
     out["file"] = scene.file;
     out["sha256"] = scene.sha256;
@@ -141,17 +105,6 @@ Json inventoryJson(const Scene& scene, const Inventory& inventory) {
     return out;
 }
 
-// The physics bodies already in the file (KHR_physics_rigid_bodies / OMI_physics_body), e.g. a cooked .glb.
-// Works from the bytes loadScene read and checked (the file and its buffers): nothing is read a second time.
-Result<PhysicsReadback> readPhysics(const Scene& scene) {
-    DracoMeshDecoder decoder = [](std::string_view bytes, int position_attribute_id) -> Result<DracoDecodedMesh> {
-        auto decoded = decodeDracoTriangles(bytes, position_attribute_id);
-        if (!decoded) return decoded.error();
-        return DracoDecodedMesh{std::move(decoded->positions), std::move(decoded->indices)};
-    };
-    return readGltfPhysics(scene.source_bytes, scene.file, &scene.buffer_bytes, decoder);
-}
-
 Json physicsJson(const PhysicsReadback& physics) {
     Json bodies = Json::array();
     for (const PhysicsBodyReadback& b : physics.bodies) {
@@ -187,8 +140,8 @@ public:
     int run() override {
         auto scene = loadScene(input_, load_);
         if (!scene) return reporter_.fail(scene.error());
-        const Inventory inventory = takeInventory(*scene);
-        auto physics = readPhysics(*scene);
+        const SceneInventory inventory = takeInventory(*scene);
+        auto physics = readScenePhysics(*scene);
         if (!physics) return reporter_.fail(physics.error());
         if (json_) {
             Json out = inventoryJson(*scene, inventory);

@@ -3,18 +3,17 @@
 #include "cook/ragdoll.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <optional>
 #include <set>
-#include <thread>
 
 #include <fnmatch.h>
 
 #include "common/name_match.h"
+#include "common/parallel.h"
 #include "export/gltf_physics.h"
 #include "mass/mass.h"
 
@@ -257,28 +256,14 @@ std::optional<Vec3> boneDirection(const Partition& partition, int index) {
 void cookBodies(const Partition& partition, const std::vector<int>& indices, const CookSettings& settings,
                 const std::map<int, MetricFrame>& frames, std::map<int, BodyResult>& results_by_node) {
     std::vector<BodyResult> slots(indices.size());
-    std::atomic<size_t> next{0};
-    auto worker = [&] {
-        for (size_t i = next++; i < indices.size(); i = next++) {
-            try {
-                const BonePoints& body = partition.bodies[static_cast<size_t>(indices[i])];
-                slots[i] = cookBody(body, settings, frames.at(body.node), boneDirection(partition, indices[i]));
-            } catch (const std::exception& e) {
-                slots[i].error = makeError(ErrorKind::Processing, "", "", std::string("internal error: ") + e.what());
-            }
+    parallelFor(indices.size(), resolveJobs(settings.jobs), [&](size_t i) {
+        try {
+            const BonePoints& body = partition.bodies[static_cast<size_t>(indices[i])];
+            slots[i] = cookBody(body, settings, frames.at(body.node), boneDirection(partition, indices[i]));
+        } catch (const std::exception& e) {  // e.g. out of memory: this body fails, with a message
+            slots[i].error = makeError(ErrorKind::Processing, "", "", std::string("internal error: ") + e.what());
         }
-    };
-    unsigned jobs = settings.jobs > 0 ? static_cast<unsigned>(settings.jobs) : std::thread::hardware_concurrency();
-    jobs = std::clamp<unsigned>(jobs, 1, static_cast<unsigned>(std::max<size_t>(indices.size(), 1)));
-    if (jobs == 1) {
-        worker();
-    } else {
-        std::vector<std::thread> threads;
-        for (unsigned t = 0; t < jobs; ++t)
-            threads.emplace_back(worker);
-        for (auto& thread : threads)
-            thread.join();
-    }
+    });
     for (size_t i = 0; i < indices.size(); ++i) {
         results_by_node[partition.bodies[static_cast<size_t>(indices[i])].node] = std::move(slots[i]);
     }

@@ -5,8 +5,8 @@
 #include <cinttypes>
 #include <cstdio>
 #include <string>
-#include <thread>
 
+#include "common/parallel.h"
 #include "hull/hull_intersect.h"
 #include "mass/coverage.h"
 #include "mass/mesh_topology.h"
@@ -57,8 +57,7 @@ void measureDocumentCoverage(const Scene& scene, CoverageMode mode, int jobs, bo
     // character (its overlap near 0.1 sets the count; ±0.5% on it too would take 15,000-20,000).
     settings.target_half_width = 0.005;
     settings.overlap_target_half_width = 0.01;
-    const unsigned threads = jobs > 0 ? static_cast<unsigned>(jobs) : std::thread::hardware_concurrency();
-    settings.jobs = std::max(1u, threads);
+    settings.jobs = resolveJobs(jobs);
     const CoverageResult r = measureCoverage(analyzeMeshTopology(positions, triangles), bodies, settings);
     q.status = coverageStatusName(r.status);
     char seed[24];

@@ -1,12 +1,10 @@
 // Monte Carlo coverage of a closed mesh by convex bodies; exact ray winding number over a 2D grid. See coverage.h.
 #include "mass/coverage.h"
 
-#include <atomic>
-#include <thread>
-
 #include <algorithm>
 #include <cmath>
 
+#include "common/parallel.h"
 #include "hull/predicates.h"
 #include "mass/mesh_topology.h"
 
@@ -373,22 +371,9 @@ CoverageResult measureCoverage(const MeshTopology& topology, std::span<const Cov
         }
     };
     // Blocks on worker threads, each writing only its own slot: the same numbers for any thread count.
-    const size_t jobs = std::clamp<size_t>(settings.jobs, 1, blocks);
+    const unsigned jobs = static_cast<unsigned>(std::clamp<size_t>(settings.jobs, 1, blocks));
     auto run_stage = [&](size_t stage_wanted) {
-        if (jobs == 1) {
-            for (size_t block = 0; block < blocks; ++block)
-                run_block(block, stage_wanted);
-            return;
-        }
-        std::atomic<size_t> next{0};
-        std::vector<std::thread> threads;
-        for (size_t t = 0; t < jobs; ++t)
-            threads.emplace_back([&] {
-                for (size_t block = next++; block < blocks; block = next++)
-                    run_block(block, stage_wanted);
-            });
-        for (std::thread& thread : threads)
-            thread.join();
+        parallelFor(blocks, jobs, [&](size_t block) { run_block(block, stage_wanted); });
     };
     // Sequential stopping: a first stage (`first_stage` samples), then the count the fractions measured so far
     // need for their target half-widths (the Wilson half-width shrinks as 1/sqrt(n): n h_now^2 / h_target^2 for
