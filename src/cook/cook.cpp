@@ -14,7 +14,7 @@
 
 #include "common/name_match.h"
 #include "common/parallel.h"
-#include "export/gltf_physics.h"
+#include "hull/body_overlap.h"
 #include "mass/mass.h"
 
 namespace proxycook {
@@ -699,7 +699,10 @@ Result<ProxyDocument> cookScene(const Scene& scene, const CookSettings& settings
     if (settings.hull.engine == Engine::None) warnEngineLimits(document, document.warnings);
     // Primitive bodies are tested as their primitive (findOverlappingBodies: exact for round shapes and boxes), then
     // keep only the primitive.
-    const BodyOverlapReport overlap = findOverlappingBodies(document);
+    std::vector<OverlapBody> overlap_bodies;
+    for (const ProxyBody& body : document.bodies)
+        overlap_bodies.push_back({body.shapes, body.primitive ? &*body.primitive : nullptr, body.bind_pose});
+    const BodyOverlapReport overlap = findOverlappingBodies(overlap_bodies, document.disabled_collisions);
     for (ProxyBody& body : document.bodies)
         if (body.primitive) body.shapes.clear();
     document.disabled_collisions = mergeBodyPairs(document.disabled_collisions, overlap.overlapping);

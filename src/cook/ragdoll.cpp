@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "export/gltf_physics.h"
+#include "hull/body_overlap.h"
 #include "mass/ragdoll_stabilize.h"
 
 namespace proxycook {

@@ -134,26 +134,6 @@ Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const 
                                            const GltfPhysicsSettings& settings,
                                            const std::map<size_t, std::string>* loaded_buffers = nullptr);
 
-// --- bind-pose overlap search ---------------------------------------------------------------------------------
-
-struct BodyOverlapReport {
-    std::vector<std::pair<int, int>> overlapping;  // (i, j) with i < j, ascending; excludes pairs already disabled
-    int64_t pairs_considered = 0;                  // body pairs not already in document.disabled_collisions
-    int64_t pairs_tested = 0;  // of those, the ones whose bounding boxes overlap: the exact test ran
-};
-
-// Every pair of bodies whose shapes (each mapped to model space by its bind_pose) overlap or touch, or lie closer
-// than `gap` model units (hullsOverlap in hull/hull_intersect.h). A body with a primitive is tested as the
-// primitive, not its hulls (collidersOverlap / colliderHullOverlap in hull/primitives.h: exact for spheres, capsules,
-// tapered capsules and boxes under a bind pose that is a uniform scale; a round shape under a non-uniform one by a
-// polytope containing it, so an overlap is never missed). Pairs already listed in
-// document.disabled_collisions are skipped. Deterministic; O(n^2) bounding-box broad phase.
-BodyOverlapReport findOverlappingBodies(const ProxyDocument& document, double gap = 0);
-
-// The sorted union of two pair lists, each pair normalised to (low, high); pairs (i, i) are dropped.
-std::vector<std::pair<int, int>> mergeBodyPairs(std::span<const std::pair<int, int>> a,
-                                                std::span<const std::pair<int, int>> b);
-
 // --- reading physics back (inspect, round-trip tests) ---------------------------------------------------------
 
 struct PhysicsBodyReadback {

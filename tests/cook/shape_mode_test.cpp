@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "cook/shape_mode.h"
-#include "export/gltf_physics.h"
 #include "hull/hull.h"
 #include "mass/shape_mass.h"
 
@@ -101,41 +100,6 @@ TEST(ShapeMode, AutoFallsBackAboveTheExcessAndUnderNonUniformScale) {
     ASSERT_EQ(warnings.size(), 1u);
     EXPECT_NE(warnings[0].message.find("non-uniformly"), std::string::npos);
     EXPECT_FALSE(computeShapeMassMetric(SphereShape{{}, 1}, 1000, stretched));
-}
-
-// The bind-pose overlap test (findOverlappingBodies, which cookScene runs while a primitive body still has its
-// hull) uses the primitive, which is what engines collide: two capsules around thin rods, 0.9 apart along x with
-// radius 0.5, overlap while their rods' hulls (0.2 wide) are 0.7 apart, so the pair is disabled; 1.1 apart it is
-// not. Body 1 sits at its bind pose's translation, so the test also maps the primitive to model space.
-TEST(ShapeMode, BindPoseOverlapUsesThePrimitive) {
-    std::vector<Vec3> rod;
-    for (int c = 0; c < 8; ++c)
-        rod.push_back({c & 1 ? 0.1 : -0.1, c & 2 ? 1.0 : -1.0, c & 4 ? 0.1 : -0.1});
-    auto hull = buildFullHull(rod);
-    ASSERT_TRUE(hull);
-    auto document = [&](double dx, bool primitives) {
-        ProxyDocument doc;
-        for (int b = 0; b < 2; ++b) {
-            ProxyBody body;
-            body.name = b == 0 ? "a" : "b";
-            body.shapes.push_back(*hull);
-            if (primitives) body.primitive = CapsuleShape{{0, 0, 0}, {}, 1.0, 0.5};
-            if (b == 1) body.bind_pose.at(0, 3) = dx;
-            doc.bodies.push_back(std::move(body));
-        }
-        return doc;
-    };
-    const std::vector<std::pair<int, int>> pair{{0, 1}};
-    EXPECT_EQ(findOverlappingBodies(document(0.9, true)).overlapping, pair);
-    EXPECT_TRUE(findOverlappingBodies(document(0.9, false)).overlapping.empty());  // the hulls alone: apart
-    EXPECT_TRUE(findOverlappingBodies(document(1.1, true)).overlapping.empty());
-    EXPECT_EQ(findOverlappingBodies(document(1.1, true), 0.15).overlapping, pair);  // within a 0.15 gap
-    // A capsule against a plain hull body: the rod at 0.55 is inside capsule a's radius, at 0.65 outside.
-    ProxyDocument mixed = document(0.55, true);
-    mixed.bodies[1].primitive.reset();
-    EXPECT_EQ(findOverlappingBodies(mixed).overlapping, pair);
-    mixed.bodies[1].bind_pose.at(0, 3) = 0.65;
-    EXPECT_TRUE(findOverlappingBodies(mixed).overlapping.empty());
 }
 
 // shapeGap is exact: on random bodies (points in a stretched, rotated ball) every primitive's gap is at least the

@@ -782,32 +782,6 @@ TEST(GltfContainer, UriRebasing) {
     EXPECT_EQ(bytes, std::string("\x00\x01\x02\x03", 4));
 }
 
-// --- overlap search on documents ------------------------------------------------------------------------------
-
-TEST(BodyOverlap, FindsTouchingAndOverlappingPairsNotAlreadyDisabled) {
-    ProxyDocument doc = makeDocument(true);  // hip-spine touch (already disabled), arm overlaps hip, not spine
-    BodyOverlapReport r = findOverlappingBodies(doc);
-    EXPECT_EQ(r.overlapping, (std::vector<std::pair<int, int>>{{0, 2}}));
-    EXPECT_EQ(r.pairs_considered, 2);
-    EXPECT_EQ(r.pairs_tested, 1);  // arm (y -0.25..0.25) and spine (y 0.5..1.5): the boxes already separate them
-    doc.disabled_collisions.clear();
-    r = findOverlappingBodies(doc);
-    EXPECT_EQ(r.overlapping, (std::vector<std::pair<int, int>>{{0, 1}, {0, 2}}));
-    EXPECT_EQ(r.pairs_considered, 3);
-    auto merged = mergeBodyPairs(std::vector<std::pair<int, int>>{{1, 0}, {2, 2}},
-                                 std::vector<std::pair<int, int>>{{0, 2}, {0, 1}});
-    EXPECT_EQ(merged, (std::vector<std::pair<int, int>>{{0, 1}, {0, 2}}));
-}
-
-TEST(BodyOverlap, GapCatchesNearPairs) {
-    ProxyDocument doc = makeDocument();
-    doc.disabled_collisions.clear();
-    doc.bodies[1].bind_pose = translation({0, 1.1, 0});  // 0.1 apart
-    EXPECT_TRUE(findOverlappingBodies(doc).overlapping.empty());
-    EXPECT_EQ(findOverlappingBodies(doc, 0.05).overlapping.size(), 0u);
-    EXPECT_EQ(findOverlappingBodies(doc, 0.15).overlapping, (std::vector<std::pair<int, int>>{{0, 1}}));
-}
-
 }  // namespace
 }  // namespace proxycook
 

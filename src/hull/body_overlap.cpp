@@ -1,19 +1,19 @@
-// Bind-pose overlap search between proxy bodies (see findOverlappingBodies in gltf_physics.h).
+#include "hull/body_overlap.h"
+
 #include <algorithm>
 #include <optional>
 #include <set>
 
-#include "export/gltf_physics.h"
 #include "hull/hull_intersect.h"
-#include "hull/primitives.h"
 
 namespace proxycook {
 
-BodyOverlapReport findOverlappingBodies(const ProxyDocument& document, double gap) {
+BodyOverlapReport findOverlappingBodies(std::span<const OverlapBody> bodies,
+                                        std::span<const std::pair<int, int>> disabled_pairs, double gap) {
     BodyOverlapReport report;
-    const size_t n = document.bodies.size();
+    const size_t n = bodies.size();
     std::set<std::pair<int, int>> disabled;
-    for (auto [i, j] : document.disabled_collisions)
+    for (auto [i, j] : disabled_pairs)
         disabled.insert(std::minmax(i, j));
 
     // Every shape in model space, with its bounding box grown by the gap (so the broad phase never rejects a pair
@@ -27,8 +27,8 @@ BodyOverlapReport findOverlappingBodies(const ProxyDocument& document, double ga
     // polytope containing it (primitiveCollider); its convex shapes are not used.
     std::vector<std::optional<PrimitiveCollider>> colliders(n);
     for (size_t b = 0; b < n; ++b) {
-        if (!document.bodies[b].primitive) continue;
-        auto collider = primitiveCollider(*document.bodies[b].primitive, document.bodies[b].bind_pose);
+        if (!bodies[b].primitive) continue;
+        auto collider = primitiveCollider(*bodies[b].primitive, bodies[b].bind_pose);
         if (!collider) continue;  // a zero-size shape (not written by cook): the hulls, if any, stand in
         Aabb box = colliderBounds(*collider);
         const double pad = slack_gap + kHullOverlapRelativeSlack * box.diagonal();
@@ -39,8 +39,8 @@ BodyOverlapReport findOverlappingBodies(const ProxyDocument& document, double ga
     }
     for (size_t b = 0; b < n; ++b) {
         if (colliders[b]) continue;
-        for (const ConvexHull& hull : document.bodies[b].shapes) {
-            ConvexHull model = transformHull(hull, document.bodies[b].bind_pose);
+        for (const ConvexHull& hull : bodies[b].shapes) {
+            ConvexHull model = transformHull(hull, bodies[b].bind_pose);
             Aabb box = hullBounds(model);
             if (!box.empty()) {
                 // The exact test's own slack, so touching boxes always reach it.
