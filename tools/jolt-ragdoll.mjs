@@ -136,15 +136,21 @@ nodes.forEach((node, index) => {
   const b2 = bodyOfNode.get(motionAncestor(khr.joint.connectedNode));
   if (b1 === undefined || b2 === undefined) fail(`joint node ${index}: a side has no body`);
   const description = gltf.extensions.KHR_physics_rigid_bodies.physicsJoints[khr.joint.joint];
-  let swing = Math.PI, twistMin = -Math.PI, twistMax = Math.PI;
+  let swing = Math.PI, twistMin = -Math.PI, twistMax = Math.PI, axes1 = null, axes2 = null;
   for (const limit of description.limits ?? []) {
     const axes = (limit.angularAxes ?? []).join(',');
-    if (axes === '0') [twistMin, twistMax] = [limit.min ?? -Math.PI, limit.max ?? Math.PI];
+    const range = [Math.max(-Math.PI, limit.min ?? -Math.PI), Math.min(Math.PI, limit.max ?? Math.PI)];
+    if (axes === '0') [twistMin, twistMax] = range;
     else if (axes === '1,2') swing = limit.max ?? Math.PI;
+    else if (axes === '1') axes1 = range;
+    else if (axes === '2') axes2 = range;
   }
+  // Per-axis swing (1D limits on axes 1 and/or 2): a SixDOFConstraint with Jolt's pyramid swing, each axis its own
+  // [min, max] (an axis without a 1D limit is free, i.e. [-pi, pi]). A cone alone: a SwingTwistConstraint.
+  const perAxis = axes1 !== null || axes2 !== null;
   const f1 = world(index), f2 = world(khr.joint.connectedNode);
   const r1 = polar(f1.linear).u, r2 = polar(f2.linear).u;
-  joints.push({ node: index, name: node.name, b1, b2, p1: f1.translation, p2: f2.translation, r1, r2, swing, twistMin, twistMax });
+  joints.push({ node: index, name: node.name, b1, b2, p1: f1.translation, p2: f2.translation, r1, r2, swing, twistMin, twistMax, perAxis, axes1: axes1 ?? [-Math.PI, Math.PI], axes2: axes2 ?? [-Math.PI, Math.PI] });
 });
 
 // Collision groups: jointed pairs and the filters' notCollideWithSystems pairs are disabled.
@@ -234,21 +240,40 @@ bodies.forEach((b, i) => {
   bi.AddBody(b.id, Jolt.EActivation_Activate);
 });
 
+const col = (r, k) => [r[0][k], r[1][k], r[2][k]];
 for (const j of joints) {
-  const c = new Jolt.SwingTwistConstraintSettings();
+  let c;
+  if (j.perAxis) {
+    // Jolt's SixDOF rotation is q_1^* q_2 in the constraint frames, split as swing * twist about x: RotationX is the
+    // twist, RotationY / RotationZ the pyramid's swing angles (2 atan2(swing_y, swing_w), 2 atan2(swing_z,
+    // swing_w)). The spec's 1D metric on axis 1 / 2 is the twist of the whole rotation about that axis; the two agree
+    // when the twist about x is zero and differ by the twist's coupling otherwise (measured in the README).
+    c = new Jolt.SixDOFConstraintSettings();
+    c.mAxisX1 = v3(col(j.r1, 0));
+    c.mAxisY1 = v3(col(j.r1, 1));
+    c.mAxisX2 = v3(col(j.r2, 0));
+    c.mAxisY2 = v3(col(j.r2, 1));
+    c.mSwingType = Jolt.ESwingType_Pyramid;
+    for (const axis of [Jolt.SixDOFConstraintSettings_EAxis_TranslationX, Jolt.SixDOFConstraintSettings_EAxis_TranslationY, Jolt.SixDOFConstraintSettings_EAxis_TranslationZ])
+      c.MakeFixedAxis(axis);
+    c.SetLimitedAxis(Jolt.SixDOFConstraintSettings_EAxis_RotationX, j.twistMin, j.twistMax);
+    c.SetLimitedAxis(Jolt.SixDOFConstraintSettings_EAxis_RotationY, j.axes1[0], j.axes1[1]);
+    c.SetLimitedAxis(Jolt.SixDOFConstraintSettings_EAxis_RotationZ, j.axes2[0], j.axes2[1]);
+  } else {
+    c = new Jolt.SwingTwistConstraintSettings();
+    c.mTwistAxis1 = v3(col(j.r1, 0));
+    c.mPlaneAxis1 = v3(col(j.r1, 1));
+    c.mTwistAxis2 = v3(col(j.r2, 0));
+    c.mPlaneAxis2 = v3(col(j.r2, 1));
+    c.mSwingType = Jolt.ESwingType_Cone;
+    c.mNormalHalfConeAngle = j.swing;
+    c.mPlaneHalfConeAngle = j.swing;
+    c.mTwistMinAngle = j.twistMin;
+    c.mTwistMaxAngle = j.twistMax;
+  }
   c.mSpace = Jolt.EConstraintSpace_WorldSpace;
   c.mPosition1 = rv3(j.p1);
   c.mPosition2 = rv3(j.p2);
-  const col = (r, k) => [r[0][k], r[1][k], r[2][k]];
-  c.mTwistAxis1 = v3(col(j.r1, 0));
-  c.mPlaneAxis1 = v3(col(j.r1, 1));
-  c.mTwistAxis2 = v3(col(j.r2, 0));
-  c.mPlaneAxis2 = v3(col(j.r2, 1));
-  c.mSwingType = Jolt.ESwingType_Cone;
-  c.mNormalHalfConeAngle = j.swing;
-  c.mPlaneHalfConeAngle = j.swing;
-  c.mTwistMinAngle = j.twistMin;
-  c.mTwistMaxAngle = j.twistMax;
   system.AddConstraint(c.Create(bodies[j.b1].body, bodies[j.b2].body));
   // Attachment points in each body's frame (body position + rotation), for the separation.
   for (const [side, p] of [['a1', j.p1], ['a2', j.p2]]) {
@@ -353,7 +378,7 @@ if (!nan) {
 report.worstJoints = [...joints]
   .sort((a, b) => (b.worst ?? 0) - (a.worst ?? 0))
   .slice(0, 3)
-  .map((j) => ({ name: j.name, bodies: [bodies[j.b1].name, bodies[j.b2].name], atSeconds: (j.worstStep ?? 0) / opt.hz, worst: j.worst ?? 0, final: j.final ?? 0, swing: j.swing, twist: [j.twistMin, j.twistMax] }));
+  .map((j) => ({ name: j.name, bodies: [bodies[j.b1].name, bodies[j.b2].name], atSeconds: (j.worstStep ?? 0) / opt.hz, worst: j.worst ?? 0, final: j.final ?? 0, ...(j.perAxis ? { swing1: j.axes1, swing2: j.axes2 } : { swing: j.swing }), twist: [j.twistMin, j.twistMax] }));
 // The three joints furthest apart at the end.
 report.finalWorstJoints = [...joints]
   .sort((a, b) => (b.final ?? 0) - (a.final ?? 0))

@@ -196,6 +196,15 @@ JointOverride readOverride(const std::string& pattern, const Json& v, const std:
             const double hi = getNumber(value[1], kp + "/1", -180, 180);
             if (!(lo < hi)) fail(kp, "the twist minimum must be below its maximum");
             o.twist_deg = std::make_pair(lo, hi);
+        } else if (key == "swing1" || key == "swing2") {
+            if (!value.is_array() || value.size() != 2) fail(kp, "expected [min, max] in degrees");
+            const double lo = getNumber(value[0], kp + "/0", -180, 180);
+            const double hi = getNumber(value[1], kp + "/1", -180, 180);
+            if (!(lo < hi)) fail(kp, "the swing minimum must be below its maximum");
+            (key == "swing1" ? o.swing1_deg : o.swing2_deg) = std::make_pair(lo, hi);
+        } else if (key == "swingLimits") {
+            o.swing_kind =
+                getString(value, kp, {"cone", "axes"}) == "cone" ? SwingLimitKind::Cone : SwingLimitKind::Axes;
         } else if (key == "shape") {
             const ShapeMode mode = *parseShapeMode(
                 getString(value, kp, {"convex", "sphere", "box", "capsule", "tapered-capsule", "auto"}));
@@ -203,7 +212,7 @@ JointOverride readOverride(const std::string& pattern, const Json& v, const std:
         } else {
             fail(kp,
                  "unknown per-joint setting (known: exclude, mergeChildren, hull, maxVertices, maxPlanes, "
-                 "tolerance, shape, swing, twist)");
+                 "tolerance, shape, swing, twist, swing1, swing2, swingLimits)");
         }
     }
     return o;

@@ -207,6 +207,11 @@ public:
         sub_->add_option("--twist", twist_,
                          "--bodies ragdoll: MIN,MAX twist range (degrees) of a joint no animation moves")
             ->default_str("-30,30");
+        sub_->add_option("--swing-limits", swing_limits_,
+                         "--bodies ragdoll: axes (each swing axis its own [min, max]: two 1D limits, one-sided "
+                         "ranges stay one-sided) or cone (one circular cone about the twist axis, symmetric)")
+            ->check(CLI::IsMember({"axes", "cone"}))
+            ->default_str("axes");
         sub_->add_flag("--no-stabilize", no_stabilize_,
                        "--bodies ragdoll: keep the exact masses in the glTF (no chain mass-ratio and inertia "
                        "stabilisation)");
@@ -613,12 +618,14 @@ private:
     std::vector<std::string> report_paths_;  // one per input when --report is given
     std::string bodies_ = "kinematic";
     std::string twist_;
+    std::string swing_limits_ = "axes";
     bool no_stabilize_ = false;
 
     // --bodies ragdoll and its options into settings_.ragdoll; --twist parsed as "MIN,MAX" degrees.
     Status applyRagdollOptions() {
         settings_.ragdoll.enabled = bodies_ == "ragdoll";
         settings_.ragdoll.stabilize = !no_stabilize_;
+        settings_.ragdoll.limits.swing_kind = swing_limits_ == "cone" ? SwingLimitKind::Cone : SwingLimitKind::Axes;
         if (twist_.empty()) return Ok{};
         double lo = 0, hi = 0;
         char tail = 0;

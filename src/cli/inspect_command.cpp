@@ -204,6 +204,8 @@ public:
                                {"joint", j.joint}};
                     if (j.has_swing) joint["swing"] = j.swing;
                     if (j.has_twist) joint["twist"] = Json::array({j.twist_min, j.twist_max});
+                    if (j.has_swing1) joint["swing1"] = Json::array({j.swing1_min, j.swing1_max});
+                    if (j.has_swing2) joint["swing2"] = Json::array({j.swing2_min, j.swing2_max});
                     joints.push_back(joint);
                 }
                 out["physicsJoints"] = joints;
@@ -245,6 +247,12 @@ public:
             if (j.has_twist)
                 std::cout << ", twist " << j.twist_min * 180 / 3.141592653589793 << ".."
                           << j.twist_max * 180 / 3.141592653589793 << " deg";
+            if (j.has_swing1)
+                std::cout << ", swing1 " << j.swing1_min * 180 / 3.141592653589793 << ".."
+                          << j.swing1_max * 180 / 3.141592653589793 << " deg";
+            if (j.has_swing2)
+                std::cout << ", swing2 " << j.swing2_min * 180 / 3.141592653589793 << ".."
+                          << j.swing2_max * 180 / 3.141592653589793 << " deg";
             std::cout << ")\n";
         }
         std::cout << "problems: " << (inventory.problems.empty() ? "none" : std::to_string(inventory.problems.size()))

@@ -30,6 +30,11 @@ struct JointOverride {
     // --bodies ragdoll: this joint's limits, replacing what the animations (or the defaults) gave. Degrees.
     std::optional<double> swing_deg;                     // cone half-angle, in (0, 180]
     std::optional<std::pair<double, double>> twist_deg;  // [min, max], in [-180, 180], min < max
+    // Per swing axis [min, max] in [-180, 180], min < max (the joint's swing becomes per-axis); `swing_kind` switches
+    // the joint between the cone and the per-axis swing limits (--swing-limits for this joint). A `swing` override
+    // without swing1/swing2 makes the joint a cone.
+    std::optional<std::pair<double, double>> swing1_deg, swing2_deg;
+    std::optional<SwingLimitKind> swing_kind;
 };
 
 // --bodies ragdoll (issue 15): one joint per parent/child body pair, limits from the file's animations

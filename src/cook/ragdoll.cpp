@@ -55,10 +55,33 @@ Status addRagdollJoints(const Scene& scene, const CookSettings& settings, const 
         joint.observed_swing = limits.observed_swing_max;
         joint.observed_twist_min = limits.observed_twist_min;
         joint.observed_twist_max = limits.observed_twist_max;
+        joint.swing_axes = limits.swing_kind == SwingLimitKind::Axes;
+        joint.swing1_min = limits.swing1_min, joint.swing1_max = limits.swing1_max;
+        joint.swing2_min = limits.swing2_min, joint.swing2_max = limits.swing2_max;
+        joint.observed_swing1_min = limits.observed_swing1_min, joint.observed_swing1_max = limits.observed_swing1_max;
+        joint.observed_swing2_min = limits.observed_swing2_min, joint.observed_swing2_max = limits.observed_swing2_max;
         for (const JointOverride& o : settings.joint_overrides) {
             if (!matchesGlob(o.pattern, joint.name)) continue;
+            if (o.swing_kind) joint.swing_axes = *o.swing_kind == SwingLimitKind::Axes;
             if (o.swing_deg) {
                 joint.swing = *o.swing_deg * kRadiansPerDegree;
+                joint.source = "config";
+                // A cone given in the config: the per-axis ranges follow it (symmetric), and the joint is a cone
+                // unless this override also gives per-axis ranges.
+                joint.swing1_min = joint.swing2_min = -joint.swing;
+                joint.swing1_max = joint.swing2_max = joint.swing;
+                if (!o.swing1_deg && !o.swing2_deg) joint.swing_axes = false;
+            }
+            if (o.swing1_deg) {
+                joint.swing1_min = o.swing1_deg->first * kRadiansPerDegree;
+                joint.swing1_max = o.swing1_deg->second * kRadiansPerDegree;
+                joint.swing_axes = true;
+                joint.source = "config";
+            }
+            if (o.swing2_deg) {
+                joint.swing2_min = o.swing2_deg->first * kRadiansPerDegree;
+                joint.swing2_max = o.swing2_deg->second * kRadiansPerDegree;
+                joint.swing_axes = true;
                 joint.source = "config";
             }
             if (o.twist_deg) {

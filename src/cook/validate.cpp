@@ -132,6 +132,28 @@ bool unitQuat(const Quat& q) {
 
 double largest(Vec3 v) { return std::max({v.x, v.y, v.z}); }
 
+// Per-axis swing (limits.swing1 / swing2): each a range in [-pi, pi] with min < max; the observed ranges finite, and,
+// for limits from animation, holding the bind pose (0) and covered by the limits.
+void checkSwingAxes(const ProxyJoint& joint, const std::string& where,
+                    const std::function<void(std::string, std::string)>& report) {
+    constexpr double kPi = 3.141592653589793;
+    const double lo[2] = {joint.swing1_min, joint.swing2_min}, hi[2] = {joint.swing1_max, joint.swing2_max};
+    const double seen_lo[2] = {joint.observed_swing1_min, joint.observed_swing2_min};
+    const double seen_hi[2] = {joint.observed_swing1_max, joint.observed_swing2_max};
+    for (int a = 0; a < 2; ++a) {
+        const std::string key = a == 0 ? "swing1" : "swing2";
+        if (!(lo[a] >= -kPi && lo[a] < hi[a] && hi[a] <= kPi))
+            report(where + "/limits/" + key, "must be [min, max] with -pi <= min < max <= pi");
+        if (!(std::isfinite(seen_lo[a]) && std::isfinite(seen_hi[a]) && seen_lo[a] <= seen_hi[a]))
+            report(where + "/observed/" + key, "must be a finite [min, max]");
+        if (joint.source != "animation") continue;
+        if (!(seen_lo[a] <= 0 && seen_hi[a] >= 0))
+            report(where + "/observed/" + key, "does not hold the bind pose (0)");
+        if (lo[a] > seen_lo[a] || hi[a] < seen_hi[a])
+            report(where + "/limits/" + key, "does not cover the observed range");
+    }
+}
+
 // --bodies ragdoll: the joints (one per body with a parent, in body order, between it and its parent; limits in
 // the KHR metrics' ranges; a joint whose limits came from animation covers every observed sample and, when the
 // settings record it, exactly by observed + limitMargin clamped to the metric's range; a default joint has the
@@ -175,6 +197,7 @@ void validateRagdoll(const ProxyDocument& document, const std::function<void(std
                 !(joint.observed_twist_min <= joint.observed_twist_max) || !std::isfinite(joint.observed_twist_min) ||
                 !std::isfinite(joint.observed_twist_max))
                 report(where + "/observed", "swing must lie in [0, pi] and twist be [min, max]");
+            if (joint.swing_axes) checkSwingAxes(joint, where, report);
             if (joint.source == "animation") {
                 if (joint.animations <= 0 || joint.samples <= 0)
                     report(where + "/observed", "limits from animation need animations and samples");
@@ -190,6 +213,13 @@ void validateRagdoll(const ProxyDocument& document, const std::function<void(std
                         !close(joint.twist_min, std::max(-kPi, joint.observed_twist_min - m), kAngle) ||
                         !close(joint.twist_max, std::min(kPi, joint.observed_twist_max + m), kAngle))
                         report(where + "/limits", "are not the observed range plus limitMargin " + num(*margin) + "°");
+                    if (joint.swing_axes &&
+                        (!close(joint.swing1_min, std::max(-kPi, joint.observed_swing1_min - m), kAngle) ||
+                         !close(joint.swing1_max, std::min(kPi, joint.observed_swing1_max + m), kAngle) ||
+                         !close(joint.swing2_min, std::max(-kPi, joint.observed_swing2_min - m), kAngle) ||
+                         !close(joint.swing2_max, std::min(kPi, joint.observed_swing2_max + m), kAngle)))
+                        report(where + "/limits",
+                               "swing1/swing2 are not the observed ranges plus limitMargin " + num(*margin) + "°");
                 }
             } else if (joint.source == "default") {
                 const std::optional<double> swing = numericSetting(document, "swing");

@@ -106,7 +106,18 @@ void appendRagdollJoints(const ProxyDocument& document, Json& nodes, size_t firs
         limits.push_back(Json::object({{"linearAxes", Json::array({0, 1, 2})}, {"min", 0.0}, {"max", 0.0}}));
         limits.push_back(Json::object(
             {{"angularAxes", Json::array({0})}, {"min", clean(joint.twist_min)}, {"max", clean(joint.twist_max)}}));
-        limits.push_back(Json::object({{"angularAxes", Json::array({1, 2})}, {"max", clean(joint.swing)}}));
+        if (joint.swing_axes) {
+            // Per-axis swing: one 1D limit per swing axis, [min, max] in the spec's 1D metric (the twist of
+            // q_a^* q_b about that axis), so a one-sided range stays one-sided.
+            limits.push_back(Json::object({{"angularAxes", Json::array({1})},
+                                           {"min", clean(joint.swing1_min)},
+                                           {"max", clean(joint.swing1_max)}}));
+            limits.push_back(Json::object({{"angularAxes", Json::array({2})},
+                                           {"min", clean(joint.swing2_min)},
+                                           {"max", clean(joint.swing2_max)}}));
+        } else {
+            limits.push_back(Json::object({{"angularAxes", Json::array({1, 2})}, {"max", clean(joint.swing)}}));
+        }
         physics_joints.push_back(Json::object({{"limits", std::move(limits)}}));
     }
 }

@@ -6,7 +6,9 @@
 //   - node "<child>_joint_connected" (the parent body's collider node's child): translation = pivot_in_parent,
 //     rotation = frame_in_parent, so both attachment frames coincide in the bind pose;
 //   - physicsJoints entry { limits: [ {linearAxes [0,1,2], min 0, max 0} (ball socket), {angularAxes [0], min
-//     twist_min, max twist_max} (twist about the frame's x axis), {angularAxes [1,2], max swing} (a cone about x) ] }.
+//     twist_min, max twist_max} (twist about the frame's x axis), {angularAxes [1,2], max swing} (a cone about x) ] },
+//     or with ProxyJoint::swing_axes, instead of the cone, {angularAxes [1], min swing1_min, max swing1_max} and
+//     {angularAxes [2], min swing2_min, max swing2_max} (per-axis swing in the spec's signed 1D metric).
 // A collider node with a transform of its own (a --shape primitive's, at the shape's frame) gets the joint
 // nodes' translation and rotation re-expressed in that frame, so the attachment frames stay where they were.
 // enableCollision is left out: jointed bodies do not collide (the spec's default). The collider nodes are the

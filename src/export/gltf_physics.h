@@ -190,10 +190,13 @@ struct PhysicsJointReadback {
     // From physicsJoints[joint].limits, radians: the 2D angular limit on axes [1, 2] (cone) and the 1D one on [0].
     bool has_swing = false, has_twist = false;
     double swing = 0, twist_min = 0, twist_max = 0;
+    // The 1D angular limits on axis [1] and on [2] (per-axis swing, --swing-limits axes); a missing min/max is -pi/pi.
+    bool has_swing1 = false, has_swing2 = false;
+    double swing1_min = 0, swing1_max = 0, swing2_min = 0, swing2_max = 0;
 };
 
 struct PhysicsReadback {
-    std::vector<PhysicsBodyReadback> bodies;  // KHR bodies first (node order), then OMI-only ones
+    std::vector<PhysicsBodyReadback> bodies;   // KHR bodies first (node order), then OMI-only ones
     std::vector<PhysicsJointReadback> joints;  // KHR joint nodes (node order); not in `bodies`
     // KHR collisionFilters: per filter, its systems and its notCollideWithSystems.
     std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> collision_filters;

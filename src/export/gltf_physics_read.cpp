@@ -274,6 +274,14 @@ PhysicsJointReadback readJoint(const Json& joint, const Json& node, int index, c
         } else if (axes == Json::array({1, 2})) {
             out.has_swing = true;
             out.swing = limit.value("max", 3.141592653589793);
+        } else if (axes == Json::array({1})) {
+            out.has_swing1 = true;
+            out.swing1_min = limit.value("min", -3.141592653589793);
+            out.swing1_max = limit.value("max", 3.141592653589793);
+        } else if (axes == Json::array({2})) {
+            out.has_swing2 = true;
+            out.swing2_min = limit.value("min", -3.141592653589793);
+            out.swing2_max = limit.value("max", 3.141592653589793);
         }
     }
     return out;

@@ -136,8 +136,9 @@ bool isOutside(const ProxyBody& body, Vec3 p, double tolerance) {
 // `stride` receives k: every k-th point is drawn.
 // A ragdoll joint's limits drawn in the child body's frame: the swing cone (apex at the pivot, about the twist axis,
 // column 0 of the joint frame; the circle of directions at the swing angle, at a length of `reach`, and four of its
-// generators) and the twist arc (from twist min to max about the twist axis, measured from swing axis 1, at half
-// the reach, with its two end radii). Polylines in model units; the views project them like the hull.
+// generators; with per-axis swing limits instead the boundary of the swing region and the generators to its four
+// corners, see jointLimitPolylines) and the twist arc (from twist min to max about the twist axis, measured from swing
+// axis 1, at half the reach, with its two end radii). Polylines in model units; the views project them like the hull.
 struct JointLimitLines {
     std::vector<std::vector<Vec3>> cone, twist;
 };
@@ -150,13 +151,37 @@ JointLimitLines jointLimitPolylines(const ProxyJoint& joint, double reach) {
     constexpr int kSegments = 48;
     constexpr double kPi = 3.14159265358979323846;
     JointLimitLines lines;
+    if (joint.swing_axes) {
+        // Per-axis swing: the region of directions Rz(a2) Ry(a1) e_0 (frame axes) for (a1, a2) in the rectangle
+        // [swing1_min, swing1_max] x [swing2_min, swing2_max]; that rotation's KHR 1D metrics about axes 1 and 2
+        // are exactly a1 and a2. Its boundary at `reach` and the generators to its four corners.
+        auto direction = [&](double a1, double a2) {
+            const Vec3 d{std::cos(a2) * std::cos(a1), std::sin(a2) * std::cos(a1), -std::sin(a1)};
+            return transformPoint(frame, d * reach);
+        };
+        const double c1[4] = {joint.swing1_min, joint.swing1_max, joint.swing1_max, joint.swing1_min};
+        const double c2[4] = {joint.swing2_min, joint.swing2_min, joint.swing2_max, joint.swing2_max};
+        std::vector<Vec3> boundary;
+        for (int k = 0; k < 4; ++k)
+            for (int i = 0; i < kSegments; ++i) {
+                const double u = double(i) / kSegments;
+                boundary.push_back(
+                    direction(c1[k] + (c1[(k + 1) % 4] - c1[k]) * u, c2[k] + (c2[(k + 1) % 4] - c2[k]) * u));
+            }
+        boundary.push_back(boundary.front());
+        lines.cone.push_back(std::move(boundary));
+        for (int k = 0; k < 4; ++k)
+            lines.cone.push_back({joint.pivot_in_child, direction(c1[k], c2[k])});
+    }
     const double along = reach * std::cos(joint.swing), across = reach * std::sin(joint.swing);
-    std::vector<Vec3> circle;
-    for (int i = 0; i <= kSegments; ++i)
-        circle.push_back(at(along, across, 2 * kPi * i / kSegments));
-    lines.cone.push_back(std::move(circle));
-    for (int k = 0; k < 4; ++k)
-        lines.cone.push_back({joint.pivot_in_child, at(along, across, kPi / 2 * k)});
+    if (!joint.swing_axes) {
+        std::vector<Vec3> circle;
+        for (int i = 0; i <= kSegments; ++i)
+            circle.push_back(at(along, across, 2 * kPi * i / kSegments));
+        lines.cone.push_back(std::move(circle));
+        for (int k = 0; k < 4; ++k)
+            lines.cone.push_back({joint.pivot_in_child, at(along, across, kPi / 2 * k)});
+    }
     const double radius = 0.5 * reach;
     std::vector<Vec3> arc;
     for (int i = 0; i <= kSegments; ++i)
@@ -623,8 +648,12 @@ Result<std::string> renderHtmlReport(const ProxyDocument& document_in,
             if (joint->parent >= 0 && static_cast<size_t>(joint->parent) < body_count)
                 parent = "<a href=\"#body-" + std::to_string(joint->parent) + "\">" +
                          escapeHtml(document.bodies[static_cast<size_t>(joint->parent)].name) + "</a>";
-            html += "<br>joint to " + parent + ": swing &le; " +
-                    formatChars(joint->swing * kDegrees, std::chars_format::fixed, 1) + "&deg;, twist " +
+            auto deg = [&](double v) { return formatChars(v * kDegrees, std::chars_format::fixed, 1) + "&deg;"; };
+            const std::string swing = joint->swing_axes
+                                          ? "swing 1 " + deg(joint->swing1_min) + " to " + deg(joint->swing1_max) +
+                                                ", swing 2 " + deg(joint->swing2_min) + " to " + deg(joint->swing2_max)
+                                          : "swing &le; " + deg(joint->swing);
+            html += "<br>joint to " + parent + ": " + swing + ", twist " +
                     formatChars(joint->twist_min * kDegrees, std::chars_format::fixed, 1) + "&deg; to " +
                     formatChars(joint->twist_max * kDegrees, std::chars_format::fixed, 1) + "&deg; (" +
                     escapeHtml(joint->source) +

@@ -75,6 +75,12 @@ struct ProxyJoint {
     double swing = 0, twist_min = 0, twist_max = 0;
     int animations = 0, samples = 0;  // animations moving the joint, poses sampled
     double observed_swing = 0, observed_twist_min = 0, observed_twist_max = 0;  // before the margin; 0 without
+    // Per-axis swing (--swing-limits axes): [min, max] of the signed KHR 1D angular metric about swing axis 1 / 2
+    // (skin/joint_limits.h jointAxisAngle), written to glTF as two 1D limits instead of the cone `swing` (which is
+    // then kept in the proxy JSON as the cone holding every observed pose, for engines with cones only).
+    bool swing_axes = false;
+    double swing1_min = 0, swing1_max = 0, swing2_min = 0, swing2_max = 0;
+    double observed_swing1_min = 0, observed_swing1_max = 0, observed_swing2_min = 0, observed_swing2_max = 0;
 };
 
 // How much of the character's interior the bodies cover (cook/coverage_quality.h), written as the document-level

@@ -110,11 +110,23 @@ Json buildJoint(TreeBuilder& builder, size_t index, const ProxyJoint& joint) {
     j["limits"] =
         Json{{"swing", builder.number(joint.swing, where)},
              {"twist", Json::array({builder.number(joint.twist_min, where), builder.number(joint.twist_max, where)})}};
+    auto range = [&](double lo, double hi) {
+        return Json::array({builder.number(lo, where), builder.number(hi, where)});
+    };
+    // Per-axis swing (--swing-limits axes): present exactly when the glTF carries the two 1D limits.
+    if (joint.swing_axes) {
+        j["limits"]["swing1"] = range(joint.swing1_min, joint.swing1_max);
+        j["limits"]["swing2"] = range(joint.swing2_min, joint.swing2_max);
+    }
     j["observed"] = Json{{"animations", joint.animations},
                          {"samples", joint.samples},
                          {"swing", builder.number(joint.observed_swing, where)},
                          {"twist", Json::array({builder.number(joint.observed_twist_min, where),
                                                 builder.number(joint.observed_twist_max, where)})}};
+    if (joint.swing_axes) {
+        j["observed"]["swing1"] = range(joint.observed_swing1_min, joint.observed_swing1_max);
+        j["observed"]["swing2"] = range(joint.observed_swing2_min, joint.observed_swing2_max);
+    }
     return j;
 }
 

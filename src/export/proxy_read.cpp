@@ -177,6 +177,21 @@ ProxyJoint readJoint(const Json& j, const std::string& p, size_t body_count) {
     const Json& seen = array(member(observed, op, "twist"), op + "/twist", 2);
     joint.observed_twist_min = number(seen[0], op + "/twist/0");
     joint.observed_twist_max = number(seen[1], op + "/twist/1");
+    // Per-axis swing: both ranges or neither, in limits and observed alike.
+    const bool s1 = limits.contains("swing1"), s2 = limits.contains("swing2");
+    if (s1 != s2) fail(p + "/limits", "swing1 and swing2 come together");
+    if (s1) {
+        joint.swing_axes = true;
+        auto range = [&](const Json& parent, const std::string& at, const char* key, double& lo, double& hi) {
+            const Json& a = array(member(parent, at, key), at + "/" + key, 2);
+            lo = number(a[0], at + "/" + key + "/0");
+            hi = number(a[1], at + "/" + key + "/1");
+        };
+        range(limits, p + "/limits", "swing1", joint.swing1_min, joint.swing1_max);
+        range(limits, p + "/limits", "swing2", joint.swing2_min, joint.swing2_max);
+        range(observed, op, "swing1", joint.observed_swing1_min, joint.observed_swing1_max);
+        range(observed, op, "swing2", joint.observed_swing2_min, joint.observed_swing2_max);
+    }
     return joint;
 }
 

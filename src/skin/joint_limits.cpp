@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace proxycook {
 namespace {
@@ -189,6 +190,12 @@ SwingTwist decomposeSwingTwist(const Quat& q_in, Vec3 axis, Vec3 swing_axis1, Ve
     return st;
 }
 
+double jointAxisAngle(const Quat& r, int axis) {
+    const Vec3 e[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    const int a = std::clamp(axis, 0, 2);
+    return decomposeSwingTwist(r, e[a], e[(a + 1) % 3], e[(a + 2) % 3]).twist_angle;
+}
+
 void evaluateChannel(const AnimationChannel& ch, double t, double* out) {
     const size_t n = size_t(ch.components);
     const size_t keys = ch.times.size();
@@ -369,10 +376,13 @@ JointLimits limitsFromSamples(const JointFrame& frame, std::span<const Quat> sam
     JointLimits limits;
     limits.frame = frame;
     limits.samples = int(samples.size());
+    limits.swing_kind = settings.swing_kind;
     if (samples.empty()) {
         limits.swing_max = settings.default_swing_deg * kDeg;
         limits.twist_min = settings.default_twist_min_deg * kDeg;
         limits.twist_max = settings.default_twist_max_deg * kDeg;
+        limits.swing1_min = limits.swing2_min = -limits.swing_max;
+        limits.swing1_max = limits.swing2_max = limits.swing_max;
         return limits;
     }
     limits.from_animation = true;
@@ -386,8 +396,9 @@ JointLimits limitsFromSamples(const JointFrame& frame, std::span<const Quat> sam
         swing_max = std::max(swing_max, st.swing_angle);
         twist_min = std::min(twist_min, st.twist_angle);
         twist_max = std::max(twist_max, st.twist_angle);
-        s1min = std::min(s1min, st.swing1), s1max = std::max(s1max, st.swing1);
-        s2min = std::min(s2min, st.swing2), s2max = std::max(s2max, st.swing2);
+        const double a1 = jointAxisAngle(r, 1), a2 = jointAxisAngle(r, 2);
+        s1min = std::min(s1min, a1), s1max = std::max(s1max, a1);
+        s2min = std::min(s2min, a2), s2max = std::max(s2max, a2);
     }
     limits.observed_swing_max = swing_max;
     limits.observed_twist_min = twist_min, limits.observed_twist_max = twist_max;
@@ -397,19 +408,26 @@ JointLimits limitsFromSamples(const JointFrame& frame, std::span<const Quat> sam
     limits.swing_max = std::min(swing_max + margin, kPi);
     limits.twist_min = std::max(twist_min - margin, -kPi);
     limits.twist_max = std::min(twist_max + margin, kPi);
+    limits.swing1_min = std::max(s1min - margin, -kPi), limits.swing1_max = std::min(s1max + margin, kPi);
+    limits.swing2_min = std::max(s2min - margin, -kPi), limits.swing2_max = std::min(s2max + margin, kPi);
     // A margin of 0 on a joint that never left the bind pose would give an empty range; keep min < max.
     if (!(limits.swing_max > 0)) limits.swing_max = std::min(1e-6, kPi);
-    if (!(limits.twist_max > limits.twist_min)) {
-        limits.twist_min = std::max(limits.twist_min - 1e-6, -kPi);
-        limits.twist_max = std::min(limits.twist_max + 1e-6, kPi);
-    }
+    for (auto [lo, hi] :
+         {std::pair{&limits.twist_min, &limits.twist_max}, std::pair{&limits.swing1_min, &limits.swing1_max},
+          std::pair{&limits.swing2_min, &limits.swing2_max}})
+        if (!(*hi > *lo)) {
+            *lo = std::max(*lo - 1e-6, -kPi);
+            *hi = std::min(*hi + 1e-6, kPi);
+        }
     return limits;
 }
 
 bool withinLimits(const JointLimits& limits, const Quat& r) {
     const SwingTwist st = decomposeSwingTwist(r, {1, 0, 0}, {0, 1, 0}, {0, 0, 1});
-    return st.swing_angle <= limits.swing_max && st.twist_angle >= limits.twist_min &&
-           st.twist_angle <= limits.twist_max;
+    if (!(st.twist_angle >= limits.twist_min && st.twist_angle <= limits.twist_max)) return false;
+    if (limits.swing_kind == SwingLimitKind::Cone) return st.swing_angle <= limits.swing_max;
+    const double a1 = jointAxisAngle(r, 1), a2 = jointAxisAngle(r, 2);
+    return a1 >= limits.swing1_min && a1 <= limits.swing1_max && a2 >= limits.swing2_min && a2 <= limits.swing2_max;
 }
 
 Result<std::vector<JointLimits>> computeJointLimits(const Scene& scene, const std::vector<Animation>& animations,

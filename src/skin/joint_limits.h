@@ -29,9 +29,12 @@
 // - angularAxes [0] (1D): the twist of r about axis 0. The appendix writes 2 arccos(Tw_0(r)), which has no sign,
 //   yet min/max may be negative (the spec's hinged door): we use the signed twist angle in (-pi, pi], positive for
 //   a right-handed turn about +e_0, whose magnitude is that metric.
+// - angularAxes [1] and [2] (two 1D limits, --swing-limits axes, the default): the swing limited per swing axis,
+//   asymmetric. The appendix's 1D metric 2 arccos(Tw_i(q_a^* q_b)) is the twist of r about e_i: signed, as for axis
+//   0, it is jointAxisAngle(r, i) = 2 atan2(r_i, r_w) (r with w >= 0), in (-pi, pi]. A one-sided range (a knee
+//   bending 0..130 degrees about one swing axis) stays one-sided, where the cone centred on the bind pose also
+//   allows the mirror-image bend. With these the 2D cone is not written (swing_max is still computed).
 // - linearAxes [0, 1, 2] max 0: the pivots coincide (a ball socket).
-// The swing about each swing axis separately (the components of the swing's rotation vector) is recorded too, for
-// engines with elliptical cones (Jolt's SwingTwistConstraint); KHR's 2D limit is a circular cone.
 #pragma once
 
 #include <span>
@@ -73,6 +76,10 @@ struct SwingTwist {
 // exactly pi (no twist part is defined), twist is the identity and swing = q. `swing_axis1/2` only feed swing1/2.
 SwingTwist decomposeSwingTwist(const Quat& q, Vec3 twist_axis, Vec3 swing_axis1, Vec3 swing_axis2);
 
+// KHR_physics_rigid_bodies' 1D angular metric about axis e_axis (0, 1 or 2) of the joint frame, signed: the angle
+// of r's twist about that axis, right-handed, in (-pi, pi] (pi when r turns the axis by exactly pi: no twist part).
+double jointAxisAngle(const Quat& r, int axis);
+
 // ---- Animation evaluation (glTF 2.0 §3.11 interpolation) ----
 // Writes channel.components values at time `t` (seconds) to `out`: clamped to the first/last key outside the key
 // range; STEP holds the previous key; LINEAR lerps, rotations by shortest-path slerp; CUBICSPLINE is the Hermite
@@ -91,7 +98,12 @@ struct JointFrame {
     bool twist_from_children = false;  // false: the fallback axis was used
 };
 
+// How a joint's swing is limited (--swing-limits): a circular cone about the twist axis (KHR's 2D limit on axes
+// [1, 2], symmetric about the bind pose), or per swing axis (two 1D limits on axes [1] and [2], each [min, max]).
+enum class SwingLimitKind { Cone, Axes };
+
 struct JointLimitSettings {
+    SwingLimitKind swing_kind = SwingLimitKind::Axes;
     double margin_deg = 10;              // added to the observed range on each side (--limit-margin), >= 0
     double default_swing_deg = 45;       // cone half-angle of a joint no animation moves (--swing), in (0, 180]
     double default_twist_min_deg = -30;  // twist range of such a joint (--twist MIN,MAX), in [-180, 180], min < max
@@ -106,9 +118,13 @@ struct JointLimits {
     int animations = 0;           // animations that move this joint
     int samples = 0;              // poses sampled
     // Limits in radians (see the top of this file for the metrics).
-    double swing_max = 0;                 // cone half-angle, in (0, pi]
-    double twist_min = 0, twist_max = 0;  // in [-pi, pi], min < max
-    // Observed ranges (radians; zero when not from animation), before the margin.
+    SwingLimitKind swing_kind = SwingLimitKind::Cone;  // which swing limit applies (withinLimits, the glTF)
+    double swing_max = 0;                              // cone half-angle, in (0, pi]; computed for both kinds
+    double twist_min = 0, twist_max = 0;               // in [-pi, pi], min < max
+    // Per swing axis (jointAxisAngle about e_1 and e_2), in [-pi, pi], min < max; computed for both kinds (the
+    // defaults: [-default swing, +default swing]).
+    double swing1_min = 0, swing1_max = 0, swing2_min = 0, swing2_max = 0;
+    // Observed ranges (radians; zero when not from animation), before the margin; swing1/2 in jointAxisAngle.
     double observed_swing_max = 0;
     double observed_twist_min = 0, observed_twist_max = 0;
     double observed_swing1_min = 0, observed_swing1_max = 0;
@@ -132,8 +148,10 @@ std::vector<Quat> sampleJointRotations(const Scene& scene, const std::vector<Ani
 JointLimits limitsFromSamples(const JointFrame& frame, std::span<const Quat> samples,
                               const JointLimitSettings& settings);
 
-// True when the relative rotation r (joint frame) satisfies the limits: swing angle <= swing_max and twist angle in
-// [twist_min, twist_max] (closed: a margin of 0 puts the extreme samples exactly on the limit).
+// True when the relative rotation r (joint frame) satisfies the limits of limits.swing_kind: twist angle in
+// [twist_min, twist_max] and, for Cone, swing angle <= swing_max, for Axes, jointAxisAngle(r, 1) in [swing1_min,
+// swing1_max] and jointAxisAngle(r, 2) in [swing2_min, swing2_max] (closed: a margin of 0 puts the extreme samples
+// exactly on the limit).
 bool withinLimits(const JointLimits& limits, const Quat& r);
 
 // One joint per body with a parent body, in body order. `fallback_axes[i]` is body i's leaf axis (its frame).
