@@ -79,6 +79,19 @@ TEST(Ragdoll, ProxyJointsOnePerParentChildPairWithinSchemaAndLimits) {
                 EXPECT_GE(tmax + 1e-12, std::min(M_PI, j["observed"]["twist"][1].get<double>() + margin)) << input;
                 EXPECT_GT(j["observed"]["samples"].get<int>(), 0);
             }
+            // Per-axis swing (the default --swing-limits axes): both ranges, covering what was observed plus the
+            // margin, the bind pose (0) among the observed.
+            ASSERT_TRUE(j["limits"].contains("swing1") && j["limits"].contains("swing2")) << input << " joint " << i;
+            for (const char* key : {"swing1", "swing2"}) {
+                const double lo = j["limits"][key][0], hi = j["limits"][key][1];
+                EXPECT_LT(lo, hi) << input << " joint " << i;
+                if (j["source"] != "animation") continue;
+                const double seen_lo = j["observed"][key][0], seen_hi = j["observed"][key][1];
+                EXPECT_LE(seen_lo, 0);
+                EXPECT_GE(seen_hi, 0);
+                EXPECT_LE(lo - 1e-12, std::max(-M_PI, seen_lo - margin)) << input << " joint " << i << key;
+                EXPECT_GE(hi + 1e-12, std::min(M_PI, seen_hi + margin)) << input << " joint " << i << key;
+            }
         }
     }
 }
@@ -104,6 +117,52 @@ TEST(Ragdoll, DefaultsAndConfigOverridesAndNoStabilize) {
     for (const Json& b : doc["bodies"])
         EXPECT_FALSE(b.contains("stabilizedMass"));
     EXPECT_EQ(doc["settings"]["stabilize"], false);
+    // The cone override made every joint a cone: no per-axis swing in the JSON.
+    for (const Json& j : doc["joints"])
+        EXPECT_FALSE(j["limits"].contains("swing1"));
+
+    // Per-axis overrides (degrees), and swingLimits switching a joint to the cone; the glTF carries what the JSON
+    // says: two 1D limits on axes [1] and [2], or the cone on [1, 2].
+    writeFile(config,
+              R"({"joints": {"*": {"swing1": [-10, 80], "swing2": [-5, 5]}, "*neck*": {"swingLimits": "cone"}}})");
+    ASSERT_EQ(runProxycook({"cook", inputs[0].string(), "-o", out.string(), "--bodies", "ragdoll", "--config",
+                            config.string(), "-q"})
+                  .exit_code,
+              0);
+    const Json axes = Json::parse(readFile(out));
+    const fs::path gltf_out = dir / "out.gltf";
+    ASSERT_EQ(runProxycook({"cook", inputs[0].string(), "-o", gltf_out.string(), "--bodies", "ragdoll", "--config",
+                            config.string(), "-q"})
+                  .exit_code,
+              0);
+    const Json gltf = Json::parse(readFile(gltf_out));
+    const Json& physics_joints = gltf["extensions"]["KHR_physics_rigid_bodies"]["physicsJoints"];
+    ASSERT_EQ(physics_joints.size(), axes["joints"].size());
+    size_t cones = 0;
+    for (size_t i = 0; i < axes["joints"].size(); ++i) {
+        const Json& j = axes["joints"][i];
+        const bool cone = j["name"].get<std::string>().find("neck") != std::string::npos;
+        cones += cone ? 1 : 0;
+        std::vector<Json> angular;
+        for (const Json& limit : physics_joints[i]["limits"])
+            if (limit.contains("angularAxes")) angular.push_back(limit["angularAxes"]);
+        if (cone) {
+            EXPECT_FALSE(j["limits"].contains("swing1")) << j["name"];
+            EXPECT_EQ(angular, (std::vector<Json>{Json::array({0}), Json::array({1, 2})})) << j["name"];
+            continue;
+        }
+        EXPECT_EQ(j["source"], "config");
+        EXPECT_NEAR(j["limits"]["swing1"][0].get<double>(), -10 * M_PI / 180, 1e-12);
+        EXPECT_NEAR(j["limits"]["swing1"][1].get<double>(), 80 * M_PI / 180, 1e-12);
+        EXPECT_NEAR(j["limits"]["swing2"][1].get<double>(), 5 * M_PI / 180, 1e-12);
+        EXPECT_EQ(angular, (std::vector<Json>{Json::array({0}), Json::array({1}), Json::array({2})})) << j["name"];
+        for (const Json& limit : physics_joints[i]["limits"])
+            if (limit.contains("angularAxes") && limit["angularAxes"] == Json::array({1})) {
+                EXPECT_EQ(limit["min"].get<double>(), j["limits"]["swing1"][0].get<double>());
+                EXPECT_EQ(limit["max"].get<double>(), j["limits"]["swing1"][1].get<double>());
+            }
+    }
+    EXPECT_GT(cones, 0u) << "no neck joint: the cone override is not exercised";
 
     ProcessResult bad = runProxycook(
         {"cook", inputs[0].string(), "-o", out.string(), "--bodies", "ragdoll", "--twist", "30,-30", "-q"});
@@ -233,6 +292,11 @@ TEST(Ragdoll, ValidateChecksJointsAndStabilizedMasses) {
              },
              j0 + "/limits/twist", 4},
             {"swing beyond pi", [](Json& d) { d["joints"][0]["limits"]["swing"] = 3.5; }, j0 + "/limits/swing", 4},
+            {"swing1 min above max",
+             [](Json& d) {
+                 d["joints"][0]["limits"]["swing1"] = Json::array({0.5, 0.1});
+             },
+             j0 + "/limits/swing1", 4},
             {"frame not a unit quaternion",
              [](Json& d) {
                  d["joints"][0]["frame"]["child"] = Json::array({0, 0, 0, 2});
@@ -312,16 +376,15 @@ TEST(Ragdoll, ValidateChecksJointsAndStabilizedMasses) {
 // 8 steps CesiumMan's impact separation is 1.6% or 3.4% depending on which 256-vertex neck hull the engine preset
 // gave it (a chaotic contact): 12 keeps it at 0.8-1.0% for either.
 //
-// Measured with these settings, stabilised masses (run / end separation, % of height; KE at the end / its peak):
-//   CesiumMan    1.83 / 0.000, 0.000%      RiggedFigure 0.01 / 0.000, 0.000%
-//   Fox          0.35 / 0.000, 28.6%       Xbot         2.91 / 0.000, 0.000%
-// (with grandparent-grandchild pairs disabled in ragdolls; before, Xbot's folded right arm ended 2.43% apart), so
-// two of the issue's criteria do not hold on two characters, and are not asserted there (kExpect below):
+// Measured with these settings, stabilised masses, per-axis swing limits (the default --swing-limits axes, loaded
+// as SixDOF constraints with pyramid swing; run / end separation, % of height; KE at the end / its peak):
+//   CesiumMan    0.036 / 0.000, 0.000%     RiggedFigure 0.013 / 0.000, 0.000%
+//   Fox          0.092 / 0.000, 11.0%      Xbot         0.123 / 0.000, 0.000%
+// (with --swing-limits cone, a circular cone centred on the bind pose: 1.83, 0.01, 0.35 and 2.91% during the run,
+// Xbot's one-sided knee and forearm ranges under 115-142° cones swinging into the impact), so one of the issue's
+// criteria does not hold on one character, and is not asserted there (kExpect below):
 //   - Fox is 79 units tall, i.e. 79 m in glTF's metres: it takes ~7x longer than a human to fall over
 //     (time ~ sqrt(height / g)), and at 4 s it is still toppling; "energy under 1% of its peak at 4 s" cannot hold.
-//   - Xbot: its knee and forearm cones are 115-142° (one-sided animated ranges, a cone centred on the bind pose),
-//     and Jolt's swing-twist cone above 90° gives way at impact (an experiment capping the cones at 86° in the
-//     loader gave 2.3% / 0.000%): 2.9% during the run; at the end every joint holds.
 // Asserted for every run (stabilised, --no-stabilize, floor contacts only): no NaN; both attachment frames of every
 // joint coincide in the rest pose (1e-5, the tool's default: the writer placed the joint nodes right); one joint
 // per non-root body; no body entirely more than 3 cm inside the floor at any step (the tool's default: Jolt's 2 cm
@@ -336,7 +399,7 @@ struct JoltExpectation {
 constexpr JoltExpectation kExpect[] = {{"CesiumMan", true, true, true},
                                        {"RiggedFigure", true, true, true},
                                        {"Fox", true, true, false},
-                                       {"Xbot", false, true, true}};
+                                       {"Xbot", true, true, true}};
 
 Json runJoltRagdoll(const fs::path& glb, const std::vector<std::string>& extra, int* exit_code) {
     std::vector<std::string> argv = {"node", (sourceDir() / "tools" / "jolt-ragdoll.mjs").string(), glb.string()};
@@ -408,7 +471,7 @@ TEST(Ragdoll, JoltDropTestHoldsTogether) {
         }
 
         // Without stabilisation: measured and printed (the issue asks for the difference), checked for soundness only
-        // (Fox without it rests 0.45 m deep in the floor at the end and Xbot separates 6% during the run: see the README).
+        // (with Jolt's default solver Fox without it rests 1.3 m deep in the floor at the end: see the README).
         ASSERT_EQ(runProxycook({"cook", input.string(), "-o", unstable.string(), "--bodies", "ragdoll", "--engine",
                                 "jolt", "--no-stabilize", "-q"})
                       .exit_code,

@@ -442,6 +442,10 @@ TEST(ProxyJson, ReaderReadsRagdollJointsAndStabilizedMasses) {
     joint.observed_swing = 0.525;
     joint.observed_twist_min = -0.125;
     joint.observed_twist_max = 0.275;
+    joint.swing_axes = true;  // per-axis swing limits (--swing-limits axes)
+    joint.swing1_min = -0.2, joint.swing1_max = 0.375, joint.swing2_min = -0.0625, joint.swing2_max = 2.25;
+    joint.observed_swing1_min = -0.03125, joint.observed_swing1_max = 0.2;
+    joint.observed_swing2_min = 0, joint.observed_swing2_max = 2.0;
     doc.joints.push_back(joint);
     for (ProxyBody& body : doc.bodies) {
         MassProperties m = body.mass;
@@ -472,6 +476,14 @@ TEST(ProxyJson, ReaderReadsRagdollJointsAndStabilizedMasses) {
     EXPECT_EQ(back.observed_swing, 0.525);
     EXPECT_EQ(back.observed_twist_min, -0.125);
     EXPECT_EQ(back.observed_twist_max, 0.275);
+    EXPECT_TRUE(back.swing_axes);
+    EXPECT_EQ(back.swing1_min, -0.2);
+    EXPECT_EQ(back.swing1_max, 0.375);
+    EXPECT_EQ(back.swing2_min, -0.0625);
+    EXPECT_EQ(back.swing2_max, 2.25);
+    EXPECT_EQ(back.observed_swing1_min, -0.03125);
+    EXPECT_EQ(back.observed_swing1_max, 0.2);
+    EXPECT_EQ(back.observed_swing2_max, 2.0);
     for (size_t b = 0; b < doc.bodies.size(); ++b) {
         ASSERT_TRUE(parsed->bodies[b].stabilized_mass.has_value()) << b;
         EXPECT_EQ(parsed->bodies[b].stabilized_mass->mass, doc.bodies[b].stabilized_mass->mass) << b;
@@ -490,6 +502,21 @@ TEST(ProxyJson, ReaderReadsRagdollJointsAndStabilizedMasses) {
     refused = parseProxyJson(broken.dump(), "ragdoll.json");
     ASSERT_FALSE(refused.ok());
     EXPECT_EQ(refused.error().where, "/joints/0/limits/twist");
+    // swing1 and swing2 come together; without both (and the observed ones) the joint reads back as a cone.
+    broken = json::parse(text);
+    broken["joints"][0]["limits"].erase("swing2");
+    refused = parseProxyJson(broken.dump(), "ragdoll.json");
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.error().where, "/joints/0/limits");
+    json cone = json::parse(text);
+    for (const char* key : {"swing1", "swing2"}) {
+        cone["joints"][0]["limits"].erase(key);
+        cone["joints"][0]["observed"].erase(key);
+    }
+    Result<ProxyDocument> as_cone = parseProxyJson(cone.dump(), "ragdoll.json");
+    ASSERT_TRUE(as_cone.ok()) << as_cone.error().message();
+    EXPECT_FALSE(as_cone->joints[0].swing_axes);
+    EXPECT_EQ(json::parse(renderOrFail(*as_cone)), cone);
 }
 
 // A version 1 file (masses in joint-local units) is refused with its own code and a message saying to cook again,

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <utility>
 
 #include "skin/joint_limits.h"
 
@@ -396,24 +397,33 @@ Quat specRelativeRotation(const Rig& rig, const std::vector<Animation>& anims, s
     return quatMultiply(quatConjugate(qa), qb);
 }
 
+// For both swing limit kinds (the per-axis one, --swing-limits axes, and the cone): every sampled pose lies inside,
+// in the spec's metrics computed from the node transforms (q_a^* q_b), not from the code under test's samples.
 TEST(JointLimits, EverySampledPoseLiesWithinItsLimits) {
-    for (uint64_t seed = 10; seed < 30; ++seed) {
+    for (uint64_t seed = 10; seed < 50; ++seed) {
         SCOPED_TRACE(seed);
         std::mt19937_64 rng(seed);
         const Rig rig = makeRig(&rng);
         const std::vector<Animation> anims = randomAnimations(rng, 3);
         JointLimitSettings settings;
         settings.margin_deg = seed % 2 ? 10 : 0;  // also with no margin: the extremes sit on the limits
+        settings.swing_kind = seed < 30 ? SwingLimitKind::Axes : SwingLimitKind::Cone;
         const std::vector<Vec3> fallback(rig.partition.bodies.size(), Vec3{0, 1, 0});
         auto limits = computeJointLimits(rig.scene, anims, rig.partition, fallback, settings);
         ASSERT_TRUE(limits.ok()) << limits.error().message();
         ASSERT_EQ(limits->size(), 4u);  // every body but the root
         for (const JointLimits& l : *limits) {
+            EXPECT_EQ(l.swing_kind, settings.swing_kind);
             EXPECT_GT(l.swing_max, 0);
             EXPECT_LE(l.swing_max, kPi);
             EXPECT_LT(l.twist_min, l.twist_max);
             EXPECT_GE(l.twist_min, -kPi);
             EXPECT_LE(l.twist_max, kPi);
+            for (auto [lo, hi] : {std::pair{l.swing1_min, l.swing1_max}, std::pair{l.swing2_min, l.swing2_max}}) {
+                EXPECT_LT(lo, hi);
+                EXPECT_GE(lo, -kPi);
+                EXPECT_LE(hi, kPi);
+            }
             const std::vector<Quat> samples = sampleJointRotations(rig.scene, anims, rig.partition, l.frame, settings);
             EXPECT_EQ(int(samples.size()), l.samples);
             for (const Quat& r : samples)
@@ -434,6 +444,13 @@ TEST(JointLimits, EverySampledPoseLiesWithinItsLimits) {
                         EXPECT_LE(st.swing_angle, l.swing_max + 1e-9);
                         EXPECT_GE(st.twist_angle, l.twist_min - 1e-9);
                         EXPECT_LE(st.twist_angle, l.twist_max + 1e-9);
+                        // The 1D metric about each swing axis, 2 atan2(r_i, r_w) (r with w >= 0), written out here.
+                        const Quat rc = r.w < 0 ? Quat{-r.x, -r.y, -r.z, -r.w} : r;
+                        const double a1 = 2 * std::atan2(rc.y, rc.w), a2 = 2 * std::atan2(rc.z, rc.w);
+                        EXPECT_GE(a1, l.swing1_min - 1e-9);
+                        EXPECT_LE(a1, l.swing1_max + 1e-9);
+                        EXPECT_GE(a2, l.swing2_min - 1e-9);
+                        EXPECT_LE(a2, l.swing2_max + 1e-9);
                     }
             // With the 10 degree margin, poses between the samples are inside too (dense random times).
             if (settings.margin_deg > 0 && l.observed_twist_max - l.observed_twist_min < 2 * kPi - 0.5) {
@@ -540,6 +557,65 @@ TEST(JointLimits, RestPoseOffTheBindPoseIsMeasuredFromTheBindPose) {
     EXPECT_TRUE(seen);
 }
 
+// The signed 1D metric: a rotation about axis i by theta measures theta about i and 0 about the others; Rz(a2) Ry(a1)
+// (the swing region the HTML report draws) measures exactly a1 about axis 1 and a2 about axis 2.
+TEST(JointLimits, AxisAngleIsTheSpecsSignedOneDimensionalMetric) {
+    const Vec3 e[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (int i = 0; i < 3; ++i)
+        for (double theta : {-2.5, -0.7, 0.0, 0.3, 1.9, 3.0}) {
+            const Quat q = quatFromAxisAngle(e[i], theta);
+            EXPECT_NEAR(jointAxisAngle(q, i), theta, 1e-12);
+            EXPECT_NEAR(jointAxisAngle(q, (i + 1) % 3), 0, 1e-12);
+            EXPECT_NEAR(jointAxisAngle({-q.x, -q.y, -q.z, -q.w}, i), theta, 1e-12);  // q and -q alike
+        }
+    for (double a1 : {-1.2, -0.4, 0.0, 0.8, 1.5})
+        for (double a2 : {-1.4, 0.0, 0.6, 1.3}) {
+            const Quat q = quatMultiply(quatFromAxisAngle(e[2], a2), quatFromAxisAngle(e[1], a1));
+            EXPECT_NEAR(jointAxisAngle(q, 1), a1, 1e-12);
+            EXPECT_NEAR(jointAxisAngle(q, 2), a2, 1e-12);
+        }
+}
+
+// A one-sided range (a knee bending 0..100 degrees about swing axis 2, a little about axis 1) stays one-sided with
+// per-axis limits: the mirror-image bend is outside them, while the cone centred on the bind pose lets it in.
+TEST(JointLimits, PerAxisSwingKeepsAOneSidedRangeOneSided) {
+    JointFrame frame;
+    std::vector<Quat> samples;
+    for (int k = 0; k <= 20; ++k) {
+        const double bend = 100.0 * k / 20 * kPi / 180, side = (k % 3 - 1) * 4.0 * kPi / 180;
+        samples.push_back(quatMultiply(quatFromAxisAngle({0, 0, 1}, bend), quatFromAxisAngle({0, 1, 0}, side)));
+    }
+    JointLimitSettings settings;
+    settings.margin_deg = 10;
+    const JointLimits axes = limitsFromSamples(frame, samples, settings);
+    settings.swing_kind = SwingLimitKind::Cone;
+    const JointLimits cone = limitsFromSamples(frame, samples, settings);
+    const double d = kPi / 180;
+    EXPECT_EQ(axes.swing_kind, SwingLimitKind::Axes);
+    EXPECT_NEAR(axes.observed_swing2_min, 0, 1e-12);  // the bind pose counts
+    EXPECT_NEAR(axes.observed_swing2_max, 100 * d, 1e-9);
+    EXPECT_NEAR(axes.observed_swing1_min, -4 * d, 1e-9);
+    EXPECT_NEAR(axes.observed_swing1_max, 4 * d, 1e-9);
+    EXPECT_NEAR(axes.swing2_min, -10 * d, 1e-9);
+    EXPECT_NEAR(axes.swing2_max, 110 * d, 1e-9);
+    EXPECT_NEAR(axes.swing1_min, -14 * d, 1e-9);
+    EXPECT_NEAR(axes.swing1_max, 14 * d, 1e-9);
+    EXPECT_EQ(cone.swing_max, axes.swing_max);  // the cone is computed for both kinds
+    for (const Quat& r : samples) {
+        EXPECT_TRUE(withinLimits(axes, r));
+        EXPECT_TRUE(withinLimits(cone, r));
+    }
+    const Quat mirror = quatFromAxisAngle({0, 0, 1}, -60 * d), sideways = quatFromAxisAngle({0, 1, 0}, 60 * d);
+    EXPECT_FALSE(withinLimits(axes, mirror));
+    EXPECT_FALSE(withinLimits(axes, sideways));
+    EXPECT_TRUE(withinLimits(cone, mirror));
+    EXPECT_TRUE(withinLimits(cone, sideways));
+    // No animation: both axes get [-default swing, +default swing].
+    const JointLimits none = limitsFromSamples(frame, {}, JointLimitSettings{});
+    EXPECT_DOUBLE_EQ(none.swing1_min, -45 * d);
+    EXPECT_DOUBLE_EQ(none.swing2_max, 45 * d);
+}
+
 TEST(JointLimits, MarginClampsToTheMetricRange) {
     JointFrame frame;
     JointLimitSettings settings;
@@ -550,6 +626,8 @@ TEST(JointLimits, MarginClampsToTheMetricRange) {
     EXPECT_DOUBLE_EQ(l.swing_max, kPi);
     EXPECT_DOUBLE_EQ(l.twist_min, -kPi);
     EXPECT_DOUBLE_EQ(l.twist_max, kPi);
+    EXPECT_DOUBLE_EQ(l.swing1_max, kPi);
+    EXPECT_GE(l.swing1_min, -kPi);
     for (const Quat& q : samples)
         EXPECT_TRUE(withinLimits(l, q));
 }
