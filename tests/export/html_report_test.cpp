@@ -379,6 +379,51 @@ TEST(HtmlReport, JointsDrawTheirSwingConeAndTwistArcInTheChildsViews) {
     EXPECT_NEAR(angle(yz[2][yz[2].size() / 2]), 10, 0.5);
 }
 
+// Per-axis swing limits: the cone becomes the swing region, the directions Rz(a2) Ry(a1) e_x for (a1, a2) in the
+// rectangle of the two ranges. Seen in XY (down the z axis) a direction's angle from +x is a2 exactly, so the four
+// corner generators sit at swing2's min and max and the whole boundary between them: one-sided, not mirrored.
+TEST(HtmlReport, PerAxisSwingLimitsDrawTheSwingRegion) {
+    Fixture f = makeFixture();
+    constexpr double kDeg = 3.14159265358979323846 / 180;
+    ProxyJoint joint;
+    joint.name = "upperarm_l";
+    joint.child = 1;
+    joint.parent = 0;
+    joint.source = "animation";
+    joint.swing = 65 * kDeg;
+    joint.twist_min = -20 * kDeg;
+    joint.twist_max = 40 * kDeg;
+    joint.swing_axes = true;
+    joint.swing1_min = -10 * kDeg, joint.swing1_max = 20 * kDeg;
+    joint.swing2_min = 0, joint.swing2_max = 60 * kDeg;
+    f.document.joints = {joint};
+    auto html = renderHtmlReport(f.document, f.points);
+    ASSERT_TRUE(html.ok()) << html.error().message();
+    const std::string child = between(*html, "id=\"body-1\"", "</section>");
+    EXPECT_NE(
+        child.find("swing 1 -10.0&deg; to 20.0&deg;, swing 2 0.0&deg; to 60.0&deg;, twist -20.0&deg; to 40.0&deg;"),
+        std::string::npos);
+    const size_t at = child.find("<path class=\"cone\" d=\"");
+    ASSERT_NE(at, std::string::npos);
+    const size_t start = at + std::string("<path class=\"cone\" d=\"").size();
+    const auto xy = parsePath(child.substr(start, child.find('"', start) - start));
+    ASSERT_EQ(xy.size(), 5u);  // the boundary and four generators from the pivot
+    const std::array<double, 2> pivot = xy[1][0];
+    const auto angle = [&](const std::array<double, 2>& q) {
+        return std::atan2(-(q[1] - pivot[1]), q[0] - pivot[0]) / kDeg;
+    };
+    const double corners[4] = {0, 0, 60, 60};
+    for (int k = 0; k < 4; ++k) {
+        ASSERT_EQ(xy[size_t(k) + 1].size(), 2u);
+        EXPECT_NEAR(angle(xy[size_t(k) + 1][1]), corners[k], 0.5) << k;
+    }
+    double lo = 1e9, hi = -1e9;
+    for (const auto& q : xy[0])
+        lo = std::min(lo, angle(q)), hi = std::max(hi, angle(q));
+    EXPECT_NEAR(lo, 0, 0.5);
+    EXPECT_NEAR(hi, 60, 0.5);
+}
+
 TEST(HtmlReport, DeterministicBytes) {
     const Fixture f = makeFixture();
     auto first = renderHtmlReport(f.document, f.points);
