@@ -9,11 +9,15 @@
 //     rotation from the node's world transform at the rest pose (polar decomposition L = U·P of its linear part;
 //     U the rotation), ConvexHullShape from the hull mesh mapped by P (metres), mass and inertia as written
 //     (motion.mass, inertiaDiagonal, inertiaOrientation: EOverrideMassProperties MassAndInertiaProvided);
-//   - every node with a KHR joint becomes a SwingTwistConstraint between its motion ancestor (body 1) and the
+//   - every node with a KHR joint becomes a constraint between its motion ancestor (body 1) and the
 //     connectedNode's motion ancestor (body 2), WorldSpace at the rest pose: positions = the two nodes' world
-//     origins, twist axes = their frames' x columns, plane axes = their y columns, a circular cone with half-angle
-//     the 2D angular limit's max (angularAxes [1, 2]), twist range the 1D angular limit (angularAxes [0]). With
-//     body 1 = the joint node's body Jolt's relative rotation is the spec's q_a* q_b, so the limits carry over;
+//     origins, twist (x) axes = their frames' x columns, plane (y) axes = their y columns, twist range the 1D
+//     angular limit on [0]. With 1D angular limits on axis [1] and/or [2] (per-axis swing) a SixDOFConstraint:
+//     translations fixed, RotationX the twist range, RotationY / RotationZ those limits' [min, max] (an axis
+//     without one free), Jolt's pyramid swing; otherwise a SwingTwistConstraint with a circular cone of half-angle
+//     the 2D angular limit's max (angularAxes [1, 2]). With body 1 = the joint node's body Jolt's relative rotation
+//     is the spec's q_a* q_b, so the limits carry over (the pyramid's swing angles are the spec's 1D metrics when
+//     the twist is zero; see the constraint code);
 //   - collisions: jointed pairs never collide (the spec's default), and the collision filters'
 //     notCollideWithSystems pairs do not either (a GroupFilterTable);
 //   - a static floor whose top lies --drop metres (0.5) below the lowest hull vertex; gravity -9.81 m/s² along -y.

@@ -370,11 +370,10 @@ TEST(Ragdoll, ValidateChecksJointsAndStabilizedMasses) {
 
 // The real engine (issue 15's test): every corpus character cooked with --bodies ragdoll (--engine jolt, so Jolt's
 // float hull builder accepts every hull) is dropped 0.5 m onto a floor for 4 s at 60 Hz by tools/jolt-ragdoll.mjs,
-// which loads the .glb alone (a SwingTwistConstraint per joint). The solver runs 12 collision steps per frame with
-// 30 velocity and 15 position iterations: the issue fixes the frame rate, a loader chooses its iterations, and with
-// Jolt's defaults (1 step, 10/2) even CesiumMan separates 5.9% of its height at impact (numbers in the README). At
-// 8 steps CesiumMan's impact separation is 1.6% or 3.4% depending on which 256-vertex neck hull the engine preset
-// gave it (a chaotic contact): 12 keeps it at 0.8-1.0% for either.
+// which loads the .glb alone (per joint a SixDOF constraint with pyramid swing for per-axis swing limits, a
+// SwingTwistConstraint for a cone). The solver runs 12 collision steps per frame with 30 velocity and 15 position
+// iterations: the issue fixes the frame rate and a loader chooses its iterations; with Jolt's defaults (1 step,
+// 10/2) Xbot separates 2.3% of its height at impact (per-axis limits; 11.9% with cones; numbers in the README).
 //
 // Measured with these settings, stabilised masses, per-axis swing limits (the default --swing-limits axes, loaded
 // as SixDOF constraints with pyramid swing; run / end separation, % of height; KE at the end / its peak):
