@@ -467,6 +467,61 @@ TEST(GltfPhysics, UnnamedJointsAreNamedFromTheirIndex) {
         EXPECT_NE(node.value("name", "x").front(), '_') << node.dump();
 }
 
+// Ragdoll joints: a per-axis joint gets 1D angular limits on [0], [1] and [2] (no cone), a cone joint [0] and
+// [1, 2]; both read back (readGltfPhysics) with the values written, and the file passes the physics validator.
+TEST(GltfPhysics, PerAxisAndConeJointLimitsWriteAndReadBack) {
+    Fixture f = makeFixture("gltf-joint-axes");
+    ProxyDocument doc = makeDocument(true);
+    for (int child : {1, 2}) {
+        ProxyJoint joint;
+        joint.name = doc.bodies[size_t(child)].name;
+        joint.child = child;
+        joint.parent = 0;
+        joint.pivot_in_child = {0, 0, 0};
+        joint.pivot_in_parent = child == 1 ? Vec3{0, 1, 0} : Vec3{0, 0, 0};
+        joint.source = "animation";
+        joint.swing = 1.25;
+        joint.twist_min = -0.25;
+        joint.twist_max = 0.5;
+        joint.swing_axes = child == 1;
+        joint.swing1_min = -0.125, joint.swing1_max = 0.375;
+        joint.swing2_min = -0.0625, joint.swing2_max = 2.25;
+        doc.joints.push_back(joint);
+    }
+    const fs::path out_path = f.dir / "hero.glb";
+    GltfPhysicsSettings settings;
+    settings.motion = BodyMotion::Dynamic;  // joints come with dynamic bodies (--bodies ragdoll)
+    auto out = writeGltfPhysics(doc, f.in_glb, f.glb_bytes, out_path, settings);
+    ASSERT_TRUE(out.ok()) << out.error().message();
+    writeAll(*out);
+    const json o = parseGltfJson(out->files[0].bytes);
+    const json& physics_joints = o["extensions"]["KHR_physics_rigid_bodies"]["physicsJoints"];
+    ASSERT_EQ(physics_joints.size(), 2u);
+    std::vector<json> axes[2];
+    for (size_t j = 0; j < 2; ++j)
+        for (const json& limit : physics_joints[j]["limits"])
+            if (limit.contains("angularAxes")) axes[j].push_back(limit["angularAxes"]);
+    EXPECT_EQ(axes[0], (std::vector<json>{json::array({0}), json::array({1}), json::array({2})}));
+    EXPECT_EQ(axes[1], (std::vector<json>{json::array({0}), json::array({1, 2})}));
+    auto back = readGltfPhysics(out_path);
+    ASSERT_TRUE(back.ok()) << back.error().message();
+    ASSERT_EQ(back->joints.size(), 2u);
+    const PhysicsJointReadback& a = back->joints[0];
+    const PhysicsJointReadback& c = back->joints[1];
+    EXPECT_TRUE(a.has_twist && a.has_swing1 && a.has_swing2 && !a.has_swing);
+    EXPECT_EQ(a.swing1_min, -0.125);
+    EXPECT_EQ(a.swing1_max, 0.375);
+    EXPECT_EQ(a.swing2_min, -0.0625);
+    EXPECT_EQ(a.swing2_max, 2.25);
+    EXPECT_EQ(a.twist_min, -0.25);
+    EXPECT_TRUE(c.has_twist && c.has_swing && !c.has_swing1 && !c.has_swing2);
+    EXPECT_EQ(c.swing, 1.25);
+    if (!test::nodeModulesDir().empty()) {
+        json report = runTool("validate-physics.mjs", out_path);
+        EXPECT_EQ(report.value("numErrors", -1), 0) << report.dump(1);
+    }
+}
+
 // The Draco plumbing with a stand-in codec (this test binary does not link Draco; tests/io covers the real codec):
 // primitives carry KHR_draco_mesh_compression with a bufferView and the POSITION id, accessors have no bufferView
 // but the decoded counts and bounds, the extension is used and required, and the reader hands the bytes back.
