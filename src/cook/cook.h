@@ -32,7 +32,7 @@ struct JointOverride {
     std::optional<std::pair<double, double>> twist_deg;  // [min, max], in [-180, 180], min < max
     // Per swing axis [min, max] in [-180, 180], min < max (the joint's swing becomes per-axis); `swing_kind` switches
     // the joint between the cone and the per-axis swing limits (--swing-limits for this joint). A `swing` override
-    // without swing1/swing2 makes the joint a cone.
+    // without swing1/swing2 makes the joint a cone (both axes [-swing, swing]) unless swing_kind says otherwise.
     std::optional<std::pair<double, double>> swing1_deg, swing2_deg;
     std::optional<SwingLimitKind> swing_kind;
 };

@@ -62,7 +62,6 @@ Status addRagdollJoints(const Scene& scene, const CookSettings& settings, const 
         joint.observed_swing2_min = limits.observed_swing2_min, joint.observed_swing2_max = limits.observed_swing2_max;
         for (const JointOverride& o : settings.joint_overrides) {
             if (!matchesGlob(o.pattern, joint.name)) continue;
-            if (o.swing_kind) joint.swing_axes = *o.swing_kind == SwingLimitKind::Axes;
             if (o.swing_deg) {
                 joint.swing = *o.swing_deg * kRadiansPerDegree;
                 joint.source = "config";
@@ -89,6 +88,8 @@ Status addRagdollJoints(const Scene& scene, const CookSettings& settings, const 
                 joint.twist_max = o.twist_deg->second * kRadiansPerDegree;
                 joint.source = "config";
             }
+            // Last, so an explicit kind wins over what a swing / swing1 / swing2 override implied.
+            if (o.swing_kind) joint.swing_axes = *o.swing_kind == SwingLimitKind::Axes;
         }
         document.joints.push_back(std::move(joint));
     }

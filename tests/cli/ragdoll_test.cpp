@@ -124,7 +124,8 @@ TEST(Ragdoll, DefaultsAndConfigOverridesAndNoStabilize) {
     // Per-axis overrides (degrees), and swingLimits switching a joint to the cone; the glTF carries what the JSON
     // says: two 1D limits on axes [1] and [2], or the cone on [1, 2].
     writeFile(config,
-              R"({"joints": {"*": {"swing1": [-10, 80], "swing2": [-5, 5]}, "*neck*": {"swingLimits": "cone"}}})");
+              R"({"joints": {"*": {"swing1": [-10, 80], "swing2": [-5, 5]}, "*neck*": {"swingLimits": "cone"},
+                  "*arm*": {"swing": 30, "swingLimits": "axes"}}})");
     ASSERT_EQ(runProxycook({"cook", inputs[0].string(), "-o", out.string(), "--bodies", "ragdoll", "--config",
                             config.string(), "-q"})
                   .exit_code,
@@ -138,7 +139,7 @@ TEST(Ragdoll, DefaultsAndConfigOverridesAndNoStabilize) {
     const Json gltf = Json::parse(readFile(gltf_out));
     const Json& physics_joints = gltf["extensions"]["KHR_physics_rigid_bodies"]["physicsJoints"];
     ASSERT_EQ(physics_joints.size(), axes["joints"].size());
-    size_t cones = 0;
+    size_t cones = 0, arms = 0;
     for (size_t i = 0; i < axes["joints"].size(); ++i) {
         const Json& j = axes["joints"][i];
         const bool cone = j["name"].get<std::string>().find("neck") != std::string::npos;
@@ -152,9 +153,12 @@ TEST(Ragdoll, DefaultsAndConfigOverridesAndNoStabilize) {
             continue;
         }
         EXPECT_EQ(j["source"], "config");
-        EXPECT_NEAR(j["limits"]["swing1"][0].get<double>(), -10 * M_PI / 180, 1e-12);
-        EXPECT_NEAR(j["limits"]["swing1"][1].get<double>(), 80 * M_PI / 180, 1e-12);
-        EXPECT_NEAR(j["limits"]["swing2"][1].get<double>(), 5 * M_PI / 180, 1e-12);
+        // An arm's cone override with swingLimits axes: both axes [-30, 30] degrees, still per-axis.
+        const bool arm = j["name"].get<std::string>().find("arm") != std::string::npos;
+        arms += arm ? 1 : 0;
+        EXPECT_NEAR(j["limits"]["swing1"][0].get<double>(), (arm ? -30 : -10) * M_PI / 180, 1e-12);
+        EXPECT_NEAR(j["limits"]["swing1"][1].get<double>(), (arm ? 30 : 80) * M_PI / 180, 1e-12);
+        EXPECT_NEAR(j["limits"]["swing2"][1].get<double>(), (arm ? 30 : 5) * M_PI / 180, 1e-12);
         EXPECT_EQ(angular, (std::vector<Json>{Json::array({0}), Json::array({1}), Json::array({2})})) << j["name"];
         for (const Json& limit : physics_joints[i]["limits"])
             if (limit.contains("angularAxes") && limit["angularAxes"] == Json::array({1})) {
@@ -163,6 +167,7 @@ TEST(Ragdoll, DefaultsAndConfigOverridesAndNoStabilize) {
             }
     }
     EXPECT_GT(cones, 0u) << "no neck joint: the cone override is not exercised";
+    EXPECT_GT(arms, 0u) << "no arm joint: the swingLimits override is not exercised";
 
     ProcessResult bad = runProxycook(
         {"cook", inputs[0].string(), "-o", out.string(), "--bodies", "ragdoll", "--twist", "30,-30", "-q"});
