@@ -494,6 +494,8 @@ SettingsList describeSettings(const CookSettings& settings) {
     if (settings.ragdoll.enabled) {
         list.emplace_back("bodies", std::string("ragdoll"));
         list.emplace_back("limitMargin", settings.ragdoll.limits.margin_deg);
+        list.emplace_back("swingLimits",
+                          std::string(settings.ragdoll.limits.swing_kind == SwingLimitKind::Axes ? "axes" : "cone"));
         list.emplace_back("swing", settings.ragdoll.limits.default_swing_deg);
         list.emplace_back("twistMin", settings.ragdoll.limits.default_twist_min_deg);
         list.emplace_back("twistMax", settings.ragdoll.limits.default_twist_max_deg);
@@ -514,6 +516,13 @@ SettingsList describeSettings(const CookSettings& settings) {
         if (o.swing_deg) list.emplace_back(key + "swing", *o.swing_deg);
         if (o.twist_deg) list.emplace_back(key + "twistMin", o.twist_deg->first);
         if (o.twist_deg) list.emplace_back(key + "twistMax", o.twist_deg->second);
+        if (o.swing1_deg) list.emplace_back(key + "swing1Min", o.swing1_deg->first);
+        if (o.swing1_deg) list.emplace_back(key + "swing1Max", o.swing1_deg->second);
+        if (o.swing2_deg) list.emplace_back(key + "swing2Min", o.swing2_deg->first);
+        if (o.swing2_deg) list.emplace_back(key + "swing2Max", o.swing2_deg->second);
+        if (o.swing_kind)
+            list.emplace_back(key + "swingLimits",
+                              std::string(*o.swing_kind == SwingLimitKind::Axes ? "axes" : "cone"));
     }
     return list;
 }

@@ -117,6 +117,7 @@ TEST(Ragdoll, DefaultsAndConfigOverridesAndNoStabilize) {
     for (const Json& b : doc["bodies"])
         EXPECT_FALSE(b.contains("stabilizedMass"));
     EXPECT_EQ(doc["settings"]["stabilize"], false);
+    EXPECT_EQ(doc["settings"]["swingLimits"], "axes");  // the command line's default; the overrides are per joint
     // The cone override made every joint a cone: no per-axis swing in the JSON.
     for (const Json& j : doc["joints"])
         EXPECT_FALSE(j["limits"].contains("swing1"));
@@ -131,6 +132,11 @@ TEST(Ragdoll, DefaultsAndConfigOverridesAndNoStabilize) {
                   .exit_code,
               0);
     const Json axes = Json::parse(readFile(out));
+    // The overrides are recorded in the settings, as written in the file (degrees).
+    EXPECT_EQ(axes["settings"]["joints[*].swing1Min"], -10);
+    EXPECT_EQ(axes["settings"]["joints[*].swing1Max"], 80);
+    EXPECT_EQ(axes["settings"]["joints[*].swing2Max"], 5);
+    EXPECT_EQ(axes["settings"]["joints[*neck*].swingLimits"], "cone");
     const fs::path gltf_out = dir / "out.gltf";
     ASSERT_EQ(runProxycook({"cook", inputs[0].string(), "-o", gltf_out.string(), "--bodies", "ragdoll", "--config",
                             config.string(), "-q"})
