@@ -8,8 +8,8 @@
 
 #include "cli/commands.h"
 #include "common/input_file.h"
-#include "cook/cook.h"
 #include "export/proxy.h"
+#include "export/proxy_validate.h"
 
 namespace proxycook::cli {
 

@@ -1,10 +1,11 @@
+#include "export/proxy_validate.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <optional>
 
-#include "cook/cook.h"
 #include "mass/mass.h"
 #include "mass/shape_mass.h"
 
