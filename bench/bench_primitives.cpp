@@ -13,11 +13,12 @@
 //
 //   bench_primitives [--corpus DIR] [--runs N] [--model TEXT] [--shape NAME] [--dump FILE] [--compare FILE]
 //   --corpus DIR    the corpus (default: $PROXYCOOK_CORPUS, else ../shared/corpus beside the source tree)
-//   --runs N        runs per timing (default 3)
+//   --runs N        runs per timing (default 3; 0: fit once, no timing)
 //   --model TEXT    only models whose path contains TEXT; --shape NAME: only that primitive (e.g. capsule)
 //   --dump FILE     write every body's volumes, one line "model body shape volume", for a later --compare
-//   --compare FILE  list every body whose volume is above the one in FILE (a looser shape) by more than 1e-12
-//                   relative, and count the tighter ones; exit status 1 when any is looser
+//   --compare FILE  list every body whose volume is above the one in FILE (a looser shape) by more than the
+//                   tolerance, and count the tighter ones; exit status 1 when any is looser
+//   --tolerance X   the relative volume change --compare counts as looser or tighter (default 1e-12)
 // Other arguments are ignored (tools/bench passes its own). Exit 0 when the corpus folder is absent (it says so).
 #include <algorithm>
 #include <chrono>
@@ -57,6 +58,7 @@ double nowMs() {
 // The least over `runs` runs of the mean time of one call, each run repeating the call for at least 5 ms.
 template <typename F>
 double timeMs(int runs, F f) {
+    if (runs == 0) return 0;  // --runs 0: no timing (e.g. to count instructions of the fits alone)
     double best = HUGE_VAL;
     for (int r = 0; r < runs; ++r) {
         int calls = 0;
@@ -113,13 +115,14 @@ int main(int argc, char** argv) {
     fs::path corpus = std::getenv("PROXYCOOK_CORPUS") ? std::getenv("PROXYCOOK_CORPUS") : PROXYCOOK_CORPUS_DIR;
     int runs = 3;
     std::string dump, compare, only_model, only_shape;
+    double tolerance = 1e-12;
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
         const bool has_value = i + 1 < argc;
         if (arg == "--corpus" && has_value)
             corpus = argv[++i];
         else if (arg == "--runs" && has_value)
-            runs = std::max(1, std::atoi(argv[++i]));
+            runs = std::max(0, std::atoi(argv[++i]));
         else if (arg == "--model" && has_value)
             only_model = argv[++i];
         else if (arg == "--shape" && has_value)
@@ -128,6 +131,8 @@ int main(int argc, char** argv) {
             dump = argv[++i];
         else if (arg == "--compare" && has_value)
             compare = argv[++i];
+        else if (arg == "--tolerance" && has_value)
+            tolerance = std::atof(argv[++i]);
         else
             std::fprintf(stderr, "bench_primitives: ignoring argument %s\n", arg.c_str());
     }
@@ -233,12 +238,12 @@ int main(int argc, char** argv) {
                 continue;
             }
             const double rel = (it->second - before) / before;
-            if (rel > 1e-12) {
+            if (rel > tolerance) {
                 ++looser;
                 worst_loss = std::max(worst_loss, rel);
                 std::printf("LOOSER %s %s %s: %.17g -> %.17g (%+.3g%%)\n", m.c_str(), b.c_str(), t.c_str(), before,
                             it->second, 100 * rel);
-            } else if (rel < -1e-12) {
+            } else if (rel < -tolerance) {
                 ++tighter;
                 best_gain = std::min(best_gain, rel);
             } else {

@@ -26,8 +26,8 @@ namespace {
 
 using K = CGAL::Simple_cartesian<double>;
 using Traits3 = CGAL::Min_sphere_of_spheres_d_traits_3<K, double>;
-using Traits2 = CGAL::Min_sphere_of_spheres_d_traits_2<K, double>;
 using MinBall3 = CGAL::Min_sphere_of_spheres_d<Traits3>;
+using Traits2 = CGAL::Min_sphere_of_spheres_d_traits_2<K, double>;
 using MinBall2 = CGAL::Min_sphere_of_spheres_d<Traits2>;
 
 constexpr double kPi = std::numbers::pi;
@@ -248,7 +248,6 @@ Circle minCircle(const std::vector<std::array<double, 2>>& pts) {
         c.r = std::max(c.r, std::hypot(p[0] - c.x, p[1] - c.y));
     return c;
 }
-
 // ---- capsule for a fixed axis -------------------------------------------------------------------------------
 
 struct AxisFit {
@@ -281,9 +280,9 @@ struct Meridian {
     double r0 = 0;
 };
 
-Meridian meridian(std::span<const Vec3> pts, AxisFit& f) {
+// Fills `out` (its storage reused across calls: the axis search makes hundreds).
+void meridian(std::span<const Vec3> pts, AxisFit& f, Meridian& out) {
     completeFrame(f.axis, f.e1, f.e2);
-    // Scratch reused across calls (the axis search makes hundreds): no allocation but the returned chain.
     thread_local std::vector<std::array<double, 2>> proj;
     thread_local std::vector<double> t, rho;
     thread_local std::vector<int> order, chain;
@@ -298,18 +297,31 @@ Meridian meridian(std::span<const Vec3> pts, AxisFit& f) {
     f.cx = c.x;
     f.cy = c.y;
     for (size_t i = 0; i < pts.size(); ++i) {
-        rho[i] = std::hypot(proj[i][0] - c.x, proj[i][1] - c.y);
+        const double dx = proj[i][0] - c.x, dy = proj[i][1] - c.y;
+        rho[i] = std::sqrt(dx * dx + dy * dy);
     }
     // Only the upper convex hull of the (t, rho) points matters: the shape's meridian section is convex and
     // symmetric about the axis, so containing those vertices contains every (t, +-rho). Monotone chain over t.
-    order.resize(pts.size());
-    for (size_t i = 0; i < order.size(); ++i)
-        order[i] = static_cast<int>(i);
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
+    // The order is a strict total order (t, then rho descending, then index), so the sorted result is unique; it
+    // is sorted by insertion from the previous call's order, which is nearly sorted for the next (nearby) axis of
+    // the search (identity when the point count changed).
+    auto before = [&](int a, int b) {
         if (t[a] != t[b]) return t[a] < t[b];
         if (rho[a] != rho[b]) return rho[a] > rho[b];
         return a < b;
-    });
+    };
+    if (order.size() != pts.size()) {
+        order.resize(pts.size());
+        for (size_t i = 0; i < order.size(); ++i)
+            order[i] = static_cast<int>(i);
+    }
+    for (size_t i = 1; i < order.size(); ++i) {
+        const int v = order[i];
+        size_t j = i;
+        for (; j > 0 && before(v, order[j - 1]); --j)
+            order[j] = order[j - 1];
+        order[j] = v;
+    }
     chain.clear();
     for (int i : order) {
         if (!chain.empty() && t[chain.back()] == t[i]) continue;  // same t, smaller rho
@@ -321,15 +333,13 @@ Meridian meridian(std::span<const Vec3> pts, AxisFit& f) {
         }
         chain.push_back(i);
     }
-    Meridian reduced;
-    reduced.r0 = c.r;
-    reduced.t.reserve(chain.size());
-    reduced.rho.reserve(chain.size());
+    out.r0 = c.r;
+    out.t.clear();
+    out.rho.clear();
     for (int i : chain) {
-        reduced.t.push_back(t[i]);
-        reduced.rho.push_back(rho[i]);
+        out.t.push_back(t[i]);
+        out.rho.push_back(rho[i]);
     }
-    return reduced;
 }
 
 // The shortest segment [lo, hi] on the line whose radius-r balls cover every point (r >= every rho).
@@ -363,8 +373,9 @@ void goldenSection(double a, double b, double tol, F f, double& best_x, double& 
 AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_out = nullptr, bool fine = true) {
     AxisFit f;
     f.axis = normalized(axis);
-    const Meridian m = meridian(pts, f);
-    if (meridian_out) *meridian_out = m;
+    thread_local Meridian scratch;
+    Meridian& m = meridian_out ? *meridian_out : scratch;
+    meridian(pts, f, m);
     double tmin = HUGE_VAL, tmax = -HUGE_VAL;
     for (double t : m.t)
         tmin = std::min(tmin, t), tmax = std::max(tmax, t);
@@ -422,7 +433,7 @@ AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_
 // The capsule (which may use a radius above the least, i.e. a side line that does not support) is kept when it
 // is smaller.
 AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
-    Meridian m;
+    thread_local Meridian m;
     const AxisFit cap = capsuleForAxis(pts, axis, &m, fine);
     const size_t n = m.t.size();
     AxisFit f = cap;
@@ -463,7 +474,8 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
         }
         return v;
     };
-    std::vector<double> slopes{0.0};
+    thread_local std::vector<double> slopes;
+    slopes.assign(1, 0.0);
     for (size_t i = 0; i + 1 < n; ++i)
         if (m.t[i + 1] > m.t[i]) slopes.push_back((m.rho[i + 1] - m.rho[i]) / (m.t[i + 1] - m.t[i]));
     std::sort(slopes.begin(), slopes.end());
@@ -487,9 +499,22 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
     return f;
 }
 
-// Axis search: every start, then a compass search on the sphere of directions around the best two.
+// Axis search: every start, then a compass search on the sphere of directions around the best two: 8 directions
+// at the current step, the first that gains kMinGain taken, the step halved when none does, down to 1e-8 rad.
+// Two rules cut evaluations that cannot change the result much:
+//  - a flat poll stops the search: when no direction gains and none loses more than kFlatPoll (relative), the
+//    minimum is reached to about that precision (for a locally quadratic function the remaining gain is at most
+//    about the largest poll difference; for a cone-shaped minimum the differences grow with the step, so this
+//    never fires early there);
+//  - creeping along a valley: after kCreepMoves moves at the same step (a narrow, curved valley the compass can
+//    only zigzag along, seen on CesiumMan's thighs: 4,000 evaluations, the cap, at 1e-6 rad) a pattern move goes
+//    on along the displacement of those moves, doubling while it gains. It only adds moves that gain.
+// On the corpus both give the same volumes or smaller ones (bench_primitives --compare).
+constexpr double kFlatPoll = 1e-9;
+constexpr int kCreepMoves = 8;
+
 template <typename FitAxis>
-AxisFit searchAxis(std::span<const Vec3> pts, const std::vector<Vec3>& starts, FitAxis fit) {
+AxisFit searchAxis(const std::vector<Vec3>& starts, FitAxis fit) {
     std::vector<AxisFit> fits;
     for (Vec3 s : starts)
         fits.push_back(fit(s));
@@ -502,21 +527,39 @@ AxisFit searchAxis(std::span<const Vec3> pts, const std::vector<Vec3>& starts, F
         // The runner-up start only when it is within 25% of the best (else it rarely overtakes; halves the time).
         if (k == 1 && fits[order[1]].volume > 1.25 * fits[order[0]].volume) break;
         AxisFit cur = fits[order[k]];
-        int evaluations = 0;
+        int evaluations = 0, moves_at_step = 0;
+        Vec3 anchor = cur.axis;  // where the moves at this step began
         for (double step = 0.1; step > 1e-8 && evaluations < kMaxEvaluations;) {
             bool improved = false;
+            double largest = -HUGE_VAL;  // the poll's largest relative volume change
             for (int j = 0; j < 8 && !improved; ++j) {
                 const double a = kPi * j / 4;
                 const Vec3 u = normalized(cur.axis + (cur.e1 * std::cos(a) + cur.e2 * std::sin(a)) * step);
                 AxisFit f = fit(u);
                 ++evaluations;
+                largest = std::max(largest, (f.volume - cur.volume) / cur.volume);
                 if (f.volume < cur.volume * (1 - kMinGain)) cur = f, improved = true;
             }
-            if (!improved) step *= 0.5;
+            if (!improved) {
+                if (largest <= kFlatPoll) break;
+                step *= 0.5;
+                moves_at_step = 0;
+                anchor = cur.axis;
+                continue;
+            }
+            if (++moves_at_step < kCreepMoves) continue;
+            Vec3 d = cur.axis - anchor;
+            for (int m = 0; m < 30 && evaluations < kMaxEvaluations; ++m, d = d * 2) {
+                AxisFit f = fit(normalized(cur.axis + d));
+                ++evaluations;
+                if (!(f.volume < cur.volume * (1 - kMinGain))) break;
+                cur = f;
+            }
+            moves_at_step = 0;
+            anchor = cur.axis;
         }
         if (cur.volume < best.volume) best = cur;
     }
-    (void)pts;
     return best;
 }
 
@@ -974,7 +1017,7 @@ namespace {
 
 template <typename FitAxis>
 AxisFit fitRound(const Prepared& p, const PrimitiveFitOptions& options, FitAxis fit) {
-    return searchAxis(p.candidates, axisStarts(p, options), fit);
+    return searchAxis(axisStarts(p, options), fit);
 }
 
 }  // namespace
@@ -1009,7 +1052,7 @@ Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, cons
     std::vector<Vec3> starts{cap.axis};
     if (options.preferred_axis && isFinite(*options.preferred_axis) && length(*options.preferred_axis) > 0)
         starts.push_back(normalized(*options.preferred_axis));
-    AxisFit f = searchAxis(pts, starts, [&](Vec3 u) { return taperedForAxis(pts, u, false); });
+    AxisFit f = searchAxis(starts, [&](Vec3 u) { return taperedForAxis(pts, u, false); });
     if (AxisFit g = taperedForAxis(pts, f.axis); g.volume <= f.volume) f = g;
     if (!(f.volume <= cap.volume)) f = cap;  // never worse than the capsule
     TaperedCapsuleShape c;
