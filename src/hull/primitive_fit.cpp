@@ -510,11 +510,17 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
 //    only zigzag along, seen on CesiumMan's thighs: 4,000 evaluations, the cap, at 1e-6 rad) a pattern move goes
 //    on along the displacement of those moves, doubling while it gains. It only adds moves that gain.
 // On the corpus both give the same volumes or smaller ones (bench_primitives --compare).
+// `early`, when given, receives the result of the same search stopped once its step falls to kEarlyStop: the
+// state it passes through then (a prefix of this search, so never smaller than the result; every later move only
+// gains). The capsule stops there (below it the corpus capsules gain less than 1e-6 relative; 14% of the
+// evaluations); the tapered capsule starts from the full-precision capsule, whose small differences its own search
+// amplifies (a rounding-level change of the start moved one corpus body 4%).
 constexpr double kFlatPoll = 1e-9;
 constexpr int kCreepMoves = 8;
+constexpr double kEarlyStop = 1e-7;
 
 template <typename FitAxis>
-AxisFit searchAxis(const std::vector<Vec3>& starts, FitAxis fit) {
+AxisFit searchAxis(const std::vector<Vec3>& starts, FitAxis fit, AxisFit* early = nullptr, double stop = 1e-8) {
     std::vector<AxisFit> fits;
     for (Vec3 s : starts)
         fits.push_back(fit(s));
@@ -523,13 +529,16 @@ AxisFit searchAxis(const std::vector<Vec3>& starts, FitAxis fit) {
         order[i] = static_cast<int>(i);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return fits[a].volume < fits[b].volume; });
     AxisFit best = fits[order[0]];
+    AxisFit best_early = best;
     for (size_t k = 0; k < std::min<size_t>(2, order.size()); ++k) {
         // The runner-up start only when it is within 25% of the best (else it rarely overtakes; halves the time).
         if (k == 1 && fits[order[1]].volume > 1.25 * fits[order[0]].volume) break;
         AxisFit cur = fits[order[k]];
+        std::optional<AxisFit> cur_early;
         int evaluations = 0, moves_at_step = 0;
         Vec3 anchor = cur.axis;  // where the moves at this step began
-        for (double step = 0.1; step > 1e-8 && evaluations < kMaxEvaluations;) {
+        for (double step = 0.1; step > stop && evaluations < kMaxEvaluations;) {
+            if (step <= kEarlyStop && !cur_early) cur_early = cur;
             bool improved = false;
             double largest = -HUGE_VAL;  // the poll's largest relative volume change
             for (int j = 0; j < 8 && !improved; ++j) {
@@ -558,8 +567,11 @@ AxisFit searchAxis(const std::vector<Vec3>& starts, FitAxis fit) {
             moves_at_step = 0;
             anchor = cur.axis;
         }
+        if (!cur_early) cur_early = cur;  // it ended before reaching that step
         if (cur.volume < best.volume) best = cur;
+        if (cur_early->volume < best_early.volume) best_early = *cur_early;
     }
+    if (early) *early = best_early;
     return best;
 }
 
@@ -1016,8 +1028,8 @@ Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions&
 namespace {
 
 template <typename FitAxis>
-AxisFit fitRound(const Prepared& p, const PrimitiveFitOptions& options, FitAxis fit) {
-    return searchAxis(axisStarts(p, options), fit);
+AxisFit fitRound(const Prepared& p, const PrimitiveFitOptions& options, FitAxis fit, AxisFit* early = nullptr) {
+    return searchAxis(axisStarts(p, options), fit, early);
 }
 
 }  // namespace
@@ -1027,7 +1039,10 @@ Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFit
     if (!prep) return prep.error();
     const Prepared& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
-    AxisFit f = fitRound(p, options, [&](Vec3 u) { return capsuleForAxis(pts, u, nullptr, false); });
+    // The search stopped at kEarlyStop: its `early` result (the tapered fit runs the same search further).
+    const std::vector<Vec3> starts = axisStarts(p, options);
+    AxisFit f = searchAxis(
+        starts, [&](Vec3 u) { return capsuleForAxis(pts, u, nullptr, false); }, nullptr, kEarlyStop);
     if (AxisFit g = capsuleForAxis(pts, f.axis); g.volume <= f.volume) f = g;  // the final, fine evaluation
     CapsuleShape c;
     c.rotation = frameQuat(f);
@@ -1044,9 +1059,13 @@ Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, cons
     if (!prep) return prep.error();
     const Prepared& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
-    // The axis search starts from the capsule's best axis as well as the usual starts.
-    AxisFit cap = fitRound(p, options, [&](Vec3 u) { return capsuleForAxis(pts, u, nullptr, false); });
+    // The axis search starts from the capsule's best axis as well as the usual starts. The capsule search runs to
+    // full precision; its early result is fitCapsule's capsule, kept when it is the smallest of all.
+    AxisFit early;
+    AxisFit cap = fitRound(
+        p, options, [&](Vec3 u) { return capsuleForAxis(pts, u, nullptr, false); }, &early);
     if (AxisFit g = capsuleForAxis(pts, cap.axis); g.volume <= cap.volume) cap = g;
+    if (AxisFit g = capsuleForAxis(pts, early.axis); g.volume <= early.volume) early = g;
     // Each tapered evaluation costs a capsule evaluation and more, so the search starts from the capsule's best axis
     // (the capsule search already tried the principal axes) and the preferred axis only.
     std::vector<Vec3> starts{cap.axis};
@@ -1054,7 +1073,8 @@ Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, cons
         starts.push_back(normalized(*options.preferred_axis));
     AxisFit f = searchAxis(starts, [&](Vec3 u) { return taperedForAxis(pts, u, false); });
     if (AxisFit g = taperedForAxis(pts, f.axis); g.volume <= f.volume) f = g;
-    if (!(f.volume <= cap.volume)) f = cap;  // never worse than the capsule
+    if (!(f.volume <= cap.volume)) f = cap;      // never worse than the capsule
+    if (!(f.volume <= early.volume)) f = early;  // nor than fitCapsule's
     TaperedCapsuleShape c;
     c.rotation = frameQuat(f);
     c.center = lineCentre(f, 0.5 * (f.lo + f.hi));
