@@ -243,9 +243,12 @@ Circle minCircle(const std::vector<std::array<double, 2>>& pts) {
     auto it = ball.center_cartesian_begin();
     c.x = *it++;
     c.y = *it;
-    c.r = 0;
-    for (const auto& p : pts)
-        c.r = std::max(c.r, std::hypot(p[0] - c.x, p[1] - c.y));
+    double r2 = 0;  // squared distances, one square root (hypot per point cost 10% of a capsule fit)
+    for (const auto& p : pts) {
+        const double dx = p[0] - c.x, dy = p[1] - c.y;
+        r2 = std::max(r2, dx * dx + dy * dy);
+    }
+    c.r = std::sqrt(r2);
     return c;
 }
 // ---- capsule for a fixed axis -------------------------------------------------------------------------------
