@@ -440,9 +440,27 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
     const AxisFit cap = capsuleForAxis(pts, axis, &m, fine);
     const size_t n = m.t.size();
     AxisFit f = cap;
+    // The side line's offset alpha = max(rho_i - beta t_i) over the chain. Its edge slopes decrease strictly along
+    // it (an upper hull without collinear vertices), so the maximum is at the vertex where they pass beta: found
+    // by bisection (log n instead of n per slope; the slope scan below tries every edge slope). The same alphas
+    // as the full scan on the corpus, bit for bit.
+    thread_local std::vector<double> edge;
+    edge.resize(n > 0 ? n - 1 : 0);
+    for (size_t i = 0; i + 1 < n; ++i)
+        edge[i] = (m.rho[i + 1] - m.rho[i]) / (m.t[i + 1] - m.t[i]);
     auto eval = [&](double beta, AxisFit* out) {
+        // The first edge whose slope is at most beta: the vertex it starts from is the support (the edges before
+        // it rise faster than beta, those after slower); two vertices either side are taken too.
+        size_t lo = 0, hi = edge.size();
+        while (lo < hi) {
+            const size_t mid = (lo + hi) / 2;
+            if (edge[mid] > beta)
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
         double alpha = -HUGE_VAL;
-        for (size_t i = 0; i < n; ++i)
+        for (size_t i = lo > 2 ? lo - 2 : 0, end = std::min(n, lo + 3); i < end; ++i)
             alpha = std::max(alpha, m.rho[i] - beta * m.t[i]);
         const double q = 1 + beta * beta, inv = 1 / std::sqrt(q);
         // As in segmentFor: b grows with t (q > 0) and root >= 0, so each end is found from its side's points only.
