@@ -522,11 +522,14 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
 
 // Axis search: every start, then a compass search on the sphere of directions around the best two: 8 directions
 // at the current step, the first that gains kMinGain taken, the step halved when none does, down to 1e-8 rad.
-// Two rules cut evaluations that cannot change the result much:
+// Three rules cut evaluations that cannot change the result much:
 //  - a flat poll stops the search: when no direction gains and none loses more than kFlatPoll (relative), the
 //    minimum is reached to about that precision (for a locally quadratic function the remaining gain is at most
 //    about the largest poll difference; for a cone-shaped minimum the differences grow with the step, so this
 //    never fires early there);
+//  - a cone: when two failed polls in a row (at s and s/2, the same axis) show every direction's rise halved with
+//    the step to 1% (a sharp minimum at the axis, e.g. a symmetric body's principal axis), the step jumps to that
+//    1% (or less: the deviation measured) of itself instead of halving through levels that would fail alike;
 //  - creeping along a valley: after kCreepMoves moves at the same step (a narrow, curved valley the compass can
 //    only zigzag along, seen on CesiumMan's thighs: 4,000 evaluations, the cap, at 1e-6 rad) a pattern move goes
 //    on along the displacement of those moves, doubling while it gains. It only adds moves that gain.
@@ -539,6 +542,7 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
 constexpr double kFlatPoll = 1e-9;
 constexpr int kCreepMoves = 8;
 constexpr double kEarlyStop = 1e-7;
+constexpr double kConeTolerance = 0.01;
 
 template <typename FitAxis>
 AxisFit searchAxis(const std::vector<Vec3>& starts, FitAxis fit, AxisFit* early = nullptr, double stop = 1e-8) {
@@ -557,7 +561,9 @@ AxisFit searchAxis(const std::vector<Vec3>& starts, FitAxis fit, AxisFit* early 
         AxisFit cur = fits[order[k]];
         std::optional<AxisFit> cur_early;
         int evaluations = 0, moves_at_step = 0;
-        Vec3 anchor = cur.axis;  // where the moves at this step began
+        Vec3 anchor = cur.axis;                         // where the moves at this step began
+        std::array<double, 8> change{}, last_change{};  // each direction's relative volume change, this poll and last
+        bool have_last = false;                         // last_change: a failed poll at twice this step, same axis
         for (double step = 0.1; step > stop && evaluations < kMaxEvaluations;) {
             if (step <= kEarlyStop && !cur_early) cur_early = cur;
             bool improved = false;
@@ -567,16 +573,32 @@ AxisFit searchAxis(const std::vector<Vec3>& starts, FitAxis fit, AxisFit* early 
                 const Vec3 u = normalized(cur.axis + (cur.e1 * std::cos(a) + cur.e2 * std::sin(a)) * step);
                 AxisFit f = fit(u);
                 ++evaluations;
-                largest = std::max(largest, (f.volume - cur.volume) / cur.volume);
+                change[static_cast<size_t>(j)] = (f.volume - cur.volume) / cur.volume;
+                largest = std::max(largest, change[static_cast<size_t>(j)]);
                 if (f.volume < cur.volume * (1 - kMinGain)) cur = f, improved = true;
             }
             if (!improved) {
                 if (largest <= kFlatPoll) break;
-                step *= 0.5;
+                // A cone: every direction's rise halved with the step (to kConeTolerance), so the minimum is at the
+                // axis to about that fraction of the step; the levels in between would fail the same way.
+                double deviation = have_last ? 0 : HUGE_VAL;
+                for (size_t j = 0; j < 8 && have_last; ++j)
+                    deviation = change[j] > 0 && last_change[j] > 0
+                                    ? std::max(deviation, std::fabs(2 * change[j] / last_change[j] - 1))
+                                    : HUGE_VAL;
+                if (deviation <= kConeTolerance) {
+                    step *= std::max(deviation, 1e-6);
+                    have_last = false;
+                } else {
+                    step *= 0.5;
+                    last_change = change;
+                    have_last = true;
+                }
                 moves_at_step = 0;
                 anchor = cur.axis;
                 continue;
             }
+            have_last = false;
             if (++moves_at_step < kCreepMoves) continue;
             Vec3 d = cur.axis - anchor;
             for (int m = 0; m < 30 && evaluations < kMaxEvaluations; ++m, d = d * 2) {

@@ -103,8 +103,8 @@ Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions&
 // enclosing circle of the projection, the segment is the shortest whose end balls cover every point, and a 1-D
 // search over larger radii (a shorter segment may pay for a wider one) keeps the least volume; the axis is searched
 // over the preferred axis, the principal axes of the hull vertices, then a local search (8 directions, halving
-// steps down to 1e-7 rad, stopping early on a flat poll, pattern moves along a valley it creeps in) around the
-// best start and the runner-up when it is within 25%.
+// steps down to 1e-7 rad, stopping early on a flat poll, skipping levels at a cone-shaped minimum, pattern moves
+// along a valley it creeps in) around the best start and the runner-up when it is within 25%.
 Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options = {});
 
 // The smallest-volume enclosing tapered capsule found. For a fixed axis line (the capsule's: through the centre of
@@ -112,8 +112,9 @@ Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFit
 // line the shortest pair of balls covering every point is closed-form, and the side line's slope is searched
 // (every edge slope of the points' meridian hull, then golden section beside the best). The axis is searched as
 // for the capsule (down to 1e-8 rad), from the capsule's best axis and the preferred axis. Never larger than
-// fitCapsule's capsule (kept when no taper helps: equal radii). Limitation: the axis line always passes through that circle's centre, which is exact for
-// points on a tapered capsule but may miss a smaller shape for other sets. half_height 0 means one ball.
+// fitCapsule's capsule (kept when no taper helps: equal radii). Limitation: the axis line always passes through that
+// circle's centre, which is exact for points on a tapered capsule but may miss a smaller shape for other sets.
+// half_height 0 means one ball.
 Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options = {});
 
 // fit* by type.
