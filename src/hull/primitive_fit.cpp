@@ -448,7 +448,7 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
     edge.resize(n > 0 ? n - 1 : 0);
     for (size_t i = 0; i + 1 < n; ++i)
         edge[i] = (m.rho[i + 1] - m.rho[i]) / (m.t[i + 1] - m.t[i]);
-    auto eval = [&](double beta, AxisFit* out) {
+    auto alpha_at = [&](double beta) {
         // The first edge whose slope is at most beta: the vertex it starts from is the support (the edges before
         // it rise faster than beta, those after slower); two vertices either side are taken too.
         size_t lo = 0, hi = edge.size();
@@ -462,22 +462,39 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
         double alpha = -HUGE_VAL;
         for (size_t i = lo > 2 ? lo - 2 : 0, end = std::min(n, lo + 3); i < end; ++i)
             alpha = std::max(alpha, m.rho[i] - beta * m.t[i]);
+        return alpha;
+    };
+    // Point i's disk-centre interval is [b - root, b + root] (b as below).
+    auto root_at = [&](size_t i, double b, double q, double alpha) {
+        const double c = q * (m.t[i] * m.t[i] + m.rho[i] * m.rho[i]) - alpha * alpha;
+        return std::sqrt(std::max(b * b - c, 0.0));
+    };
+    // A lower bound of eval(beta) from the two extreme points alone: c1 = min(b_i + root_i) lies in
+    // [b_0, b_0 + root_0] and c2 in [b_n - root_n, b_n] (b grows with i), the radius is linear in the centre, and
+    // the hull of two balls grows with their distance and radii. 0 (no bound) when the two intervals may meet.
+    auto lower_bound = [&](double beta) {
+        const double alpha = alpha_at(beta), q = 1 + beta * beta, inv = 1 / std::sqrt(q);
+        const double b0 = m.t[0] * q + alpha * beta, bn = m.t[n - 1] * q + alpha * beta;
+        const double c1_hi = b0 + root_at(0, b0, q, alpha), c2_lo = bn - root_at(n - 1, bn, q, alpha);
+        if (!(c2_lo > c1_hi)) return 0.0;
+        auto radius = [&](double c) { return std::max(alpha + beta * c, 0.0) * inv; };
+        return taperedVolume(c2_lo - c1_hi, std::min(radius(b0), radius(c1_hi)), std::min(radius(c2_lo), radius(bn)));
+    };
+    auto eval = [&](double beta, AxisFit* out) {
+        const double alpha = alpha_at(beta);
         const double q = 1 + beta * beta, inv = 1 / std::sqrt(q);
         // As in segmentFor: b grows with t (q > 0) and root >= 0, so each end is found from its side's points only.
         double c1 = HUGE_VAL, c2 = -HUGE_VAL;
-        auto root_at = [&](size_t i, double b) {
-            const double c = q * (m.t[i] * m.t[i] + m.rho[i] * m.rho[i]) - alpha * alpha;
-            return std::sqrt(std::max(b * b - c, 0.0));
-        };
+        auto root_at_i = [&](size_t i, double b) { return root_at(i, b, q, alpha); };
         for (size_t i = 0; i < n; ++i) {
             const double b = m.t[i] * q + alpha * beta;
             if (!(b < c1)) break;
-            c1 = std::min(c1, b + root_at(i, b));
+            c1 = std::min(c1, b + root_at_i(i, b));
         }
         for (size_t i = n; i > 0; --i) {
             const double b = m.t[i - 1] * q + alpha * beta;
             if (!(b > c2)) break;
-            c2 = std::max(c2, b - root_at(i - 1, b));
+            c2 = std::max(c2, b - root_at_i(i - 1, b));
         }
         auto radius = [&](double c) { return std::max(alpha + beta * c, 0.0) * inv; };
         if (c1 > c2) {  // one inscribed disk holds everything: the smaller end of [c2, c1]
@@ -504,6 +521,8 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
     size_t best_k = 0;
     double best_beta = slopes[0], best_v = eval(slopes[0], nullptr);
     for (size_t k = 1; k < slopes.size(); ++k) {
+        // Skipped when even its lower bound loses (by more than rounding): it could not have become the best.
+        if (lower_bound(slopes[k]) > best_v * (1 + 1e-9)) continue;
         const double v = eval(slopes[k], nullptr);
         if (v < best_v) best_v = v, best_beta = slopes[k], best_k = k;
     }
