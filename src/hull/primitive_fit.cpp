@@ -540,7 +540,7 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
 }
 
 // Axis search: every start, then a compass search on the sphere of directions around the best two: 8 directions
-// at the current step, the first that gains kMinGain taken, the step halved when none does, down to 1e-8 rad.
+// at the current step, the first that gains kMinGain taken, the step halved when none does, down to `stop` rad.
 // Three rules cut evaluations that cannot change the result much:
 //  - a flat poll stops the search: when no direction gains and none loses more than kFlatPoll (relative), the
 //    minimum is reached to about that precision (for a locally quadratic function the remaining gain is at most
@@ -552,7 +552,7 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
 //  - creeping along a valley: after kCreepMoves moves at the same step (a narrow, curved valley the compass can
 //    only zigzag along, seen on CesiumMan's thighs: 4,000 evaluations, the cap, at 1e-6 rad) a pattern move goes
 //    on along the displacement of those moves, doubling while it gains. It only adds moves that gain.
-// On the corpus both give the same volumes or smaller ones (bench_primitives --compare).
+// On the corpus the three give the same volumes to 1e-6 or smaller ones (bench_primitives --compare).
 // `early`, when given, receives the result of the same search stopped once its step falls to kEarlyStop: the
 // state it passes through then (a prefix of this search, so never smaller than the result; every later move only
 // gains). The capsule stops there (below it the corpus capsules gain less than 1e-6 relative; 14% of the
