@@ -26,8 +26,8 @@ namespace {
 
 using K = CGAL::Simple_cartesian<double>;
 using Traits3 = CGAL::Min_sphere_of_spheres_d_traits_3<K, double>;
-using Traits2 = CGAL::Min_sphere_of_spheres_d_traits_2<K, double>;
 using MinBall3 = CGAL::Min_sphere_of_spheres_d<Traits3>;
+using Traits2 = CGAL::Min_sphere_of_spheres_d_traits_2<K, double>;
 using MinBall2 = CGAL::Min_sphere_of_spheres_d<Traits2>;
 
 constexpr double kPi = std::numbers::pi;
@@ -243,12 +243,14 @@ Circle minCircle(const std::vector<std::array<double, 2>>& pts) {
     auto it = ball.center_cartesian_begin();
     c.x = *it++;
     c.y = *it;
-    c.r = 0;
-    for (const auto& p : pts)
-        c.r = std::max(c.r, std::hypot(p[0] - c.x, p[1] - c.y));
+    double r2 = 0;  // squared distances, one square root (hypot per point cost 10% of a capsule fit)
+    for (const auto& p : pts) {
+        const double dx = p[0] - c.x, dy = p[1] - c.y;
+        r2 = std::max(r2, dx * dx + dy * dy);
+    }
+    c.r = std::sqrt(r2);
     return c;
 }
-
 // ---- capsule for a fixed axis -------------------------------------------------------------------------------
 
 struct AxisFit {
@@ -281,9 +283,9 @@ struct Meridian {
     double r0 = 0;
 };
 
-Meridian meridian(std::span<const Vec3> pts, AxisFit& f) {
+// Fills `out` (its storage reused across calls: the axis search makes hundreds).
+void meridian(std::span<const Vec3> pts, AxisFit& f, Meridian& out) {
     completeFrame(f.axis, f.e1, f.e2);
-    // Scratch reused across calls (the axis search makes hundreds): no allocation but the returned chain.
     thread_local std::vector<std::array<double, 2>> proj;
     thread_local std::vector<double> t, rho;
     thread_local std::vector<int> order, chain;
@@ -298,18 +300,31 @@ Meridian meridian(std::span<const Vec3> pts, AxisFit& f) {
     f.cx = c.x;
     f.cy = c.y;
     for (size_t i = 0; i < pts.size(); ++i) {
-        rho[i] = std::hypot(proj[i][0] - c.x, proj[i][1] - c.y);
+        const double dx = proj[i][0] - c.x, dy = proj[i][1] - c.y;
+        rho[i] = std::sqrt(dx * dx + dy * dy);
     }
     // Only the upper convex hull of the (t, rho) points matters: the shape's meridian section is convex and
     // symmetric about the axis, so containing those vertices contains every (t, +-rho). Monotone chain over t.
-    order.resize(pts.size());
-    for (size_t i = 0; i < order.size(); ++i)
-        order[i] = static_cast<int>(i);
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
+    // The order is a strict total order (t, then rho descending, then index), so the sorted result is unique; it
+    // is sorted by insertion from the previous call's order, which is nearly sorted for the next (nearby) axis of
+    // the search (identity when the point count changed).
+    auto before = [&](int a, int b) {
         if (t[a] != t[b]) return t[a] < t[b];
         if (rho[a] != rho[b]) return rho[a] > rho[b];
         return a < b;
-    });
+    };
+    if (order.size() != pts.size()) {
+        order.resize(pts.size());
+        for (size_t i = 0; i < order.size(); ++i)
+            order[i] = static_cast<int>(i);
+    }
+    for (size_t i = 1; i < order.size(); ++i) {
+        const int v = order[i];
+        size_t j = i;
+        for (; j > 0 && before(v, order[j - 1]); --j)
+            order[j] = order[j - 1];
+        order[j] = v;
+    }
     chain.clear();
     for (int i : order) {
         if (!chain.empty() && t[chain.back()] == t[i]) continue;  // same t, smaller rho
@@ -321,15 +336,13 @@ Meridian meridian(std::span<const Vec3> pts, AxisFit& f) {
         }
         chain.push_back(i);
     }
-    Meridian reduced;
-    reduced.r0 = c.r;
-    reduced.t.reserve(chain.size());
-    reduced.rho.reserve(chain.size());
+    out.r0 = c.r;
+    out.t.clear();
+    out.rho.clear();
     for (int i : chain) {
-        reduced.t.push_back(t[i]);
-        reduced.rho.push_back(rho[i]);
+        out.t.push_back(t[i]);
+        out.rho.push_back(rho[i]);
     }
-    return reduced;
 }
 
 // The shortest segment [lo, hi] on the line whose radius-r balls cover every point (r >= every rho).
@@ -363,8 +376,9 @@ void goldenSection(double a, double b, double tol, F f, double& best_x, double& 
 AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_out = nullptr, bool fine = true) {
     AxisFit f;
     f.axis = normalized(axis);
-    const Meridian m = meridian(pts, f);
-    if (meridian_out) *meridian_out = m;
+    thread_local Meridian scratch;
+    Meridian& m = meridian_out ? *meridian_out : scratch;
+    meridian(pts, f, m);
     double tmin = HUGE_VAL, tmax = -HUGE_VAL;
     for (double t : m.t)
         tmin = std::min(tmin, t), tmax = std::max(tmax, t);
@@ -422,30 +436,65 @@ AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_
 // The capsule (which may use a radius above the least, i.e. a side line that does not support) is kept when it
 // is smaller.
 AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
-    Meridian m;
+    thread_local Meridian m;
     const AxisFit cap = capsuleForAxis(pts, axis, &m, fine);
     const size_t n = m.t.size();
     AxisFit f = cap;
-    auto eval = [&](double beta, AxisFit* out) {
+    // The side line's offset alpha = max(rho_i - beta t_i) over the chain. Its edge slopes decrease strictly along
+    // it (an upper hull without collinear vertices), so the maximum is at the vertex where they pass beta: found
+    // by bisection (log n instead of n per slope; the slope scan below tries every edge slope). The same alphas
+    // as the full scan on the corpus, bit for bit.
+    thread_local std::vector<double> edge;
+    edge.resize(n > 0 ? n - 1 : 0);
+    for (size_t i = 0; i + 1 < n; ++i)
+        edge[i] = (m.rho[i + 1] - m.rho[i]) / (m.t[i + 1] - m.t[i]);
+    auto alpha_at = [&](double beta) {
+        // The first edge whose slope is at most beta: the vertex it starts from is the support (the edges before
+        // it rise faster than beta, those after slower); two vertices either side are taken too.
+        size_t lo = 0, hi = edge.size();
+        while (lo < hi) {
+            const size_t mid = (lo + hi) / 2;
+            if (edge[mid] > beta)
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
         double alpha = -HUGE_VAL;
-        for (size_t i = 0; i < n; ++i)
+        for (size_t i = lo > 2 ? lo - 2 : 0, end = std::min(n, lo + 3); i < end; ++i)
             alpha = std::max(alpha, m.rho[i] - beta * m.t[i]);
+        return alpha;
+    };
+    // Point i's disk-centre interval is [b - root, b + root] (b as below).
+    auto root_at = [&](size_t i, double b, double q, double alpha) {
+        const double c = q * (m.t[i] * m.t[i] + m.rho[i] * m.rho[i]) - alpha * alpha;
+        return std::sqrt(std::max(b * b - c, 0.0));
+    };
+    // A lower bound of eval(beta) from the two extreme points alone: c1 = min(b_i + root_i) lies in
+    // [b_0, b_0 + root_0] and c2 in [b_n - root_n, b_n] (b grows with i), the radius is linear in the centre, and
+    // the hull of two balls grows with their distance and radii. 0 (no bound) when the two intervals may meet.
+    auto lower_bound = [&](double beta) {
+        const double alpha = alpha_at(beta), q = 1 + beta * beta, inv = 1 / std::sqrt(q);
+        const double b0 = m.t[0] * q + alpha * beta, bn = m.t[n - 1] * q + alpha * beta;
+        const double c1_hi = b0 + root_at(0, b0, q, alpha), c2_lo = bn - root_at(n - 1, bn, q, alpha);
+        if (!(c2_lo > c1_hi)) return 0.0;
+        auto radius = [&](double c) { return std::max(alpha + beta * c, 0.0) * inv; };
+        return taperedVolume(c2_lo - c1_hi, std::min(radius(b0), radius(c1_hi)), std::min(radius(c2_lo), radius(bn)));
+    };
+    auto eval = [&](double beta, AxisFit* out) {
+        const double alpha = alpha_at(beta);
         const double q = 1 + beta * beta, inv = 1 / std::sqrt(q);
         // As in segmentFor: b grows with t (q > 0) and root >= 0, so each end is found from its side's points only.
         double c1 = HUGE_VAL, c2 = -HUGE_VAL;
-        auto root_at = [&](size_t i, double b) {
-            const double c = q * (m.t[i] * m.t[i] + m.rho[i] * m.rho[i]) - alpha * alpha;
-            return std::sqrt(std::max(b * b - c, 0.0));
-        };
+        auto root_at_i = [&](size_t i, double b) { return root_at(i, b, q, alpha); };
         for (size_t i = 0; i < n; ++i) {
             const double b = m.t[i] * q + alpha * beta;
             if (!(b < c1)) break;
-            c1 = std::min(c1, b + root_at(i, b));
+            c1 = std::min(c1, b + root_at_i(i, b));
         }
         for (size_t i = n; i > 0; --i) {
             const double b = m.t[i - 1] * q + alpha * beta;
             if (!(b > c2)) break;
-            c2 = std::max(c2, b - root_at(i - 1, b));
+            c2 = std::max(c2, b - root_at_i(i - 1, b));
         }
         auto radius = [&](double c) { return std::max(alpha + beta * c, 0.0) * inv; };
         if (c1 > c2) {  // one inscribed disk holds everything: the smaller end of [c2, c1]
@@ -463,7 +512,8 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
         }
         return v;
     };
-    std::vector<double> slopes{0.0};
+    thread_local std::vector<double> slopes;
+    slopes.assign(1, 0.0);
     for (size_t i = 0; i + 1 < n; ++i)
         if (m.t[i + 1] > m.t[i]) slopes.push_back((m.rho[i + 1] - m.rho[i]) / (m.t[i + 1] - m.t[i]));
     std::sort(slopes.begin(), slopes.end());
@@ -471,6 +521,8 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
     size_t best_k = 0;
     double best_beta = slopes[0], best_v = eval(slopes[0], nullptr);
     for (size_t k = 1; k < slopes.size(); ++k) {
+        // Skipped when even its lower bound loses (by more than rounding): it could not have become the best.
+        if (lower_bound(slopes[k]) > best_v * (1 + 1e-9)) continue;
         const double v = eval(slopes[k], nullptr);
         if (v < best_v) best_v = v, best_beta = slopes[k], best_k = k;
     }
@@ -487,9 +539,32 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
     return f;
 }
 
-// Axis search: every start, then a compass search on the sphere of directions around the best two.
+// Axis search: every start, then a compass search on the sphere of directions around the best two: 8 directions
+// at the current step, the first that gains kMinGain taken, the step halved when none does, down to `stop` rad.
+// Three rules cut evaluations that cannot change the result much:
+//  - a flat poll stops the search: when no direction gains and none loses more than kFlatPoll (relative), the
+//    minimum is reached to about that precision (for a locally quadratic function the remaining gain is at most
+//    about the largest poll difference; for a cone-shaped minimum the differences grow with the step, so this
+//    never fires early there);
+//  - a cone: when two failed polls in a row (at s and s/2, the same axis) show every direction's rise halved with
+//    the step to 1% (a sharp minimum at the axis, e.g. a symmetric body's principal axis), the step jumps to that
+//    1% (or less: the deviation measured) of itself instead of halving through levels that would fail alike;
+//  - creeping along a valley: after kCreepMoves moves at the same step (a narrow, curved valley the compass can
+//    only zigzag along, seen on CesiumMan's thighs: 4,000 evaluations, the cap, at 1e-6 rad) a pattern move goes
+//    on along the displacement of those moves, doubling while it gains. It only adds moves that gain.
+// On the corpus the three give the same volumes to 1e-6 or smaller ones (bench_primitives --compare).
+// `early`, when given, receives the result of the same search stopped once its step falls to kEarlyStop: the
+// state it passes through then (a prefix of this search, so never smaller than the result; every later move only
+// gains). The capsule stops there (below it the corpus capsules gain less than 1e-6 relative; 14% of the
+// evaluations); the tapered capsule starts from the full-precision capsule, whose small differences its own search
+// amplifies (a rounding-level change of the start moved one corpus body 4%).
+constexpr double kFlatPoll = 1e-9;
+constexpr int kCreepMoves = 8;
+constexpr double kEarlyStop = 1e-7;
+constexpr double kConeTolerance = 0.01;
+
 template <typename FitAxis>
-AxisFit searchAxis(std::span<const Vec3> pts, const std::vector<Vec3>& starts, FitAxis fit) {
+AxisFit searchAxis(const std::vector<Vec3>& starts, FitAxis fit, AxisFit* early = nullptr, double stop = 1e-8) {
     std::vector<AxisFit> fits;
     for (Vec3 s : starts)
         fits.push_back(fit(s));
@@ -498,25 +573,67 @@ AxisFit searchAxis(std::span<const Vec3> pts, const std::vector<Vec3>& starts, F
         order[i] = static_cast<int>(i);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return fits[a].volume < fits[b].volume; });
     AxisFit best = fits[order[0]];
+    AxisFit best_early = best;
     for (size_t k = 0; k < std::min<size_t>(2, order.size()); ++k) {
         // The runner-up start only when it is within 25% of the best (else it rarely overtakes; halves the time).
         if (k == 1 && fits[order[1]].volume > 1.25 * fits[order[0]].volume) break;
         AxisFit cur = fits[order[k]];
-        int evaluations = 0;
-        for (double step = 0.1; step > 1e-8 && evaluations < kMaxEvaluations;) {
+        std::optional<AxisFit> cur_early;
+        int evaluations = 0, moves_at_step = 0;
+        Vec3 anchor = cur.axis;                         // where the moves at this step began
+        std::array<double, 8> change{}, last_change{};  // each direction's relative volume change, this poll and last
+        bool have_last = false;                         // last_change: a failed poll at twice this step, same axis
+        for (double step = 0.1; step > stop && evaluations < kMaxEvaluations;) {
+            if (step <= kEarlyStop && !cur_early) cur_early = cur;
             bool improved = false;
+            double largest = -HUGE_VAL;  // the poll's largest relative volume change
             for (int j = 0; j < 8 && !improved; ++j) {
                 const double a = kPi * j / 4;
                 const Vec3 u = normalized(cur.axis + (cur.e1 * std::cos(a) + cur.e2 * std::sin(a)) * step);
                 AxisFit f = fit(u);
                 ++evaluations;
+                change[static_cast<size_t>(j)] = (f.volume - cur.volume) / cur.volume;
+                largest = std::max(largest, change[static_cast<size_t>(j)]);
                 if (f.volume < cur.volume * (1 - kMinGain)) cur = f, improved = true;
             }
-            if (!improved) step *= 0.5;
+            if (!improved) {
+                if (largest <= kFlatPoll) break;
+                // A cone: every direction's rise halved with the step (to kConeTolerance), so the minimum is at the
+                // axis to about that fraction of the step; the levels in between would fail the same way.
+                double deviation = have_last ? 0 : HUGE_VAL;
+                for (size_t j = 0; j < 8 && have_last; ++j)
+                    deviation = change[j] > 0 && last_change[j] > 0
+                                    ? std::max(deviation, std::fabs(2 * change[j] / last_change[j] - 1))
+                                    : HUGE_VAL;
+                if (deviation <= kConeTolerance) {
+                    step *= std::max(deviation, 1e-6);
+                    have_last = false;
+                } else {
+                    step *= 0.5;
+                    last_change = change;
+                    have_last = true;
+                }
+                moves_at_step = 0;
+                anchor = cur.axis;
+                continue;
+            }
+            have_last = false;
+            if (++moves_at_step < kCreepMoves) continue;
+            Vec3 d = cur.axis - anchor;
+            for (int m = 0; m < 30 && evaluations < kMaxEvaluations; ++m, d = d * 2) {
+                AxisFit f = fit(normalized(cur.axis + d));
+                ++evaluations;
+                if (!(f.volume < cur.volume * (1 - kMinGain))) break;
+                cur = f;
+            }
+            moves_at_step = 0;
+            anchor = cur.axis;
         }
+        if (!cur_early) cur_early = cur;  // it ended before reaching that step
         if (cur.volume < best.volume) best = cur;
+        if (cur_early->volume < best_early.volume) best_early = *cur_early;
     }
-    (void)pts;
+    if (early) *early = best_early;
     return best;
 }
 
@@ -973,8 +1090,8 @@ Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions&
 namespace {
 
 template <typename FitAxis>
-AxisFit fitRound(const Prepared& p, const PrimitiveFitOptions& options, FitAxis fit) {
-    return searchAxis(p.candidates, axisStarts(p, options), fit);
+AxisFit fitRound(const Prepared& p, const PrimitiveFitOptions& options, FitAxis fit, AxisFit* early = nullptr) {
+    return searchAxis(axisStarts(p, options), fit, early);
 }
 
 }  // namespace
@@ -984,7 +1101,10 @@ Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFit
     if (!prep) return prep.error();
     const Prepared& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
-    AxisFit f = fitRound(p, options, [&](Vec3 u) { return capsuleForAxis(pts, u, nullptr, false); });
+    // The search stopped at kEarlyStop: its `early` result (the tapered fit runs the same search further).
+    const std::vector<Vec3> starts = axisStarts(p, options);
+    AxisFit f = searchAxis(
+        starts, [&](Vec3 u) { return capsuleForAxis(pts, u, nullptr, false); }, nullptr, kEarlyStop);
     if (AxisFit g = capsuleForAxis(pts, f.axis); g.volume <= f.volume) f = g;  // the final, fine evaluation
     CapsuleShape c;
     c.rotation = frameQuat(f);
@@ -1001,17 +1121,22 @@ Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, cons
     if (!prep) return prep.error();
     const Prepared& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
-    // The axis search starts from the capsule's best axis as well as the usual starts.
-    AxisFit cap = fitRound(p, options, [&](Vec3 u) { return capsuleForAxis(pts, u, nullptr, false); });
+    // The axis search starts from the capsule's best axis as well as the usual starts. The capsule search runs to
+    // full precision; its early result is fitCapsule's capsule, kept when it is the smallest of all.
+    AxisFit early;
+    AxisFit cap = fitRound(
+        p, options, [&](Vec3 u) { return capsuleForAxis(pts, u, nullptr, false); }, &early);
     if (AxisFit g = capsuleForAxis(pts, cap.axis); g.volume <= cap.volume) cap = g;
+    if (AxisFit g = capsuleForAxis(pts, early.axis); g.volume <= early.volume) early = g;
     // Each tapered evaluation costs a capsule evaluation and more, so the search starts from the capsule's best axis
     // (the capsule search already tried the principal axes) and the preferred axis only.
     std::vector<Vec3> starts{cap.axis};
     if (options.preferred_axis && isFinite(*options.preferred_axis) && length(*options.preferred_axis) > 0)
         starts.push_back(normalized(*options.preferred_axis));
-    AxisFit f = searchAxis(pts, starts, [&](Vec3 u) { return taperedForAxis(pts, u, false); });
+    AxisFit f = searchAxis(starts, [&](Vec3 u) { return taperedForAxis(pts, u, false); });
     if (AxisFit g = taperedForAxis(pts, f.axis); g.volume <= f.volume) f = g;
-    if (!(f.volume <= cap.volume)) f = cap;  // never worse than the capsule
+    if (!(f.volume <= cap.volume)) f = cap;      // never worse than the capsule
+    if (!(f.volume <= early.volume)) f = early;  // nor than fitCapsule's
     TaperedCapsuleShape c;
     c.rotation = frameQuat(f);
     c.center = lineCentre(f, 0.5 * (f.lo + f.hi));
