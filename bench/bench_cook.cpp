@@ -1,6 +1,9 @@
-// Whole-process cook benchmark: wall time and peak memory (ru_maxrss) of `proxycook cook` on CesiumMan (from the
-// corpus) and on a generated 1M-vertex, 100-joint character, for each output kind, median of N runs.
+// Whole-process cook benchmark: wall time, CPU time and peak memory (ru_maxrss) of `proxycook cook` on CesiumMan
+// (from the corpus) and on a generated 1M-vertex, 100-joint character, for each output kind, median of N runs; then
+// the peer row: bench/cook_numpy.py (numpy + scipy doing the same job, see its header) on the same 1M-vertex file
+// beside `proxycook cook --assign dominant --coverage never` (the same job), and the ratios.
 //   bench_cook [--runs N] [--corpus DIR]
+// The peer's python is $PROXYCOOK_BENCH_PYTHON, else python3 if it imports numpy and scipy (else the row says so).
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,6 +22,7 @@ namespace fs = std::filesystem;
 
 struct Sample {
     double seconds = 0;
+    double cpu_seconds = 0;  // user + system of the child
     double peak_mb = 0;
     int exit_code = -1;
 };
@@ -32,7 +36,8 @@ Sample runOnce(const std::vector<std::string>& argv) {
         (void)out;
         (void)err;
         std::vector<char*> args;
-        for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+        for (const auto& a : argv)
+            args.push_back(const_cast<char*>(a.c_str()));
         args.push_back(nullptr);
         execv(args[0], args.data());
         _exit(127);
@@ -43,16 +48,20 @@ Sample runOnce(const std::vector<std::string>& argv) {
     Sample s;
     s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     s.peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+    s.cpu_seconds = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                    1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
     s.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     return s;
 }
 
 Sample median(const std::vector<std::string>& argv, int runs) {
     std::vector<Sample> samples;
-    for (int i = 0; i < runs; ++i) samples.push_back(runOnce(argv));
+    for (int i = 0; i < runs; ++i)
+        samples.push_back(runOnce(argv));
     std::sort(samples.begin(), samples.end(), [](const Sample& a, const Sample& b) { return a.seconds < b.seconds; });
     Sample m = samples[samples.size() / 2];
-    for (const Sample& s : samples) m.peak_mb = std::max(m.peak_mb, s.peak_mb);
+    for (const Sample& s : samples)
+        m.peak_mb = std::max(m.peak_mb, s.peak_mb);
     for (const Sample& s : samples) {
         if (s.exit_code != 0) m.exit_code = s.exit_code;
     }
@@ -98,13 +107,50 @@ int main(int argc, char** argv) {
     cases.push_back({"1M vertices / 100 joints, full, --jobs 2", big, {"--jobs", "2"}});
     cases.push_back({"1M vertices / 100 joints, simplified 32", big, {"--hull", "simplified", "--max-vertices", "32"}});
 
-    std::printf("\n%-44s %-6s %10s %10s %6s\n", "case", "output", "wall s", "peak MB", "exit");
+    std::printf("\n%-44s %-6s %10s %10s %10s %6s\n", "case", "output", "wall s", "cpu s", "peak MB", "exit");
     for (const Case& c : cases) {
         for (const char* ext : {".json", ".glb"}) {
-            std::vector<std::string> args{proxycook, "cook", c.input.string(), "-o", (work / (std::string("out") + ext)).string(), "-q"};
+            std::vector<std::string> args{
+                proxycook, "cook", c.input.string(), "-o", (work / (std::string("out") + ext)).string(), "-q"};
             args.insert(args.end(), c.options.begin(), c.options.end());
             const Sample s = median(args, runs);
-            std::printf("%-44s %-6s %10.3f %10.1f %6d\n", c.label.c_str(), ext, s.seconds, s.peak_mb, s.exit_code);
+            std::printf("%-44s %-6s %10.3f %10.3f %10.1f %6d\n", c.label.c_str(), ext, s.seconds, s.cpu_seconds,
+                        s.peak_mb, s.exit_code);
+        }
+    }
+
+    // The peer: the same job in numpy + scipy, runs alternating with proxycook's.
+    std::string python = "python3";
+    if (const char* env = std::getenv("PROXYCOOK_BENCH_PYTHON")) python = env;
+    const std::string script = std::string(PROXYCOOK_SOURCE_DIR) + "/bench/cook_numpy.py";
+    if (runOnce({"/usr/bin/env", python, "-c", "import numpy, scipy"}).exit_code != 0) {
+        std::printf("\n(no numpy + scipy in %s: set PROXYCOOK_BENCH_PYTHON; peer row skipped)\n", python.c_str());
+    } else {
+        const std::vector<std::string> peer{"/usr/bin/env", python, script, big.string(),
+                                            (work / "peer.json").string()};
+        std::printf("\n%-44s %10s %10s %10s %10s\n", "1M vertices / 100 joints, same job", "wall s", "cpu s", "peak MB",
+                    "exit");
+        for (const char* jobs : {"1", "2"}) {
+            const std::vector<std::string> ours{
+                proxycook,    "cook",  big.string(), "-o", (work / "ours.json").string(), "-q", "--assign", "dominant",
+                "--coverage", "never", "--jobs",     jobs};
+            std::vector<Sample> a, b;
+            for (int i = 0; i < runs; ++i) {
+                a.push_back(runOnce(ours));
+                b.push_back(runOnce(peer));
+            }
+            auto mid = [](std::vector<Sample> v, double Sample::*field) {
+                std::sort(v.begin(), v.end(), [&](const Sample& x, const Sample& y) { return x.*field < y.*field; });
+                return v[v.size() / 2].*field;
+            };
+            const double aw = mid(a, &Sample::seconds), ac = mid(a, &Sample::cpu_seconds),
+                         am = mid(a, &Sample::peak_mb);
+            const double bw = mid(b, &Sample::seconds), bc = mid(b, &Sample::cpu_seconds),
+                         bm = mid(b, &Sample::peak_mb);
+            std::printf("%-44s %10.3f %10.3f %10.1f %10d\n", ("proxycook --jobs " + std::string(jobs)).c_str(), aw, ac,
+                        am, a.back().exit_code);
+            std::printf("%-44s %10.3f %10.3f %10.1f %10d\n", "bench/cook_numpy.py", bw, bc, bm, b.back().exit_code);
+            std::printf("%-44s %10.2f %10.2f %10.2f\n", "ratio (ours / peer)", aw / bw, ac / bc, am / bm);
         }
     }
     fs::remove_all(work);
