@@ -13,6 +13,7 @@
 #include "common/result.h"
 #include "cook/cook.h"
 #include "export/gltf_physics.h"
+#include "export/gltf_physics_read.h"
 #include "export/proxy.h"
 
 namespace proxycook {

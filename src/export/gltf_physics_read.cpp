@@ -9,7 +9,7 @@
 
 #include "common/json_nesting.h"
 #include "export/gltf_container.h"
-#include "export/gltf_physics.h"
+#include "export/gltf_physics_read.h"
 
 namespace proxycook {
 

@@ -16,6 +16,7 @@
 
 #include "export/gltf_container.h"
 #include "export/gltf_physics.h"
+#include "export/gltf_physics_read.h"
 #include "io/gltf_builder.h"
 #include "mass/mass.h"
 #include "support/test_env.h"
