@@ -147,16 +147,23 @@ Status writeTemp(const std::string& target_path, const std::string& bytes, TempF
 
 // --- planning ----------------------------------------------------------------------------------------------
 
+// The same path (after resolving symlinks in what exists) is the same file, whatever is renamed onto it meanwhile;
+// otherwise two existing paths are the same file when they are one inode (hard links, bind mounts). The path test
+// comes first: comparing two stat() results of one path races with a concurrent cook renaming a new file onto it
+// (the inodes differ), which made a rewritten side file look stale and get unlinked.
 bool sameFile(const std::string& a, const std::string& b) {
-    struct stat sa {
-    }, sb{};
-    if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0)
-        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
     std::error_code ec1, ec2;
     const fs::path ca = fs::weakly_canonical(fs::absolute(a, ec1), ec1);
     const fs::path cb = fs::weakly_canonical(fs::absolute(b, ec2), ec2);
-    if (ec1 || ec2) return fs::absolute(a).lexically_normal() == fs::absolute(b).lexically_normal();
-    return ca == cb;
+    if (ec1 || ec2) {
+        if (fs::absolute(a).lexically_normal() == fs::absolute(b).lexically_normal()) return true;
+    } else if (ca == cb) {
+        return true;
+    }
+    struct stat sa {
+    }, sb{};
+    return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev &&
+           sa.st_ino == sb.st_ino;
 }
 
 Error refuse(const std::string& path, const std::string& what) {
