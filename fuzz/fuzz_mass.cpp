@@ -54,8 +54,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         if (mass->mass != mass->volume * density) failInvariant("mass is not volume * density");
         for (int r = 0; r < 3; ++r)
             for (int c = 0; c < 3; ++c) {
-                if (!std::isfinite(mass->inertia.m[r][c])) failInvariant("inertia is not finite");
-                if (mass->inertia.m[r][c] != mass->inertia.m[c][r]) failInvariant("inertia is not symmetric");
+                if (!std::isfinite(mass->inertia.rows[r][c])) failInvariant("inertia is not finite");
+                if (mass->inertia.rows[r][c] != mass->inertia.rows[c][r]) failInvariant("inertia is not symmetric");
             }
         if (!proxycook::isFinite(mass->center_of_mass)) failInvariant("centre of mass is not finite");
     }

@@ -24,7 +24,7 @@ Json vec3Json(Vec3 v) { return Json::array({v.x, v.y, v.z}); }
 
 Json massJson(const MassProperties& mass) {
     Json inertia = Json::array();
-    for (const auto& row : mass.inertia.m)
+    for (const auto& row : mass.inertia.rows)
         inertia.push_back(Json::array({row[0], row[1], row[2]}));
     const Quat& q = mass.principal_orientation;
     return Json{{"volume", mass.volume},
@@ -43,8 +43,8 @@ void printMass(const MassProperties& mass, double density) {
     std::printf("mass                %.9g kg (density %.9g)\n", mass.mass, density);
     std::printf("centerOfMass        %.9g %.9g %.9g\n", c.x, c.y, c.z);
     for (int r = 0; r < 3; ++r) {
-        std::printf("%-20s%.9g %.9g %.9g\n", r == 0 ? "inertia" : "", mass.inertia.m[r][0], mass.inertia.m[r][1],
-                    mass.inertia.m[r][2]);
+        std::printf("%-20s%.9g %.9g %.9g\n", r == 0 ? "inertia" : "", mass.inertia.rows[r][0], mass.inertia.rows[r][1],
+                    mass.inertia.rows[r][2]);
     }
     std::printf("inertiaDiagonal     %.9g %.9g %.9g\n", p.x, p.y, p.z);
     std::printf("inertiaOrientation  %.9g %.9g %.9g %.9g\n", q.x, q.y, q.z, q.w);

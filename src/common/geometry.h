@@ -39,18 +39,22 @@ struct Plane {
     friend bool operator==(const Plane&, const Plane&) = default;
 };
 
-// Row-major 3x3: m[row][col].
+// 3x3, stored as rows: rows[r][c] is element (row r, col c). (Mat4 below is glTF's column-major flat array; both
+// are read through at(row, col) where the storage does not matter.)
 struct Mat3 {
-    std::array<std::array<double, 3>, 3> m{};
+    std::array<std::array<double, 3>, 3> rows{};
 
+    double at(int row, int col) const { return rows[static_cast<size_t>(row)][static_cast<size_t>(col)]; }
+    double& at(int row, int col) { return rows[static_cast<size_t>(row)][static_cast<size_t>(col)]; }
     static Mat3 identity() { return Mat3{{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}}; }
     friend bool operator==(const Mat3&, const Mat3&) = default;
 };
 
 // m * v (rows of m dotted with v, left to right).
 inline Vec3 multiply(const Mat3& m, Vec3 v) {
-    return {m.m[0][0] * v.x + m.m[0][1] * v.y + m.m[0][2] * v.z, m.m[1][0] * v.x + m.m[1][1] * v.y + m.m[1][2] * v.z,
-            m.m[2][0] * v.x + m.m[2][1] * v.y + m.m[2][2] * v.z};
+    return {m.rows[0][0] * v.x + m.rows[0][1] * v.y + m.rows[0][2] * v.z,
+            m.rows[1][0] * v.x + m.rows[1][1] * v.y + m.rows[1][2] * v.z,
+            m.rows[2][0] * v.x + m.rows[2][1] * v.y + m.rows[2][2] * v.z};
 }
 
 // Unit quaternion (x, y, z, w) as glTF writes rotations.

@@ -163,7 +163,7 @@ ConvexHull pruneForJolt(const ConvexHull& input, double max_stretch) {
 double largestSingularValue(const Mat3& stretch) {
     // P is symmetric positive definite: its largest eigenvalue is bounded by the largest row sum of |entries|.
     double bound = 0;
-    for (const auto& row : stretch.m)
+    for (const auto& row : stretch.rows)
         bound = std::max(bound, std::fabs(row[0]) + std::fabs(row[1]) + std::fabs(row[2]));
     return bound;
 }

@@ -10,8 +10,9 @@ namespace proxycook {
 namespace {
 
 Vec3 unrotate(const Mat3& r, Vec3 u) {
-    return {r.m[0][0] * u.x + r.m[1][0] * u.y + r.m[2][0] * u.z, r.m[0][1] * u.x + r.m[1][1] * u.y + r.m[2][1] * u.z,
-            r.m[0][2] * u.x + r.m[1][2] * u.y + r.m[2][2] * u.z};
+    return {r.rows[0][0] * u.x + r.rows[1][0] * u.y + r.rows[2][0] * u.z,
+            r.rows[0][1] * u.x + r.rows[1][1] * u.y + r.rows[2][1] * u.z,
+            r.rows[0][2] * u.x + r.rows[1][2] * u.y + r.rows[2][2] * u.z};
 }
 
 // A capsule or tapered capsule with no length is the sphere it is (KHR_implicit_shapes wants height > 0).

@@ -80,7 +80,7 @@ Json buildStabilizedMass(TreeBuilder& builder, const MassProperties& m, const st
     Json mass;
     mass["mass"] = builder.number(m.mass, [&] { return prefix + " stabilizedMass.mass"; });
     Json inertia = Json::array();
-    for (const auto& row : m.inertia.m) {
+    for (const auto& row : m.inertia.rows) {
         Json r = Json::array();
         for (double v : row)
             r.push_back(builder.number(v, [&] { return prefix + " stabilizedMass.inertia"; }));
@@ -212,7 +212,7 @@ Json buildBody(TreeBuilder& builder, size_t index, const ProxyBody& body) {
     b["frame"] = "joint";
     b["metresPerUnit"] = builder.number(body.metric.metres_per_unit, field("metresPerUnit"));
     Json stretch = Json::array();
-    for (const auto& row : body.metric.stretch.m) {
+    for (const auto& row : body.metric.stretch.rows) {
         Json r = Json::array();
         for (double v : row)
             r.push_back(builder.number(v, field("metricStretch")));
@@ -232,7 +232,7 @@ Json buildBody(TreeBuilder& builder, size_t index, const ProxyBody& body) {
     mass["mass"] = builder.number(m.mass, field("mass.mass"));
     mass["centerOfMass"] = builder.vec3(m.center_of_mass, field("mass.centerOfMass"));
     Json inertia = Json::array();
-    for (const auto& row : m.inertia.m) {
+    for (const auto& row : m.inertia.rows) {
         Json r = Json::array();
         for (double v : row)
             r.push_back(builder.number(v, field("mass.inertia")));

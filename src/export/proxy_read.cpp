@@ -119,7 +119,7 @@ void readInertia(const Json& m, const std::string& p, MassProperties& mass) {
     for (int r = 0; r < 3; ++r) {
         const Vec3 row = vec3(inertia[static_cast<size_t>(r)], p + "/inertia/" + std::to_string(r));
         for (int c = 0; c < 3; ++c)
-            mass.inertia.m[static_cast<size_t>(r)][static_cast<size_t>(c)] = row[c];
+            mass.inertia.rows[static_cast<size_t>(r)][static_cast<size_t>(c)] = row[c];
     }
     mass.principal_moments = vec3(member(m, p, "inertiaDiagonal"), p + "/inertiaDiagonal");
     mass.principal_orientation = quat(member(m, p, "inertiaOrientation"), p + "/inertiaOrientation");
@@ -250,9 +250,9 @@ ProxyDocument readDocument(const Json& root) {
         for (int r = 0; r < 3; ++r) {
             const Vec3 row = vec3(stretch[static_cast<size_t>(r)], p + "/metricStretch/" + std::to_string(r));
             for (int c = 0; c < 3; ++c)
-                body.metric.stretch.m[static_cast<size_t>(r)][static_cast<size_t>(c)] = row[c];
+                body.metric.stretch.rows[static_cast<size_t>(r)][static_cast<size_t>(c)] = row[c];
         }
-        const auto& st = body.metric.stretch.m;
+        const auto& st = body.metric.stretch.rows;
         body.metric.uniform = st[0][1] == 0 && st[0][2] == 0 && st[1][0] == 0 && st[1][2] == 0 && st[2][0] == 0 &&
                               st[2][1] == 0 && st[0][0] == body.metric.metres_per_unit &&
                               st[1][1] == body.metric.metres_per_unit && st[2][2] == body.metric.metres_per_unit;

@@ -37,7 +37,7 @@ Mat3 inertiaFromPrincipal(const Quat& q, Vec3 d) {
             double s = 0;
             for (int k = 0; k < 3; ++k)
                 s += r.at(i, k) * d[k] * r.at(j, k);
-            out.m[static_cast<size_t>(i)][static_cast<size_t>(j)] = s;
+            out.rows[static_cast<size_t>(i)][static_cast<size_t>(j)] = s;
         }
     }
     return out;
@@ -56,7 +56,7 @@ std::optional<double> numericSetting(const ProxyDocument& document, const std::s
 // The metric frame as written: metricStretch symmetric positive definite, metresPerUnit its |det|^(1/3).
 void checkMetricFrame(const MetricFrame& metric, const std::string& where,
                       const std::function<void(std::string, std::string)>& report) {
-    const auto& s = metric.stretch.m;
+    const auto& s = metric.stretch.rows;
     bool finite = std::isfinite(metric.metres_per_unit);
     for (const auto& row : s)
         for (double v : row)
@@ -283,12 +283,12 @@ void validateRagdoll(const ProxyDocument& document, const std::function<void(std
                 report(where + "/mass", "child/parent mass ratio " + num(ratio) + " is outside [0.8, 1.2]");
         }
         double scale = 0;
-        for (const auto& row : s.inertia.m)
+        for (const auto& row : s.inertia.rows)
             for (double v : row)
                 scale = std::max(scale, std::fabs(v));
         for (size_t r = 0; r < 3; ++r)
             for (size_t c = 0; c < 3; ++c)
-                if (s.inertia.m[r][c] != s.inertia.m[c][r]) report(where + "/inertia", "not symmetric");
+                if (s.inertia.rows[r][c] != s.inertia.rows[c][r]) report(where + "/inertia", "not symmetric");
         const Vec3 d = s.principal_moments;
         if (!(d.x > 0 && d.x <= d.y && d.y <= d.z))
             report(where + "/inertiaDiagonal", "must be positive and ascending");
@@ -299,7 +299,7 @@ void validateRagdoll(const ProxyDocument& document, const std::function<void(std
             bool same = true;
             for (size_t r = 0; r < 3; ++r)
                 for (size_t c = 0; c < 3; ++c)
-                    same = same && close(rebuilt.m[r][c], s.inertia.m[r][c], 1e-8 * scale);
+                    same = same && close(rebuilt.rows[r][c], s.inertia.rows[r][c], 1e-8 * scale);
             if (!same)
                 report(where + "/inertiaOrientation", "rotating inertiaDiagonal by it does not give the inertia");
         }
@@ -309,7 +309,7 @@ void validateRagdoll(const ProxyDocument& document, const std::function<void(std
             bool same = true;
             for (size_t r = 0; r < 3; ++r)
                 for (size_t c = 0; c < 3; ++c)
-                    same = same && close(s.inertia.m[r][c], k * body.mass.inertia.m[r][c], 1e-9 * scale);
+                    same = same && close(s.inertia.rows[r][c], k * body.mass.inertia.rows[r][c], 1e-9 * scale);
             if (!same) report(where + "/inertia", "a leaf's inertia must be its exact one scaled with its mass");
         } else {
             // S(b): every descendant's largest moment after the ratio step, once.
@@ -442,18 +442,18 @@ std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& docume
             }
         }
         double scale = 0;
-        for (const auto& row : stored.inertia.m) {
+        for (const auto& row : stored.inertia.rows) {
             for (double v : row)
                 scale = std::max(scale, std::fabs(v));
         }
         for (size_t r = 0; r < 3; ++r) {
             for (size_t c = 0; c < 3; ++c) {
-                if (!close(recomputed->inertia.m[r][c], stored.inertia.m[r][c], 1e-8 * scale)) {
+                if (!close(recomputed->inertia.rows[r][c], stored.inertia.rows[r][c], 1e-8 * scale)) {
                     report(where + "/mass/inertia/" + std::to_string(r) + "/" + std::to_string(c),
-                           "stored " + num(stored.inertia.m[r][c]) + ", the shape gives " +
-                               num(recomputed->inertia.m[r][c]));
+                           "stored " + num(stored.inertia.rows[r][c]) + ", the shape gives " +
+                               num(recomputed->inertia.rows[r][c]));
                 }
-                if (stored.inertia.m[r][c] != stored.inertia.m[c][r]) {
+                if (stored.inertia.rows[r][c] != stored.inertia.rows[c][r]) {
                     report(where + "/mass/inertia", "not symmetric");
                 }
             }
@@ -471,7 +471,7 @@ std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& docume
             const Mat3 rebuilt = inertiaFromPrincipal(q, d);
             for (size_t r = 0; r < 3; ++r) {
                 for (size_t c = 0; c < 3; ++c) {
-                    if (!close(rebuilt.m[r][c], stored.inertia.m[r][c], 1e-8 * scale)) {
+                    if (!close(rebuilt.rows[r][c], stored.inertia.rows[r][c], 1e-8 * scale)) {
                         report(where + "/mass/inertiaOrientation",
                                "rotating inertiaDiagonal by it does not give the inertia tensor");
                         r = c = 3;

@@ -42,13 +42,13 @@ Vec3 normalized(Vec3 v) {
     return l > 0 ? v / l : Vec3{};
 }
 
-Vec3 column(const Mat3& r, int c) { return {r.m[0][c], r.m[1][c], r.m[2][c]}; }
+Vec3 column(const Mat3& r, int c) { return {r.rows[0][c], r.rows[1][c], r.rows[2][c]}; }
 Mat3 fromColumns(Vec3 a, Vec3 b, Vec3 c) {
     Mat3 r;
     for (int i = 0; i < 3; ++i) {
-        r.m[i][0] = a[i];
-        r.m[i][1] = b[i];
-        r.m[i][2] = c[i];
+        r.rows[i][0] = a[i];
+        r.rows[i][1] = b[i];
+        r.rows[i][2] = c[i];
     }
     return r;
 }
@@ -73,33 +73,33 @@ Mat3 principalAxes(Mat3 a) {
         double off = 0, scale = 0;
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j)
-                (i == j ? scale : off) += a.m[i][j] * a.m[i][j];
+                (i == j ? scale : off) += a.rows[i][j] * a.rows[i][j];
         if (off <= 1e-30 * scale || off == 0) break;
         for (int p = 0; p < 2; ++p)
             for (int q = p + 1; q < 3; ++q) {
-                if (a.m[p][q] == 0) continue;
-                const double theta = (a.m[q][q] - a.m[p][p]) / (2 * a.m[p][q]);
+                if (a.rows[p][q] == 0) continue;
+                const double theta = (a.rows[q][q] - a.rows[p][p]) / (2 * a.rows[p][q]);
                 const double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1));
                 const double c = 1 / std::sqrt(t * t + 1), s = t * c;
                 for (int k = 0; k < 3; ++k) {  // a = a * J
-                    const double akp = a.m[k][p], akq = a.m[k][q];
-                    a.m[k][p] = c * akp - s * akq;
-                    a.m[k][q] = s * akp + c * akq;
+                    const double akp = a.rows[k][p], akq = a.rows[k][q];
+                    a.rows[k][p] = c * akp - s * akq;
+                    a.rows[k][q] = s * akp + c * akq;
                 }
                 for (int k = 0; k < 3; ++k) {  // a = J^T * a
-                    const double apk = a.m[p][k], aqk = a.m[q][k];
-                    a.m[p][k] = c * apk - s * aqk;
-                    a.m[q][k] = s * apk + c * aqk;
+                    const double apk = a.rows[p][k], aqk = a.rows[q][k];
+                    a.rows[p][k] = c * apk - s * aqk;
+                    a.rows[q][k] = s * apk + c * aqk;
                 }
                 for (int k = 0; k < 3; ++k) {
-                    const double vkp = v.m[k][p], vkq = v.m[k][q];
-                    v.m[k][p] = c * vkp - s * vkq;
-                    v.m[k][q] = s * vkp + c * vkq;
+                    const double vkp = v.rows[k][p], vkq = v.rows[k][q];
+                    v.rows[k][p] = c * vkp - s * vkq;
+                    v.rows[k][q] = s * vkp + c * vkq;
                 }
             }
     }
     std::array<int, 3> order{0, 1, 2};
-    std::stable_sort(order.begin(), order.end(), [&](int i, int j) { return a.m[i][i] > a.m[j][j]; });
+    std::stable_sort(order.begin(), order.end(), [&](int i, int j) { return a.rows[i][i] > a.rows[j][j]; });
     Vec3 c0 = column(v, order[0]), c1 = column(v, order[1]);
     Vec3 c2 = cross(c0, c1);
     return fromColumns(c0, c1, c2);
@@ -115,7 +115,7 @@ Mat3 covariance(std::span<const Vec3> pts) {
         const Vec3 d = p - mean;
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j)
-                c.m[i][j] += d[i] * d[j];
+                c.rows[i][j] += d[i] * d[j];
     }
     return c;
 }
@@ -812,28 +812,32 @@ void outlineVertices(const Prepared& p, const HullEdges& edges, Vec3 n, std::vec
 Mat3 quatToMatrix(Quat q) {
     const double x = q.x, y = q.y, z = q.z, w = q.w;
     Mat3 r;
-    r.m[0] = {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)};
-    r.m[1] = {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)};
-    r.m[2] = {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)};
+    r.rows[0] = {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)};
+    r.rows[1] = {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)};
+    r.rows[2] = {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)};
     return r;
 }
 
 Quat matrixToQuat(const Mat3& r) {
     // Shepperd: pivot on the largest of w, x, y, z for accuracy.
-    const double tr = r.m[0][0] + r.m[1][1] + r.m[2][2];
+    const double tr = r.rows[0][0] + r.rows[1][1] + r.rows[2][2];
     Quat q;
-    if (tr >= r.m[0][0] && tr >= r.m[1][1] && tr >= r.m[2][2]) {
+    if (tr >= r.rows[0][0] && tr >= r.rows[1][1] && tr >= r.rows[2][2]) {
         const double s = 2 * std::sqrt(std::max(1 + tr, 0.0));
-        q = {(r.m[2][1] - r.m[1][2]) / s, (r.m[0][2] - r.m[2][0]) / s, (r.m[1][0] - r.m[0][1]) / s, s / 4};
-    } else if (r.m[0][0] >= r.m[1][1] && r.m[0][0] >= r.m[2][2]) {
-        const double s = 2 * std::sqrt(std::max(1 + r.m[0][0] - r.m[1][1] - r.m[2][2], 0.0));
-        q = {s / 4, (r.m[0][1] + r.m[1][0]) / s, (r.m[0][2] + r.m[2][0]) / s, (r.m[2][1] - r.m[1][2]) / s};
-    } else if (r.m[1][1] >= r.m[2][2]) {
-        const double s = 2 * std::sqrt(std::max(1 - r.m[0][0] + r.m[1][1] - r.m[2][2], 0.0));
-        q = {(r.m[0][1] + r.m[1][0]) / s, s / 4, (r.m[1][2] + r.m[2][1]) / s, (r.m[0][2] - r.m[2][0]) / s};
+        q = {(r.rows[2][1] - r.rows[1][2]) / s, (r.rows[0][2] - r.rows[2][0]) / s, (r.rows[1][0] - r.rows[0][1]) / s,
+             s / 4};
+    } else if (r.rows[0][0] >= r.rows[1][1] && r.rows[0][0] >= r.rows[2][2]) {
+        const double s = 2 * std::sqrt(std::max(1 + r.rows[0][0] - r.rows[1][1] - r.rows[2][2], 0.0));
+        q = {s / 4, (r.rows[0][1] + r.rows[1][0]) / s, (r.rows[0][2] + r.rows[2][0]) / s,
+             (r.rows[2][1] - r.rows[1][2]) / s};
+    } else if (r.rows[1][1] >= r.rows[2][2]) {
+        const double s = 2 * std::sqrt(std::max(1 - r.rows[0][0] + r.rows[1][1] - r.rows[2][2], 0.0));
+        q = {(r.rows[0][1] + r.rows[1][0]) / s, s / 4, (r.rows[1][2] + r.rows[2][1]) / s,
+             (r.rows[0][2] - r.rows[2][0]) / s};
     } else {
-        const double s = 2 * std::sqrt(std::max(1 - r.m[0][0] - r.m[1][1] + r.m[2][2], 0.0));
-        q = {(r.m[0][2] + r.m[2][0]) / s, (r.m[1][2] + r.m[2][1]) / s, s / 4, (r.m[1][0] - r.m[0][1]) / s};
+        const double s = 2 * std::sqrt(std::max(1 - r.rows[0][0] - r.rows[1][1] + r.rows[2][2], 0.0));
+        q = {(r.rows[0][2] + r.rows[2][0]) / s, (r.rows[1][2] + r.rows[2][1]) / s, s / 4,
+             (r.rows[1][0] - r.rows[0][1]) / s};
     }
     const double l = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
     q = {q.x / l, q.y / l, q.z / l, q.w / l};

@@ -112,7 +112,7 @@ Mat3 linearPart(const Mat4& m) {
     Mat3 l;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
-            l.m[i][j] = m.at(i, j);
+            l.rows[i][j] = m.at(i, j);
     return l;
 }
 
@@ -121,7 +121,7 @@ Mat3 linearPart(const Mat4& m) {
 double similarityScale(const Mat3& l) {
     Vec3 c[3];
     for (int k = 0; k < 3; ++k)
-        c[k] = {l.m[0][k], l.m[1][k], l.m[2][k]};
+        c[k] = {l.rows[0][k], l.rows[1][k], l.rows[2][k]};
     const double s2 = dot(c[0], c[0]);
     if (!(s2 > 0) || !std::isfinite(s2)) return 0;
     for (int i = 0; i < 3; ++i)

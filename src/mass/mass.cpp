@@ -175,10 +175,10 @@ Result<MassProperties> computeMeshMass(std::span<const Vec3> vertices, std::span
     mass.mass = volume * density;
     mass.center_of_mass = r + d;
     // inertia = density (trace(C') I − C').
-    mass.inertia.m = {{{density * (cyy + czz), -density * cxy, -density * cxz},
-                       {-density * cxy, density * (cxx + czz), -density * cyz},
-                       {-density * cxz, -density * cyz, density * (cxx + cyy)}}};
-    for (const auto& row : mass.inertia.m) {
+    mass.inertia.rows = {{{density * (cyy + czz), -density * cxy, -density * cxz},
+                          {-density * cxy, density * (cxx + czz), -density * cyz},
+                          {-density * cxz, -density * cyz, density * (cxx + cyy)}}};
+    for (const auto& row : mass.inertia.rows) {
         for (double value : row) {
             if (!std::isfinite(value)) return degenerateMass("the inertia tensor is not finite");
         }
@@ -252,14 +252,14 @@ Result<MetricFrame> computeMetricFrame(const Mat4& world) {
     frame.metres_per_unit = m;
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c)
-            frame.stretch.m[static_cast<size_t>(r)][static_cast<size_t>(c)] = p(r, c);
+            frame.stretch.rows[static_cast<size_t>(r)][static_cast<size_t>(c)] = p(r, c);
     return frame;
 }
 
 Result<MassProperties> computeHullMassMetric(const ConvexHull& hull, double density, const Mat3& stretch) {
     auto local = computeHullMass(hull, density);
     if (!local || stretch == Mat3::identity()) return local;
-    const auto& s = stretch.m;
+    const auto& s = stretch.rows;
     // Positive definite (leading minors), so P keeps the faces' outward winding and the mapped volume positive.
     const double m1 = s[0][0], m2 = s[0][0] * s[1][1] - s[0][1] * s[1][0];
     const double m3 = s[0][0] * (s[1][1] * s[2][2] - s[1][2] * s[2][1]) -
@@ -287,7 +287,7 @@ Result<MassProperties> computeHullMassMetric(const ConvexHull& hull, double dens
 
 void scaleMass(MassProperties& mass, double factor) {
     mass.mass *= factor;
-    for (auto& row : mass.inertia.m) {
+    for (auto& row : mass.inertia.rows) {
         for (double& value : row)
             value *= factor;
     }
@@ -295,7 +295,7 @@ void scaleMass(MassProperties& mass, double factor) {
 }
 
 void diagonalizeInertia(const Mat3& inertia, Vec3& principal_moments, Quat& orientation) {
-    const auto& t = inertia.m;
+    const auto& t = inertia.rows;
     double scale = 0;
     for (const auto& row : t) {
         for (double value : row)

@@ -16,9 +16,9 @@ constexpr double kMaxInertiaIncrease = 2.0;
 Mat3 rotationMatrix(const Quat& q) {
     const double x = q.x, y = q.y, z = q.z, w = q.w;
     Mat3 r;
-    r.m[0] = {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)};
-    r.m[1] = {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)};
-    r.m[2] = {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)};
+    r.rows[0] = {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)};
+    r.rows[1] = {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)};
+    r.rows[2] = {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)};
     return r;
 }
 
@@ -30,9 +30,9 @@ Mat3 fromPrincipal(const Quat& orientation, Vec3 d) {
         for (int j = i; j < 3; ++j) {
             double s = 0;
             for (int k = 0; k < 3; ++k)
-                s += r.m[size_t(i)][size_t(k)] * d[k] * r.m[size_t(j)][size_t(k)];
-            out.m[size_t(i)][size_t(j)] = s;
-            out.m[size_t(j)][size_t(i)] = s;
+                s += r.rows[size_t(i)][size_t(k)] * d[k] * r.rows[size_t(j)][size_t(k)];
+            out.rows[size_t(i)][size_t(j)] = s;
+            out.rows[size_t(j)][size_t(i)] = s;
         }
     return out;
 }
@@ -47,7 +47,7 @@ Result<std::vector<StabilizedMass>> stabilizeRagdollMasses(std::span<const Ragdo
     for (size_t i = 0; i < n; ++i) {
         const RagdollMass& b = bodies[i];
         if (!(b.mass > 0) || !std::isfinite(b.mass)) return bad(i, "mass is not positive and finite");
-        for (const auto& row : b.inertia.m)
+        for (const auto& row : b.inertia.rows)
             for (double v : row)
                 if (!std::isfinite(v)) return bad(i, "inertia has a non-finite entry");
         if (b.parent < -1 || b.parent >= int(n) || b.parent == int(i))
@@ -94,7 +94,7 @@ Result<std::vector<StabilizedMass>> stabilizeRagdollMasses(std::span<const Ragdo
             StabilizedMass& s = out[size_t(b)];
             s.mass = weight[size_t(b)] * mass_per_weight;
             const double f = s.mass / bodies[size_t(b)].mass;
-            for (auto& row : s.inertia.m)
+            for (auto& row : s.inertia.rows)
                 for (double& v : row)
                     v *= f;
         }

@@ -104,7 +104,7 @@ LocalMass taperedMass(double h, double r1, double r2) {
     return {v, {0, yc, 0}, {ixx, iyy, ixx}};
 }
 
-Vec3 column(const Mat3& r, int c) { return {r.m[0][c], r.m[1][c], r.m[2][c]}; }
+Vec3 column(const Mat3& r, int c) { return {r.rows[0][c], r.rows[1][c], r.rows[2][c]}; }
 
 bool finiteNonNegative(double x) { return std::isfinite(x) && x >= 0; }
 
@@ -125,12 +125,12 @@ Result<MassProperties> finish(const LocalMass& lm, double density, Vec3 center, 
         for (int j = 0; j < 3; ++j) {
             double sum = 0;
             for (int k = 0; k < 3; ++k)
-                sum += r.m[i][k] * d[k] * r.m[j][k];
-            m.inertia.m[i][j] = sum;
+                sum += r.rows[i][k] * d[k] * r.rows[j][k];
+            m.inertia.rows[i][j] = sum;
         }
     for (int i = 0; i < 3; ++i)  // exactly symmetric
         for (int j = i + 1; j < 3; ++j)
-            m.inertia.m[j][i] = m.inertia.m[i][j];
+            m.inertia.rows[j][i] = m.inertia.rows[i][j];
     // Principal frame from the local axes: moments ascending, ties keep x, y, z order; right-handed.
     std::array<int, 3> order{0, 1, 2};
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return d[a] < d[b]; });
@@ -138,9 +138,9 @@ Result<MassProperties> finish(const LocalMass& lm, double density, Vec3 center, 
     const Vec3 a2 = cross(a0, a1);
     Mat3 axes;
     for (int i = 0; i < 3; ++i) {
-        axes.m[i][0] = a0[i];
-        axes.m[i][1] = a1[i];
-        axes.m[i][2] = a2[i];
+        axes.rows[i][0] = a0[i];
+        axes.rows[i][1] = a1[i];
+        axes.rows[i][2] = a2[i];
     }
     m.principal_moments = {d[order[0]], d[order[1]], d[order[2]]};
     m.principal_orientation = matrixToQuat(axes);
@@ -220,7 +220,8 @@ bool shapeKeepsTypeInMetres(const MetricFrame& metric) {
     if (!(m > 0 && std::isfinite(m))) return false;
     for (size_t r = 0; r < 3; ++r)
         for (size_t c = 0; c < 3; ++c)
-            if (!(std::fabs(metric.stretch.m[r][c] - (r == c ? m : 0.0)) <= kShapeUniformTolerance * m)) return false;
+            if (!(std::fabs(metric.stretch.rows[r][c] - (r == c ? m : 0.0)) <= kShapeUniformTolerance * m))
+                return false;
     return true;
 }
 
@@ -233,7 +234,7 @@ Result<MassProperties> computeShapeMassMetric(const Primitive& shape, double den
     auto mass = computeShapeMass(shape, density * m * m * m);
     if (!mass) return mass.error();
     mass->volume_m3 = mass->volume * m * m * m;
-    for (auto& row : mass->inertia.m)
+    for (auto& row : mass->inertia.rows)
         for (double& v : row)
             v *= m * m;
     mass->principal_moments = mass->principal_moments * (m * m);

@@ -123,12 +123,12 @@ void expectBox(const ProxyBody& body, Vec3 size, Vec3 centre, double density) {
     const double iyy = mass * (size.x * size.x + size.z * size.z) / 12;
     const double izz = mass * (size.x * size.x + size.y * size.y) / 12;
     const double scale = std::max({ixx, iyy, izz});
-    EXPECT_NEAR(body.mass.inertia.m[0][0], ixx, 1e-12 * scale);
-    EXPECT_NEAR(body.mass.inertia.m[1][1], iyy, 1e-12 * scale);
-    EXPECT_NEAR(body.mass.inertia.m[2][2], izz, 1e-12 * scale);
-    EXPECT_NEAR(body.mass.inertia.m[0][1], 0, 1e-12 * scale);
-    EXPECT_NEAR(body.mass.inertia.m[0][2], 0, 1e-12 * scale);
-    EXPECT_NEAR(body.mass.inertia.m[1][2], 0, 1e-12 * scale);
+    EXPECT_NEAR(body.mass.inertia.rows[0][0], ixx, 1e-12 * scale);
+    EXPECT_NEAR(body.mass.inertia.rows[1][1], iyy, 1e-12 * scale);
+    EXPECT_NEAR(body.mass.inertia.rows[2][2], izz, 1e-12 * scale);
+    EXPECT_NEAR(body.mass.inertia.rows[0][1], 0, 1e-12 * scale);
+    EXPECT_NEAR(body.mass.inertia.rows[0][2], 0, 1e-12 * scale);
+    EXPECT_NEAR(body.mass.inertia.rows[1][2], 0, 1e-12 * scale);
     ASSERT_EQ(body.shapes.size(), 1u);
     EXPECT_EQ(body.shapes[0].vertices.size(), 8u);
     EXPECT_EQ(body.quality.points_outside, 0);

@@ -145,9 +145,9 @@ TEST(ShapeMode, GapIsExactAgainstDenseSampling) {
                                 l[axis] = side * b->half_extents[axis];
                                 l[(axis + 1) % 3] = (2.0 * i / 40 - 1) * b->half_extents[(axis + 1) % 3];
                                 l[(axis + 2) % 3] = (2.0 * j / 40 - 1) * b->half_extents[(axis + 2) % 3];
-                                const Vec3 w{r.m[0][0] * l.x + r.m[0][1] * l.y + r.m[0][2] * l.z,
-                                             r.m[1][0] * l.x + r.m[1][1] * l.y + r.m[1][2] * l.z,
-                                             r.m[2][0] * l.x + r.m[2][1] * l.y + r.m[2][2] * l.z};
+                                const Vec3 w{r.rows[0][0] * l.x + r.rows[0][1] * l.y + r.rows[0][2] * l.z,
+                                             r.rows[1][0] * l.x + r.rows[1][1] * l.y + r.rows[1][2] * l.z,
+                                             r.rows[2][0] * l.x + r.rows[2][1] * l.y + r.rows[2][2] * l.z};
                                 dense = std::max(dense, distanceToHull(*hull, b->center + w));
                             }
             } else {

@@ -348,7 +348,7 @@ void expectRoundTrip(const ProxyDocument& doc, const std::string& text) {
         expectSameVec3(jm["centerOfMass"], {plus_zero(com.x), plus_zero(com.y), plus_zero(com.z)}, at + " com");
         for (int r = 0; r < 3; ++r)
             for (int c = 0; c < 3; ++c)
-                expectSameDouble(jm["inertia"][r][c], plus_zero(m.inertia.m[r][c]), at + " inertia");
+                expectSameDouble(jm["inertia"][r][c], plus_zero(m.inertia.rows[r][c]), at + " inertia");
         const Vec3 d = m.principal_moments;
         expectSameVec3(jm["inertiaDiagonal"], {plus_zero(d.x), plus_zero(d.y), plus_zero(d.z)}, at + " diagonal");
         const Quat& q = m.principal_orientation;
@@ -450,7 +450,7 @@ TEST(ProxyJson, ReaderReadsRagdollJointsAndStabilizedMasses) {
     for (ProxyBody& body : doc.bodies) {
         MassProperties m = body.mass;
         m.mass *= 1.0 / 3;
-        for (auto& row : m.inertia.m)
+        for (auto& row : m.inertia.rows)
             for (double& v : row)
                 v *= 1.0 / 3;
         m.principal_moments = m.principal_moments * (1.0 / 3);
@@ -570,7 +570,7 @@ TEST(ProxyJson, NegativeZeroIsWrittenAsPositiveZero) {
     ProxyDocument doc = makeDocument();
     doc.bodies[0].shapes[0].planes[1].normal.y = -0.0;
     doc.bodies[0].mass.center_of_mass = {-0.0, -0.0, -0.0};
-    doc.bodies[1].mass.inertia.m[0][1] = -0.0;
+    doc.bodies[1].mass.inertia.rows[0][1] = -0.0;
     doc.settings.push_back({"offset", -0.0});
     const std::string text = renderOrFail(doc);
     EXPECT_EQ(text.find("-0.0,"), std::string::npos);
@@ -580,7 +580,7 @@ TEST(ProxyJson, NegativeZeroIsWrittenAsPositiveZero) {
     EXPECT_NE(text.find("\"offset\": 0.0\n"), std::string::npos);
     // Same bytes as the document with +0.0 there: the sign of a zero never changes the output.
     ProxyDocument plus = makeDocument();
-    plus.bodies[1].mass.inertia.m[0][1] = 0.0;
+    plus.bodies[1].mass.inertia.rows[0][1] = 0.0;
     plus.settings.push_back({"offset", 0.0});
     EXPECT_EQ(text, renderOrFail(plus));
     expectRoundTrip(doc, text);
@@ -667,7 +667,7 @@ TEST(ProxyJson, RandomDoublesRoundTripBitExactInShortestForm) {
 TEST(ProxyJson, NonFiniteNumberFailsNamingBodyAndField) {
     ProxyDocument doc = makeDocument();
     doc.bodies[1].name = "spine";
-    doc.bodies[1].mass.inertia.m[2][1] = std::numeric_limits<double>::quiet_NaN();
+    doc.bodies[1].mass.inertia.rows[2][1] = std::numeric_limits<double>::quiet_NaN();
     Result<std::string> text = renderProxyJson(doc);
     ASSERT_FALSE(text.ok());
     EXPECT_EQ(text.error().kind, ErrorKind::Processing);

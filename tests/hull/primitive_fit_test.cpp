@@ -20,7 +20,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-Vec3 col(const Mat3& r, int c) { return {r.m[0][c], r.m[1][c], r.m[2][c]}; }
+Vec3 col(const Mat3& r, int c) { return {r.rows[0][c], r.rows[1][c], r.rows[2][c]}; }
 Vec3 apply(const Mat3& r, Vec3 v) { return col(r, 0) * v.x + col(r, 1) * v.y + col(r, 2) * v.z; }
 Vec3 unit(Vec3 v) { return v / length(v); }
 

@@ -134,7 +134,7 @@ TEST(PrimitiveOverlap, BoundingPolytopeContainsTheShapeTightly) {
     std::mt19937_64 rng(3);
     std::normal_distribution<double> g;
     const Mat3 r = quatToMatrix(t.rotation);
-    const Vec3 axis{r.m[0][1], r.m[1][1], r.m[2][1]};
+    const Vec3 axis{r.rows[0][1], r.rows[1][1], r.rows[2][1]};
     const Vec3 top = t.center + axis * t.half_height, bottom = t.center - axis * t.half_height;
     double worst_out = -HUGE_VAL;
     for (int i = 0; i < 20000; ++i) {

@@ -17,20 +17,20 @@ Mat3 mul(const Mat3& a, const Mat3& b) {
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
             for (int k = 0; k < 3; ++k)
-                r.m[i][j] += a.m[i][k] * b.m[k][j];
+                r.rows[i][j] += a.rows[i][k] * b.rows[k][j];
     return r;
 }
 Mat3 transpose(const Mat3& a) {
     Mat3 r;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
-            r.m[i][j] = a.m[j][i];
+            r.rows[i][j] = a.rows[j][i];
     return r;
 }
 Mat3 diag(Vec3 d) {
     Mat3 r;
     for (int i = 0; i < 3; ++i)
-        r.m[i][i] = d[i];
+        r.rows[i][i] = d[i];
     return r;
 }
 Mat3 quatToMat(Quat q) {
@@ -38,20 +38,20 @@ Mat3 quatToMat(Quat q) {
     Mat3 r;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
-            r.m[i][j] = m.at(i, j);
+            r.rows[i][j] = m.at(i, j);
     return r;
 }
 Vec3 apply(const Mat3& a, Vec3 v) {
-    return {dot({a.m[0][0], a.m[0][1], a.m[0][2]}, v), dot({a.m[1][0], a.m[1][1], a.m[1][2]}, v),
-            dot({a.m[2][0], a.m[2][1], a.m[2][2]}, v)};
+    return {dot({a.rows[0][0], a.rows[0][1], a.rows[0][2]}, v), dot({a.rows[1][0], a.rows[1][1], a.rows[1][2]}, v),
+            dot({a.rows[2][0], a.rows[2][1], a.rows[2][2]}, v)};
 }
-Vec3 column(const Mat3& a, int c) { return {a.m[0][c], a.m[1][c], a.m[2][c]}; }
+Vec3 column(const Mat3& a, int c) { return {a.rows[0][c], a.rows[1][c], a.rows[2][c]}; }
 double det(const Mat3& a) { return dot(column(a, 0), cross(column(a, 1), column(a, 2))); }
 
 void expectMatNear(const Mat3& a, const Mat3& b, double tol) {
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
-            EXPECT_NEAR(a.m[i][j], b.m[i][j], tol) << "entry " << i << "," << j;
+            EXPECT_NEAR(a.rows[i][j], b.rows[i][j], tol) << "entry " << i << "," << j;
 }
 void expectVecNear(Vec3 a, Vec3 b, double tol) {
     EXPECT_NEAR(a.x, b.x, tol);
@@ -155,7 +155,7 @@ TEST(MassTest, BoxMatchesClosedFormForHullAndMesh) {
         expectVecNear(mass->center_of_mass, {-2, 7, 0.25}, 1e-14);
         expectMatNear(mass->inertia, expected, 1e-9);
         // Moments ascending: z (a²+b²) < y (a²+c²) < x (b²+c²); the frame is a permutation of the axes.
-        expectVecNear(mass->principal_moments, {expected.m[2][2], expected.m[1][1], expected.m[0][0]}, 1e-9);
+        expectVecNear(mass->principal_moments, {expected.rows[2][2], expected.rows[1][1], expected.rows[0][0]}, 1e-9);
         const Mat3 r = quatToMat(mass->principal_orientation);
         EXPECT_NEAR(std::fabs(column(r, 0).z), 1.0, 1e-14);
         EXPECT_NEAR(std::fabs(column(r, 1).y), 1.0, 1e-14);
@@ -216,12 +216,12 @@ TEST(MassTest, GeneralTetrahedronMatchesTonon) {
     const Mat3 expected{{{{a, -c1, -b1}, {-c1, b, -a1}, {-b1, -a1, c}}}};
     expectMatNear(mass->inertia, expected, 1e-9 * a);
     // Tonon's published numbers for this example (its inputs are rounded to 5 decimals, hence 1e-7 relative).
-    EXPECT_NEAR(mass->inertia.m[0][0], 43520.33257, 1e-7 * 194711.0);
-    EXPECT_NEAR(mass->inertia.m[1][1], 194711.28938, 1e-7 * 194711.0);
-    EXPECT_NEAR(mass->inertia.m[2][2], 191168.76173, 1e-7 * 194711.0);
-    EXPECT_NEAR(mass->inertia.m[1][2], -4417.66150, 1e-7 * 194711.0);
-    EXPECT_NEAR(mass->inertia.m[0][2], 46343.16662, 1e-7 * 194711.0);
-    EXPECT_NEAR(mass->inertia.m[0][1], -11996.20119, 1e-7 * 194711.0);
+    EXPECT_NEAR(mass->inertia.rows[0][0], 43520.33257, 1e-7 * 194711.0);
+    EXPECT_NEAR(mass->inertia.rows[1][1], 194711.28938, 1e-7 * 194711.0);
+    EXPECT_NEAR(mass->inertia.rows[2][2], 191168.76173, 1e-7 * 194711.0);
+    EXPECT_NEAR(mass->inertia.rows[1][2], -4417.66150, 1e-7 * 194711.0);
+    EXPECT_NEAR(mass->inertia.rows[0][2], 46343.16662, 1e-7 * 194711.0);
+    EXPECT_NEAR(mass->inertia.rows[0][1], -11996.20119, 1e-7 * 194711.0);
     expectProperFrame(*mass, 1e-9);
 }
 
@@ -305,7 +305,7 @@ TEST(MassTest, FarTranslationChangesOnlyTheCentre) {
         auto moved = computeHullMass(makeUnitTetrahedron(shift), 1.0);
         ASSERT_TRUE(moved.ok()) << moved.error().message();
         EXPECT_NEAR(moved->volume, reference->volume, 1e-12 * reference->volume) << offset;
-        expectMatNear(moved->inertia, reference->inertia, 1e-12 * reference->inertia.m[0][0]);
+        expectMatNear(moved->inertia, reference->inertia, 1e-12 * reference->inertia.rows[0][0]);
         // The centre moves by the shift, to the last bit the coordinates can hold.
         const double ulp = std::nextafter(offset, HUGE_VAL) - offset;
         expectVecNear(moved->center_of_mass, reference->center_of_mass + shift, ulp);
@@ -462,7 +462,7 @@ TEST(MassTest, ScaleMassScalesMassAndInertiaOnly) {
     EXPECT_EQ(scaled.principal_moments, mass->principal_moments * 0.5);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
-            EXPECT_EQ(scaled.inertia.m[i][j], mass->inertia.m[i][j] * 0.5);
+            EXPECT_EQ(scaled.inertia.rows[i][j], mass->inertia.rows[i][j] * 0.5);
 }
 
 // --- metric frames: joint-local units -> metres -----------------------------------------------------------------
@@ -471,7 +471,7 @@ Mat4 linearToMat4(const Mat3& l) {
     Mat4 m;
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c)
-            m.at(r, c) = l.m[r][c];
+            m.at(r, c) = l.rows[r][c];
     m.at(0, 3) = 7;  // translation never matters
     return m;
 }
@@ -482,7 +482,7 @@ Mat4 linearToMat4(const Mat3& l) {
 TEST(MetricMass, UniformScaleGivesKilogramsAndKgM2) {
     const Mat3 r = rotationFromQuat(0.3, -0.2, 0.5, 0.8);
     Mat3 l = r;
-    for (auto& row : l.m)
+    for (auto& row : l.rows)
         for (double& v : row)
             v *= 0.01;
     auto frame = computeMetricFrame(linearToMat4(l));
@@ -490,8 +490,8 @@ TEST(MetricMass, UniformScaleGivesKilogramsAndKgM2) {
     EXPECT_TRUE(frame->uniform);
     EXPECT_FALSE(frame->mirrored);
     EXPECT_NEAR(frame->metres_per_unit, 0.01, 1e-17);
-    EXPECT_EQ(frame->stretch.m[0][1], 0.0);
-    EXPECT_EQ(frame->stretch.m[0][0], frame->metres_per_unit);
+    EXPECT_EQ(frame->stretch.rows[0][1], 0.0);
+    EXPECT_EQ(frame->stretch.rows[0][0], frame->metres_per_unit);
 
     const ConvexHull box = makeBox(200, 100, 50, {10, 20, 30});
     auto m = computeHullMassMetric(box, 1000, frame->stretch);
@@ -501,7 +501,7 @@ TEST(MetricMass, UniformScaleGivesKilogramsAndKgM2) {
     EXPECT_NEAR(m->mass, 1000.0, 1e-9);
     expectVecNear(m->center_of_mass, {10, 20, 30}, 1e-9);
     const double mass = 1000;
-    expectVecNear({m->inertia.m[0][0], m->inertia.m[1][1], m->inertia.m[2][2]},
+    expectVecNear({m->inertia.rows[0][0], m->inertia.rows[1][1], m->inertia.rows[2][2]},
                   {mass * (1 + 0.25) / 12, mass * (4 + 0.25) / 12, mass * (4 + 1) / 12}, 1e-9);
     expectProperFrame(*m, 1e-9);
 }
@@ -521,7 +521,7 @@ TEST(MetricMass, NonUniformAndShearedScaleAreExact) {
     EXPECT_NEAR(m->volume_m3, 6, 1e-12);
     EXPECT_NEAR(m->volume, 2, 1e-12);
     EXPECT_NEAR(m->mass, 60, 1e-10);
-    expectVecNear({m->inertia.m[0][0], m->inertia.m[1][1], m->inertia.m[2][2]},
+    expectVecNear({m->inertia.rows[0][0], m->inertia.rows[1][1], m->inertia.rows[2][2]},
                   {60 * (1 + 9) / 12.0, 60 * (4 + 9) / 12.0, 60 * (4 + 1) / 12.0}, 1e-9);
 
     // A sheared L = Q·P (Q a rotation): the stretch comes back as P, and the mass as the P-mapped hull's, which has

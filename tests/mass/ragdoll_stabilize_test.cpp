@@ -31,11 +31,11 @@ Mat3 randomInertia(std::mt19937_64& rng, double scale) {
             double s = 0;
             for (int k = 0; k < 3; ++k)
                 s += r[i][k] * d[k] * r[j][k];
-            m.m[size_t(i)][size_t(j)] = s;
+            m.rows[size_t(i)][size_t(j)] = s;
         }
     for (int i = 0; i < 3; ++i)
         for (int j = i + 1; j < 3; ++j)
-            m.m[size_t(j)][size_t(i)] = m.m[size_t(i)][size_t(j)];
+            m.rows[size_t(j)][size_t(i)] = m.rows[size_t(i)][size_t(j)];
     return m;
 }
 
@@ -109,7 +109,7 @@ TEST(RagdollStabilize, MassKeptRatiosBoundedMomentsRaised) {
         std::vector<Vec3> scaled(bodies.size());
         for (size_t i = 0; i < bodies.size(); ++i) {
             Mat3 m = bodies[i].inertia;
-            for (auto& row : m.m)
+            for (auto& row : m.rows)
                 for (double& v : row)
                     v *= (*r)[i].mass / bodies[i].mass;
             scaled[i] = momentsOf(m);
@@ -138,7 +138,7 @@ TEST(RagdollStabilize, MassKeptRatiosBoundedMomentsRaised) {
         for (const StabilizedMass& s : *r)
             for (int a = 0; a < 3; ++a)
                 for (int b = 0; b < 3; ++b)
-                    EXPECT_EQ(s.inertia.m[size_t(a)][size_t(b)], s.inertia.m[size_t(b)][size_t(a)]);
+                    EXPECT_EQ(s.inertia.rows[size_t(a)][size_t(b)], s.inertia.rows[size_t(b)][size_t(a)]);
     }
 }
 
@@ -150,7 +150,7 @@ TEST(RagdollStabilize, KnownTwoBodyChain) {
     EXPECT_NEAR((*r)[0].mass, 12 / 1.8, 1e-12);
     EXPECT_NEAR((*r)[1].mass, 12 * 0.8 / 1.8, 1e-12);
     // Inertia scaled with the mass.
-    EXPECT_NEAR((*r)[1].inertia.m[0][0], 0.3 * (12 * 0.8 / 1.8) / 2, 1e-12);
+    EXPECT_NEAR((*r)[1].inertia.rows[0][0], 0.3 * (12 * 0.8 / 1.8) / 2, 1e-12);
     // Parent: own largest 1 * (12/1.8)/10 = 0.6667; child's largest 0.3 * 2.4 = 1.44 -> raised to min(1.333, 1.44).
     const double own = 1 * (12 / 1.8) / 10;
     const double child = 0.3 * (12 * 0.8 / 1.8) / 2;
@@ -179,8 +179,8 @@ TEST(RagdollStabilize, RepeatingIsIdempotentWhereTheCapIsNotInForce) {
             EXPECT_NEAR((*twice)[i].mass, (*once)[i].mass, 1e-12 * (*once)[i].mass);
             for (int a = 0; a < 3; ++a)
                 for (int b = 0; b < 3; ++b)
-                    EXPECT_NEAR((*twice)[i].inertia.m[size_t(a)][size_t(b)], (*once)[i].inertia.m[size_t(a)][size_t(b)],
-                                1e-12);
+                    EXPECT_NEAR((*twice)[i].inertia.rows[size_t(a)][size_t(b)],
+                                (*once)[i].inertia.rows[size_t(a)][size_t(b)], 1e-12);
         }
     }
 }
@@ -209,7 +209,7 @@ TEST(RagdollStabilize, ErrorsNameTheBody) {
     ASSERT_FALSE(r.ok());
     EXPECT_NE(r.error().what.find("cycle"), std::string::npos);
     Mat3 nan_inertia = diagonal(1, 1, 1);
-    nan_inertia.m[0][1] = std::nan("");
+    nan_inertia.rows[0][1] = std::nan("");
     r = stabilizeRagdollMasses(std::vector<RagdollMass>{{1, nan_inertia, -1}});
     EXPECT_EQ(r.error().code, "bad-mass");
     EXPECT_TRUE(stabilizeRagdollMasses(std::vector<RagdollMass>{}).ok());

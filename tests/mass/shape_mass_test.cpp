@@ -17,7 +17,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-Vec3 col(const Mat3& r, int c) { return {r.m[0][c], r.m[1][c], r.m[2][c]}; }
+Vec3 col(const Mat3& r, int c) { return {r.rows[0][c], r.rows[1][c], r.rows[2][c]}; }
 Vec3 apply(const Mat3& r, Vec3 v) { return col(r, 0) * v.x + col(r, 1) * v.y + col(r, 2) * v.z; }
 Quat axisAngle(Vec3 axis, double angle) {
     const Vec3 a = axis / length(axis) * std::sin(angle / 2);
@@ -25,7 +25,7 @@ Quat axisAngle(Vec3 axis, double angle) {
 }
 double maxAbs(const Mat3& a) {
     double m = 0;
-    for (const auto& row : a.m)
+    for (const auto& row : a.rows)
         for (double x : row)
             m = std::max(m, std::fabs(x));
     return m;
@@ -34,7 +34,7 @@ double maxDiff(const Mat3& a, const Mat3& b) {
     double m = 0;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
-            m = std::max(m, std::fabs(a.m[i][j] - b.m[i][j]));
+            m = std::max(m, std::fabs(a.rows[i][j] - b.rows[i][j]));
     return m;
 }
 
@@ -113,7 +113,7 @@ TEST(ShapeMass, SphereClosedForm) {
     EXPECT_NEAR(m.mass, 3 * v, 1e-12 * v);
     EXPECT_EQ(m.center_of_mass, kFar);
     for (int i = 0; i < 3; ++i) {
-        EXPECT_NEAR(m.inertia.m[i][i], 0.4 * 3 * v * 6.25, 1e-12 * v);
+        EXPECT_NEAR(m.inertia.rows[i][i], 0.4 * 3 * v * 6.25, 1e-12 * v);
         EXPECT_NEAR(m.principal_moments[i], 0.4 * 3 * v * 6.25, 1e-12 * v);
     }
 }
@@ -137,9 +137,9 @@ TEST(ShapeMass, BoxMatchesHullSummation) {
     Result<MassProperties> loc = computeShapeMassLocal(b, 2);
     ASSERT_TRUE(loc.ok());
     const double mass = 2 * 27;
-    EXPECT_NEAR(loc->inertia.m[0][0], mass / 3 * (0.75 * 0.75 + 9), 1e-12 * mass);
-    EXPECT_NEAR(loc->inertia.m[1][1], mass / 3 * (1.5 * 1.5 + 9), 1e-12 * mass);
-    EXPECT_NEAR(loc->inertia.m[2][2], mass / 3 * (1.5 * 1.5 + 0.75 * 0.75), 1e-12 * mass);
+    EXPECT_NEAR(loc->inertia.rows[0][0], mass / 3 * (0.75 * 0.75 + 9), 1e-12 * mass);
+    EXPECT_NEAR(loc->inertia.rows[1][1], mass / 3 * (1.5 * 1.5 + 9), 1e-12 * mass);
+    EXPECT_NEAR(loc->inertia.rows[2][2], mass / 3 * (1.5 * 1.5 + 0.75 * 0.75), 1e-12 * mass);
 }
 
 TEST(ShapeMass, CapsuleClosedFormEqualsTaperedIntegration) {
@@ -217,7 +217,7 @@ TEST(ShapeMass, PrincipalFrameReproducesInertia) {
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j)
                 for (int k = 0; k < 3; ++k)
-                    back.m[i][j] += p.m[i][k] * m.principal_moments[k] * p.m[j][k];
+                    back.rows[i][j] += p.rows[i][k] * m.principal_moments[k] * p.rows[j][k];
         EXPECT_LT(maxDiff(back, m.inertia), 1e-12 * maxAbs(m.inertia));
         EXPECT_GE(m.principal_orientation.w, 0);
     }

@@ -83,7 +83,7 @@ Json expectedBodyJson(const ExpectedBody& body, double density) {
     j["mass"] = mass.mass;
     j["centerOfMass"] = vec3Json(mass.center_of_mass);
     Json inertia = Json::array();
-    for (const auto& row : mass.inertia.m)
+    for (const auto& row : mass.inertia.rows)
         inertia.push_back(Json::array({row[0], row[1], row[2]}));
     j["inertia"] = inertia;
     return j;

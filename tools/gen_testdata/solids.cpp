@@ -30,7 +30,7 @@ Moments momentsFromCentral(double volume, Vec3 c, const Mat3& central) {
     m.first = c * volume;
     for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j)
-            m.second.m[i][j] = central.m[i][j] + volume * c[i] * c[j];
+            m.second.rows[i][j] = central.rows[i][j] + volume * c[i] * c[j];
     }
     return m;
 }
@@ -43,7 +43,7 @@ Moments addMoments(const Moments& a, const Moments& b) {
     r.first = a.first + b.first;
     for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j)
-            r.second.m[i][j] = a.second.m[i][j] + b.second.m[i][j];
+            r.second.rows[i][j] = a.second.rows[i][j] + b.second.rows[i][j];
     }
     return r;
 }
@@ -53,17 +53,17 @@ Moments boxMoments(Vec3 min, Vec3 max) {
     const double volume = s.x * s.y * s.z;
     Mat3 central;
     for (int i = 0; i < 3; ++i)
-        central.m[i][i] = volume * s[i] * s[i] / 12.0;
+        central.rows[i][i] = volume * s[i] * s[i] / 12.0;
     return momentsFromCentral(volume, (min + max) * 0.5, central);
 }
 
 Moments rightPrismMoments(double x0, double y0, double a, double b, double z0, double t) {
     const double volume = a * b * t / 2.0;
     Mat3 central;
-    central.m[0][0] = volume * a * a / 18.0;
-    central.m[1][1] = volume * b * b / 18.0;
-    central.m[2][2] = volume * t * t / 12.0;
-    central.m[0][1] = central.m[1][0] = -volume * a * b / 36.0;
+    central.rows[0][0] = volume * a * a / 18.0;
+    central.rows[1][1] = volume * b * b / 18.0;
+    central.rows[2][2] = volume * t * t / 12.0;
+    central.rows[0][1] = central.rows[1][0] = -volume * a * b / 36.0;
     return momentsFromCentral(volume, {x0 + a / 3.0, y0 + b / 3.0, z0 + t / 2.0}, central);
 }
 
@@ -76,9 +76,9 @@ Moments prismatoidMoments(double x0, double x1, double hy0, double hz0, double h
     Moments m;
     m.volume = length * integrateUnit(area);
     m.first = {length * integrateUnit(multiplyPoly(x, area)), 0.0, 0.0};
-    m.second.m[0][0] = length * integrateUnit(multiplyPoly(multiplyPoly(x, x), area));
-    m.second.m[1][1] = length * integrateUnit(multiplyPoly(Poly{4.0 / 3.0}, multiplyPoly(hy3, hz)));
-    m.second.m[2][2] = length * integrateUnit(multiplyPoly(Poly{4.0 / 3.0}, multiplyPoly(hy, hz3)));
+    m.second.rows[0][0] = length * integrateUnit(multiplyPoly(multiplyPoly(x, x), area));
+    m.second.rows[1][1] = length * integrateUnit(multiplyPoly(Poly{4.0 / 3.0}, multiplyPoly(hy3, hz)));
+    m.second.rows[2][2] = length * integrateUnit(multiplyPoly(Poly{4.0 / 3.0}, multiplyPoly(hy, hz3)));
     return m;  // the cross-section is symmetric in y and in z: ∫y, ∫z and every product integral vanish
 }
 
@@ -91,13 +91,13 @@ MassExpectation massFromMoments(const Moments& moments, double density) {
     Mat3 central;
     for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j)
-            central.m[i][j] = moments.second.m[i][j] - moments.volume * c[i] * c[j];
+            central.rows[i][j] = moments.second.rows[i][j] - moments.volume * c[i] * c[j];
     }
-    const double trace = central.m[0][0] + central.m[1][1] + central.m[2][2];
+    const double trace = central.rows[0][0] + central.rows[1][1] + central.rows[2][2];
     for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j) {
-            const double value = density * ((i == j ? trace : 0.0) - central.m[i][j]);
-            e.inertia.m[i][j] = value == 0.0 ? 0.0 : value;  // no -0 in the expectation files
+            const double value = density * ((i == j ? trace : 0.0) - central.rows[i][j]);
+            e.inertia.rows[i][j] = value == 0.0 ? 0.0 : value;  // no -0 in the expectation files
         }
     }
     return e;
