@@ -6,10 +6,10 @@
 #include "common/input_file.h"
 #include "common/json_nesting.h"
 #include "common/name_match.h"
+#include "cook/cook_options.h"
 
 #include <cmath>
 #include <functional>
-#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -31,16 +31,9 @@ struct ConfigError {
 // "/" + the key as one RFC 6901 reference token.
 std::string token(const std::string& key) { return "/" + escapePointerToken(key); }
 
-std::string getString(const Json& v, const std::string& p, std::initializer_list<const char*> allowed = {}) {
+std::string getString(const Json& v, const std::string& p) {
     if (!v.is_string()) fail(p, "expected a string");
-    std::string s = v.get<std::string>();
-    if (allowed.size() == 0) return s;
-    std::string list;
-    for (const char* a : allowed) {
-        if (s == a) return s;
-        list += std::string(list.empty() ? "" : ", ") + a;
-    }
-    fail(p, "expected one of " + list);
+    return v.get<std::string>();
 }
 
 double getNumber(const Json& v, const std::string& p, double min, double max, bool exclusive_min = false) {
@@ -73,95 +66,50 @@ bool getBool(const Json& v, const std::string& p) {
     return v.get<bool>();
 }
 
-HullMode hullMode(const std::string& s) {
-    return s == "simplified" ? HullMode::Simplified : (s == "planes" ? HullMode::Planes : HullMode::Full);
+// Reads and checks one value of `row`'s kind at JSON pointer `p`, with the table's range and enum names.
+OptionValue readValue(const CookOption& row, const Json& v, const std::string& p) {
+    OptionValue out;
+    switch (row.kind) {
+        case OptionKind::Int:
+            out.integer = getInt(v, p, static_cast<int64_t>(row.min), static_cast<int64_t>(row.max));
+            break;
+        case OptionKind::Number:
+            out.number = getNumber(v, p, row.min, row.max, row.min_exclusive);
+            break;
+        case OptionKind::Enum: {
+            if (!v.is_string()) fail(p, "expected a string");
+            if (!row.choiceValue(v.get<std::string>(), out.choice)) fail(p, "expected one of " + row.choiceList());
+            break;
+        }
+        case OptionKind::String:
+            out.text = getString(v, p);
+            break;
+        case OptionKind::Regex:
+            out.text = getRegex(v, p);
+            break;
+        case OptionKind::Bool:
+            out.flag = getBool(v, p);
+            break;
+        case OptionKind::Range: {
+            if (!v.is_array() || v.size() != 2) fail(p, "expected [min, max] in degrees");
+            out.low = getNumber(v[0], p + "/0", row.min, row.max);
+            out.high = getNumber(v[1], p + "/1", row.min, row.max);
+            if (!(out.low < out.high))
+                fail(p, "the " + std::string(row.range_noun) + " minimum must be below its maximum");
+            break;
+        }
+    }
+    return out;
 }
 
-Engine engine(const std::string& s) {
-    if (s == "physx") return Engine::PhysX;
-    if (s == "physx-gpu") return Engine::PhysXGpu;
-    if (s == "jolt") return Engine::Jolt;
-    if (s == "bullet") return Engine::Bullet;
-    if (s == "unity") return Engine::Unity;
-    return Engine::None;
-}
-
-// One top-level key: the command-line option it mirrors, and how to apply its value.
-struct TopKey {
-    const char* key;
-    const char* option;
-    std::function<void(const Json&, const std::string&, CookSettings&)> apply;
-};
-
-const std::vector<TopKey>& topKeys() {
-    static const std::vector<TopKey> keys{
-        {"hull", "--hull",
-         [](const Json& v, const std::string& p, CookSettings& s) {
-             s.hull.mode = hullMode(getString(v, p, {"full", "simplified", "planes"}));
-         }},
-        {"shape", "--shape",
-         [](const Json& v, const std::string& p, CookSettings& s) {
-             s.shape =
-                 *parseShapeMode(getString(v, p, {"convex", "sphere", "box", "capsule", "tapered-capsule", "auto"}));
-         }},
-        {"coverage", "--coverage",
-         [](const Json& v, const std::string& p, CookSettings& s) {
-             const std::string mode = getString(v, p, {"auto", "always", "never"});
-             s.coverage = mode == "always"  ? CoverageMode::Always
-                          : mode == "never" ? CoverageMode::Never
-                                            : CoverageMode::Auto;
-         }},
-        {"autoMaxExcess", "--auto-max-excess",
-         [](const Json& v, const std::string& p, CookSettings& s) { s.auto_max_excess = getNumber(v, p, 1, 1e6); }},
-        {"maxVertices", "--max-vertices",
-         [](const Json& v, const std::string& p, CookSettings& s) { s.hull.max_vertices = getInt(v, p, 4, 100000); }},
-        {"maxPlanes", "--max-planes",
-         [](const Json& v, const std::string& p, CookSettings& s) { s.hull.max_planes = getInt(v, p, 4, 100000); }},
-        {"tolerance", "--tolerance",
-         [](const Json& v, const std::string& p, CookSettings& s) { s.hull.tolerance = getNumber(v, p, 0, 1); }},
-        {"quantizePlanes", "--quantize-planes",
-         [](const Json& v, const std::string& p, CookSettings& s) {
-             s.hull.quantize_planes = getInt(v, p, 0, 1 << 20);
-         }},
-        {"engine", "--engine",
-         [](const Json& v, const std::string& p, CookSettings& s) {
-             s.hull.engine = engine(getString(v, p, {"none", "physx", "physx-gpu", "jolt", "bullet", "unity"}));
-         }},
-        {"assign", "--assign",
-         [](const Json& v, const std::string& p, CookSettings& s) {
-             const std::string mode = getString(v, p, {"dominant", "threshold", "split"});
-             s.partition.assign = mode == "threshold" ? AssignMode::Threshold
-                                  : mode == "split"   ? AssignMode::Split
-                                                      : AssignMode::Dominant;
-         }},
-        {"weightThreshold", "--weight-threshold",
-         [](const Json& v, const std::string& p, CookSettings& s) {
-             s.partition.weight_threshold = getNumber(v, p, 0, 1, true);
-         }},
-        {"minPoints", "--min-points",
-         [](const Json& v, const std::string& p, CookSettings& s) {
-             s.partition.min_points = getInt(v, p, 0, 1 << 30);
-         }},
-        {"minSize", "--min-size",
-         [](const Json& v, const std::string& p, CookSettings& s) {
-             s.partition.min_size = getNumber(v, p, 0, std::numeric_limits<double>::max());
-         }},
-        {"include", "--include",
-         [](const Json& v, const std::string& p, CookSettings& s) { s.partition.include_regex = getRegex(v, p); }},
-        {"exclude", "--exclude",
-         [](const Json& v, const std::string& p, CookSettings& s) { s.partition.exclude_regex = getRegex(v, p); }},
-        {"flatThickness", "--flat-thickness",
-         [](const Json& v, const std::string& p, CookSettings& s) { s.flat_thickness = getNumber(v, p, 0, 1); }},
-        {"density", "--density",
-         [](const Json& v, const std::string& p, CookSettings& s) {
-             s.density = getNumber(v, p, 0, std::numeric_limits<double>::max(), true);
-         }},
-        {"totalMass", "--total-mass",
-         [](const Json& v, const std::string& p, CookSettings& s) {
-             s.total_mass = getNumber(v, p, 0, std::numeric_limits<double>::max(), true);
-         }},
-    };
-    return keys;
+// "hull, shape, ..." : the keys the table knows, top level or per joint.
+std::string knownKeys(bool per_joint) {
+    std::string list;
+    for (const CookOption& row : cookOptions()) {
+        const char* key = per_joint ? row.joint_key : row.key;
+        if (key) list += std::string(list.empty() ? "" : ", ") + key;
+    }
+    return list;
 }
 
 JointOverride readOverride(const std::string& pattern, const Json& v, const std::string& p,
@@ -172,48 +120,13 @@ JointOverride readOverride(const std::string& pattern, const Json& v, const std:
     o.pattern = pattern;
     for (const auto& [key, value] : v.items()) {
         const std::string kp = p + token(key);
-        if (key == "exclude") {
-            o.exclude = getBool(value, kp);
-        } else if (key == "mergeChildren") {
-            o.merge_children = getBool(value, kp);
-        } else if (key == "hull") {
-            const HullMode mode = hullMode(getString(value, kp, {"full", "simplified", "planes"}));
-            if (!given_on_command_line("--hull")) o.hull = mode;
-        } else if (key == "maxVertices") {
-            const int n = getInt(value, kp, 4, 100000);
-            if (!given_on_command_line("--max-vertices")) o.max_vertices = n;
-        } else if (key == "maxPlanes") {
-            const int n = getInt(value, kp, 4, 100000);
-            if (!given_on_command_line("--max-planes")) o.max_planes = n;
-        } else if (key == "tolerance") {
-            const double t = getNumber(value, kp, 0, 1);
-            if (!given_on_command_line("--tolerance")) o.tolerance = t;
-        } else if (key == "swing") {
-            o.swing_deg = getNumber(value, kp, 0, 180, true);
-        } else if (key == "twist") {
-            if (!value.is_array() || value.size() != 2) fail(kp, "expected [min, max] in degrees");
-            const double lo = getNumber(value[0], kp + "/0", -180, 180);
-            const double hi = getNumber(value[1], kp + "/1", -180, 180);
-            if (!(lo < hi)) fail(kp, "the twist minimum must be below its maximum");
-            o.twist_deg = std::make_pair(lo, hi);
-        } else if (key == "swing1" || key == "swing2") {
-            if (!value.is_array() || value.size() != 2) fail(kp, "expected [min, max] in degrees");
-            const double lo = getNumber(value[0], kp + "/0", -180, 180);
-            const double hi = getNumber(value[1], kp + "/1", -180, 180);
-            if (!(lo < hi)) fail(kp, "the swing minimum must be below its maximum");
-            (key == "swing1" ? o.swing1_deg : o.swing2_deg) = std::make_pair(lo, hi);
-        } else if (key == "swingLimits") {
-            o.swing_kind =
-                getString(value, kp, {"cone", "axes"}) == "cone" ? SwingLimitKind::Cone : SwingLimitKind::Axes;
-        } else if (key == "shape") {
-            const ShapeMode mode = *parseShapeMode(
-                getString(value, kp, {"convex", "sphere", "box", "capsule", "tapered-capsule", "auto"}));
-            if (!given_on_command_line("--shape")) o.shape = mode;
-        } else {
-            fail(kp,
-                 "unknown per-joint setting (known: exclude, mergeChildren, hull, maxVertices, maxPlanes, "
-                 "tolerance, shape, swing, twist, swing1, swing2, swingLimits)");
-        }
+        const CookOption* row = optionByJointKey(key);
+        if (!row) fail(kp, "unknown per-joint setting (known: " + knownKeys(true) + ")");
+        const OptionValue read = readValue(*row, value, kp);
+        // A hull or shape setting given on the command line beats the override (its value is still checked). The
+        // ragdoll keys (swing, swingLimits) replace the joint's limits whatever the command line's defaults say.
+        const bool cli_wins = row->flag && row->key && given_on_command_line(row->flag);
+        if (!cli_wins) row->set_joint(o, read);
     }
     return o;
 }
@@ -283,20 +196,17 @@ Status applyConfigFile(const std::string& path, CookSettings& settings,
         for (const std::string& key : top_order) {
             if (key == "$schema" || key == "joints" || !seen.insert(key).second) continue;
             const Json& value = root.at(key);
-            const TopKey* known = nullptr;
-            for (const TopKey& k : topKeys()) {
-                if (key == k.key) known = &k;
+            const CookOption* known = optionByKey(key);
+            if (!known) {
+                fail(token(key),
+                     "unknown setting (known: " + knownKeys(false) + "; see schemas/cook-config.schema.json)");
             }
-            if (!known) fail(token(key), "unknown setting (see schemas/cook-config.schema.json)");
             // The command line wins; the value is still checked.
-            CookSettings scratch;
-            known->apply(value, token(key), scratch);
+            const OptionValue read = readValue(*known, value, token(key));
             // --density and --total-mass exclude each other: either on the command line beats both in the file.
             const bool mass_given = given_on_command_line("--density") || given_on_command_line("--total-mass");
             const bool is_mass_key = key == "density" || key == "totalMass";
-            if (!given_on_command_line(known->option) && !(is_mass_key && mass_given)) {
-                known->apply(value, token(key), settings);
-            }
+            if (!given_on_command_line(known->flag) && !(is_mass_key && mass_given)) known->apply(read, settings);
         }
         if (root.contains("density") && root.contains("totalMass")) {
             fail("/totalMass", "density and totalMass exclude each other");

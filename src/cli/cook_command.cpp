@@ -16,6 +16,7 @@
 
 #include "cli/commands.h"
 #include "cli/config.h"
+#include "cli/cook_option_cli.h"
 #include "cli/output_set.h"
 #include "common/parallel.h"
 #include "common/version.h"
@@ -30,14 +31,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
-
-const std::map<std::string, HullMode> kHullModes{
-    {"full", HullMode::Full}, {"simplified", HullMode::Simplified}, {"planes", HullMode::Planes}};
-const std::map<std::string, Engine> kEngines{{"none", Engine::None},          {"physx", Engine::PhysX},
-                                             {"physx-gpu", Engine::PhysXGpu}, {"jolt", Engine::Jolt},
-                                             {"bullet", Engine::Bullet},      {"unity", Engine::Unity}};
-const std::map<std::string, AssignMode> kAssignModes{
-    {"dominant", AssignMode::Dominant}, {"threshold", AssignMode::Threshold}, {"split", AssignMode::Split}};
 
 bool endsWith(const std::string& s, const std::string& suffix) {
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -103,75 +96,13 @@ public:
         sub_->add_option("-o,--output", output_,
                          "Output .json file; with several inputs, a directory (INPUT_STEM.proxy.json each)")
             ->required();
-        sub_->add_option("--hull", hull_mode_,
-                         "full: exact convex hull; simplified: greedy volume-maximising hull with at most "
-                         "--max-vertices vertices (may leave points outside, reported); planes: at most "
-                         "--max-planes planes containing every point (at most 2N-4 vertices)")
-            ->check(CLI::IsMember({"full", "simplified", "planes"}))
-            ->default_str("full");
-        sub_->add_option("--shape", shape_,
-                         "Collision shape per body: convex (the --hull family), sphere, box, capsule, "
-                         "tapered-capsule (each the tightest found containing every point) or auto (the primitive "
-                         "with the least volume, if within --auto-max-excess times the full hull's, else convex)")
-            ->check(CLI::IsMember({"convex", "sphere", "box", "capsule", "tapered-capsule", "auto"}))
-            ->default_str("convex");
-        sub_->add_option("--auto-max-excess", settings_.auto_max_excess,
-                         "--shape auto keeps a primitive only up to this many times the full hull's volume")
-            ->check(CLI::Range(1.0, 1e6))
-            ->default_val(settings_.auto_max_excess);
-        sub_->add_option("--max-vertices", settings_.hull.max_vertices, "Vertex budget of --hull simplified")
-            ->check(CLI::Range(4, 100000))
-            ->default_val(settings_.hull.max_vertices);
-        sub_->add_option("--max-planes", settings_.hull.max_planes, "Plane budget of --hull planes")
-            ->check(CLI::Range(4, 100000))
-            ->default_val(settings_.hull.max_planes);
-        sub_->add_option("--tolerance", settings_.hull.tolerance,
-                         "Stop adding vertices/planes once the next changes the hull by less than T times the "
-                         "bone's size")
-            ->check(CLI::Range(0.0, 1.0))
-            ->default_val(settings_.hull.tolerance);
-        sub_->add_option("--quantize-planes", settings_.hull.quantize_planes,
-                         "Snap plane coefficients so that |s*p| <= K are integers (0: off)")
-            ->check(CLI::Range(0, 1 << 20))
-            ->default_val(0);
-        sub_->add_option("--engine", engine_,
-                         "Apply a physics engine's convex-hull limits: physx (255 vertices/polygons), physx-gpu "
-                         "(64 vertices), jolt, bullet, unity (255 triangles)")
-            ->check(CLI::IsMember({"none", "physx", "physx-gpu", "jolt", "bullet", "unity"}))
-            ->default_str("none");
-        sub_->add_option("--assign", assign_,
-                         "Vertex to bone assignment: split (dominant plus the seam points where two bones' weights are "
-                         "equal, so neighbouring bodies meet), dominant (largest weight) or threshold (every joint "
-                         "with weight >= --weight-threshold)")
-            ->check(CLI::IsMember({"dominant", "threshold", "split"}))
-            ->default_str("split");
-        sub_->add_option("--weight-threshold", settings_.partition.weight_threshold,
-                         "Minimum weight for --assign threshold, in (0, 1]")
-            ->check(CLI::Range(1e-9, 1.0))
-            ->default_val(settings_.partition.weight_threshold);
-        sub_->add_option("--min-points", settings_.partition.min_points,
-                         "Bones with fewer distinct points merge into their nearest ancestor body")
-            ->check(CLI::Range(0, 1 << 30))
-            ->default_val(settings_.partition.min_points);
-        sub_->add_option("--min-size", settings_.partition.min_size,
-                         "Bones whose points' bounding-box diagonal is below S (model units) merge likewise")
-            ->check(CLI::NonNegativeNumber)
-            ->default_val(settings_.partition.min_size);
-        sub_->add_option("--include", settings_.partition.include_regex,
-                         "Only joints whose names match this ECMAScript regex get bodies (others merge upward)");
-        sub_->add_option("--exclude", settings_.partition.exclude_regex,
-                         "Joints whose names match this regex get no body of their own (they merge upward)");
-        sub_->add_option("--flat-thickness", settings_.flat_thickness,
-                         "A flat or linear body with no ancestor body to merge into gets this thickness, relative "
-                         "to its size (0: drop it)")
-            ->check(CLI::Range(0.0, 1.0))
-            ->default_val(settings_.flat_thickness);
-        auto* density = sub_->add_option("--density", settings_.density, "Density in kg/m^3 (hulls mapped to metres)")
-                            ->check(CLI::PositiveNumber)
-                            ->default_val(settings_.density);
-        sub_->add_option("--total-mass", settings_.total_mass, "Distribute this total mass (kg) by volume")
-            ->check(CLI::PositiveNumber)
-            ->excludes(density);
+        // The cook settings come from the option table (cook/cook_options.h): flag, help, check and default.
+        for (const char* flag : {"--hull", "--shape", "--auto-max-excess", "--max-vertices", "--max-planes",
+                                 "--tolerance", "--quantize-planes", "--engine", "--assign", "--weight-threshold",
+                                 "--min-points", "--min-size", "--include", "--exclude", "--flat-thickness"})
+            addCookOption(*sub_, flag, settings_, choices_);
+        auto* density = addCookOption(*sub_, "--density", settings_, choices_);
+        addCookOption(*sub_, "--total-mass", settings_, choices_)->excludes(density);
         sub_->add_option("--jobs", settings_.jobs, "Worker threads (0: one per core); never changes the output")
             ->check(CLI::Range(0, 1024))
             ->default_val(0);
@@ -193,22 +124,12 @@ public:
                          "ragdoll (dynamic bodies joined by limited joints, glTF and JSON)")
             ->check(CLI::IsMember({"kinematic", "dynamic", "ragdoll"}))
             ->default_str("kinematic");
-        sub_->add_option("--limit-margin", settings_.ragdoll.limits.margin_deg,
-                         "--bodies ragdoll: degrees added on each side of the range the animations move a joint")
-            ->check(CLI::Range(0.0, 180.0))
-            ->default_val(settings_.ragdoll.limits.margin_deg);
-        sub_->add_option("--swing", settings_.ragdoll.limits.default_swing_deg,
-                         "--bodies ragdoll: cone half-angle (degrees) of a joint no animation moves")
-            ->check(CLI::Range(1e-9, 180.0))
-            ->default_val(settings_.ragdoll.limits.default_swing_deg);
+        addCookOption(*sub_, "--limit-margin", settings_, choices_);
+        addCookOption(*sub_, "--swing", settings_, choices_);
         sub_->add_option("--twist", twist_,
                          "--bodies ragdoll: MIN,MAX twist range (degrees) of a joint no animation moves")
             ->default_str("-30,30");
-        sub_->add_option("--swing-limits", swing_limits_,
-                         "--bodies ragdoll: axes (each swing axis its own [min, max]: two 1D limits, one-sided "
-                         "ranges stay one-sided) or cone (one circular cone about the twist axis, symmetric)")
-            ->check(CLI::IsMember({"axes", "cone"}))
-            ->default_str("axes");
+        addCookOption(*sub_, "--swing-limits", settings_, choices_);
         sub_->add_flag("--no-stabilize", no_stabilize_,
                        "--bodies ragdoll: keep the exact masses in the glTF (no chain mass-ratio and inertia "
                        "stabilisation)");
@@ -235,11 +156,7 @@ public:
                          "Refuse inputs that would decode more than this many bytes of vertex data (0: 64 times the "
                          "input's size, at least 16 MiB)")
             ->default_val(0);
-        sub_->add_option("--coverage", coverage_,
-                         "Measure how much of the closed skinned mesh the bodies cover (quality.coverage): auto "
-                         "(only up to 300,000 triangles), always or never")
-            ->check(CLI::IsMember({"auto", "always", "never"}))
-            ->default_str("auto");
+        addCookOption(*sub_, "--coverage", settings_, choices_);
         sub_->add_flag("--summary", summary_, "Print a per-body table to stdout");
         sub_->add_flag("--json-log", json_log_,
                        "Log one JSON object per event (warning, cooked, failed) to stderr instead of text");
@@ -250,13 +167,7 @@ public:
     bool chosen() const override { return sub_->parsed(); }
 
     int run() override {
-        settings_.hull.mode = kHullModes.at(hull_mode_);
-        settings_.hull.engine = kEngines.at(engine_);
-        settings_.shape = parseShapeMode(shape_).value_or(ShapeMode::Convex);
-        settings_.partition.assign = kAssignModes.at(assign_);
-        settings_.coverage = coverage_ == "always"  ? CoverageMode::Always
-                             : coverage_ == "never" ? CoverageMode::Never
-                                                    : CoverageMode::Auto;
+        applyChoices(choices_, settings_);  // --hull, --shape, --engine, --assign, --coverage, --swing-limits
         if (!config_file_.empty()) {
             auto applied = applyConfigFile(config_file_, settings_,
                                            [this](const char* option) { return sub_->count(option) > 0; });
@@ -538,11 +449,7 @@ private:
     CLI::App* sub_ = nullptr;
     std::vector<std::string> inputs_;
     std::string output_;
-    std::string hull_mode_ = "full";
-    std::string shape_ = "convex";
-    std::string engine_ = "none";
-    std::string assign_ = "split";
-    std::string coverage_ = "auto";
+    std::map<std::string, std::string> choices_;  // the enum options' names by flag (cook_option_cli.h)
     bool summary_ = false;
     std::string depfile_;
     std::string config_file_;
@@ -552,14 +459,12 @@ private:
     std::vector<std::string> report_paths_;  // one per input when --report is given
     std::string bodies_ = "kinematic";
     std::string twist_;
-    std::string swing_limits_ = "axes";
     bool no_stabilize_ = false;
 
     // --bodies ragdoll and its options into settings_.ragdoll; --twist parsed as "MIN,MAX" degrees.
     Status applyRagdollOptions() {
         settings_.ragdoll.enabled = bodies_ == "ragdoll";
         settings_.ragdoll.stabilize = !no_stabilize_;
-        settings_.ragdoll.limits.swing_kind = swing_limits_ == "cone" ? SwingLimitKind::Cone : SwingLimitKind::Axes;
         if (twist_.empty()) return Ok{};
         double lo = 0, hi = 0;
         char tail = 0;

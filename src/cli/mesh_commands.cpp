@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/cook_option_cli.h"
 #include "export/mesh_writer.h"
 #include "hull/hull.h"
 #include "io/mesh_files.h"
@@ -122,9 +123,6 @@ private:
     Reporter reporter_;
 };
 
-const std::map<std::string, HullMode> kHullModeNames{
-    {"full", HullMode::Full}, {"simplified", HullMode::Simplified}, {"planes", HullMode::Planes}};
-
 class HullCommand final : public Command {
 public:
     void registerOn(CLI::App& app) override {
@@ -133,18 +131,11 @@ public:
                                   ".gltf .glb), written as .obj, .ply, .off or .stl.");
         sub_->add_option("input", input_, "Input mesh file")->required();
         sub_->add_option("-o,--output", output_, "Output .obj, .ply, .off or .stl")->required();
-        sub_->add_option("--hull", mode_, "full, simplified or planes (see 'proxycook cook --help')")
-            ->check(CLI::IsMember({"full", "simplified", "planes"}))
-            ->default_str("full");
-        sub_->add_option("--max-vertices", settings_.max_vertices, "Vertex budget of --hull simplified")
-            ->check(CLI::Range(4, 100000))
-            ->default_val(settings_.max_vertices);
-        sub_->add_option("--max-planes", settings_.max_planes, "Plane budget of --hull planes")
-            ->check(CLI::Range(4, 100000))
-            ->default_val(settings_.max_planes);
-        sub_->add_option("--tolerance", settings_.tolerance, "Relative stop tolerance")
-            ->check(CLI::Range(0.0, 1.0))
-            ->default_val(settings_.tolerance);
+        // The rows of `cook`'s hull options (cook/cook_options.h), with this command's shorter help.
+        addCookOption(*sub_, "--hull", settings_, choices_, "full, simplified or planes (see 'proxycook cook --help')");
+        addCookOption(*sub_, "--max-vertices", settings_, choices_);
+        addCookOption(*sub_, "--max-planes", settings_, choices_);
+        addCookOption(*sub_, "--tolerance", settings_, choices_, "Relative stop tolerance");
         sub_->add_flag("--json", json_, "Print the hull's counts and mass properties as JSON");
         sub_->add_option("--density", density_, "Density for the printed mass, kg per unit^3")
             ->check(CLI::PositiveNumber)
@@ -156,7 +147,8 @@ public:
     bool chosen() const override { return sub_->parsed(); }
 
     int run() override {
-        settings_.mode = kHullModeNames.at(mode_);
+        applyChoices(choices_, settings_);
+        const HullSettings& hull_settings = settings_.hull;
         const std::string extension = fs::path(output_).extension().string();
         auto mesh = loadPlainMesh(input_, load_);
         if (!mesh) return reporter_.fail(mesh.error());
@@ -164,7 +156,7 @@ public:
         // The report's containment is what cook records for the same points (buildHull's check tolerance, against
         // the hull as written), so `hull` and `cook` never disagree on pointsOutside.
         HullReport report;
-        auto hull = buildHull(mesh->vertices, settings_, warnings, report);
+        auto hull = buildHull(mesh->vertices, hull_settings, warnings, report);
         if (!hull) {
             Error error = hull.error();
             error.file = input_;
@@ -207,8 +199,8 @@ private:
     CLI::App* sub_ = nullptr;
     std::string input_;
     std::string output_;
-    std::string mode_ = "full";
-    HullSettings settings_;
+    std::map<std::string, std::string> choices_;  // --hull's name (cook_option_cli.h)
+    CookSettings settings_;                       // only .hull is used
     double density_ = 1000;
     bool json_ = false;
     LoadOptions load_;

@@ -1,5 +1,6 @@
 #include "cook/cook.h"
 #include "common/version.h"
+#include "cook/cook_options.h"
 #include "cook/ragdoll.h"
 
 #include <algorithm>
@@ -269,24 +270,6 @@ void cookBodies(const Partition& partition, const std::vector<int>& indices, con
     }
 }
 
-const char* engineName(Engine engine) {
-    switch (engine) {
-        case Engine::None:
-            return "none";
-        case Engine::PhysX:
-            return "physx";
-        case Engine::PhysXGpu:
-            return "physx-gpu";
-        case Engine::Jolt:
-            return "jolt";
-        case Engine::Bullet:
-            return "bullet";
-        case Engine::Unity:
-            return "unity";
-    }
-    return "none";
-}
-
 bool overrideFlag(const CookSettings& settings, const std::string& name, std::optional<bool> JointOverride::*field) {
     bool value = false;
     for (const JointOverride& o : settings.joint_overrides) {
@@ -467,24 +450,24 @@ ShapeMode shapeModeForJoint(const CookSettings& settings, const std::string& joi
 
 SettingsList describeSettings(const CookSettings& settings) {
     SettingsList list;
+    // The enum names of the option table (cook_options.h), as the command line and the config file spell them.
+    auto name = [](const char* key, auto value) { return std::string(optionChoiceName(key, static_cast<int>(value))); };
     const HullSettings& hull = settings.hull;
     const PartitionSettings& partition = settings.partition;
-    list.emplace_back("hull", std::string(hullModeName(hull.mode)));
+    list.emplace_back("hull", name("hull", hull.mode));
     if (hull.mode == HullMode::Simplified) list.emplace_back("maxVertices", int64_t{hull.max_vertices});
     if (hull.mode == HullMode::Planes) list.emplace_back("maxPlanes", int64_t{hull.max_planes});
     list.emplace_back("tolerance", hull.tolerance);
     list.emplace_back("quantizePlanes", int64_t{hull.quantize_planes});
-    list.emplace_back("engine", std::string(engineName(hull.engine)));
-    list.emplace_back("assign", std::string(partition.assign == AssignMode::Dominant    ? "dominant"
-                                            : partition.assign == AssignMode::Threshold ? "threshold"
-                                                                                        : "split"));
+    list.emplace_back("engine", name("engine", hull.engine));
+    list.emplace_back("assign", name("assign", partition.assign));
     if (partition.assign == AssignMode::Threshold) list.emplace_back("weightThreshold", partition.weight_threshold);
     list.emplace_back("minPoints", int64_t{partition.min_points});
     list.emplace_back("minSize", partition.min_size);
     list.emplace_back("include", partition.include_regex);
     list.emplace_back("exclude", partition.exclude_regex);
     list.emplace_back("flatThickness", settings.flat_thickness);
-    if (settings.shape != ShapeMode::Convex) list.emplace_back("shape", std::string(shapeModeName(settings.shape)));
+    if (settings.shape != ShapeMode::Convex) list.emplace_back("shape", name("shape", settings.shape));
     if (settings.shape == ShapeMode::Auto) list.emplace_back("autoMaxExcess", settings.auto_max_excess);
     if (settings.total_mass > 0) {
         list.emplace_back("totalMass", settings.total_mass);
@@ -494,8 +477,7 @@ SettingsList describeSettings(const CookSettings& settings) {
     if (settings.ragdoll.enabled) {
         list.emplace_back("bodies", std::string("ragdoll"));
         list.emplace_back("limitMargin", settings.ragdoll.limits.margin_deg);
-        list.emplace_back("swingLimits",
-                          std::string(settings.ragdoll.limits.swing_kind == SwingLimitKind::Axes ? "axes" : "cone"));
+        list.emplace_back("swingLimits", name("swingLimits", settings.ragdoll.limits.swing_kind));
         list.emplace_back("swing", settings.ragdoll.limits.default_swing_deg);
         list.emplace_back("twistMin", settings.ragdoll.limits.default_twist_min_deg);
         list.emplace_back("twistMax", settings.ragdoll.limits.default_twist_max_deg);
@@ -508,11 +490,11 @@ SettingsList describeSettings(const CookSettings& settings) {
         const std::string key = "joints[" + o.pattern + "].";
         if (o.exclude) list.emplace_back(key + "exclude", *o.exclude);
         if (o.merge_children) list.emplace_back(key + "mergeChildren", *o.merge_children);
-        if (o.hull) list.emplace_back(key + "hull", std::string(hullModeName(*o.hull)));
+        if (o.hull) list.emplace_back(key + "hull", name("hull", *o.hull));
         if (o.max_vertices) list.emplace_back(key + "maxVertices", int64_t{*o.max_vertices});
         if (o.max_planes) list.emplace_back(key + "maxPlanes", int64_t{*o.max_planes});
         if (o.tolerance) list.emplace_back(key + "tolerance", *o.tolerance);
-        if (o.shape) list.emplace_back(key + "shape", std::string(shapeModeName(*o.shape)));
+        if (o.shape) list.emplace_back(key + "shape", name("shape", *o.shape));
         if (o.swing_deg) list.emplace_back(key + "swing", *o.swing_deg);
         if (o.twist_deg) list.emplace_back(key + "twistMin", o.twist_deg->first);
         if (o.twist_deg) list.emplace_back(key + "twistMax", o.twist_deg->second);
@@ -520,9 +502,7 @@ SettingsList describeSettings(const CookSettings& settings) {
         if (o.swing1_deg) list.emplace_back(key + "swing1Max", o.swing1_deg->second);
         if (o.swing2_deg) list.emplace_back(key + "swing2Min", o.swing2_deg->first);
         if (o.swing2_deg) list.emplace_back(key + "swing2Max", o.swing2_deg->second);
-        if (o.swing_kind)
-            list.emplace_back(key + "swingLimits",
-                              std::string(*o.swing_kind == SwingLimitKind::Axes ? "axes" : "cone"));
+        if (o.swing_kind) list.emplace_back(key + "swingLimits", name("swingLimits", *o.swing_kind));
     }
     return list;
 }
