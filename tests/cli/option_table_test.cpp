@@ -154,9 +154,15 @@ TEST(OptionTable, NamesAreUnique) {
     for (size_t i = 0; i < rows.size(); ++i) {
         const CookOption& row = rows[i];
         EXPECT_TRUE(row.flag || row.key || row.joint_key) << "row " << i;
-        if (row.flag) EXPECT_EQ(optionByFlag(row.flag), &row) << row.flag;
-        if (row.key) EXPECT_EQ(optionByKey(row.key), &row) << row.key;
-        if (row.joint_key) EXPECT_EQ(optionByJointKey(row.joint_key), &row) << row.joint_key;
+        if (row.flag) {
+            EXPECT_EQ(optionByFlag(row.flag), &row) << row.flag;
+        }
+        if (row.key) {
+            EXPECT_EQ(optionByKey(row.key), &row) << row.key;
+        }
+        if (row.joint_key) {
+            EXPECT_EQ(optionByJointKey(row.joint_key), &row) << row.joint_key;
+        }
         if (row.kind != OptionKind::Enum) continue;
         ASSERT_NE(row.default_text, nullptr) << row.flag;
         int value = -1;
