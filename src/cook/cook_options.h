@@ -38,6 +38,9 @@ struct CookOption {
     const char* flag = nullptr;       // "--max-vertices"; nullptr: no command-line option
     const char* key = nullptr;        // top-level config key; nullptr: none
     const char* joint_key = nullptr;  // per-joint config key (under "joints"); nullptr: none
+    // Precedence: a row with a flag and both keys (hull, maxVertices, maxPlanes, tolerance, shape) is a hull setting
+    // the command line wins over per-joint overrides for; a per-joint key without a top-level one (swing,
+    // swingLimits) replaces that joint's value whatever the command line says (src/cli/config.cpp).
     OptionKind kind = OptionKind::Number;
     // Int / Number / Range: the accepted interval. has_max false: no upper bound (max is then the largest double,
     // which the config reader's message still prints, and the schema has no "maximum").
