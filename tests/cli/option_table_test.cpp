@@ -177,5 +177,21 @@ TEST(OptionTable, NamesAreUnique) {
     EXPECT_STREQ(optionChoiceName("swingLimits", static_cast<int>(SwingLimitKind::Cone)), "cone");
 }
 
+// The stages' own names (hull/hull.h hullModeName, used in hull messages; cook/shape_mode.h shapeModeName, used in
+// shape warnings) cannot read the table (the hull stage sits below cook): they must spell every value as it does.
+TEST(OptionTable, StageNamesMatchTheTable) {
+    const CookOption* hull = optionByKey("hull");
+    const CookOption* shape = optionByKey("shape");
+    ASSERT_TRUE(hull && shape);
+    EXPECT_EQ(hull->choices.size(), 3u);
+    for (const auto& [name, value] : hull->choices)
+        EXPECT_STREQ(hullModeName(static_cast<HullMode>(value)), name);
+    EXPECT_EQ(shape->choices.size(), 6u);
+    for (const auto& [name, value] : shape->choices) {
+        EXPECT_STREQ(shapeModeName(static_cast<ShapeMode>(value)), name);
+        EXPECT_EQ(parseShapeMode(name), static_cast<ShapeMode>(value));
+    }
+}
+
 }  // namespace
 }  // namespace proxycook
