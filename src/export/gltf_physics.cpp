@@ -300,109 +300,275 @@ Json omiShape(const Primitive& shape) {
 
 namespace {
 
-Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& document,
-                                                    const std::filesystem::path& input_path,
-                                                    std::string_view input_bytes,
-                                                    const std::filesystem::path& output_path,
-                                                    const GltfPhysicsSettings& settings,
-                                                    const std::map<size_t, std::string>* loaded_buffers) {
-    const std::string file = input_path.string();
-    const std::string out_ext = lowerExtension(output_path);
-    if (out_ext != ".glb" && out_ext != ".gltf")
-        return makeError(ErrorKind::Usage, output_path.string(), {}, "a glTF output must end in .gltf or .glb",
-                         "bad-output");
-    const bool out_glb = out_ext == ".glb";
-    const bool want_khr = settings.flavor != PhysicsFlavor::Omi;
-    const bool want_omi = settings.flavor != PhysicsFlavor::Khr;
+// --- writer state ------------------------------------------------------------------------------------------------
+// Everything the sections below share: the settings, the parsed input, the blob of new binary data, and the index
+// bases of what each section appended (later sections refer to them). One writeGltfPhysics call owns one state.
 
-    auto container = splitGltfContainer(input_bytes, file);
-    if (!container) return container.error();
-    if (Status nesting = checkJsonNesting(container->json, file, "JSON"); !nesting) return nesting.error();
+struct ViewSpec {
+    size_t offset = 0, length = 0;  // bytes into the blob
+    int target = 0;                 // 0: none (Draco)
+};
+
+struct BodyData {
+    size_t position_view = 0, index_view = 0, draco_view = 0;  // into WriterState::views
+    int index_type = kUnsignedInt;
+    DracoEncodedMesh draco;
+};
+
+struct WriterState {
+    WriterState(const ProxyDocument& document_, const std::filesystem::path& input_path_,
+                const std::filesystem::path& output_path_, const GltfPhysicsSettings& settings_,
+                const std::map<size_t, std::string>* loaded_buffers_)
+        : document(document_),
+          settings(settings_),
+          input_path(input_path_),
+          output_path(output_path_),
+          loaded_buffers(loaded_buffers_),
+          file(input_path_.string()),
+          body_count(document_.bodies.size()),
+          want_khr(settings_.flavor != PhysicsFlavor::Omi),
+          want_omi(settings_.flavor != PhysicsFlavor::Khr),
+          draco(static_cast<bool>(settings_.draco_encoder)),
+          helper_nodes(want_khr && settings_.collider_ref == ColliderRef::Node),
+          hidden(settings_.mesh_on_collider_node && settings_.hide_collider_meshes),
+          any_pairs(!document_.disabled_collisions.empty()) {}
+    WriterState(const WriterState&) = delete;  // `top` refers to `root`
+    WriterState& operator=(const WriterState&) = delete;
+
+    const ProxyDocument& document;
+    const GltfPhysicsSettings& settings;
+    const std::filesystem::path& input_path;
+    const std::filesystem::path& output_path;
+    const std::map<size_t, std::string>* loaded_buffers;
+    const std::string file;  // the input as the user named it, for errors
+    const size_t body_count;
+    const bool want_khr, want_omi, draco, helper_nodes, hidden, any_pairs;
+    bool out_glb = false;
+    bool any_primitive = false;
+
+    // parseInput
+    GltfContainer container;
     Json root;
-    try {
-        root = Json::parse(container->json);
-    } catch (const Json::exception& e) {
-        return makeError(ErrorKind::InvalidInput, file, "JSON", std::string("not valid JSON: ") + e.what(), "bad-json");
-    }
-    if (!root.is_object())
-        return makeError(ErrorKind::InvalidInput, file, "JSON", "the root is not an object", "bad-json");
-    // A cooked file cooked again: its earlier bodies go first, so it gets one set (the new one), not two.
-    PreviousCookRemoval previous = removePreviousCook(root);
-    if (previous.buffer0_length && container->bin && *previous.buffer0_length <= container->bin->size())
-        container->bin->resize(*previous.buffer0_length);
+    PreviousCookRemoval previous;
+    // The top-level members we change are moved out of `root` and put back at the end: references into an
+    // ordered_json object do not survive inserting a key into it (its storage is a vector). New members are
+    // appended in first-use order, so the sections must keep taking them in the order they do.
+    TopLevel top{root};
+    size_t input_node_count = 0;
 
-    // The top-level members we change are moved out into locals and put back at the end: references into an
-    // ordered_json object do not survive inserting a key into it (its storage is a vector).
-    TopLevel top(root);
-    Json& nodes = top.array("nodes");
-    const size_t input_node_count = nodes.size();
-    const size_t body_count = document.bodies.size();
-    for (size_t b = 0; b < body_count; ++b) {
-        const ProxyBody& body = document.bodies[b];
+    // checkBodies: disabled partners per body
+    std::vector<std::set<int>> partners;
+
+    // appendBinaryData: the new binary data (each view 4-byte aligned) and where each body's views are
+    std::vector<HullMesh> hulls;
+    std::vector<ViewSpec> views;
+    std::string blob;
+    std::vector<BodyData> data;
+
+    // placeBuffers: the buffer holding the blob and the blob's offset in it; the GLB BIN chunk; side files
+    size_t our_buffer = 0, our_base = 0;
+    std::optional<std::string> out_bin;
+    std::vector<GltfOutputFile> side_files;
+
+    // appendViewsAndAccessors, appendMeshes
+    size_t first_view = 0;
+    std::vector<std::pair<size_t, size_t>> body_accessors;  // POSITION, indices
+    size_t first_mesh = 0;
+
+    // appendDocumentExtensions
+    int first_filter = 0, filters_added = 0, first_shape = 0;
+    std::vector<int> implicit_shape;  // KHR_implicit_shapes index per body, -1 for hull bodies
+
+    // appendNodes
+    size_t first_node = 0;
+
+    GltfPhysicsOutput result;
+};
+
+// --- input checks ------------------------------------------------------------------------------------------------
+// Every member of the input the writer reads, appends to or indexes, checked before any of it is touched, so that
+// a malformed input is an Error (where = its JSON pointer) and never an exception from nlohmann's typed access.
+// loadScene checks most of this already; re-cooks and the fuzz target call the writer on their own.
+
+Error memberError(const std::string& file, const std::string& pointer, const std::string& what) {
+    return makeError(ErrorKind::InvalidInput, file, pointer, what, "bad-member");
+}
+
+// An optional member of `parent`: absent is fine, present must be of the given kind.
+Status checkKind(const Json& parent, const char* key, Json::value_t kind, const std::string& file,
+                 const std::string& pointer) {
+    const auto it = parent.find(key);
+    if (it == parent.end() || it->type() == kind) return Ok{};
+    return memberError(file, pointer + "/" + key,
+                       kind == Json::value_t::array ? "is not an array" : "is not an object");
+}
+
+Status checkStringArray(const Json& root, const char* key, const std::string& file) {
+    if (Status s = checkKind(root, key, Json::value_t::array, file, ""); !s) return s;
+    if (!root.contains(key)) return Ok{};
+    const Json& names = root[key];
+    for (size_t i = 0; i < names.size(); ++i)
+        if (!names[i].is_string())
+            return memberError(file, "/" + std::string(key) + "/" + std::to_string(i), "is not a string");
+    return Ok{};
+}
+
+// A document-level extension object we append to, and the arrays in it we append to.
+Status checkExtensionObject(const Json& extensions, const char* name, std::initializer_list<const char*> arrays,
+                            const std::string& file) {
+    const std::string pointer = "/extensions";
+    if (Status s = checkKind(extensions, name, Json::value_t::object, file, pointer); !s) return s;
+    if (!extensions.contains(name)) return Ok{};
+    for (const char* key : arrays)
+        if (Status s = checkKind(extensions[name], key, Json::value_t::array, file, pointer + "/" + name); !s) return s;
+    return Ok{};
+}
+
+Status checkInputMembers(const Json& root, const std::string& file) {
+    for (const char* key : {"nodes", "meshes", "buffers", "bufferViews", "accessors", "images"})
+        if (Status s = checkKind(root, key, Json::value_t::array, file, ""); !s) return s;
+    for (const char* key : {"extensions", "asset"})
+        if (Status s = checkKind(root, key, Json::value_t::object, file, ""); !s) return s;
+    for (const char* key : {"extensionsUsed", "extensionsRequired"})
+        if (Status s = checkStringArray(root, key, file); !s) return s;
+
+    if (root.contains("nodes")) {
+        const Json& nodes = root["nodes"];
+        for (size_t n = 0; n < nodes.size(); ++n) {
+            const std::string pointer = "/nodes/" + std::to_string(n);
+            if (!nodes[n].is_object()) return memberError(file, pointer, "is not an object");
+            if (Status s = checkKind(nodes[n], "children", Json::value_t::array, file, pointer); !s) return s;
+            if (!nodes[n].contains("children")) continue;
+            const Json& children = nodes[n]["children"];
+            for (size_t c = 0; c < children.size(); ++c)
+                if (!children[c].is_number_unsigned() || children[c].get<uint64_t>() >= nodes.size())
+                    return memberError(file, pointer + "/children/" + std::to_string(c), "is not the index of a node");
+        }
+    }
+    if (root.contains("buffers")) {
+        const Json& buffers = root["buffers"];
+        for (size_t i = 0; i < buffers.size(); ++i) {
+            const std::string pointer = "/buffers/" + std::to_string(i);
+            if (!buffers[i].is_object()) return memberError(file, pointer, "is not an object");
+            if (buffers[i].contains("byteLength") && !buffers[i]["byteLength"].is_number_unsigned())
+                return memberError(file, pointer + "/byteLength", "is not a non-negative integer");
+        }
+    }
+    if (root.contains("images")) {
+        const Json& images = root["images"];
+        for (size_t i = 0; i < images.size(); ++i) {
+            const std::string pointer = "/images/" + std::to_string(i);
+            if (!images[i].is_object()) return memberError(file, pointer, "is not an object");
+            if (images[i].contains("uri") && !images[i]["uri"].is_string())
+                return memberError(file, pointer + "/uri", "is not a string");
+        }
+    }
+    if (root.contains("extensions")) {
+        const Json& extensions = root["extensions"];
+        if (Status s = checkExtensionObject(extensions, kKhrPhysics, {"collisionFilters", "physicsJoints"}, file); !s)
+            return s;
+        if (Status s = checkExtensionObject(extensions, kKhrImplicitShapes, {"shapes"}, file); !s) return s;
+        if (Status s = checkExtensionObject(extensions, kOmiShape, {"shapes"}, file); !s) return s;
+    }
+    if (root.contains("asset") && root["asset"].contains("generator") && !root["asset"]["generator"].is_string())
+        return memberError(file, "/asset/generator", "is not a string");
+    return Ok{};
+}
+
+// --- input -------------------------------------------------------------------------------------------------------
+// The container split, the JSON parsed and checked, and an earlier proxycook cook of it taken out.
+Status parseInput(WriterState& s, std::string_view input_bytes) {
+    const std::string out_ext = lowerExtension(s.output_path);
+    if (out_ext != ".glb" && out_ext != ".gltf")
+        return makeError(ErrorKind::Usage, s.output_path.string(), {}, "a glTF output must end in .gltf or .glb",
+                         "bad-output");
+    s.out_glb = out_ext == ".glb";
+
+    auto container = splitGltfContainer(input_bytes, s.file);
+    if (!container) return container.error();
+    s.container = std::move(*container);
+    if (Status nesting = checkJsonNesting(s.container.json, s.file, "JSON"); !nesting) return nesting.error();
+    try {
+        s.root = Json::parse(s.container.json);
+    } catch (const Json::exception& e) {
+        // The parser's own message says where; a parse error is reported here, never passed on.
+        return makeError(ErrorKind::InvalidInput, s.file, "JSON", std::string("not valid JSON: ") + e.what(),
+                         "bad-json");
+    }
+    if (!s.root.is_object())
+        return makeError(ErrorKind::InvalidInput, s.file, "JSON", "the root is not an object", "bad-json");
+    if (Status members = checkInputMembers(s.root, s.file); !members) return members;
+    // A cooked file cooked again: its earlier bodies go first, so it gets one set (the new one), not two.
+    s.previous = removePreviousCook(s.root);
+    if (s.previous.buffer0_length && s.container.bin && *s.previous.buffer0_length <= s.container.bin->size())
+        s.container.bin->resize(*s.previous.buffer0_length);
+    return Ok{};
+}
+
+// --- bodies ------------------------------------------------------------------------------------------------------
+// What the document must satisfy: joint nodes of the input, one shape per body, disabled pairs naming two bodies.
+Status checkBodies(WriterState& s) {
+    Json& nodes = s.top.array("nodes");
+    s.input_node_count = nodes.size();
+    for (size_t b = 0; b < s.body_count; ++b) {
+        const ProxyBody& body = s.document.bodies[b];
         const std::string where = "body " + std::to_string(b) + " '" + body.name + "'";
-        if (body.node < 0 || static_cast<size_t>(body.node) >= input_node_count || !nodes[body.node].is_object())
-            return makeError(ErrorKind::InvalidInput, file, where,
+        if (body.node < 0 || static_cast<size_t>(body.node) >= s.input_node_count ||
+            !nodes[static_cast<size_t>(body.node)].is_object())
+            return makeError(ErrorKind::InvalidInput, s.file, where,
                              "joint node " + std::to_string(body.node) + " is not a node of the input", "bad-index");
         if (body.shapes.empty() && !body.primitive)
             return makeError(ErrorKind::Processing, {}, where, "the body has no shape", "bad-hull");
         if (body.shapes.size() > 1)
             return makeError(ErrorKind::Unsupported, {}, where,
                              "bodies with more than one shape cannot be written to glTF yet", "compound-body");
+        s.any_primitive = s.any_primitive || body.primitive.has_value();
     }
-    // Disabled partners per body.
-    std::vector<std::set<int>> partners(body_count);
-    for (const auto& [i, j] : document.disabled_collisions) {
-        if (i < 0 || j < 0 || static_cast<size_t>(i) >= body_count || static_cast<size_t>(j) >= body_count || i == j)
+    s.partners.assign(s.body_count, {});
+    for (const auto& [i, j] : s.document.disabled_collisions) {
+        if (i < 0 || j < 0 || static_cast<size_t>(i) >= s.body_count || static_cast<size_t>(j) >= s.body_count ||
+            i == j)
             return makeError(ErrorKind::Processing, {}, "disabled collisions",
                              "pair (" + std::to_string(i) + ", " + std::to_string(j) + ") does not name two bodies",
                              "bad-index");
-        partners[static_cast<size_t>(i)].insert(j);
-        partners[static_cast<size_t>(j)].insert(i);
+        s.partners[static_cast<size_t>(i)].insert(j);
+        s.partners[static_cast<size_t>(j)].insert(i);
     }
+    return Ok{};
+}
 
-    // --- binary data -------------------------------------------------------------------------------------------
-    std::vector<HullMesh> hulls;
-    for (size_t b = 0; b < body_count; ++b) {
-        const std::string body_where = "body " + std::to_string(b) + " '" + document.bodies[b].name + "'";
+// --- binary data -------------------------------------------------------------------------------------------------
+// Per body: float32 positions + uint16/uint32 indices, or one Draco bufferView; the blob ends padded to 4.
+Status appendBinaryData(WriterState& s) {
+    for (size_t b = 0; b < s.body_count; ++b) {
+        const std::string body_where = "body " + std::to_string(b) + " '" + s.document.bodies[b].name + "'";
         Result<HullMesh> mesh = makeError(ErrorKind::Processing, {}, body_where, "no shape", "bad-hull");
-        if (document.bodies[b].primitive) {
+        if (s.document.bodies[b].primitive) {
             // A display mesh of the primitive in its own frame (the collider node's); the collider is the shape.
-            auto display = primitiveMeshLocal(*document.bodies[b].primitive);
+            auto display = primitiveMeshLocal(*s.document.bodies[b].primitive);
             if (!display) return display.error();
             mesh = triangulateHull(*display, body_where);
         } else {
-            mesh = triangulateHull(document.bodies[b].shapes[0], body_where);
+            mesh = triangulateHull(s.document.bodies[b].shapes[0], body_where);
         }
         if (!mesh) return mesh.error();
-        hulls.push_back(std::move(*mesh));
+        s.hulls.push_back(std::move(*mesh));
     }
-    struct ViewSpec {
-        size_t offset = 0, length = 0;
-        int target = 0;  // 0: none (Draco)
+    auto addView = [&s](const std::string& bytes, int target) {
+        padTo4(s.blob);
+        s.views.push_back({s.blob.size(), bytes.size(), target});
+        s.blob += bytes;
+        return s.views.size() - 1;
     };
-    std::vector<ViewSpec> views;
-    std::string blob;
-    auto addView = [&](const std::string& bytes, int target) {
-        padTo4(blob);
-        views.push_back({blob.size(), bytes.size(), target});
-        blob += bytes;
-        return views.size() - 1;
-    };
-    struct BodyData {
-        size_t position_view = 0, index_view = 0, draco_view = 0;
-        int index_type = kUnsignedInt;
-        DracoEncodedMesh draco;
-    };
-    std::vector<BodyData> data(body_count);
-    const bool draco = static_cast<bool>(settings.draco_encoder);
-    for (size_t b = 0; b < body_count; ++b) {
-        const HullMesh& h = hulls[b];
-        BodyData& d = data[b];
-        if (draco) {
-            auto encoded = settings.draco_encoder(h.positions, h.indices);
+    s.data.resize(s.body_count);
+    for (size_t b = 0; b < s.body_count; ++b) {
+        const HullMesh& h = s.hulls[b];
+        BodyData& d = s.data[b];
+        if (s.draco) {
+            auto encoded = s.settings.draco_encoder(h.positions, h.indices);
             if (!encoded)
                 return makeError(encoded.error().kind, {},
-                                 "body " + std::to_string(b) + " '" + document.bodies[b].name + "'",
+                                 "body " + std::to_string(b) + " '" + s.document.bodies[b].name + "'",
                                  "Draco encoding failed: " + encoded.error().what, encoded.error().code);
             d.draco = std::move(*encoded);
             d.draco_view = addView(d.draco.bytes, 0);
@@ -422,20 +588,22 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
         }
         d.index_view = addView(bytes, kElementArrayBuffer);
     }
-    padTo4(blob);
+    padTo4(s.blob);
+    return Ok{};
+}
 
-    // --- buffers -----------------------------------------------------------------------------------------------
-    const std::filesystem::path in_folder = input_path.parent_path().empty() ? "." : input_path.parent_path();
-    const std::filesystem::path out_folder = output_path.parent_path().empty() ? "." : output_path.parent_path();
-    const std::string stem = output_path.stem().string();
-    Json& buffers = top.array("buffers");
-    GltfPhysicsOutput result;
-    std::optional<std::string> out_bin;  // GLB BIN chunk
-    std::vector<GltfOutputFile> side_files;
-    size_t our_buffer = 0, our_base = 0;
+// --- buffers -----------------------------------------------------------------------------------------------------
+// Where the blob goes (see gltf_physics.h, "Buffers"), and every relative buffer and image URI rebased for the
+// output's folder.
+Status placeBuffers(WriterState& s) {
+    const std::string& file = s.file;
+    const std::filesystem::path in_folder = s.input_path.parent_path().empty() ? "." : s.input_path.parent_path();
+    const std::filesystem::path out_folder = s.output_path.parent_path().empty() ? "." : s.output_path.parent_path();
+    const std::string stem = s.output_path.stem().string();
+    Json& buffers = s.top.array("buffers");
     // buffers[0] without a uri is the GLB BIN chunk.
     const bool buffer0_is_bin = !buffers.empty() && buffers[0].is_object() && !buffers[0].contains("uri");
-    if (buffer0_is_bin && !container->bin)
+    if (buffer0_is_bin && !s.container.bin)
         return makeError(ErrorKind::InvalidInput, file, "buffer 0", "has no uri but the file has no GLB BIN chunk",
                          "bad-buffer");
     for (size_t i = 0; i < buffers.size(); ++i) {
@@ -446,22 +614,22 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
             return makeError(ErrorKind::InvalidInput, file, "buffer " + std::to_string(i), "uri is not a string",
                              "bad-buffer");
     }
-    if (out_glb) {
+    if (s.out_glb) {
         std::string bin;
         if (buffers.empty()) {
-            if (!blob.empty()) buffers.push_back(Json::object());
+            if (!s.blob.empty()) buffers.push_back(Json::object());
         } else if (buffer0_is_bin) {
-            bin = *container->bin;
+            bin = *s.container.bin;
         } else {
-            const std::string uri = buffers[0]["uri"].get<std::string>();
+            const std::string uri = buffers[0]["uri"].get<std::string>();  // a string: checked above
             if (isDataUri(uri)) {
                 std::string why;
                 if (!decodeDataUri(uri, bin, &why))
                     return makeError(ErrorKind::InvalidInput, file, "buffer 0", "data: URI " + why, "bad-uri");
-            } else if (loaded_buffers) {
+            } else if (s.loaded_buffers) {
                 // The bytes loadScene read and checked for this buffer: never re-read with other URI rules.
-                const auto it = loaded_buffers->find(0);
-                if (it == loaded_buffers->end())
+                const auto it = s.loaded_buffers->find(0);
+                if (it == s.loaded_buffers->end())
                     return makeError(ErrorKind::InvalidInput, file, "buffer 0", "its data was not loaded",
                                      "bad-buffer");
                 bin = it->second;
@@ -472,7 +640,8 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
             }
             buffers[0].erase("uri");
         }
-        if (buffers[0].contains("byteLength") && buffers[0]["byteLength"].is_number_unsigned()) {
+        // byteLength, when present, is an unsigned integer (checkInputMembers); a new buffers[0] has none.
+        if (!buffers.empty() && buffers[0].contains("byteLength")) {
             const auto declared = buffers[0]["byteLength"].get<uint64_t>();
             if (declared > bin.size())
                 return makeError(ErrorKind::InvalidInput, file, "buffer 0",
@@ -481,12 +650,12 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
                                  "bad-buffer");
         }
         padTo4(bin);
-        our_buffer = 0;
-        our_base = bin.size();
-        bin += blob;
+        s.our_buffer = 0;
+        s.our_base = bin.size();
+        bin += s.blob;
         if (!buffers.empty()) {
             buffers[0]["byteLength"] = bin.size();
-            out_bin = std::move(bin);
+            s.out_bin = std::move(bin);
         }
         for (size_t i = 1; i < buffers.size(); ++i)
             if (buffers[i].contains("uri"))
@@ -495,7 +664,7 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
         for (size_t i = 0; i < buffers.size(); ++i) {
             if (i == 0 && buffer0_is_bin) {
                 const std::string name = stem + ".bin";
-                side_files.push_back({out_folder / name, *container->bin});
+                s.side_files.push_back({out_folder / name, *s.container.bin});
                 buffers[0]["uri"] = pathToUri(name);
                 continue;
             }
@@ -503,41 +672,43 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
                 buffers[i]["uri"] = rebaseUri(buffers[i]["uri"].get<std::string>(), in_folder, out_folder);
         }
         const std::string name = stem + ".physics.bin";
-        our_buffer = buffers.size();
-        our_base = 0;
-        if (!blob.empty()) {
+        s.our_buffer = buffers.size();
+        s.our_base = 0;
+        if (!s.blob.empty()) {
             Json buffer = Json::object();
-            buffer["byteLength"] = blob.size();
+            buffer["byteLength"] = s.blob.size();
             buffer["uri"] = pathToUri(name);
             buffer["name"] = "proxycook physics";
             buffers.push_back(std::move(buffer));
-            side_files.push_back({out_folder / name, blob});
+            s.side_files.push_back({out_folder / name, s.blob});
         }
     }
-    if (root.contains("images") && root["images"].is_array())
-        for (Json& image : root["images"])
-            if (image.is_object() && image.contains("uri") && image["uri"].is_string())
-                image["uri"] = rebaseUri(image["uri"].get<std::string>(), in_folder, out_folder);
+    // Objects with string uris when present (checkInputMembers).
+    if (s.root.contains("images"))
+        for (Json& image : s.root["images"])
+            if (image.contains("uri")) image["uri"] = rebaseUri(image["uri"].get<std::string>(), in_folder, out_folder);
+    return Ok{};
+}
 
-    // --- bufferViews and accessors -----------------------------------------------------------------------------
-    Json& buffer_views = top.array("bufferViews");
-    const size_t first_view = buffer_views.size();
-    for (const ViewSpec& v : views) {
+// --- bufferViews and accessors -----------------------------------------------------------------------------------
+void appendViewsAndAccessors(WriterState& s) {
+    Json& buffer_views = s.top.array("bufferViews");
+    s.first_view = buffer_views.size();
+    for (const ViewSpec& v : s.views) {
         Json view = Json::object();
-        view["buffer"] = our_buffer;
-        view["byteOffset"] = our_base + v.offset;
+        view["buffer"] = s.our_buffer;
+        view["byteOffset"] = s.our_base + v.offset;
         view["byteLength"] = v.length;
         if (v.target) view["target"] = v.target;
         buffer_views.push_back(std::move(view));
     }
-    Json& accessors = top.array("accessors");
-    std::vector<std::pair<size_t, size_t>> body_accessors;  // POSITION, indices
-    for (size_t b = 0; b < body_count; ++b) {
-        const HullMesh& h = hulls[b];
-        const BodyData& d = data[b];
+    Json& accessors = s.top.array("accessors");
+    for (size_t b = 0; b < s.body_count; ++b) {
+        const HullMesh& h = s.hulls[b];
+        const BodyData& d = s.data[b];
         Json position = Json::object();
         Json indices = Json::object();
-        if (draco) {
+        if (s.draco) {
             position["componentType"] = kFloat;
             position["count"] = d.draco.vertex_count;
             position["type"] = "VEC3";
@@ -548,216 +719,245 @@ Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& documen
             indices["count"] = d.draco.index_count;
             indices["type"] = "SCALAR";
         } else {
-            position["bufferView"] = first_view + d.position_view;
+            position["bufferView"] = s.first_view + d.position_view;
             position["componentType"] = kFloat;
             position["count"] = h.positions.size() / 3;
             position["type"] = "VEC3";
             position["min"] = h.min;
             position["max"] = h.max;
-            indices["bufferView"] = first_view + d.index_view;
+            indices["bufferView"] = s.first_view + d.index_view;
             indices["componentType"] = d.index_type;
             indices["count"] = h.indices.size();
             indices["type"] = "SCALAR";
         }
-        body_accessors.emplace_back(accessors.size(), accessors.size() + 1);
+        s.body_accessors.emplace_back(accessors.size(), accessors.size() + 1);
         accessors.push_back(std::move(position));
         accessors.push_back(std::move(indices));
     }
+}
 
-    // --- meshes ------------------------------------------------------------------------------------------------
-    Json& meshes = top.array("meshes");
-    const size_t first_mesh = meshes.size();
-    for (size_t b = 0; b < body_count; ++b) {
+// --- meshes ------------------------------------------------------------------------------------------------------
+void appendMeshes(WriterState& s) {
+    Json& meshes = s.top.array("meshes");
+    s.first_mesh = meshes.size();
+    for (size_t b = 0; b < s.body_count; ++b) {
         Json primitive = Json::object();
-        primitive["attributes"] = Json::object({{"POSITION", body_accessors[b].first}});
-        primitive["indices"] = body_accessors[b].second;
+        primitive["attributes"] = Json::object({{"POSITION", s.body_accessors[b].first}});
+        primitive["indices"] = s.body_accessors[b].second;
         primitive["mode"] = kTriangles;
-        if (draco) {
+        if (s.draco) {
             Json ext = Json::object();
-            ext["bufferView"] = first_view + data[b].draco_view;
-            ext["attributes"] = Json::object({{"POSITION", data[b].draco.position_attribute_id}});
+            ext["bufferView"] = s.first_view + s.data[b].draco_view;
+            ext["attributes"] = Json::object({{"POSITION", s.data[b].draco.position_attribute_id}});
             primitive["extensions"] = Json::object({{kDraco, std::move(ext)}});
         }
         Json mesh = Json::object();
-        mesh["name"] = nodeBaseName(document.bodies[b]) + "_hull";
+        mesh["name"] = nodeBaseName(s.document.bodies[b]) + "_hull";
         mesh["primitives"] = Json::array({std::move(primitive)});
         meshes.push_back(std::move(mesh));
     }
+}
 
-    // --- document-level extensions -----------------------------------------------------------------------------
-    const std::vector<std::string> systems = systemNames(document);
-    const bool any_pairs = !document.disabled_collisions.empty();
-    int first_filter = 0;
-    int filters_added = 0;
-    if (want_khr) {
+// --- document-level extensions -----------------------------------------------------------------------------------
+// KHR collision filters, OMI shapes and KHR implicit shapes, each appended to what the input has.
+void appendDocumentExtensions(WriterState& s) {
+    const std::vector<std::string> systems = systemNames(s.document);
+    if (s.want_khr) {
         // The root object is always written, even with no filters: the reference Blender add-on finds no bodies in
         // a file without it.
-        objectMember(top.object("extensions"), kKhrPhysics);
+        objectMember(s.top.object("extensions"), kKhrPhysics);
     }
-    if (want_khr && any_pairs) {
-        Json& khr = objectMember(top.object("extensions"), kKhrPhysics);
+    if (s.want_khr && s.any_pairs) {
+        Json& khr = objectMember(s.top.object("extensions"), kKhrPhysics);
         Json& filters = arrayMember(khr, "collisionFilters");
-        first_filter = static_cast<int>(filters.size());
-        for (size_t b = 0; b < body_count; ++b) {
+        s.first_filter = static_cast<int>(filters.size());
+        for (size_t b = 0; b < s.body_count; ++b) {
             Json filter = Json::object();
             filter["collisionSystems"] = Json::array({systems[b]});
-            if (!partners[b].empty()) {
+            if (!s.partners[b].empty()) {
                 Json not_with = Json::array();
-                for (int p : partners[b])
+                for (int p : s.partners[b])
                     not_with.push_back(systems[static_cast<size_t>(p)]);
                 filter["notCollideWithSystems"] = std::move(not_with);
             }
             filters.push_back(std::move(filter));
-            ++filters_added;
+            ++s.filters_added;
         }
     }
-    int first_shape = 0;
-    if (want_omi) {
-        Json& omi = objectMember(top.object("extensions"), kOmiShape);
+    if (s.want_omi) {
+        Json& omi = objectMember(s.top.object("extensions"), kOmiShape);
         Json& shapes = arrayMember(omi, "shapes");
-        first_shape = static_cast<int>(shapes.size());
-        for (size_t b = 0; b < body_count; ++b) {
+        s.first_shape = static_cast<int>(shapes.size());
+        for (size_t b = 0; b < s.body_count; ++b) {
             Json shape = Json::object();
             shape["type"] = "convex";
-            shape["convex"] = Json::object({{"mesh", first_mesh + b}});
-            if (document.bodies[b].primitive) shape = omiShape(*document.bodies[b].primitive);
+            shape["convex"] = Json::object({{"mesh", s.first_mesh + b}});
+            if (s.document.bodies[b].primitive) shape = omiShape(*s.document.bodies[b].primitive);
             shapes.push_back(std::move(shape));
         }
     }
     // KHR_implicit_shapes: one root shape per primitive body, in body order.
-    std::vector<int> implicit_shape(body_count, -1);
-    bool any_primitive = false;
-    for (size_t b = 0; b < body_count; ++b)
-        any_primitive = any_primitive || document.bodies[b].primitive.has_value();
-    if (want_khr && any_primitive) {
-        Json& shapes = arrayMember(objectMember(top.object("extensions"), kKhrImplicitShapes), "shapes");
-        for (size_t b = 0; b < body_count; ++b) {
-            if (!document.bodies[b].primitive) continue;
-            implicit_shape[b] = static_cast<int>(shapes.size());
-            shapes.push_back(khrImplicitShape(*document.bodies[b].primitive));
+    s.implicit_shape.assign(s.body_count, -1);
+    if (s.want_khr && s.any_primitive) {
+        Json& shapes = arrayMember(objectMember(s.top.object("extensions"), kKhrImplicitShapes), "shapes");
+        for (size_t b = 0; b < s.body_count; ++b) {
+            if (!s.document.bodies[b].primitive) continue;
+            s.implicit_shape[b] = static_cast<int>(shapes.size());
+            shapes.push_back(khrImplicitShape(*s.document.bodies[b].primitive));
         }
     }
+}
 
-    // --- nodes -------------------------------------------------------------------------------------------------
-    const size_t first_node = nodes.size();
-    const bool helper_nodes = want_khr && settings.collider_ref == ColliderRef::Node;
-    const bool hidden = settings.mesh_on_collider_node && settings.hide_collider_meshes;
-    for (size_t b = 0; b < body_count; ++b) {
-        const ProxyBody& body = document.bodies[b];
-        const size_t mesh_index = first_mesh + b;
-        Json node = Json::object();
-        node["name"] = nodeBaseName(body) + "_collider";
-        if (settings.mesh_on_collider_node) node["mesh"] = mesh_index;
-        // A ragdoll's bodies carry their stabilised masses in the glTF (the proxy JSON keeps both).
-        const MassProperties& exact_or_stabilized = body.stabilized_mass ? *body.stabilized_mass : body.mass;
-        MassProperties mass = exact_or_stabilized;
-        if (body.primitive) {
-            const PrimitiveFrame frame = primitiveFrame(*body.primitive);
-            node["translation"] = vec3Json(frame.center);
-            const Quat& q = frame.rotation;
-            node["rotation"] =
-                Json::array({q.x == 0 ? 0.0 : q.x, q.y == 0 ? 0.0 : q.y, q.z == 0 ? 0.0 : q.z, q.w == 0 ? 0.0 : q.w});
-            mass = massInShapeFrame(exact_or_stabilized, frame);
-        }
-        Json extensions = Json::object();
-        if (want_khr) {
-            Json motion = Json::object();
-            motion["isKinematic"] = settings.motion == BodyMotion::Kinematic;
-            addMassFields(motion, mass);
-            Json geometry = Json::object();
-            if (body.primitive) {
-                geometry["shape"] = implicit_shape[b];
-            } else {
-                geometry["convexHull"] = true;
-                if (helper_nodes)
-                    geometry["node"] = first_node + body_count + b;
-                else
-                    geometry["mesh"] = mesh_index;
-            }
-            Json collider = Json::object();
-            collider["geometry"] = std::move(geometry);
-            if (any_pairs) collider["collisionFilter"] = first_filter + static_cast<int>(b);
-            Json khr = Json::object();
-            khr["motion"] = std::move(motion);
-            khr["collider"] = std::move(collider);
-            extensions[kKhrPhysics] = std::move(khr);
-        }
-        if (want_omi) {
-            Json motion = Json::object();
-            motion["type"] = settings.motion == BodyMotion::Kinematic ? "kinematic" : "dynamic";
-            addMassFields(motion, mass);
-            Json omi = Json::object();
-            omi["motion"] = std::move(motion);
-            omi["collider"] = Json::object({{"shape", first_shape + static_cast<int>(b)}});
-            extensions[kOmiBody] = std::move(omi);
-        }
-        if (hidden) extensions[kNodeVisibility] = Json::object({{"visible", false}});
-        node["extensions"] = std::move(extensions);
-        nodes.push_back(std::move(node));
+// --- nodes -------------------------------------------------------------------------------------------------------
+// One collider node per body (the body's motion and collider), then the helper hull nodes, the collider nodes
+// linked under their joint nodes, then the ragdoll joints' nodes.
+Json colliderNode(const WriterState& s, size_t b) {
+    const ProxyBody& body = s.document.bodies[b];
+    const size_t mesh_index = s.first_mesh + b;
+    Json node = Json::object();
+    node["name"] = nodeBaseName(body) + "_collider";
+    if (s.settings.mesh_on_collider_node) node["mesh"] = mesh_index;
+    // A ragdoll's bodies carry their stabilised masses in the glTF (the proxy JSON keeps both).
+    const MassProperties& exact_or_stabilized = body.stabilized_mass ? *body.stabilized_mass : body.mass;
+    MassProperties mass = exact_or_stabilized;
+    if (body.primitive) {
+        const PrimitiveFrame frame = primitiveFrame(*body.primitive);
+        node["translation"] = vec3Json(frame.center);
+        const Quat& q = frame.rotation;
+        node["rotation"] =
+            Json::array({q.x == 0 ? 0.0 : q.x, q.y == 0 ? 0.0 : q.y, q.z == 0 ? 0.0 : q.z, q.w == 0 ? 0.0 : q.w});
+        mass = massInShapeFrame(exact_or_stabilized, frame);
     }
-    if (helper_nodes) {
-        for (size_t b = 0; b < body_count; ++b) {
+    Json extensions = Json::object();
+    if (s.want_khr) {
+        Json motion = Json::object();
+        motion["isKinematic"] = s.settings.motion == BodyMotion::Kinematic;
+        addMassFields(motion, mass);
+        Json geometry = Json::object();
+        if (body.primitive) {
+            geometry["shape"] = s.implicit_shape[b];
+        } else {
+            geometry["convexHull"] = true;
+            if (s.helper_nodes)
+                geometry["node"] = s.first_node + s.body_count + b;
+            else
+                geometry["mesh"] = mesh_index;
+        }
+        Json collider = Json::object();
+        collider["geometry"] = std::move(geometry);
+        if (s.any_pairs) collider["collisionFilter"] = s.first_filter + static_cast<int>(b);
+        Json khr = Json::object();
+        khr["motion"] = std::move(motion);
+        khr["collider"] = std::move(collider);
+        extensions[kKhrPhysics] = std::move(khr);
+    }
+    if (s.want_omi) {
+        Json motion = Json::object();
+        motion["type"] = s.settings.motion == BodyMotion::Kinematic ? "kinematic" : "dynamic";
+        addMassFields(motion, mass);
+        Json omi = Json::object();
+        omi["motion"] = std::move(motion);
+        omi["collider"] = Json::object({{"shape", s.first_shape + static_cast<int>(b)}});
+        extensions[kOmiBody] = std::move(omi);
+    }
+    if (s.hidden) extensions[kNodeVisibility] = Json::object({{"visible", false}});
+    node["extensions"] = std::move(extensions);
+    return node;
+}
+
+void appendNodes(WriterState& s) {
+    Json& nodes = s.top.array("nodes");
+    s.first_node = nodes.size();
+    for (size_t b = 0; b < s.body_count; ++b)
+        nodes.push_back(colliderNode(s, b));
+    if (s.helper_nodes) {
+        for (size_t b = 0; b < s.body_count; ++b) {
             Json node = Json::object();
-            node["name"] = nodeBaseName(document.bodies[b]) + "_hull";
-            node["mesh"] = first_mesh + b;
+            node["name"] = nodeBaseName(s.document.bodies[b]) + "_hull";
+            node["mesh"] = s.first_mesh + b;
             nodes.push_back(std::move(node));
         }
     }
-    for (size_t b = 0; b < body_count; ++b) {
-        Json& joint = nodes[static_cast<size_t>(document.bodies[b].node)];
-        arrayMember(joint, "children").push_back(first_node + b);
+    // Joint nodes are objects of the input (checkBodies) whose children, when present, are an array
+    // (checkInputMembers).
+    for (size_t b = 0; b < s.body_count; ++b) {
+        Json& joint = nodes[static_cast<size_t>(s.document.bodies[b].node)];
+        arrayMember(joint, "children").push_back(s.first_node + b);
     }
-    if (want_khr && settings.motion == BodyMotion::Dynamic)
-        appendRagdollJoints(document, nodes, first_node, objectMember(top.object("extensions"), kKhrPhysics));
+    if (s.want_khr && s.settings.motion == BodyMotion::Dynamic)
+        appendRagdollJoints(s.document, nodes, s.first_node, objectMember(s.top.object("extensions"), kKhrPhysics));
+}
 
-    // --- extension lists ---------------------------------------------------------------------------------------
-    Json& used = top.array("extensionsUsed");
-    std::vector<std::string>& added = result.summary.extensions_added;
-    if (want_khr) addUnique(used, kKhrPhysics, &added);
-    if (want_khr && any_primitive) addUnique(used, kKhrImplicitShapes, &added);
-    if (want_omi) {
+// --- extension lists ---------------------------------------------------------------------------------------------
+// extensionsUsed (and extensionsRequired for Draco) gain what we wrote; the top-level members go back into the
+// root; asset.generator gains ours.
+void appendExtensionLists(WriterState& s) {
+    Json& used = s.top.array("extensionsUsed");
+    std::vector<std::string>& added = s.result.summary.extensions_added;
+    if (s.want_khr) addUnique(used, kKhrPhysics, &added);
+    if (s.want_khr && s.any_primitive) addUnique(used, kKhrImplicitShapes, &added);
+    if (s.want_omi) {
         addUnique(used, kOmiBody, &added);
         addUnique(used, kOmiShape, &added);
     }
-    if (hidden && body_count > 0) addUnique(used, kNodeVisibility, &added);
-    if (draco && body_count > 0) {
+    if (s.hidden && s.body_count > 0) addUnique(used, kNodeVisibility, &added);
+    if (s.draco && s.body_count > 0) {
         addUnique(used, kDraco, &added);
-        addUnique(top.array("extensionsRequired"), kDraco, nullptr);
+        addUnique(s.top.array("extensionsRequired"), kDraco, nullptr);
     }
-    top.putBack();
+    s.top.putBack();
 
-    if (!settings.generator.empty()) {
-        Json& asset = objectMember(root, "asset");
+    if (!s.settings.generator.empty()) {
+        Json& asset = objectMember(s.root, "asset");
         std::string generator = asset.contains("generator") && asset["generator"].is_string()
                                     ? asset["generator"].get<std::string>() + "; "
                                     : std::string();
-        asset["generator"] = generator + settings.generator;
+        asset["generator"] = generator + s.settings.generator;
     }
+}
 
-    // --- serialise ---------------------------------------------------------------------------------------------
-    std::string text;
-    try {
-        const int indent = !out_glb && settings.indent_gltf ? 2 : -1;
-        text = root.dump(indent, ' ', false, Json::error_handler_t::replace);
-        if (!out_glb) text += "\n";
-    } catch (const Json::exception& e) {
-        return makeError(ErrorKind::Processing, output_path.string(), {}, std::string("cannot serialise: ") + e.what(),
-                         "serialise");
+// --- serialise ---------------------------------------------------------------------------------------------------
+// The JSON (compact, or indented for .gltf with indent_gltf), the GLB container or the .gltf text, side files after
+// the main output. Invalid UTF-8 in input strings is replaced, never thrown on.
+GltfPhysicsOutput serialise(WriterState& s) {
+    const int indent = !s.out_glb && s.settings.indent_gltf ? 2 : -1;
+    std::string text = s.root.dump(indent, ' ', false, Json::error_handler_t::replace);
+    GltfPhysicsOutput& result = s.result;
+    if (s.out_glb) {
+        result.files.push_back({s.output_path, joinGlb(text, s.out_bin)});
+    } else {
+        text += "\n";
+        result.files.push_back({s.output_path, std::move(text)});
     }
-    if (out_glb)
-        result.files.push_back({output_path, joinGlb(text, out_bin)});
-    else
-        result.files.push_back({output_path, std::move(text)});
-    for (GltfOutputFile& f : side_files)
+    for (GltfOutputFile& f : s.side_files)
         result.files.push_back(std::move(f));
 
-    result.summary.previous_bodies_removed = previous.bodies_removed;
-    result.summary.warnings = std::move(previous.warnings);
-    result.summary.bodies_written = static_cast<int>(body_count);
-    result.summary.first_new_node = static_cast<int>(first_node);
-    result.summary.first_new_mesh = static_cast<int>(first_mesh);
-    result.summary.collision_filters = filters_added;
-    return result;
+    result.summary.previous_bodies_removed = s.previous.bodies_removed;
+    result.summary.warnings = std::move(s.previous.warnings);
+    result.summary.bodies_written = static_cast<int>(s.body_count);
+    result.summary.first_new_node = static_cast<int>(s.first_node);
+    result.summary.first_new_mesh = static_cast<int>(s.first_mesh);
+    result.summary.collision_filters = s.filters_added;
+    return std::move(result);
+}
+
+Result<GltfPhysicsOutput> writeGltfPhysicsUnguarded(const ProxyDocument& document,
+                                                    const std::filesystem::path& input_path,
+                                                    std::string_view input_bytes,
+                                                    const std::filesystem::path& output_path,
+                                                    const GltfPhysicsSettings& settings,
+                                                    const std::map<size_t, std::string>* loaded_buffers) {
+    WriterState s(document, input_path, output_path, settings, loaded_buffers);
+    if (Status st = parseInput(s, input_bytes); !st) return st.error();
+    if (Status st = checkBodies(s); !st) return st.error();
+    if (Status st = appendBinaryData(s); !st) return st.error();
+    if (Status st = placeBuffers(s); !st) return st.error();
+    appendViewsAndAccessors(s);
+    appendMeshes(s);
+    appendDocumentExtensions(s);
+    appendNodes(s);
+    appendExtensionLists(s);
+    return serialise(s);
 }
 
 }  // namespace
@@ -766,13 +966,15 @@ Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const 
                                            std::string_view input_bytes, const std::filesystem::path& output_path,
                                            const GltfPhysicsSettings& settings,
                                            const std::map<size_t, std::string>* loaded_buffers) {
-    // The input is only checked where we use it; a member of an unexpected type elsewhere (a node that is not an
-    // object, a string index) surfaces as nlohmann's type_error, which is reported, never thrown on.
+    // Every member the writer reads is checked up front (checkInputMembers), so nothing below throws on the input.
+    // This guard is the last resort: memory exhaustion, and a nlohmann exception that would be a writer bug.
     try {
         return writeGltfPhysicsUnguarded(document, input_path, input_bytes, output_path, settings, loaded_buffers);
+    } catch (const std::bad_alloc&) {
+        return makeError(ErrorKind::Processing, output_path.string(), {}, "out of memory", "out-of-memory");
     } catch (const nlohmann::ordered_json::exception& e) {
-        return makeError(ErrorKind::InvalidInput, input_path.string(), "JSON",
-                         std::string("unexpected value type: ") + e.what(), "bad-json");
+        return makeError(ErrorKind::Processing, input_path.string(), "JSON",
+                         std::string("internal error (unchecked input member): ") + e.what(), "internal");
     }
 }
 

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <set>
 #include <span>
 #include <string>
@@ -649,6 +650,84 @@ TEST(GltfPhysics, Errors) {
     auto r5 = writeGltfPhysics(doc, f.in_gltf, f.gltf_bytes, f.dir / "x.glb", {});
     ASSERT_FALSE(r5.ok());
     EXPECT_EQ(r5.error().kind, ErrorKind::Io);
+}
+
+// Malformed members the writer reads, appends to or indexes: each is refused with a value naming the member by its
+// JSON pointer, for .gltf and .glb output and every physics flavour, and nothing throws.
+TEST(GltfPhysics, MalformedInputMembersAreErrorsNamingTheMember) {
+    Fixture f = makeFixture("gltf-bad-members");
+    const ProxyDocument doc = makeDocument();
+    struct Case {
+        const char* pointer;
+        std::function<void(json&)> breakIt;
+    };
+    const std::vector<Case> cases = {
+        {"/nodes", [](json& j) { j["nodes"] = "not an array"; }},
+        {"/nodes/2", [](json& j) { j["nodes"][2] = 7; }},
+        {"/nodes/0/children", [](json& j) { j["nodes"][0]["children"] = 1; }},
+        {"/nodes/0/children/0", [](json& j) { j["nodes"][0]["children"] = json::array({"spine"}); }},
+        {"/nodes/0/children/1",
+         [](json& j) {
+             j["nodes"][0]["children"] = json::array({1, 99});
+         }},
+        {"/nodes/1/children/0", [](json& j) { j["nodes"][1]["children"] = json::array({-1}); }},
+        {"/meshes", [](json& j) { j["meshes"] = json::object(); }},
+        {"/buffers", [](json& j) { j["buffers"] = 3; }},
+        {"/buffers/0", [](json& j) { j["buffers"][0] = "boxman.bin"; }},
+        {"/buffers/0/byteLength", [](json& j) { j["buffers"][0]["byteLength"] = "1234"; }},
+        {"/buffers/0/byteLength", [](json& j) { j["buffers"][0]["byteLength"] = -4; }},
+        {"/bufferViews", [](json& j) { j["bufferViews"] = json::object(); }},
+        {"/accessors", [](json& j) { j["accessors"] = nullptr; }},
+        {"/images", [](json& j) { j["images"] = "a.png"; }},
+        {"/images/0/uri",
+         [](json& j) {
+             j["images"] = json::array({{{"uri", 5}}});
+         }},
+        {"/extensions", [](json& j) { j["extensions"] = json::array(); }},
+        {"/extensions/KHR_physics_rigid_bodies", [](json& j) { j["extensions"]["KHR_physics_rigid_bodies"] = 1; }},
+        {"/extensions/KHR_physics_rigid_bodies/collisionFilters",
+         [](json& j) { j["extensions"]["KHR_physics_rigid_bodies"]["collisionFilters"] = json::object(); }},
+        {"/extensions/KHR_physics_rigid_bodies/physicsJoints",
+         [](json& j) { j["extensions"]["KHR_physics_rigid_bodies"]["physicsJoints"] = "x"; }},
+        {"/extensions/KHR_implicit_shapes/shapes",
+         [](json& j) { j["extensions"]["KHR_implicit_shapes"]["shapes"] = 2; }},
+        {"/extensions/OMI_physics_shape", [](json& j) { j["extensions"]["OMI_physics_shape"] = json::array(); }},
+        {"/extensions/OMI_physics_shape/shapes", [](json& j) { j["extensions"]["OMI_physics_shape"]["shapes"] = 0; }},
+        {"/extensionsUsed", [](json& j) { j["extensionsUsed"] = "KHR_physics_rigid_bodies"; }},
+        {"/extensionsUsed/1", [](json& j) { j["extensionsUsed"].push_back(3); }},
+        {"/extensionsRequired", [](json& j) { j["extensionsRequired"] = json::object(); }},
+        {"/asset", [](json& j) { j["asset"] = "2.0"; }},
+        {"/asset/generator", [](json& j) { j["asset"]["generator"] = 12; }},
+    };
+    for (const Case& c : cases) {
+        json broken = f.in_json;
+        c.breakIt(broken);
+        const std::string bytes = broken.dump();
+        for (const char* out : {"x.gltf", "x.glb"}) {
+            for (PhysicsFlavor flavor : {PhysicsFlavor::Khr, PhysicsFlavor::Omi, PhysicsFlavor::Both}) {
+                GltfPhysicsSettings settings;
+                settings.flavor = flavor;
+                settings.motion = BodyMotion::Dynamic;
+                SCOPED_TRACE(std::string(c.pointer) + " -> " + out + " flavour " + std::to_string(int(flavor)));
+                std::optional<Result<GltfPhysicsOutput>> r;
+                EXPECT_NO_THROW(r.emplace(writeGltfPhysics(doc, f.in_gltf, bytes, f.dir / out, settings)));
+                ASSERT_TRUE(r.has_value());
+                ASSERT_FALSE(r->ok());
+                EXPECT_EQ(r->error().kind, ErrorKind::InvalidInput);
+                EXPECT_EQ(r->error().code, "bad-member") << r->error().message();
+                EXPECT_EQ(r->error().where, c.pointer) << r->error().message();
+                EXPECT_EQ(r->error().file, f.in_gltf.string());
+            }
+        }
+    }
+    // The unbroken input goes through with the same settings, so the refusals above are the members' doing.
+    for (const char* out : {"x.gltf", "x.glb"}) {
+        GltfPhysicsSettings settings;
+        settings.flavor = PhysicsFlavor::Both;
+        settings.motion = BodyMotion::Dynamic;
+        auto r = writeGltfPhysics(doc, f.in_gltf, f.in_json.dump(), f.dir / out, settings);
+        EXPECT_TRUE(r.ok()) << r.error().message();
+    }
 }
 
 TEST(GltfPhysics, CollisionSystemNamesStayDistinct) {
