@@ -730,6 +730,23 @@ TEST(GltfPhysics, MalformedInputMembersAreErrorsNamingTheMember) {
     }
 }
 
+// No bodies on an input without buffers: nothing to store, so no buffer is added (a buffer of byteLength 0 would be
+// invalid glTF), for .glb as for .gltf.
+TEST(GltfPhysics, NoBodiesOnAnInputWithoutBuffersAddsNoBuffer) {
+    const fs::path dir = test::makeTempDir("gltf-no-bodies");
+    const std::string input = R"({"asset":{"version":"2.0"},"nodes":[{"name":"root"}]})";
+    for (const char* out : {"x.glb", "x.gltf"}) {
+        SCOPED_TRACE(out);
+        auto r = writeGltfPhysics(ProxyDocument{}, dir / "in.gltf", input, dir / out, {});
+        ASSERT_TRUE(r.ok()) << r.error().message();
+        ASSERT_EQ(r->files.size(), 1u);
+        const json o = parseGltfJson(r->files[0].bytes);
+        EXPECT_FALSE(o.contains("buffers")) << o.dump();
+        EXPECT_EQ(o["nodes"].size(), 1u);
+        EXPECT_EQ(r->summary.bodies_written, 0);
+    }
+}
+
 TEST(GltfPhysics, CollisionSystemNamesStayDistinct) {
     Fixture f = makeFixture("gltf-names");
     ProxyDocument doc = makeDocument(true);
