@@ -127,7 +127,8 @@ struct GltfPhysicsOutput {
 // (case-insensitive) and decides the container. Bodies need body.node to be a node of the input and shapes[0] a
 // hull with faces; disabled_collisions index bodies.
 // Errors: InvalidInput (malformed JSON/GLB, a body node out of range, a bad buffer URI), Io (an external
-// buffers[0] that cannot be read), Usage (an output extension other than .gltf/.glb), Processing (a non-finite
+// buffers[0] that cannot be read; a member the writer reads of the wrong type or an index out of range: code
+// "bad-member", `where` its JSON pointer), Usage (an output extension other than .gltf/.glb), Processing (a non-finite
 // number, a hull without faces, a Draco encoder failure).
 Result<GltfPhysicsOutput> writeGltfPhysics(const ProxyDocument& document, const std::filesystem::path& input_path,
                                            std::string_view input_bytes, const std::filesystem::path& output_path,
