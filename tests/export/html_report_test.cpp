@@ -319,17 +319,25 @@ std::vector<std::vector<std::array<double, 2>>> parsePath(const std::string& d) 
     return paths;
 }
 
-TEST(HtmlReport, JointsDrawTheirSwingConeAndTwistArcInTheChildsViews) {
-    Fixture f = makeFixture();
-    constexpr double kDeg = 3.14159265358979323846 / 180;
+constexpr double kDeg = 3.14159265358979323846 / 180;
+
+// The fixture's upper arm (body 1) jointed to body 0, limits from animation: a swing cone of `swing_deg` about the
+// twist axis (column 0 of the identity frame: +x from the pivot at 0) and a twist of -20..40 degrees.
+ProxyJoint upperArmJoint(double swing_deg) {
     ProxyJoint joint;
     joint.name = "upperarm_l";
     joint.child = 1;
     joint.parent = 0;
     joint.source = "animation";
-    joint.swing = 30 * kDeg;  // about the twist axis, column 0 of the (identity) frame: +x from the pivot at 0
+    joint.swing = swing_deg * kDeg;
     joint.twist_min = -20 * kDeg;
     joint.twist_max = 40 * kDeg;
+    return joint;
+}
+
+TEST(HtmlReport, JointsDrawTheirSwingConeAndTwistArcInTheChildsViews) {
+    Fixture f = makeFixture();
+    ProxyJoint joint = upperArmJoint(30);
     joint.animations = 1;
     joint.samples = 12;
     f.document.joints = {joint};
@@ -384,15 +392,7 @@ TEST(HtmlReport, JointsDrawTheirSwingConeAndTwistArcInTheChildsViews) {
 // corner generators sit at swing2's min and max and the whole boundary between them: one-sided, not mirrored.
 TEST(HtmlReport, PerAxisSwingLimitsDrawTheSwingRegion) {
     Fixture f = makeFixture();
-    constexpr double kDeg = 3.14159265358979323846 / 180;
-    ProxyJoint joint;
-    joint.name = "upperarm_l";
-    joint.child = 1;
-    joint.parent = 0;
-    joint.source = "animation";
-    joint.swing = 65 * kDeg;
-    joint.twist_min = -20 * kDeg;
-    joint.twist_max = 40 * kDeg;
+    ProxyJoint joint = upperArmJoint(65);
     joint.swing_axes = true;
     joint.swing1_min = -10 * kDeg, joint.swing1_max = 20 * kDeg;
     joint.swing2_min = 0, joint.swing2_max = 60 * kDeg;

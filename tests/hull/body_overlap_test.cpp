@@ -4,19 +4,12 @@
 #include <vector>
 
 #include "hull/body_overlap.h"
+#include "hull/box_hull.h"
 
 namespace proxycook {
 namespace {
 
-ConvexHull boxHull(Vec3 lo, Vec3 hi) {
-    ConvexHull h;
-    for (int i = 0; i < 8; ++i)
-        h.vertices.push_back({(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z});
-    h.faces = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-    h.planes = {{{0, 0, -1}, lo.z}, {{0, 0, 1}, -hi.z}, {{0, -1, 0}, lo.y},
-                {{0, 1, 0}, -hi.y}, {{-1, 0, 0}, lo.x}, {{1, 0, 0}, -hi.x}};
-    return h;
-}
+using test::boxHull;
 
 Mat4 translation(Vec3 t) { return composeTrs(t, Quat{}, {1, 1, 1}); }
 

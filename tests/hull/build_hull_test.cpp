@@ -10,27 +10,15 @@
 #include <vector>
 
 #include "hull/hull.h"
+#include "hull/named_clouds.h"
 
 namespace proxycook {
 namespace {
 
 using Cloud = std::vector<Vec3>;
 
-std::vector<std::pair<std::string, Cloud>> makeClouds(int n) {
-    std::mt19937 rng(0x1ee7c0de);
-    std::uniform_real_distribution<double> uni(-1, 1);
-    std::normal_distribution<double> gauss(0, 1);
-    Cloud cube, sphere, gaussian, flat, far;
-    for (int i = 0; i < n; ++i) {
-        cube.push_back({uni(rng), uni(rng), uni(rng)});
-        const Vec3 p{gauss(rng), gauss(rng), gauss(rng)};
-        sphere.push_back(p / length(p));
-        gaussian.push_back({gauss(rng), 0.5 * gauss(rng), 2 * gauss(rng)});
-        flat.push_back({uni(rng), uni(rng), 1e-3 * uni(rng)});
-        far.push_back(Vec3{1e4, -1e4, 1e4} + Vec3{uni(rng), 0.3 * uni(rng), uni(rng)});
-    }
-    return {{"cube", cube}, {"sphere", sphere}, {"gaussian", gaussian}, {"near-coplanar", flat}, {"far", far}};
-}
+// The standard clouds (hull/named_clouds.h); this file's near-coplanar cloud is a slab 1e-3 thick.
+std::vector<test::NamedCloud> makeClouds(int n) { return test::makeNamedClouds(n, 1e-3); }
 
 double checkTolerance(const Cloud& points) {
     Aabb box;
@@ -86,7 +74,7 @@ TEST(QuantizePlanes, StillContainsEveryPoint) {
 }
 
 TEST(QuantizePlanes, CoarseGridMergesVerticesAndKeepsNormalsIntegral) {
-    const Cloud sphere = makeClouds(3000)[1].second;
+    const Cloud sphere = test::cloudNamed(makeClouds(3000), "sphere");
     const Result<ConvexHull> full = buildFullHull(sphere);
     ASSERT_TRUE(full.ok());
     const Result<ConvexHull> q = quantizePlanes(*full, 3, sphere);
@@ -124,7 +112,7 @@ TEST(QuantizePlanes, AxisAlignedBoxIsExact) {
 }
 
 TEST(QuantizePlanes, BadK) {
-    const Cloud cube = makeClouds(100)[0].second;
+    const Cloud cube = test::cloudNamed(makeClouds(100), "cube");
     const Result<ConvexHull> full = buildFullHull(cube);
     ASSERT_TRUE(full.ok());
     EXPECT_EQ(quantizePlanes(*full, 0, cube).error().kind, ErrorKind::Usage);
@@ -142,7 +130,7 @@ TEST(EngineLimits, KnownValues) {
 }
 
 TEST(BuildHull, EngineLimitForcesCoarserHullWithWarning) {
-    const Cloud sphere = makeClouds(3000)[1].second;
+    const Cloud sphere = test::cloudNamed(makeClouds(3000), "sphere");
     struct Case {
         Engine engine;
         HullMode mode;
@@ -182,7 +170,7 @@ TEST(BuildHull, EngineLimitForcesCoarserHullWithWarning) {
 }
 
 TEST(BuildHull, NoWarningWhenWithinLimits) {
-    const Cloud cube = makeClouds(2000)[0].second;
+    const Cloud cube = test::cloudNamed(makeClouds(2000), "cube");
     HullSettings settings;
     settings.mode = HullMode::Simplified;
     settings.max_vertices = 32;
@@ -222,7 +210,7 @@ TEST(BuildHull, ModesAndQuantizeAgree) {
 }
 
 TEST(BuildHull, BadSettingsAreUsageErrors) {
-    const Cloud cube = makeClouds(100)[0].second;
+    const Cloud cube = test::cloudNamed(makeClouds(100), "cube");
     std::vector<Warning> warnings;
     HullSettings s;
     s.mode = HullMode::Simplified;

@@ -6,19 +6,14 @@
 #include <random>
 #include <vector>
 
+#include "hull/box_hull.h"
 #include "hull/hull.h"
 #include "hull/hull_intersect.h"
 
 namespace proxycook {
 namespace {
 
-ConvexHull boxHull(Vec3 lo, Vec3 hi) {
-    ConvexHull h;
-    for (int i = 0; i < 8; ++i)
-        h.vertices.push_back({(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z});
-    h.faces = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
-    return transformHull(h, Mat4{});  // fills the planes
-}
+using test::boxHull;
 
 Mat4 rotation(Vec3 axis, double angle, Vec3 t = {}) {
     axis = axis / length(axis);

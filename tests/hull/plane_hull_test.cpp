@@ -8,39 +8,15 @@
 #include <vector>
 
 #include "hull/hull.h"
+#include "hull/named_clouds.h"
 
 namespace proxycook {
 namespace {
 
 using Cloud = std::vector<Vec3>;
 
-std::vector<std::pair<std::string, Cloud>> makeClouds(int n) {
-    std::mt19937 rng(0x1ee7c0de);
-    std::uniform_real_distribution<double> uni(-1, 1);
-    std::normal_distribution<double> gauss(0, 1);
-    Cloud cube, ball, sphere, gaussian, flat, dup, far;
-    for (int i = 0; i < n; ++i)
-        cube.push_back({uni(rng), uni(rng), uni(rng)});
-    while (static_cast<int>(ball.size()) < n) {
-        const Vec3 p{uni(rng), uni(rng), uni(rng)};
-        if (dot(p, p) <= 1) ball.push_back(p);
-    }
-    for (int i = 0; i < n; ++i) {
-        const Vec3 p{gauss(rng), gauss(rng), gauss(rng)};
-        sphere.push_back(p / length(p));
-        gaussian.push_back({gauss(rng), 0.5 * gauss(rng), 2 * gauss(rng)});
-        flat.push_back({uni(rng), uni(rng), 1e-4 * uni(rng)});  // a thin slab
-    }
-    for (int i = 0; i < n / 4; ++i) {
-        const Vec3 p{uni(rng), uni(rng), uni(rng)};
-        for (int k = 0; k < 4; ++k)
-            dup.push_back(p);
-    }
-    for (const Vec3& p : ball)
-        far.push_back(p + Vec3{1e4, -1e4, 1e4});
-    return {{"cube", cube},          {"ball", ball},      {"sphere", sphere},      {"gaussian", gaussian},
-            {"near-coplanar", flat}, {"duplicates", dup}, {"far-from-origin", far}};
-}
+// The standard clouds (hull/named_clouds.h); this file's near-coplanar cloud is a thin slab 1e-4 thick.
+std::vector<test::NamedCloud> makeClouds(int n) { return test::makeNamedClouds(n, 1e-4); }
 
 double sizeOf(const Cloud& points) {
     Aabb box;
@@ -100,9 +76,10 @@ TEST(PlaneHull, ContainsEveryPointWithinBudget) {
 
 TEST(PlaneHull, FullPlaneBudgetGivesTheFullHull) {
     const auto clouds = makeClouds(500);
-    const Result<ConvexHull> full = buildFullHull(clouds[0].second);
+    const Result<ConvexHull> full = buildFullHull(test::cloudNamed(clouds, "cube"));
     ASSERT_TRUE(full.ok());
-    const Result<ConvexHull> hull = buildPlaneHull(clouds[0].second, static_cast<int>(full->planes.size()), 0);
+    const Result<ConvexHull> hull =
+        buildPlaneHull(test::cloudNamed(clouds, "cube"), static_cast<int>(full->planes.size()), 0);
     ASSERT_TRUE(hull.ok());
     EXPECT_EQ(hull->vertices, full->vertices);
     EXPECT_EQ(hull->faces, full->faces);
@@ -167,7 +144,7 @@ TEST(PlaneHull, Deterministic) {
 
 TEST(PlaneHull, ToleranceUsesFewerPlanes) {
     const auto clouds = makeClouds(3000);
-    const Cloud& sphere = clouds[2].second;
+    const Cloud& sphere = test::cloudNamed(clouds, "sphere");
     const Result<ConvexHull> tight = buildPlaneHull(sphere, 200, 0);
     const Result<ConvexHull> loose = buildPlaneHull(sphere, 200, 0.05);
     ASSERT_TRUE(tight.ok() && loose.ok());
@@ -197,7 +174,7 @@ TEST(PlaneHull, SliverThinnerThanTheRangeIsRefused) {
 
 TEST(PlaneHull, BadBudget) {
     const auto clouds = makeClouds(100);
-    const Result<ConvexHull> r = buildPlaneHull(clouds[0].second, 3, 0);
+    const Result<ConvexHull> r = buildPlaneHull(test::cloudNamed(clouds, "cube"), 3, 0);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().kind, ErrorKind::Usage);
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hull/hull.h"
+#include "hull/named_clouds.h"
 #include "hull/predicates.h"
 
 namespace proxycook {
@@ -18,35 +19,8 @@ namespace {
 using Cloud = std::vector<Vec3>;
 
 // The random clouds every budget test runs on; all seeded.
-std::vector<std::pair<std::string, Cloud>> makeClouds(int n) {
-    std::mt19937 rng(0x1ee7c0de);
-    std::uniform_real_distribution<double> uni(-1, 1);
-    std::normal_distribution<double> gauss(0, 1);
-    std::vector<std::pair<std::string, Cloud>> clouds;
-    Cloud cube, ball, sphere, gaussian, flat, dup, far;
-    for (int i = 0; i < n; ++i)
-        cube.push_back({uni(rng), uni(rng), uni(rng)});
-    while (static_cast<int>(ball.size()) < n) {
-        const Vec3 p{uni(rng), uni(rng), uni(rng)};
-        if (dot(p, p) <= 1) ball.push_back(p);
-    }
-    for (int i = 0; i < n; ++i) {
-        const Vec3 p{gauss(rng), gauss(rng), gauss(rng)};
-        sphere.push_back(p / length(p));
-        gaussian.push_back({gauss(rng), 0.5 * gauss(rng), 2 * gauss(rng)});
-        flat.push_back({uni(rng), uni(rng), 1e-5 * uni(rng)});  // near-coplanar: a slab 1e-5 thick (1e-7 is flat)
-    }
-    for (int i = 0; i < n / 4; ++i) {
-        const Vec3 p{uni(rng), uni(rng), uni(rng)};
-        for (int k = 0; k < 4; ++k)
-            dup.push_back(p);  // every point four times
-    }
-    for (const Vec3& p : ball)
-        far.push_back(p + Vec3{1e4, -1e4, 1e4});
-    clouds = {{"cube", cube},          {"ball", ball},      {"sphere", sphere},      {"gaussian", gaussian},
-              {"near-coplanar", flat}, {"duplicates", dup}, {"far-from-origin", far}};
-    return clouds;
-}
+// The standard clouds (hull/named_clouds.h); this file's near-coplanar cloud is a slab 1e-5 thick (1e-7 is flat).
+std::vector<test::NamedCloud> makeClouds(int n) { return test::makeNamedClouds(n, 1e-5); }
 
 double checkTolerance(const Cloud& points) {
     Aabb box;
@@ -109,7 +83,7 @@ TEST(SimplifiedHull, BudgetKeptAndInsideFullHullOnRandomClouds) {
 TEST(SimplifiedHull, ExactBudgetOnSphere) {
     // Every sphere point is a full-hull vertex, so the budget is met exactly.
     const auto clouds = makeClouds(2000);
-    const Cloud& sphere = clouds[2].second;
+    const Cloud& sphere = test::cloudNamed(clouds, "sphere");
     for (int n : {4, 7, 16, 64, 255}) {
         const Result<ConvexHull> hull = buildSimplifiedHull(sphere, n, 0);
         ASSERT_TRUE(hull.ok());
@@ -186,7 +160,7 @@ TEST(SimplifiedHull, Deterministic) {
 
 TEST(SimplifiedHull, PointsOutsideAreReportedAndBounded) {
     const auto clouds = makeClouds(4000);
-    const Cloud& sphere = clouds[2].second;
+    const Cloud& sphere = test::cloudNamed(clouds, "sphere");
     const Result<ConvexHull> hull = buildSimplifiedHull(sphere, 16, 0);
     ASSERT_TRUE(hull.ok());
     const HullContainment c = measureContainment(*hull, sphere, 1e-12);
@@ -217,15 +191,15 @@ TEST(SimplifiedHull, ErrorLadder) {
     r = buildSimplifiedHull(plane, 8, 0);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().code, "coplanar");
-    Cloud nan = makeClouds(40)[0].second;
+    Cloud nan = test::cloudNamed(makeClouds(40), "cube");
     nan[7].y = std::nan("");
     r = buildSimplifiedHull(nan, 8, 0);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().code, "non-finite");
-    r = buildSimplifiedHull(makeClouds(40)[0].second, 3, 0);
+    r = buildSimplifiedHull(test::cloudNamed(makeClouds(40), "cube"), 3, 0);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().kind, ErrorKind::Usage);
-    r = buildSimplifiedHull(makeClouds(40)[0].second, 8, -1);
+    r = buildSimplifiedHull(test::cloudNamed(makeClouds(40), "cube"), 8, -1);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().kind, ErrorKind::Usage);
 }
