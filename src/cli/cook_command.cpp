@@ -32,10 +32,6 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-bool endsWith(const std::string& s, const std::string& suffix) {
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 // Make/Ninja depfile escaping: spaces and '#' get a backslash, '$' doubles.
 std::string escapeForMake(const std::string& path) {
     std::string out;
@@ -176,7 +172,7 @@ public:
         if (settings_.total_mass > 0) settings_.density = 1;  // the mass comes from the total; density is scale
 
         const bool to_directory = inputs_.size() > 1 || fs::is_directory(output_);
-        if (!to_directory && !endsWith(output_, ".json") && !endsWith(output_, ".gltf") && !endsWith(output_, ".glb")) {
+        if (!to_directory && !output_.ends_with(".json") && !output_.ends_with(".gltf") && !output_.ends_with(".glb")) {
             return reporter_.fail(makeError(ErrorKind::Usage, output_, "",
                                             "the output must be a .json, .gltf or .glb file (or a directory for "
                                             "several inputs)"));
@@ -256,7 +252,7 @@ public:
                 // The output's name without its ".proxy.json" / ".physics.glb" suffix.
                 std::string stem = fs::path(outputs[i]).filename().string();
                 for (const char* suffix : {".proxy.json", ".physics.glb", ".physics.gltf"}) {
-                    if (endsWith(stem, suffix)) stem.resize(stem.size() - std::string(suffix).size());
+                    if (stem.ends_with(suffix)) stem.resize(stem.size() - std::string(suffix).size());
                 }
                 report_paths_.push_back(to_directory ? (fs::path(report_) / (stem + ".report.html")).string()
                                                      : report_);
@@ -322,7 +318,7 @@ private:
         parallelFor(n, resolveJobs(settings_.jobs), [&](size_t i) {
             FileOutcome outcome;
             try {
-                outcome = cookOne(inputs_[i], outputs[i], file_settings);
+                outcome = cookOne(i, outputs[i], file_settings);
             } catch (const std::exception& e) {  // e.g. out of memory: this file fails, the batch goes on
                 outcome.code = static_cast<int>(ErrorKind::Processing);
                 outcome.error = inputs_[i] + ": internal error: " + e.what();
@@ -393,7 +389,8 @@ private:
         std::fprintf(stderr, "%zu files, %.3f s of cooking\n", outcomes.size(), total);
     }
 
-    FileOutcome cookOne(const std::string& input, const std::string& output, const CookSettings& settings) const {
+    FileOutcome cookOne(size_t at, const std::string& output, const CookSettings& settings) const {
+        const std::string& input = inputs_[at];
         FileOutcome outcome;
         outcome.output = output;
         const auto start = std::chrono::steady_clock::now();
@@ -403,7 +400,6 @@ private:
             outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             return outcome;
         };
-        const auto at = static_cast<size_t>(std::find(inputs_.begin(), inputs_.end(), input) - inputs_.begin());
         CookFileRequest request;
         request.input = input;
         request.output = output;

@@ -29,10 +29,6 @@ Result<DracoEncodedMesh> encodeHullWithDraco(std::span<const float> positions, s
                             encoded->max};
 }
 
-bool endsWith(const std::string& s, const std::string& suffix) {
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 }  // namespace
 
 Result<CookFileResult> cookFile(const CookFileRequest& request, const ReadFilesCheck& check_reads) {
@@ -49,7 +45,7 @@ Result<CookFileResult> cookFile(const CookFileRequest& request, const ReadFilesC
 
     CookFileResult result;
     CookedFileBytes main_file{request.output, {}};
-    if (endsWith(request.output, ".json")) {
+    if (request.output.ends_with(".json")) {
         auto text = renderProxyJson(*document);
         if (!text) return fromInput(text.error(), input, false);
         main_file.bytes = std::move(*text);
