@@ -126,7 +126,12 @@ JointOverride readOverride(const std::string& pattern, const Json& v, const std:
         // A hull or shape setting given on the command line beats the override (its value is still checked). The
         // ragdoll keys (swing, swingLimits) replace the joint's limits whatever the command line's defaults say.
         const bool cli_wins = row->flag && row->key && given_on_command_line(row->flag);
-        if (!cli_wins) row->set_joint(o, read);
+        if (cli_wins) continue;
+        if (row->key) {
+            o.setBodySetting(*row, read);  // a per-body setting: the same field the command line sets
+        } else {
+            row->set_joint(o, read);
+        }
     }
     return o;
 }

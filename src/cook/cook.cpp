@@ -429,23 +429,52 @@ bool matchesGlob(const std::string& pattern, const std::string& name) {
     return globMatch(pattern, name);  // fnmatch's syntax in linear-bounded time (common/name_match.h)
 }
 
-HullSettings hullSettingsForJoint(const CookSettings& settings, const std::string& joint_name) {
-    HullSettings hull = settings.hull;
-    for (const JointOverride& o : settings.joint_overrides) {
-        if (!matchesGlob(o.pattern, joint_name)) continue;
-        if (o.hull) hull.mode = *o.hull;
-        if (o.max_vertices) hull.max_vertices = *o.max_vertices;
-        if (o.max_planes) hull.max_planes = *o.max_planes;
-        if (o.tolerance) hull.tolerance = *o.tolerance;
+void JointOverride::setBodySetting(const CookOption& row, const OptionValue& value) {
+    for (BodySetting& setting : body_settings) {
+        if (setting.row == &row) {
+            setting.value = value;
+            return;
+        }
     }
-    return hull;
+    body_settings.push_back({&row, value});
+}
+
+namespace {
+
+// The per-body fields of `settings` with every override matching `joint_name` applied, in file order (a later
+// override wins for the same key).
+CookSettings bodySettingsForJoint(const CookSettings& settings, const std::string& joint_name) {
+    CookSettings joint;
+    joint.hull = settings.hull;
+    joint.shape = settings.shape;
+    for (const JointOverride& o : settings.joint_overrides) {
+        if (o.body_settings.empty() || !matchesGlob(o.pattern, joint_name)) continue;
+        for (const JointOverride::BodySetting& setting : o.body_settings)
+            setting.row->apply(setting.value, joint);
+    }
+    return joint;
+}
+
+// One per-joint value as the settings record lists it: the enum's name, the integer or the number.
+SettingValue settingValueOf(const CookOption& row, const OptionValue& value) {
+    switch (row.kind) {
+        case OptionKind::Enum:
+            return std::string(row.choiceName(value.choice));
+        case OptionKind::Int:
+            return int64_t{value.integer};
+        default:
+            return value.number;
+    }
+}
+
+}  // namespace
+
+HullSettings hullSettingsForJoint(const CookSettings& settings, const std::string& joint_name) {
+    return bodySettingsForJoint(settings, joint_name).hull;
 }
 
 ShapeMode shapeModeForJoint(const CookSettings& settings, const std::string& joint_name) {
-    ShapeMode mode = settings.shape;
-    for (const JointOverride& o : settings.joint_overrides)
-        if (o.shape && matchesGlob(o.pattern, joint_name)) mode = *o.shape;
-    return mode;
+    return bodySettingsForJoint(settings, joint_name).shape;
 }
 
 SettingsList describeSettings(const CookSettings& settings) {
@@ -490,11 +519,21 @@ SettingsList describeSettings(const CookSettings& settings) {
         const std::string key = "joints[" + o.pattern + "].";
         if (o.exclude) list.emplace_back(key + "exclude", *o.exclude);
         if (o.merge_children) list.emplace_back(key + "mergeChildren", *o.merge_children);
-        if (o.hull) list.emplace_back(key + "hull", name("hull", *o.hull));
-        if (o.max_vertices) list.emplace_back(key + "maxVertices", int64_t{*o.max_vertices});
-        if (o.max_planes) list.emplace_back(key + "maxPlanes", int64_t{*o.max_planes});
-        if (o.tolerance) list.emplace_back(key + "tolerance", *o.tolerance);
-        if (o.shape) list.emplace_back(key + "shape", name("shape", *o.shape));
+        // The body settings in the order the record has always listed them (the hull family, then the shape), any
+        // other in the order given.
+        static constexpr const char* kListedFirst[] = {"hull", "maxVertices", "maxPlanes", "tolerance", "shape"};
+        auto listed_first = [](const CookOption* row) {
+            for (const char* k : kListedFirst)
+                if (std::string(k) == row->joint_key) return true;
+            return false;
+        };
+        for (const char* joint_key : kListedFirst)
+            for (const JointOverride::BodySetting& setting : o.body_settings)
+                if (std::string(joint_key) == setting.row->joint_key)
+                    list.emplace_back(key + joint_key, settingValueOf(*setting.row, setting.value));
+        for (const JointOverride::BodySetting& setting : o.body_settings)
+            if (!listed_first(setting.row))
+                list.emplace_back(key + setting.row->joint_key, settingValueOf(*setting.row, setting.value));
         if (o.swing_deg) list.emplace_back(key + "swing", *o.swing_deg);
         if (o.twist_deg) list.emplace_back(key + "twistMin", o.twist_deg->first);
         if (o.twist_deg) list.emplace_back(key + "twistMax", o.twist_deg->second);

@@ -7,6 +7,7 @@
 
 #include "common/result.h"
 #include "cook/coverage_quality.h"
+#include "cook/option_value.h"
 #include "cook/shape_mode.h"
 #include "export/proxy.h"
 #include "hull/hull.h"
@@ -16,17 +17,23 @@
 
 namespace proxycook {
 
+struct CookOption;  // cook/cook_options.h
+
 // Per-joint settings from a config file, chosen by a glob on the joint name (fnmatch: * ? [...]). Every
 // override whose pattern matches applies, in file order; a later one wins for the same key.
 struct JointOverride {
     std::string pattern;
     std::optional<bool> exclude;         // no body of its own: its points merge into the nearest ancestor body
     std::optional<bool> merge_children;  // every descendant body merges into this one
-    std::optional<HullMode> hull;
-    std::optional<int> max_vertices;
-    std::optional<int> max_planes;
-    std::optional<double> tolerance;
-    std::optional<ShapeMode> shape;
+    // The per-body settings this joint overrides: the option table's rows with both a top-level and a per-joint key
+    // (hull, maxVertices, maxPlanes, tolerance, shape), each applied through its row (CookOption::apply) to the
+    // joint's copy of the same CookSettings field the command line sets. One entry per row, in the order first
+    // given; setBodySetting replaces a repeated key's value.
+    struct BodySetting {
+        const CookOption* row = nullptr;
+        OptionValue value;
+    };
+    std::vector<BodySetting> body_settings;
     // --bodies ragdoll: this joint's limits, replacing what the animations (or the defaults) gave. Degrees.
     std::optional<double> swing_deg;                     // cone half-angle, in (0, 180]
     std::optional<std::pair<double, double>> twist_deg;  // [min, max], in [-180, 180], min < max
@@ -35,6 +42,8 @@ struct JointOverride {
     // without swing1/swing2 makes the joint a cone (both axes [-swing, swing]) unless swing_kind says otherwise.
     std::optional<std::pair<double, double>> swing1_deg, swing2_deg;
     std::optional<SwingLimitKind> swing_kind;
+
+    void setBodySetting(const CookOption& row, const OptionValue& value);
 };
 
 // --bodies ragdoll (issue 15): one joint per parent/child body pair, limits from the file's animations

@@ -77,7 +77,6 @@ std::vector<CookOption> buildTable() {
             "--max-planes planes containing every point (at most 2N-4 vertices)";
         r.set_choice = [](CookSettings& s, int v) { s.hull.mode = HullMode(v); };
         r.get_choice = [](const CookSettings& s) { return int(s.hull.mode); };
-        r.set_joint = [](JointOverride& o, const OptionValue& v) { o.hull = HullMode(v.choice); };
     }
     {
         CookOption& r = add({});
@@ -89,7 +88,6 @@ std::vector<CookOption> buildTable() {
             "with the least volume, if within --auto-max-excess times the full hull's, else convex)";
         r.set_choice = [](CookSettings& s, int v) { s.shape = ShapeMode(v); };
         r.get_choice = [](const CookSettings& s) { return int(s.shape); };
-        r.set_joint = [](JointOverride& o, const OptionValue& v) { o.shape = ShapeMode(v.choice); };
     }
     {
         CookOption& r = add({});
@@ -116,7 +114,6 @@ std::vector<CookOption> buildTable() {
         r.min = 4, r.max = 100000;
         r.help = "Vertex budget of --hull simplified";
         r.int_field = [](CookSettings& s) { return &s.hull.max_vertices; };
-        r.set_joint = [](JointOverride& o, const OptionValue& v) { o.max_vertices = int(v.integer); };
     }
     {
         CookOption& r = add({});
@@ -124,7 +121,6 @@ std::vector<CookOption> buildTable() {
         r.min = 4, r.max = 100000;
         r.help = "Plane budget of --hull planes";
         r.int_field = [](CookSettings& s) { return &s.hull.max_planes; };
-        r.set_joint = [](JointOverride& o, const OptionValue& v) { o.max_planes = int(v.integer); };
     }
     {
         CookOption& r = add({});
@@ -134,7 +130,6 @@ std::vector<CookOption> buildTable() {
             "Stop adding vertices/planes once the next changes the hull by less than T times the "
             "bone's size";
         r.number_field = [](CookSettings& s) { return &s.hull.tolerance; };
-        r.set_joint = [](JointOverride& o, const OptionValue& v) { o.tolerance = v.number; };
     }
     {
         CookOption& r = add({});

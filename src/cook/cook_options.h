@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cook/cook.h"
+#include "cook/option_value.h"
 
 namespace proxycook {
 
@@ -22,16 +23,6 @@ enum class OptionKind {
     Regex,   // an ECMAScript regex (common/name_match.h NameRegex); "" = none
     Bool,    // true / false (per-joint keys only)
     Range,   // [low, high] degrees: a two-number array, each in [min, max], low < high (per-joint keys only)
-};
-
-// One value read from the command line or a config file; only the member of the row's kind is meaningful.
-struct OptionValue {
-    int64_t integer = 0;       // Int
-    double number = 0;         // Number
-    int choice = 0;            // Enum: the enum's value (static_cast<int>)
-    std::string text;          // String, Regex
-    bool flag = false;         // Bool
-    double low = 0, high = 0;  // Range
 };
 
 struct CookOption {
@@ -63,7 +54,9 @@ struct CookOption {
     std::string* (*text_field)(CookSettings&) = nullptr;  // String, Regex
     void (*set_choice)(CookSettings&, int) = nullptr;     // Enum
     int (*get_choice)(const CookSettings&) = nullptr;     // Enum
-    // The JointOverride field of a row with a joint_key.
+    // The JointOverride field of a per-joint-only row (a joint_key without a top-level key). A row with both keys
+    // is a per-body setting: a config file's per-joint value goes into JointOverride::body_settings and reaches the
+    // joint's copy of the CookSettings field through apply(), so no second field mirrors it.
     void (*set_joint)(JointOverride&, const OptionValue&) = nullptr;
 
     // Enum: the name of `value`, or "" when none has it.

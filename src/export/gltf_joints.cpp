@@ -4,11 +4,13 @@
 #include <string>
 
 #include "common/geometry.h"
-#include "export/gltf_container.h"
+#include "io/gltf_container.h"
 
 namespace proxycook::gltf_detail {
 
 namespace {
+
+using namespace ::proxycook::gltf_container;
 
 using Json = nlohmann::ordered_json;
 

@@ -19,10 +19,10 @@
 #include <nlohmann/json.hpp>
 
 #include "common/json_nesting.h"
-#include "export/gltf_container.h"
 #include "export/gltf_joints.h"
 #include "export/gltf_physics.h"
 #include "export/previous_cook.h"
+#include "io/gltf_container.h"
 
 namespace proxycook {
 
@@ -30,6 +30,7 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 using namespace gltf_detail;
+using namespace gltf_container;
 
 static_assert(std::endian::native == std::endian::little, "glTF buffers are little-endian; add byte swapping");
 

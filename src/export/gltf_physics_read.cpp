@@ -8,15 +8,15 @@
 #include <nlohmann/json.hpp>
 
 #include "common/json_nesting.h"
-#include "export/gltf_container.h"
 #include "export/gltf_physics_read.h"
+#include "io/gltf_container.h"
 
 namespace proxycook {
 
 namespace {
 
 using Json = nlohmann::ordered_json;
-using namespace gltf_detail;
+using namespace gltf_container;
 
 struct Reader {
     std::string file;

@@ -7,11 +7,13 @@
 #include <string>
 #include <string_view>
 
-#include "export/gltf_container.h"
+#include "io/gltf_container.h"
 
 namespace proxycook::gltf_detail {
 
 namespace {
+
+using namespace ::proxycook::gltf_container;
 
 using Json = nlohmann::ordered_json;
 

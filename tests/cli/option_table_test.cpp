@@ -193,5 +193,56 @@ TEST(OptionTable, StageNamesMatchTheTable) {
     }
 }
 
+// A per-joint value of a per-body row (one with both a top-level and a per-joint key) reaches exactly the field the
+// command line sets, for the joints its glob matches and no other; per-joint-only rows have their own field.
+TEST(OptionTable, PerJointBodySettingsReachTheCommandLinesField) {
+    int body_rows = 0;
+    for (const CookOption& row : cookOptions()) {
+        if (!row.joint_key) continue;
+        if (!row.key) {
+            EXPECT_NE(row.set_joint, nullptr) << row.joint_key;
+            continue;
+        }
+        EXPECT_EQ(row.set_joint, nullptr) << row.joint_key << ": a second field would mirror the command line's";
+        ++body_rows;
+        OptionValue value;
+        value.choice = row.choices.empty() ? 0 : row.choices.back().second;
+        value.integer = static_cast<int64_t>(row.max);
+        value.number = row.max;
+        CookSettings settings;
+        JointOverride o;
+        o.pattern = "arm*";
+        OptionValue first = value;
+        first.choice = row.choices.empty() ? 0 : row.choices.front().second;
+        first.integer = static_cast<int64_t>(row.min);
+        first.number = row.min;
+        o.setBodySetting(row, first);
+        o.setBodySetting(row, value);  // a repeated key: the last value wins
+        ASSERT_EQ(o.body_settings.size(), 1u);
+        settings.joint_overrides.push_back(o);
+        CookSettings expected = settings;
+        row.apply(value, expected);
+        const HullSettings arm = hullSettingsForJoint(settings, "armL");
+        const HullSettings leg = hullSettingsForJoint(settings, "legL");
+        EXPECT_EQ(arm.mode, expected.hull.mode) << row.joint_key;
+        EXPECT_EQ(arm.max_vertices, expected.hull.max_vertices) << row.joint_key;
+        EXPECT_EQ(arm.max_planes, expected.hull.max_planes) << row.joint_key;
+        EXPECT_EQ(arm.tolerance, expected.hull.tolerance) << row.joint_key;
+        EXPECT_EQ(shapeModeForJoint(settings, "armL"), expected.shape) << row.joint_key;
+        EXPECT_EQ(leg.mode, settings.hull.mode) << row.joint_key;
+        EXPECT_EQ(leg.max_vertices, settings.hull.max_vertices) << row.joint_key;
+        EXPECT_EQ(leg.max_planes, settings.hull.max_planes) << row.joint_key;
+        EXPECT_EQ(leg.tolerance, settings.hull.tolerance) << row.joint_key;
+        EXPECT_EQ(shapeModeForJoint(settings, "legL"), settings.shape) << row.joint_key;
+        // The value differs from the default, so the comparison above sees whether it arrived.
+        const bool changed = expected.hull.mode != settings.hull.mode ||
+                             expected.hull.max_vertices != settings.hull.max_vertices ||
+                             expected.hull.max_planes != settings.hull.max_planes ||
+                             expected.hull.tolerance != settings.hull.tolerance || expected.shape != settings.shape;
+        EXPECT_TRUE(changed) << row.joint_key;
+    }
+    EXPECT_EQ(body_rows, 5);  // hull, shape, maxVertices, maxPlanes, tolerance
+}
+
 }  // namespace
 }  // namespace proxycook
