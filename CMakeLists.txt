@@ -58,6 +58,10 @@ endif()
 if(PROXYCOOK_WERROR)
   list(APPEND PROXYCOOK_WARNINGS -Werror)
 endif()
+# Extra compile options for test, tool and generator code only (the product's src/ keeps the build type's flags).
+# tools/test's sanitizer tree sets -O0: its test code mostly starts processes and compares results, and at -O0 it
+# compiles ~2.5x faster under ASan while the library code it calls stays at -O1.
+set(PROXYCOOK_TEST_CODE_OPTIONS "" CACHE STRING "Extra compile options for tests/, tools/ and fuzz/ code")
 
 # proxycook_stage(NAME DIR [DEPS...]): a static library of every .cpp in src/DIR.
 function(proxycook_stage name dir)
@@ -105,13 +109,13 @@ set(proxycook_binary "$<TARGET_FILE:proxycook>")
 # Test-data generator (writes testdata/; see tools/gen-testdata).
 file(GLOB gen_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tools/gen_testdata/*.cpp")
 add_executable(proxycook_gen_testdata ${gen_sources})
-target_compile_options(proxycook_gen_testdata PRIVATE ${PROXYCOOK_WARNINGS})
+target_compile_options(proxycook_gen_testdata PRIVATE ${PROXYCOOK_WARNINGS} ${PROXYCOOK_TEST_CODE_OPTIONS})
 target_link_libraries(proxycook_gen_testdata PRIVATE proxycook_common nlohmann_json::nlohmann_json)
 
 # Malformed-input generator (writes tests/bad/; see tools/gen-bad).
 file(GLOB gen_bad_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tools/gen_bad/*.cpp")
 add_executable(proxycook_gen_bad ${gen_bad_sources})
-target_compile_options(proxycook_gen_bad PRIVATE ${PROXYCOOK_WARNINGS})
+target_compile_options(proxycook_gen_bad PRIVATE ${PROXYCOOK_WARNINGS} ${PROXYCOOK_TEST_CODE_OPTIONS})
 target_link_libraries(proxycook_gen_bad PRIVATE proxycook_common nlohmann_json::nlohmann_json)
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -124,8 +128,8 @@ if(PROXYCOOK_TESTS)
   file(GLOB support_sources CONFIGURE_DEPENDS "${test_support}/*.cpp")
   add_library(proxycook_test_support STATIC ${support_sources})
   target_include_directories(proxycook_test_support PUBLIC "${CMAKE_SOURCE_DIR}/tests" "${CMAKE_SOURCE_DIR}/src")
-  target_compile_options(proxycook_test_support PRIVATE ${PROXYCOOK_WARNINGS})
-  target_link_libraries(proxycook_test_support PUBLIC proxycook_common GTest::gtest)
+  target_compile_options(proxycook_test_support PRIVATE ${PROXYCOOK_WARNINGS} ${PROXYCOOK_TEST_CODE_OPTIONS})
+  target_link_libraries(proxycook_test_support PUBLIC proxycook_common GTest::gtest PRIVATE OpenSSL::Crypto)
   if(PROXYCOOK_SANITIZE)
     target_compile_definitions(proxycook_test_support PRIVATE PROXYCOOK_SANITIZED_TESTS)
   endif()
@@ -140,7 +144,7 @@ if(PROXYCOOK_TESTS)
   foreach(stage common io skin hull mass export cook cli bad)
     file(GLOB test_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tests/${stage}/*.cpp")
     add_executable(test_${stage} ${test_sources})
-    target_compile_options(test_${stage} PRIVATE ${PROXYCOOK_WARNINGS})
+    target_compile_options(test_${stage} PRIVATE ${PROXYCOOK_WARNINGS} ${PROXYCOOK_TEST_CODE_OPTIONS})
     target_link_libraries(test_${stage} PRIVATE proxycook_test_support GTest::gtest_main
                           nlohmann_json::nlohmann_json)
     if(NOT stage STREQUAL "cli" AND NOT stage STREQUAL "bad")

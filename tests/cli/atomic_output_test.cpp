@@ -25,7 +25,8 @@ pid_t spawn(const std::vector<std::string>& argv) {
         (void)null_out;
         (void)null_err;
         std::vector<char*> args;
-        for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+        for (const auto& a : argv)
+            args.push_back(const_cast<char*>(a.c_str()));
         args.push_back(nullptr);
         execv(args[0], args.data());
         _exit(127);
@@ -44,8 +45,8 @@ TEST(AtomicOutput, KilledCookLeavesTheOldFileOrACompleteOne) {
     int killed_before_rename = 0, finished = 0;
     for (int delay_ms : {5, 40, 120, 250, 400, 700, 1000, 1500, 2500}) {
         writeFile(out, old_content);
-        const pid_t pid = spawn({proxycookBinary().string(), "cook", big.string(), "-o", out.string(), "-q",
-                                 "--jobs", "2"});
+        const pid_t pid =
+            spawn({proxycookBinary().string(), "cook", big.string(), "-o", out.string(), "-q", "--jobs", "2"});
         ASSERT_GT(pid, 0);
         std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
         ::kill(pid, SIGKILL);

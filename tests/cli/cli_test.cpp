@@ -39,9 +39,9 @@ TEST(Cli, VersionAndHelp) {
 
     ProcessResult cook_help = runProxycook({"cook", "--help"});
     EXPECT_EQ(cook_help.exit_code, 0);
-    for (const char* option : {"--hull", "--max-vertices", "--max-planes", "--tolerance", "--engine", "--assign",
-                               "--weight-threshold", "--min-points", "--min-size", "--include", "--exclude",
-                               "--density", "--total-mass", "--jobs"}) {
+    for (const char* option :
+         {"--hull", "--max-vertices", "--max-planes", "--tolerance", "--engine", "--assign", "--weight-threshold",
+          "--min-points", "--min-size", "--include", "--exclude", "--density", "--total-mass", "--jobs"}) {
         EXPECT_TRUE(contains(cook_help.out, option)) << option;
     }
 }
@@ -49,22 +49,22 @@ TEST(Cli, VersionAndHelp) {
 TEST(Cli, UsageErrorsExitOne) {
     const fs::path out = makeTempDir("usage") / "out.json";
     const std::string input = (testdataDir() / "boxman.glb").string();
-    for (const std::vector<std::string>& args :
-         std::vector<std::vector<std::string>>{{},
-                                               {"cook"},
-                                               {"cook", input},
-                                               {"cook", input, "-o", out.string(), "--hull", "round"},
-                                               {"cook", input, "-o", out.string(), "--no-such-option"},
-                                               {"cook", input, "-o", out.string(), "--max-vertices", "2"},
-                                               {"cook", input, "-o", out.string(), "--density", "-1"},
-                                               {"cook", input, "-o", out.string(), "--density", "1",
-                                                "--total-mass", "70"},
-                                               {"cook", input, "-o", (out.parent_path() / "out.txt").string()},
-                                               {"cook", input, "-o", out.string(), "--include", "(unclosed"},
-                                               {"frobnicate"}}) {
+    for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+             {},
+             {"cook"},
+             {"cook", input},
+             {"cook", input, "-o", out.string(), "--hull", "round"},
+             {"cook", input, "-o", out.string(), "--no-such-option"},
+             {"cook", input, "-o", out.string(), "--max-vertices", "2"},
+             {"cook", input, "-o", out.string(), "--density", "-1"},
+             {"cook", input, "-o", out.string(), "--density", "1", "--total-mass", "70"},
+             {"cook", input, "-o", (out.parent_path() / "out.txt").string()},
+             {"cook", input, "-o", out.string(), "--include", "(unclosed"},
+             {"frobnicate"}}) {
         ProcessResult r = runProxycook(args);
         std::string joined;
-        for (const auto& a : args) joined += a + " ";
+        for (const auto& a : args)
+            joined += a + " ";
         EXPECT_EQ(r.exit_code, 1) << joined << "\n" << r.err;
         EXPECT_TRUE(contains(r.err, "proxycook: error:")) << joined << "\n" << r.err;
         EXPECT_FALSE(fs::exists(out)) << joined;
@@ -104,9 +104,8 @@ TEST(Cli, MalformedInputIsInvalidWithNoOutput) {
 
 TEST(Cli, UnsupportedRequiredExtensionExitsFive) {
     const fs::path dir = makeTempDir("unsupported");
-    writeFile(dir / "meshopt.gltf",
-              R"({"asset":{"version":"2.0"},"extensionsUsed":["EXT_meshopt_compression"],)"
-              R"("extensionsRequired":["EXT_meshopt_compression"],"nodes":[{"name":"a"}]})");
+    writeFile(dir / "meshopt.gltf", R"({"asset":{"version":"2.0"},"extensionsUsed":["EXT_meshopt_compression"],)"
+                                    R"("extensionsRequired":["EXT_meshopt_compression"],"nodes":[{"name":"a"}]})");
     ProcessResult r = runProxycook({"cook", (dir / "meshopt.gltf").string(), "-o", (dir / "o.json").string()});
     EXPECT_EQ(r.exit_code, 5) << r.err;
     EXPECT_TRUE(contains(r.err, "EXT_meshopt_compression")) << r.err;
@@ -116,8 +115,8 @@ TEST(Cli, UnsupportedRequiredExtensionExitsFive) {
 TEST(Cli, NoSkinMeansNoBodiesExitFour) {
     PROXYCOOK_REQUIRE_CORPUS();
     const fs::path dir = makeTempDir("noskin");
-    ProcessResult r = runProxycook({"cook", (corpusDir() / "Box/glTF/Box.gltf").string(), "-o",
-                                    (dir / "box.json").string()});
+    ProcessResult r =
+        runProxycook({"cook", (corpusDir() / "Box/glTF/Box.gltf").string(), "-o", (dir / "box.json").string()});
     EXPECT_EQ(r.exit_code, 4) << r.err;
     EXPECT_TRUE(contains(r.err, "no body")) << r.err;
     EXPECT_FALSE(fs::exists(dir / "box.json"));
@@ -126,8 +125,8 @@ TEST(Cli, NoSkinMeansNoBodiesExitFour) {
 TEST(Cli, CookIsDeterministicAcrossRunsJobsAndContainers) {
     const fs::path dir = makeTempDir("determinism");
     std::vector<std::string> outputs;
-    const std::vector<std::vector<std::string>> variants{{"--jobs", "1"}, {"--jobs", "2"}, {"--jobs", "7"},
-                                                         {"--jobs", "1"}};
+    const std::vector<std::vector<std::string>> variants{
+        {"--jobs", "1"}, {"--jobs", "2"}, {"--jobs", "7"}, {"--jobs", "1"}};
     for (size_t i = 0; i < variants.size(); ++i) {
         const fs::path out = dir / ("run" + std::to_string(i) + ".json");
         std::vector<std::string> args{"cook", (testdataDir() / "boxman.glb").string(), "-o", out.string(), "-q"};
@@ -136,12 +135,12 @@ TEST(Cli, CookIsDeterministicAcrossRunsJobsAndContainers) {
         ASSERT_EQ(r.exit_code, 0) << r.err;
         outputs.push_back(readFile(out));
     }
-    for (size_t i = 1; i < outputs.size(); ++i) EXPECT_EQ(outputs[0], outputs[i]) << "variant " << i;
+    for (size_t i = 1; i < outputs.size(); ++i)
+        EXPECT_EQ(outputs[0], outputs[i]) << "variant " << i;
 
     // The .gltf and .glb of the same character differ only in the source record.
     const fs::path gltf_out = dir / "from_gltf.json";
-    ASSERT_EQ(runProxycook({"cook", (testdataDir() / "boxman.gltf").string(), "-o", gltf_out.string(), "-q"})
-                  .exit_code,
+    ASSERT_EQ(runProxycook({"cook", (testdataDir() / "boxman.gltf").string(), "-o", gltf_out.string(), "-q"}).exit_code,
               0);
     Json a = Json::parse(outputs[0]);
     Json b = Json::parse(readFile(gltf_out));

@@ -18,7 +18,8 @@ using Json = nlohmann::json;
 double maxAbs(const Json& matrix) {
     double m = 0;
     for (const Json& row : matrix) {
-        for (const Json& v : row) m = std::max(m, std::fabs(v.get<double>()));
+        for (const Json& v : row)
+            m = std::max(m, std::fabs(v.get<double>()));
     }
     return m;
 }
@@ -30,7 +31,8 @@ void expectSameVertexSet(const Json& expected, const Json& actual, double tolera
         double best = HUGE_VAL;
         for (const Json& a : actual) {
             double d = 0;
-            for (int k = 0; k < 3; ++k) d = std::max(d, std::fabs(e[k].get<double>() - a[k].get<double>()));
+            for (int k = 0; k < 3; ++k)
+                d = std::max(d, std::fabs(e[k].get<double>() - a[k].get<double>()));
             best = std::min(best, d);
         }
         EXPECT_LE(best, tolerance) << what << ": expected vertex " << e.dump() << " is missing";
@@ -64,8 +66,7 @@ void compareWithExpectation(const fs::path& input, const fs::path& expectation) 
         EXPECT_EQ(shape["faces"].size(), e["hullFaces"].get<size_t>()) << what;
         const double volume = e["volume"].get<double>();
         EXPECT_NEAR(a["mass"]["volumeUnits3"].get<double>(), volume, 1e-12 * volume) << what;
-        EXPECT_NEAR(a["mass"]["mass"].get<double>(), e["mass"].get<double>(), 1e-12 * e["mass"].get<double>())
-            << what;
+        EXPECT_NEAR(a["mass"]["mass"].get<double>(), e["mass"].get<double>(), 1e-12 * e["mass"].get<double>()) << what;
         for (int k = 0; k < 3; ++k) {
             EXPECT_NEAR(a["mass"]["centerOfMass"][k].get<double>(), e["centerOfMass"][k].get<double>(), 1e-12)
                 << what << " centerOfMass[" << k << "]";
@@ -80,8 +81,8 @@ void compareWithExpectation(const fs::path& input, const fs::path& expectation) 
         }
         // The principal moments are the eigenvalues: their sum is the trace.
         const Json& d = a["mass"]["inertiaDiagonal"];
-        const double trace = e["inertia"][0][0].get<double>() + e["inertia"][1][1].get<double>() +
-                             e["inertia"][2][2].get<double>();
+        const double trace =
+            e["inertia"][0][0].get<double>() + e["inertia"][1][1].get<double>() + e["inertia"][2][2].get<double>();
         EXPECT_NEAR(d[0].get<double>() + d[1].get<double>() + d[2].get<double>(), trace, 1e-10 * scale) << what;
         EXPECT_LE(d[0].get<double>(), d[1].get<double>()) << what;
         EXPECT_LE(d[1].get<double>(), d[2].get<double>()) << what;

@@ -85,14 +85,21 @@ TEST(GltfOutput, GeneratedCharactersCookToValidGltf) {
     }
 }
 
-TEST(GltfOutput, EveryCorpusSkinnedModelCooksToValidGltf) {
+// In two halves (every other model), so they run side by side under ctest -j.
+class GltfOutputCorpus : public ::testing::TestWithParam<int> {};
+
+TEST_P(GltfOutputCorpus, EverySkinnedModelCooksToValidGltf) {
     PROXYCOOK_REQUIRE_CORPUS();
     if (nodeModulesDir().empty()) GTEST_SKIP() << "node_modules missing (run tools/setup)";
     const std::vector<fs::path> models = skinnedCorpusModels();
     EXPECT_GE(models.size(), 15u);
-    for (const fs::path& input : models)
-        cookAndCheck(input, makeTempDir("gltf-corpus"), {});
+    for (size_t i = static_cast<size_t>(GetParam()); i < models.size(); i += 2)
+        cookAndCheck(models[i], makeTempDir("gltf-corpus"), {});
 }
+INSTANTIATE_TEST_SUITE_P(GltfOutput, GltfOutputCorpus, ::testing::Values(0, 1),
+                         [](const ::testing::TestParamInfo<int>& param_info) {
+                             return "half" + std::to_string(param_info.param);
+                         });
 
 // Cooking a cooked .glb gives the bytes of the first cook: the earlier bodies are replaced, their hull meshes are
 // not taken for the character's surface. The proxy JSON of the cooked file has the original's bodies.

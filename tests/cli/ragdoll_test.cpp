@@ -439,17 +439,19 @@ void expectSoundRun(const Json& report, const fs::path& input, const char* varia
     EXPECT_EQ(report["throughFloor"].get<int>(), 0) << input << variant;
 }
 
-TEST(Ragdoll, JoltDropTestHoldsTogether) {
+// One test per character, so the four simulations (about half a minute each) run side by side under ctest -j.
+class JoltDrop : public ::testing::TestWithParam<JoltExpectation> {};
+
+TEST_P(JoltDrop, HoldsTogether) {
     if (!haveJolt()) GTEST_SKIP() << "node or node_modules/jolt-physics missing (run tools/setup)";
-    const std::vector<fs::path> inputs = corpusCharacters();
-    if (inputs.empty()) GTEST_SKIP() << "no corpus";
+    const JoltExpectation* expect = &GetParam();
+    std::vector<fs::path> inputs;
+    for (const fs::path& input : corpusCharacters())
+        if (input.stem() == expect->stem) inputs.push_back(input);
+    if (inputs.empty()) GTEST_SKIP() << "no corpus (or no " << expect->stem << " in it)";
     const fs::path dir = makeTempDir("ragdoll-jolt");
     for (const fs::path& input : inputs) {
         const std::string stem = input.stem().string();
-        const JoltExpectation* expect = nullptr;
-        for (const JoltExpectation& e : kExpect)
-            if (stem == e.stem) expect = &e;
-        ASSERT_NE(expect, nullptr) << stem;
         const fs::path out = dir / (stem + ".glb"), unstable = dir / (stem + "_no_stabilize.glb");
         ProcessResult cook =
             runProxycook({"cook", input.string(), "-o", out.string(), "--bodies", "ragdoll", "--engine", "jolt", "-q"});
@@ -490,6 +492,11 @@ TEST(Ragdoll, JoltDropTestHoldsTogether) {
         expectSoundRun(runJoltRagdoll(unstable, {}, &exit_code), input, " --no-stabilize");
     }
 }
+
+INSTANTIATE_TEST_SUITE_P(Ragdoll, JoltDrop, ::testing::ValuesIn(kExpect),
+                         [](const ::testing::TestParamInfo<JoltExpectation>& param_info) {
+                             return param_info.param.stem;
+                         });
 
 }  // namespace
 }  // namespace proxycook::test

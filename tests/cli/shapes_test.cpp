@@ -5,6 +5,7 @@
 // with the file's mass, centre and inertia within 1e-5; TaperedCapsuleShape is only built, Jolt approximates its
 // mass by a box) accept, and cooking that .glb again gives the same bytes.
 #include <gtest/gtest.h>
+#include <algorithm>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -86,13 +87,16 @@ void checkProxy(const Json& doc, const std::string& shape, const fs::path& input
     }
 }
 
-TEST(Shapes, EveryCorpusCharacterWithEveryShape) {
+// One test per shape, so the five run side by side under ctest -j.
+class ShapesOnCorpus : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShapesOnCorpus, EveryCharacter) {
     PROXYCOOK_REQUIRE_CORPUS();
     const bool node_tools = haveNodeTools();
     const fs::path dir = makeTempDir("shapes-corpus");
     for (const fs::path& input : thinnedInSanitizerBuild(corpusCharacters(), 3)) {
         const int input_errors = node_tools ? validatorErrors(input) : 0;
-        for (const std::string& shape : kShapes) {
+        for (const std::string& shape : {GetParam()}) {
             const std::string stem = input.stem().string() + "-" + shape;
             // Proxy JSON: schema, validate (primitive invariants and analytic masses), body checks.
             const fs::path json = dir / (stem + ".json");
@@ -132,6 +136,13 @@ TEST(Shapes, EveryCorpusCharacterWithEveryShape) {
         }
     }
 }
+
+INSTANTIATE_TEST_SUITE_P(Shapes, ShapesOnCorpus, ::testing::ValuesIn(kShapes),
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                             std::string name = param_info.param;
+                             std::replace(name.begin(), name.end(), '-', '_');
+                             return name;
+                         });
 
 // The glTF layout: KHR_implicit_shapes used (never required), every primitive collider at its shape's frame with
 // geometry.shape indexing the root shapes, a tapered capsule as a capsule with two radii.

@@ -1,15 +1,18 @@
 #include "support/test_env.h"
 
 #include <fcntl.h>
+#include <openssl/evp.h>
 #include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -53,7 +56,177 @@ fs::path makeTempDir(const std::string& label) {
     return dir;
 }
 
+namespace {
+
+// ---- The judges' verdict cache ------------------------------------------------------------------------------------
+// The outside judges (node tools/*.mjs: gltf-validator, ajv, Jolt) are pure functions of their script, their
+// arguments and the bytes they read. tools/test runs the whole suite twice, Release then ASan + UBSan, and the
+// sanitizer tree's binary must write the same bytes as the Release one (CrossBuild tests), so most judge runs of the
+// second pass repeat one of the first on identical bytes. With PROXYCOOK_JUDGE_CACHE=DIR (tools/test sets it, one
+// fresh folder per run, in which only the build trees change) a judge's result is stored under a SHA-256 of everything
+// it can read: every tools/*.mjs script, package-lock.json, stdin, each argument, and for an argument naming a regular
+// file the names and bytes of every file in that file's folder and below (a .gltf's buffers and images, a schema's
+// siblings). Any difference is a miss and the judge runs. Only verdicts are stored (exit 0: accepted, 1: the judge
+// found errors); a usage or I/O failure, a crash or a timeout always runs again. Paths in the judge's output are stored
+// as placeholders and restored to this run's paths.
+
+constexpr uint64_t kJudgeCacheMaxBytes = uint64_t(512) << 20;  // hashing more than this is not worth a hit
+
+struct Sha256 {
+    EVP_MD_CTX* ctx = EVP_MD_CTX_new();
+    Sha256() { EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr); }
+    ~Sha256() { EVP_MD_CTX_free(ctx); }
+    Sha256(const Sha256&) = delete;
+    Sha256& operator=(const Sha256&) = delete;
+    void add(std::string_view bytes) { EVP_DigestUpdate(ctx, bytes.data(), bytes.size()); }
+    void addField(std::string_view bytes) {  // length-prefixed, so fields cannot run into each other
+        add(std::to_string(bytes.size()) + ":");
+        add(bytes);
+    }
+    std::string hex() {
+        unsigned char digest[EVP_MAX_MD_SIZE];
+        unsigned int size = 0;
+        EVP_DigestFinal_ex(ctx, digest, &size);
+        static const char* digits = "0123456789abcdef";
+        std::string out;
+        for (unsigned int i = 0; i < size; ++i) {
+            out += digits[digest[i] >> 4];
+            out += digits[digest[i] & 15];
+        }
+        return out;
+    }
+};
+
+bool isJudge(const std::vector<std::string>& argv) {
+    if (argv.size() < 2 || argv[0] != "node") return false;
+    const fs::path script(argv[1]);
+    return script.extension() == ".mjs" && script.parent_path() == sourceDir() / "tools";
+}
+
+// Adds the names and bytes of the regular files under `dir` (sorted, recursively); false when it is too much.
+bool addFolder(Sha256& hash, const fs::path& dir, uint64_t& budget) {
+    std::error_code ec;
+    std::map<std::string, fs::path> files;
+    for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec)) {
+        if (it->is_regular_file(ec)) files.emplace(fs::relative(it->path(), dir, ec).generic_string(), it->path());
+        if (files.size() > 4000) return false;
+    }
+    if (ec) return false;
+    for (const auto& [name, path] : files) {
+        const uint64_t size = fs::file_size(path, ec);
+        if (ec || size > budget) return false;
+        budget -= size;
+        hash.addField(name);
+        hash.addField(readFile(path));
+    }
+    return true;
+}
+
+bool isInside(const fs::path& path, const fs::path& folder) {
+    std::error_code ec;
+    const std::string p = fs::weakly_canonical(path, ec).string(), f = fs::weakly_canonical(folder, ec).string();
+    return p.size() >= f.size() && p.compare(0, f.size(), f) == 0 && (p.size() == f.size() || p[f.size()] == '/');
+}
+
+// The cache key of a judge run, or "" when it must not be cached (an argument naming a folder or a missing path).
+std::string judgeKey(const std::vector<std::string>& argv, const std::string& stdin_text) {
+    Sha256 hash;
+    hash.addField("proxycook judge cache v1");
+    uint64_t budget = kJudgeCacheMaxBytes;
+    if (!addFolder(hash, sourceDir() / "tools", budget)) return "";  // the scripts and what they import
+    std::error_code ec;
+    hash.addField(
+        fs::is_regular_file(sourceDir() / "package-lock.json", ec) ? readFile(sourceDir() / "package-lock.json") : "");
+    hash.addField(fs::path(argv[1]).filename().string());  // which judge
+    hash.addField(stdin_text);
+    for (size_t i = 2; i < argv.size(); ++i) {
+        const std::string& arg = argv[i];
+        if (fs::is_regular_file(arg, ec)) {
+            hash.addField("file");
+            hash.addField(fs::path(arg).filename().string());
+            if (!addFolder(hash, fs::absolute(arg).parent_path(), budget)) return "";
+        } else if (fs::is_directory(arg, ec) && !isInside(fs::absolute(arg), binaryDir())) {
+            // A folder outside the build trees (--specs): during one tools/test run only the build trees change,
+            // and the cache lives for one run, so its path names its contents.
+            hash.addField("folder");
+            hash.addField(fs::weakly_canonical(arg, ec).string());
+        } else if (arg.find('/') != std::string::npos || fs::exists(arg, ec)) {
+            return "";  // a folder of the build tree or a path that does not exist: what the judge reads is unknown
+        } else {
+            hash.addField("arg");
+            hash.addField(arg);
+        }
+    }
+    return hash.hex();
+}
+
+// The run's own paths in a judge's output <-> placeholders, longest first.
+std::vector<std::pair<std::string, std::string>> judgePaths(const std::vector<std::string>& argv) {
+    std::vector<std::pair<std::string, std::string>> paths;
+    for (size_t i = 2; i < argv.size(); ++i) {
+        if (argv[i].find('/') == std::string::npos) continue;
+        paths.emplace_back(fs::absolute(argv[i]).string(), "\001ABS" + std::to_string(i) + "\001");
+        paths.emplace_back(argv[i], "\001ARG" + std::to_string(i) + "\001");
+    }
+    paths.emplace_back(binaryDir().string(), "\001BIN\001");
+    std::stable_sort(paths.begin(), paths.end(),
+                     [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); });
+    return paths;
+}
+
+std::string replaceAll(std::string text, const std::string& from, const std::string& to) {
+    if (from.empty()) return text;
+    for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+        text.replace(at, from.size(), to);
+    return text;
+}
+
+ProcessResult runProcessUncached(const std::vector<std::string>& argv, const std::string& stdin_text);
+
+}  // namespace
+
 ProcessResult runProcess(const std::vector<std::string>& argv, const std::string& stdin_text) {
+    const char* cache_env = std::getenv("PROXYCOOK_JUDGE_CACHE");
+    if (!cache_env || !*cache_env || !isJudge(argv)) return runProcessUncached(argv, stdin_text);
+    const std::string key = judgeKey(argv, stdin_text);
+    if (key.empty()) return runProcessUncached(argv, stdin_text);
+    const fs::path entry = fs::path(cache_env) / key;
+    const auto paths = judgePaths(argv);
+    std::error_code ec;
+    if (fs::is_regular_file(entry / "out", ec) && fs::is_regular_file(entry / "err", ec) &&
+        fs::is_regular_file(entry / "status", ec)) {
+        ProcessResult hit;
+        hit.exit_code = std::stoi(readFile(entry / "status"));
+        hit.out = readFile(entry / "out");
+        hit.err = readFile(entry / "err");
+        for (auto it = paths.rbegin(); it != paths.rend(); ++it) {
+            hit.out = replaceAll(hit.out, it->second, it->first);
+            hit.err = replaceAll(hit.err, it->second, it->first);
+        }
+        return hit;
+    }
+    ProcessResult result = runProcessUncached(argv, stdin_text);
+    if (result.exit_code != 0 && result.exit_code != 1) return result;
+    std::string out = result.out, err = result.err;
+    for (const auto& [path, placeholder] : paths) {
+        out = replaceAll(out, path, placeholder);
+        err = replaceAll(err, path, placeholder);
+    }
+    // Written under a unique name and renamed into place, so a concurrent test never reads half an entry.
+    const fs::path staging = fs::path(cache_env) / (key + ".tmp" + std::to_string(::getpid()));
+    fs::create_directories(staging, ec);
+    writeFile(staging / "out", out);
+    writeFile(staging / "err", err);
+    writeFile(staging / "status", std::to_string(result.exit_code));
+    fs::rename(staging, entry, ec);
+    if (ec) fs::remove_all(staging, ec);
+    return result;
+}
+
+namespace {
+
+ProcessResult runProcessUncached(const std::vector<std::string>& argv, const std::string& stdin_text) {
     if (argv.empty()) throw std::invalid_argument("runProcess: empty argv");
     int in_pipe[2], out_pipe[2], err_pipe[2];
     if (pipe(in_pipe) || pipe(out_pipe) || pipe(err_pipe)) throw std::runtime_error("pipe failed");
@@ -111,6 +284,8 @@ ProcessResult runProcess(const std::vector<std::string>& argv, const std::string
     result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     return result;
 }
+
+}  // namespace
 
 ProcessResult runProxycook(const std::vector<std::string>& args) {
     std::vector<std::string> argv{proxycookBinary().string()};
