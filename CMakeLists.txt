@@ -102,17 +102,23 @@ target_compile_options(proxycook PRIVATE ${PROXYCOOK_WARNINGS})
 target_link_libraries(proxycook PRIVATE proxycook_cook CLI11::CLI11 nlohmann_json::nlohmann_json)
 set(proxycook_binary "$<TARGET_FILE:proxycook>")
 
+# The glTF builder of the tests and the generators (tools/gltf_builder; GLB framing from io's gltf_container).
+add_library(proxycook_gltf_builder STATIC tools/gltf_builder/gltf_builder.cpp)
+target_include_directories(proxycook_gltf_builder PUBLIC "${CMAKE_SOURCE_DIR}/tools")
+target_compile_options(proxycook_gltf_builder PRIVATE ${PROXYCOOK_WARNINGS})
+target_link_libraries(proxycook_gltf_builder PUBLIC proxycook_io nlohmann_json::nlohmann_json)
+
 # Test-data generator (writes testdata/; see tools/gen-testdata).
 file(GLOB gen_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tools/gen_testdata/*.cpp")
 add_executable(proxycook_gen_testdata ${gen_sources})
 target_compile_options(proxycook_gen_testdata PRIVATE ${PROXYCOOK_WARNINGS})
-target_link_libraries(proxycook_gen_testdata PRIVATE proxycook_common nlohmann_json::nlohmann_json)
+target_link_libraries(proxycook_gen_testdata PRIVATE proxycook_common proxycook_gltf_builder)
 
 # Malformed-input generator (writes tests/bad/; see tools/gen-bad).
 file(GLOB gen_bad_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tools/gen_bad/*.cpp")
 add_executable(proxycook_gen_bad ${gen_bad_sources})
 target_compile_options(proxycook_gen_bad PRIVATE ${PROXYCOOK_WARNINGS})
-target_link_libraries(proxycook_gen_bad PRIVATE proxycook_common nlohmann_json::nlohmann_json)
+target_link_libraries(proxycook_gen_bad PRIVATE proxycook_common proxycook_gltf_builder)
 
 # ---------------------------------------------------------------------------------------------------------------
 if(PROXYCOOK_TESTS)
@@ -125,7 +131,7 @@ if(PROXYCOOK_TESTS)
   add_library(proxycook_test_support STATIC ${support_sources})
   target_include_directories(proxycook_test_support PUBLIC "${CMAKE_SOURCE_DIR}/tests" "${CMAKE_SOURCE_DIR}/src")
   target_compile_options(proxycook_test_support PRIVATE ${PROXYCOOK_WARNINGS})
-  target_link_libraries(proxycook_test_support PUBLIC proxycook_common GTest::gtest)
+  target_link_libraries(proxycook_test_support PUBLIC proxycook_common proxycook_gltf_builder GTest::gtest)
   if(PROXYCOOK_SANITIZE)
     target_compile_definitions(proxycook_test_support PRIVATE PROXYCOOK_SANITIZED_TESTS)
   endif()

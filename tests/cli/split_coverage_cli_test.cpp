@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "io/gltf_builder.h"
+#include "gltf_builder/gltf_builder.h"
 #include "support/test_env.h"
 
 namespace proxycook::test {
@@ -17,6 +17,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
+using gltf_builder::GltfBuilder;
+using gltf_builder::GltfFormat;
+using gltf_builder::kFloat;
+using gltf_builder::kUnsignedByte;
 
 // Two stacked 2 x 2 x 3 boxes: square rings at z = 0, 1, 2, 3 with weights (1, 0), (0.75, 0.25), (0, 1), (0, 1)
 // for joints "lower" (origin) and "upper" (at z = 1, bind frame shifted by -1). Every edge from ring 1 to ring 2 is

@@ -18,7 +18,7 @@
 #include "export/gltf_container.h"
 #include "export/gltf_physics.h"
 #include "export/gltf_physics_read.h"
-#include "io/gltf_builder.h"
+#include "gltf_builder/gltf_builder.h"
 #include "mass/mass.h"
 #include "support/test_env.h"
 
@@ -26,9 +26,9 @@ namespace proxycook {
 namespace {
 
 namespace fs = std::filesystem;
+using gltf_builder::GltfBuilder;
+using gltf_builder::GltfFormat;
 using nlohmann::json;
-using test::GltfBuilder;
-using test::GltfFormat;
 
 // Axis-aligned box hull, faces counter-clockwise from outside.
 ConvexHull boxHull(Vec3 lo, Vec3 hi) {
@@ -68,17 +68,17 @@ GltfBuilder makeSkinnedModel() {
         joints.insert(joints.end(), {static_cast<uint8_t>((i & 2) ? 1 : 0), 0, 0, 0});
         weights.insert(weights.end(), {1.0f, 0.0f, 0.0f, 0.0f});
     }
-    const int jnt = b.addData(joints, test::kUnsignedByte, "VEC4", 4);
-    const int wgt = b.addData(weights, test::kFloat, "VEC4", 4);
+    const int jnt = b.addData(joints, gltf_builder::kUnsignedByte, "VEC4", 4);
+    const int wgt = b.addData(weights, gltf_builder::kFloat, "VEC4", 4);
     const int idx = b.addIndices(
         {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4, 2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5});
     std::vector<float> ibm = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0,  0, 1,
                               1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1, 0, 1};
-    const int ibm_acc = b.addData(ibm, test::kFloat, "MAT4", 16);
-    const int times = b.addData(std::vector<float>{0, 1}, test::kFloat, "SCALAR", 1);
+    const int ibm_acc = b.addData(ibm, gltf_builder::kFloat, "MAT4", 16);
+    const int times = b.addData(std::vector<float>{0, 1}, gltf_builder::kFloat, "SCALAR", 1);
     b.doc["accessors"][times]["min"] = json::array({0.0});
     b.doc["accessors"][times]["max"] = json::array({1.0});
-    const int moves = b.addData(std::vector<float>{0, 1, 0, 0, 1.25f, 0}, test::kFloat, "VEC3", 3);
+    const int moves = b.addData(std::vector<float>{0, 1, 0, 0, 1.25f, 0}, gltf_builder::kFloat, "VEC3", 3);
     b.addMesh(
         {{"attributes", {{"POSITION", pos}, {"JOINTS_0", jnt}, {"WEIGHTS_0", wgt}}}, {"indices", idx}, {"material", 0}},
         "body_mesh");

@@ -11,16 +11,17 @@
 #include <draco/compression/encode.h>
 #include <draco/mesh/triangle_soup_mesh_builder.h>
 
-#include "io/gltf_builder.h"
+#include "gltf_builder/gltf_builder.h"
 #include "io/scene.h"
 #include "io/sha256.h"
+#include "support/test_env.h"
 
 namespace proxycook {
 namespace {
 
+using gltf_builder::GltfBuilder;
+using gltf_builder::GltfFormat;
 using nlohmann::json;
-using test::GltfBuilder;
-using test::GltfFormat;
 namespace fs = std::filesystem;
 
 constexpr GltfFormat kAllFormats[] = {GltfFormat::DataUri, GltfFormat::ExternalBin, GltfFormat::Glb};
@@ -139,19 +140,19 @@ TEST(LoadScene, EveryComponentTypeNormalizedAndNot) {
     const std::vector<uint32_t> u32 = {0, 1, 4294967295u, 100000, 5, 6, 7, 8, 9};
     auto raw = [](const auto& v) { return std::vector<double>(v.begin(), v.end()); };
     const std::vector<Case> cases = {
-        {test::kByte, test::toBytes(i8), raw(i8), 127.0, true},
-        {test::kUnsignedByte, test::toBytes(u8), raw(u8), 255.0, false},
-        {test::kShort, test::toBytes(i16), raw(i16), 32767.0, true},
-        {test::kUnsignedShort, test::toBytes(u16), raw(u16), 65535.0, false},
-        {test::kUnsignedInt, test::toBytes(u32), raw(u32), 4294967295.0, false},
+        {gltf_builder::kByte, gltf_builder::toBytes(i8), raw(i8), 127.0, true},
+        {gltf_builder::kUnsignedByte, gltf_builder::toBytes(u8), raw(u8), 255.0, false},
+        {gltf_builder::kShort, gltf_builder::toBytes(i16), raw(i16), 32767.0, true},
+        {gltf_builder::kUnsignedShort, gltf_builder::toBytes(u16), raw(u16), 65535.0, false},
+        {gltf_builder::kUnsignedInt, gltf_builder::toBytes(u32), raw(u32), 4294967295.0, false},
     };
     for (const Case& c : cases) {
         for (bool normalized : {false, true}) {
             GltfBuilder b;
             b.doc["extensionsRequired"] = {"KHR_mesh_quantization"};
             b.doc["extensionsUsed"] = {"KHR_mesh_quantization"};
-            const int view = b.addView(c.bytes);
-            const int pos = b.addAccessor(view, 0, c.type, "VEC3", 3, normalized);
+            const int view = b.addBufferView(c.bytes);
+            const int pos = b.addAccessor(view, 0, c.type, 3, "VEC3", normalized);
             b.addMesh({{"attributes", {{"POSITION", pos}}}});
             b.addNode({{"mesh", 0}});
             auto r = loadBuilt(b, "io-ctype");
@@ -176,7 +177,7 @@ TEST(LoadScene, InterleavedStrideAndByteOffsets) {
     // One view, stride 20: [pad 4 bytes][float3 position][uint8 x4 joints]... with the view starting 8 bytes into
     // the buffer, the position accessor at byteOffset 4 and the joints accessor at byteOffset 16.
     GltfBuilder b;
-    b.addView(std::string(8, '\x7f'));  // padding view so the interleaved view's byteOffset is non-zero
+    b.addBufferView(std::string(8, '\x7f'));  // padding view so the interleaved view's byteOffset is non-zero
     std::string bytes;
     const std::vector<std::array<float, 3>> pos = {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}};
     for (int v = 0; v < 3; ++v) {
@@ -184,10 +185,10 @@ TEST(LoadScene, InterleavedStrideAndByteOffsets) {
         bytes += std::string(reinterpret_cast<const char*>(pos[size_t(v)].data()), 12);
         bytes += {char(v), 0, 0, 0};
     }
-    const int view = b.addView(bytes, 20);
-    const int p = b.addAccessor(view, 4, test::kFloat, "VEC3", 3);
-    const int j = b.addAccessor(view, 16, test::kUnsignedByte, "VEC4", 3);
-    const int w = b.addData(std::vector<float>{1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, test::kFloat, "VEC4", 4);
+    const int view = b.addBufferView(bytes, 0, 20);
+    const int p = b.addAccessor(view, 4, gltf_builder::kFloat, 3, "VEC3");
+    const int j = b.addAccessor(view, 16, gltf_builder::kUnsignedByte, 3, "VEC4");
+    const int w = b.addData(std::vector<float>{1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, gltf_builder::kFloat, "VEC4", 4);
     b.addMesh({{"attributes", {{"POSITION", p}, {"JOINTS_0", j}, {"WEIGHTS_0", w}}}});
     b.doc["skins"] = {{{"joints", {0, 1, 2}}}};
     b.addNode({{"mesh", 0}, {"skin", 0}, {"children", {1, 2}}});
@@ -206,13 +207,14 @@ TEST(LoadScene, InterleavedStrideAndByteOffsets) {
 TEST(LoadScene, SparseAccessorWithAndWithoutBufferView) {
     for (bool with_base : {true, false}) {
         GltfBuilder b;
-        const int base_view = b.addView(test::toBytes(std::vector<float>{1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4}));
-        const int idx_view = b.addView(test::toBytes(std::vector<uint16_t>{1, 3}));
-        const int val_view = b.addView(test::toBytes(std::vector<float>{10, 11, 12, 40, 41, 42}));
-        const int pos = b.addAccessor(with_base ? base_view : -1, 0, test::kFloat, "VEC3", 4);
+        const int base_view =
+            b.addBufferView(gltf_builder::toBytes(std::vector<float>{1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4}));
+        const int idx_view = b.addBufferView(gltf_builder::toBytes(std::vector<uint16_t>{1, 3}));
+        const int val_view = b.addBufferView(gltf_builder::toBytes(std::vector<float>{10, 11, 12, 40, 41, 42}));
+        const int pos = b.addAccessor(with_base ? base_view : -1, 0, gltf_builder::kFloat, 4, "VEC3");
         b.doc["accessors"][size_t(pos)]["sparse"] = {
             {"count", 2},
-            {"indices", {{"bufferView", idx_view}, {"componentType", test::kUnsignedShort}}},
+            {"indices", {{"bufferView", idx_view}, {"componentType", gltf_builder::kUnsignedShort}}},
             {"values", {{"bufferView", val_view}}}};
         const int idx = b.addIndices({0, 1, 2, 0, 2, 3});
         b.addMesh({{"attributes", {{"POSITION", pos}}}, {"indices", idx}});
@@ -286,12 +288,12 @@ GltfBuilder makeSkinnedScene(const std::vector<float>& weights0, const std::vect
     const int pos = b.addPositions(kTriangle);
     const std::vector<uint8_t> j0 =
         joints0.empty() ? std::vector<uint8_t>{0, 1, 2, 3, 1, 2, 3, 0, 2, 3, 0, 1} : joints0;
-    const int ja = b.addData(j0, test::kUnsignedByte, "VEC4", 4);
-    const int wa = b.addData(weights0, test::kFloat, "VEC4", 4);
+    const int ja = b.addData(j0, gltf_builder::kUnsignedByte, "VEC4", 4);
+    const int wa = b.addData(weights0, gltf_builder::kFloat, "VEC4", 4);
     const int jb =
-        b.addData(std::vector<uint16_t>{3, 3, 3, 3, 0, 0, 0, 0, 1, 1, 1, 1}, test::kUnsignedShort, "VEC4", 4);
-    const int wb =
-        b.addData(std::vector<uint8_t>{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 255}, test::kUnsignedByte, "VEC4", 4, true);
+        b.addData(std::vector<uint16_t>{3, 3, 3, 3, 0, 0, 0, 0, 1, 1, 1, 1}, gltf_builder::kUnsignedShort, "VEC4", 4);
+    const int wb = b.addData(std::vector<uint8_t>{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 255}, gltf_builder::kUnsignedByte,
+                             "VEC4", 4, true);
     b.addMesh(
         {{"attributes", {{"POSITION", pos}, {"JOINTS_0", ja}, {"WEIGHTS_0", wa}, {"JOINTS_1", jb}, {"WEIGHTS_1", wb}}}},
         "Body");
@@ -337,7 +339,7 @@ TEST(LoadScene, UnpairedJointSetIsRefused) {
 TEST(LoadScene, InverseBindMatricesAreDecodedAndChecked) {
     auto withIbm = [](const std::vector<float>& ibm) {
         GltfBuilder b = makeSkinnedScene({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});
-        b.doc["skins"][0]["inverseBindMatrices"] = b.addData(ibm, test::kFloat, "MAT4", 16);
+        b.doc["skins"][0]["inverseBindMatrices"] = b.addData(ibm, gltf_builder::kFloat, "MAT4", 16);
         return b;
     };
     std::vector<float> four;
@@ -424,9 +426,9 @@ TEST(LoadScene, DracoPrimitiveDecodesToTheEncodedTriangles) {
     GltfBuilder b;
     b.doc["extensionsUsed"] = {"KHR_draco_mesh_compression"};
     b.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
-    const int view = b.addView(std::string(encoded.data(), encoded.size()));
-    const int pos = b.addAccessor(-1, 0, test::kFloat, "VEC3", mesh->num_points());
-    const int idx = b.addAccessor(-1, 0, test::kUnsignedInt, "SCALAR", uint64_t(faces) * 3);
+    const int view = b.addBufferView(std::string(encoded.data(), encoded.size()));
+    const int pos = b.addAccessor(-1, 0, gltf_builder::kFloat, mesh->num_points(), "VEC3");
+    const int idx = b.addAccessor(-1, 0, gltf_builder::kUnsignedInt, uint64_t(faces) * 3, "SCALAR");
     b.addMesh({{"attributes", {{"POSITION", pos}}},
                {"indices", idx},
                {"extensions",
@@ -523,18 +525,18 @@ EncodedDracoTriangle encodeDracoTriangle(draco::DataType extra_type, const std::
 
 // A scene drawing the Draco primitive `stream`: POSITION (and _FLAG when `flag_id` >= 0) mapped to the given ids.
 GltfBuilder makeDracoScene(const std::string& stream, int position_id, int flag_id, uint32_t num_points,
-                           int position_type = test::kFloat, const std::string& position_kind = "VEC3",
-                           int flag_type = test::kUnsignedByte) {
+                           int position_type = gltf_builder::kFloat, const std::string& position_kind = "VEC3",
+                           int flag_type = gltf_builder::kUnsignedByte) {
     GltfBuilder b;
     b.doc["extensionsUsed"] = {"KHR_draco_mesh_compression"};
     b.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
-    const int view = b.addView(stream);
-    const int pos = b.addAccessor(-1, 0, position_type, position_kind, num_points);
-    const int idx = b.addAccessor(-1, 0, test::kUnsignedInt, "SCALAR", 3);
+    const int view = b.addBufferView(stream);
+    const int pos = b.addAccessor(-1, 0, position_type, num_points, position_kind);
+    const int idx = b.addAccessor(-1, 0, gltf_builder::kUnsignedInt, 3, "SCALAR");
     json attributes = {{"POSITION", pos}};
     json draco_attributes = {{"POSITION", position_id}};
     if (flag_id >= 0) {
-        attributes["_FLAG"] = b.addAccessor(-1, 0, flag_type, "SCALAR", num_points);
+        attributes["_FLAG"] = b.addAccessor(-1, 0, flag_type, num_points, "SCALAR");
         draco_attributes["_FLAG"] = flag_id;
     }
     b.addMesh(
@@ -563,15 +565,15 @@ TEST(LoadSceneErrors, DracoAttributeDataMustFitItsAccessor) {
                           "io-draco-bool"),
                 ErrorKind::InvalidInput, "mesh 0 'Tri' primitive 0", "attribute _FLAG is stored as boolean (DT_BOOL)");
     // The same boolean data mapped as POSITION.
-    expectError(
-        loadBuilt(makeDracoScene(boolean.bytes, boolean.extra_id, -1, boolean.num_points, test::kFloat, "SCALAR"),
-                  "io-draco-bool-pos"),
-        ErrorKind::InvalidInput, "mesh 0 'Tri' primitive 0", "attribute POSITION is stored as boolean");
+    expectError(loadBuilt(makeDracoScene(boolean.bytes, boolean.extra_id, -1, boolean.num_points, gltf_builder::kFloat,
+                                         "SCALAR"),
+                          "io-draco-bool-pos"),
+                ErrorKind::InvalidInput, "mesh 0 'Tri' primitive 0", "attribute POSITION is stored as boolean");
     // A type that differs from the accessor's but converts (as Khronos' Draco samples store JOINTS_0 as DT_FLOAT32
     // behind UNSIGNED_SHORT accessors): DT_UINT8 values 0, 1, 7 behind an UNSIGNED_SHORT accessor load.
     {
-        auto r = loadBuilt(makeDracoScene(u8.bytes, u8.position_id, u8.extra_id, u8.num_points, test::kFloat, "VEC3",
-                                          test::kUnsignedShort),
+        auto r = loadBuilt(makeDracoScene(u8.bytes, u8.position_id, u8.extra_id, u8.num_points, gltf_builder::kFloat,
+                                          "VEC3", gltf_builder::kUnsignedShort),
                            "io-draco-u16");
         ASSERT_TRUE(r.ok()) << r.error().message();
         EXPECT_EQ(r->meshes[0].primitives[0].indices.size(), 3u);
@@ -581,18 +583,18 @@ TEST(LoadSceneErrors, DracoAttributeDataMustFitItsAccessor) {
     const EncodedDracoTriangle big = encodeDracoTriangle(draco::DT_UINT8, {1, 200, 2});
     ASSERT_FALSE(big.bytes.empty());
     {
-        auto r = loadBuilt(
-            makeDracoScene(big.bytes, big.position_id, big.extra_id, big.num_points, test::kFloat, "VEC3", test::kByte),
-            "io-draco-i8");
+        auto r = loadBuilt(makeDracoScene(big.bytes, big.position_id, big.extra_id, big.num_points,
+                                          gltf_builder::kFloat, "VEC3", gltf_builder::kByte),
+                           "io-draco-i8");
         expectError(r, ErrorKind::InvalidInput, "mesh 0 'Tri' primitive 0",
                     "attribute _FLAG (DT_UINT8 in the Draco stream) has a value at point ");
         EXPECT_NE(r.error().what.find("componentType 5120 cannot hold"), std::string::npos) << r.error().message();
     }
     // Three Draco components behind a VEC2 accessor.
-    expectError(
-        loadBuilt(makeDracoScene(u8.bytes, u8.position_id, -1, u8.num_points, test::kFloat, "VEC2"), "io-draco-vec2"),
-        ErrorKind::InvalidInput, "mesh 0 'Tri' primitive 0",
-        "attribute POSITION has 3 components in the Draco stream, but its accessor 0 is of type VEC2");
+    expectError(loadBuilt(makeDracoScene(u8.bytes, u8.position_id, -1, u8.num_points, gltf_builder::kFloat, "VEC2"),
+                          "io-draco-vec2"),
+                ErrorKind::InvalidInput, "mesh 0 'Tri' primitive 0",
+                "attribute POSITION has 3 components in the Draco stream, but its accessor 0 is of type VEC2");
 }
 
 TEST(LoadSceneErrors, DracoMeshWithoutFacesIsRefused) {
@@ -850,7 +852,7 @@ TEST(LoadSceneLimits, DefaultDecodeBudgetIsRelativeToTheInputWithA16MiBFloor) {
     EXPECT_EQ(fits->meshes[0].primitives[0].positions.size(), 600000u);
     // A bigger file gets 64 bytes of doubles per byte read: a 1 MiB external buffer allows 64 MiB.
     GltfBuilder big = zeros(2499999);  // 60 MB of doubles: over the floor, under 64 x (1 MiB + JSON)
-    big.addView(std::string(size_t(1) << 20, '\0'));
+    big.addBufferView(std::string(size_t(1) << 20, '\0'));
     auto with_buffer = loadBuilt(big, "io-budget-big", GltfFormat::ExternalBin);
     ASSERT_TRUE(with_buffer.ok()) << with_buffer.error().message();
     big.doc["accessors"][0]["count"] = 2999997;  // 72 MB > 64 x 1.05 MB
@@ -1006,7 +1008,7 @@ TEST(LoadSceneErrors, BufferDataShorterThanByteLengthOrMissing) {
 TEST(LoadSceneErrors, IndexValuesArePrintedAsIntegers) {
     GltfBuilder b;
     const int pos = b.addPositions(kTriangle);
-    const int idx = b.addData(std::vector<uint16_t>{0, 1, 65535}, test::kUnsignedShort, "SCALAR", 1);
+    const int idx = b.addData(std::vector<uint16_t>{0, 1, 65535}, gltf_builder::kUnsignedShort, "SCALAR", 1);
     b.addMesh({{"attributes", {{"POSITION", pos}}}, {"indices", idx}}, "Body");
     b.addNode({{"mesh", 0}});
     expectError(loadBuilt(b, "io-index16"), ErrorKind::InvalidInput, "accessor 1 (indices)",

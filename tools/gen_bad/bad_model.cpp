@@ -2,17 +2,15 @@
 
 #include <array>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
+
+#include "io/gltf_container.h"
 
 namespace proxycook::genbad {
 namespace {
 
-template <typename T>
-void appendLe(std::string& out, T value) {
-    char bytes[sizeof(T)];
-    std::memcpy(bytes, &value, sizeof(T));  // little-endian host, checked in main
-    out.append(bytes, sizeof(T));
-}
+using gltf_builder::appendValue;
 
 template <typename T>
 void storeLe(std::string& out, size_t offset, T value) {
@@ -38,19 +36,6 @@ constexpr std::array<std::array<int, 4>, 6> kBoxQuads{{
 }  // namespace
 
 Model makeBaseModel() {
-    Model model;
-    std::string& bin = model.bin;
-    Json views = Json::array();
-    auto addView = [&](const std::string& bytes) {
-        padTo4(bin, '\0');
-        Json view;
-        view["buffer"] = 0;
-        view["byteOffset"] = bin.size();
-        view["byteLength"] = bytes.size();
-        views.push_back(view);
-        bin += bytes;
-    };
-
     // Box A: [-0.5, 0.5] x [0, 1] x [-0.5, 0.5] on joint 0; box B: [-0.25, 0.25] x [1, 2] x [-0.25, 0.25] on joint 1.
     std::string positions, joints, weights, indices, inverse_binds;
     const float lo[2][3] = {{-0.5f, 0.0f, -0.5f}, {-0.25f, 1.0f, -0.25f}};
@@ -58,56 +43,47 @@ Model makeBaseModel() {
     for (int box = 0; box < 2; ++box) {
         for (int corner = 0; corner < 8; ++corner) {
             for (int axis = 0; axis < 3; ++axis)
-                appendLe(positions, (corner >> axis) & 1 ? hi[box][axis] : lo[box][axis]);
+                appendValue(positions, (corner >> axis) & 1 ? hi[box][axis] : lo[box][axis]);
             for (uint8_t j : {uint8_t(box), uint8_t(0), uint8_t(0), uint8_t(0)})
-                appendLe(joints, j);
+                appendValue(joints, j);
             for (float w : {1.0f, 0.0f, 0.0f, 0.0f})
-                appendLe(weights, w);
+                appendValue(weights, w);
         }
         for (const auto& quad : kBoxQuads)
             for (int k : {0, 1, 2, 0, 2, 3})
-                appendLe(indices, uint16_t(8 * box + quad[size_t(k)]));
+                appendValue(indices, uint16_t(8 * box + quad[size_t(k)]));
     }
     // Column-major inverse bind matrices: identity for 'root', translation (0, -1, 0) for 'arm' at (0, 1, 0).
     for (int joint = 0; joint < kJointCount; ++joint)
         for (int e = 0; e < 16; ++e)
-            appendLe(inverse_binds, e % 5 == 0 ? 1.0f : (joint == 1 && e == 13 ? -1.0f : 0.0f));
-    addView(positions);
-    addView(joints);
-    addView(weights);
-    addView(indices);
-    addView(inverse_binds);
-
-    Json& doc = model.doc;
-    doc["asset"] = {{"version", "2.0"}, {"generator", "proxycook tools/gen_bad"}};
-    doc["scene"] = 0;
-    doc["scenes"] = Json::array({{{"nodes", {0, 2}}}});
-    doc["nodes"] = Json::array({
+            appendValue(inverse_binds, e % 5 == 0 ? 1.0f : (joint == 1 && e == 13 ? -1.0f : 0.0f));
+    gltf_builder::GltfBuilder b;
+    b.doc["asset"]["generator"] = "proxycook tools/gen_bad";
+    b.doc["scene"] = 0;
+    b.doc["scenes"] = Json::array({{{"nodes", {0, 2}}}});
+    b.doc["nodes"] = Json::array({
         {{"name", "root"}, {"children", {1}}},
         {{"name", "arm"}, {"translation", {0, 1, 0}}},
         {{"name", "body"}, {"mesh", 0}, {"skin", 0}},
     });
-    doc["skins"] =
+    b.doc["skins"] =
         Json::array({{{"name", "rig"}, {"inverseBindMatrices", kInverseBinds}, {"joints", {0, 1}}, {"skeleton", 0}}});
     Json primitive;
     primitive["attributes"] = {{"POSITION", kPositions}, {"JOINTS_0", kJoints}, {"WEIGHTS_0", kWeights}};
     primitive["indices"] = kIndices;
     primitive["mode"] = 4;
-    doc["meshes"] = Json::array({{{"name", "body"}, {"primitives", Json::array({primitive})}}});
-    doc["accessors"] = Json::array({
-        {{"bufferView", 0},
-         {"componentType", kFloat},
-         {"count", kVertexCount},
-         {"type", "VEC3"},
-         {"min", {-0.5, 0.0, -0.5}},
-         {"max", {0.5, 2.0, 0.5}}},
-        {{"bufferView", 1}, {"componentType", kUnsignedByte}, {"count", kVertexCount}, {"type", "VEC4"}},
-        {{"bufferView", 2}, {"componentType", kFloat}, {"count", kVertexCount}, {"type", "VEC4"}},
-        {{"bufferView", 3}, {"componentType", kUnsignedShort}, {"count", kIndexCount}, {"type", "SCALAR"}},
-        {{"bufferView", 4}, {"componentType", kFloat}, {"count", kJointCount}, {"type", "MAT4"}},
-    });
-    doc["bufferViews"] = views;
-    doc["buffers"] = Json::array({{{"byteLength", bin.size()}}});
+    b.doc["meshes"] = Json::array({{{"name", "body"}, {"primitives", Json::array({primitive})}}});
+    // One view per accessor, in accessor order (kPositions ... kInverseBinds).
+    b.addAccessor(b.addBufferView(positions), 0, kFloat, kVertexCount, "VEC3", false, {-0.5, 0.0, -0.5},
+                  {0.5, 2.0, 0.5});
+    b.addAccessor(b.addBufferView(joints), 0, kUnsignedByte, kVertexCount, "VEC4");
+    b.addAccessor(b.addBufferView(weights), 0, kFloat, kVertexCount, "VEC4");
+    b.addAccessor(b.addBufferView(indices), 0, kUnsignedShort, kIndexCount, "SCALAR");
+    b.addAccessor(b.addBufferView(inverse_binds), 0, kFloat, kJointCount, "MAT4");
+
+    Model model;
+    model.doc = b.document("");
+    model.bin = b.bin;
     return model;
 }
 
@@ -130,16 +106,10 @@ void putU8(Model& model, int view, int index, int component, uint8_t value) {
 }
 
 int appendView(Model& model, std::string_view bytes) {
+    const int view = gltf_builder::appendBufferView(model.doc["bufferViews"], model.bin, bytes);
     padTo4(model.bin, '\0');
-    Json view;
-    view["buffer"] = 0;
-    view["byteOffset"] = model.bin.size();
-    view["byteLength"] = bytes.size();
-    model.bin.append(bytes);
-    padTo4(model.bin, '\0');
-    model.doc["bufferViews"].push_back(view);
     model.doc["buffers"][0]["byteLength"] = model.bin.size();
-    return int(model.doc["bufferViews"].size()) - 1;
+    return view;
 }
 
 std::string dumpJson(const Json& doc) {
@@ -153,48 +123,17 @@ std::string dumpJson(const Json& doc) {
     return text + "\n";
 }
 
-std::string encodeBase64(std::string_view bytes) {
-    static const char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    for (size_t i = 0; i < bytes.size(); i += 3) {
-        uint32_t group = uint32_t(uint8_t(bytes[i])) << 16;
-        if (i + 1 < bytes.size()) group |= uint32_t(uint8_t(bytes[i + 1])) << 8;
-        if (i + 2 < bytes.size()) group |= uint32_t(uint8_t(bytes[i + 2]));
-        out += kAlphabet[(group >> 18) & 63];
-        out += kAlphabet[(group >> 12) & 63];
-        out += i + 1 < bytes.size() ? kAlphabet[(group >> 6) & 63] : '=';
-        out += i + 2 < bytes.size() ? kAlphabet[group & 63] : '=';
-    }
-    return out;
-}
-
 void storeU32(std::string& bytes, size_t offset, uint32_t value) { storeLe(bytes, offset, value); }
 
 std::string toGlb(const std::string& json_text, std::string_view bin) {
-    std::string json_chunk = json_text;
-    padTo4(json_chunk, ' ');
-    std::string bin_chunk(bin);
-    padTo4(bin_chunk, '\0');
-    std::string out = "glTF";
-    appendLe(out, uint32_t(2));
-    const size_t total = 12 + 8 + json_chunk.size() + (bin_chunk.empty() ? 0 : 8 + bin_chunk.size());
-    appendLe(out, uint32_t(total));
-    appendLe(out, uint32_t(json_chunk.size()));
-    appendLe(out, uint32_t(0x4E4F534Au));  // "JSON"
-    out += json_chunk;
-    if (!bin_chunk.empty()) {
-        appendLe(out, uint32_t(bin_chunk.size()));
-        appendLe(out, uint32_t(0x004E4942u));  // "BIN\0"
-        out += bin_chunk;
-    }
-    return out;
+    return gltf_container::joinGlb(json_text, bin.empty() ? std::nullopt : std::optional<std::string>(bin));
 }
 
 std::string toGlb(const Model& model) { return toGlb(dumpJson(model.doc), model.bin); }
 
 std::string toDataUriGltf(const Model& model) {
     Json doc = model.doc;
-    doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + encodeBase64(model.bin);
+    doc["buffers"][0]["uri"] = gltf_builder::dataUri(model.bin);
     return dumpJson(doc);
 }
 

@@ -1,5 +1,6 @@
-// The valid model every malformed case starts from, and the byte writers (GLB, .gltf with a data: URI or an
-// external .bin) that the cases mutate. Everything is built byte by byte, so the output is identical on every run.
+// The valid model every malformed case starts from (built with tools/gltf_builder), and the byte writers (GLB,
+// .gltf with a data: URI or an external .bin) of the mutated documents. Everything is built byte by byte, so the
+// output is identical on every run.
 //
 // The base model: two boxes skinned to a two-joint rig. It cooks into two bodies; each case changes one thing.
 //   nodes:     0 'root' (children [1]), 1 'arm' (translation 0 1 0), 2 'body' (mesh 0, skin 0)
@@ -17,15 +18,18 @@
 #include <string>
 #include <string_view>
 
-#include <nlohmann/json.hpp>
+#include "gltf_builder/gltf_builder.h"
 
 namespace proxycook::genbad {
 
-using Json = nlohmann::ordered_json;
+using gltf_builder::encodeBase64;
+using gltf_builder::Json;
+using gltf_builder::kFloat;
+using gltf_builder::kUnsignedByte;
+using gltf_builder::kUnsignedShort;
 
 constexpr int kPositions = 0, kJoints = 1, kWeights = 2, kIndices = 3, kInverseBinds = 4;  // accessor = view index
 constexpr int kVertexCount = 16, kIndexCount = 72, kJointCount = 2;
-constexpr int kFloat = 5126, kUnsignedShort = 5123, kUnsignedByte = 5121;
 
 struct Model {
     Json doc;         // glTF JSON; buffers[0] carries byteLength and no uri (the writers add one)
@@ -49,8 +53,6 @@ int appendView(Model& model, std::string_view bytes);
 // Serialised JSON. String values "@RAW:text@" are replaced by text unquoted (for numbers JSON cannot hold, such as
 // 1e400); `indent` as nlohmann's dump.
 std::string dumpJson(const Json& doc);
-
-std::string encodeBase64(std::string_view bytes);
 
 // A GLB: 12-byte header, JSON chunk (space padded), BIN chunk (zero padded) when `bin` is not empty.
 std::string toGlb(const std::string& json_text, std::string_view bin);

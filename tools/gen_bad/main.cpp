@@ -4,7 +4,6 @@
 #include <bit>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <set>
 
@@ -18,12 +17,7 @@ using proxycook::genbad::BadCase;
 using proxycook::genbad::Json;
 
 bool writeBytes(const fs::path& path, const std::string& bytes) {
-    std::error_code ec;
-    fs::create_directories(path.parent_path(), ec);
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-    out.close();
-    if (!out) {
+    if (!proxycook::gltf_builder::writeFileBytes(path, bytes)) {
         std::cerr << "proxycook_gen_bad: error: cannot write " << path.string() << "\n";
         return false;
     }

@@ -60,7 +60,7 @@ std::string makeBigCharacter(int vertices, int joints, std::uint32_t seed) {
     }
 
     const bool byte_joints = joints <= 256;
-    std::vector<std::uint8_t> positions, joint_bytes, weights, indices;
+    std::string positions, joint_bytes, weights, indices;
     positions.reserve(static_cast<std::size_t>(vertices) * 12);
     weights.reserve(static_cast<std::size_t>(vertices) * 16);
     Aabb bounds;
@@ -107,7 +107,7 @@ std::string makeBigCharacter(int vertices, int joints, std::uint32_t seed) {
         base += n;
     }
 
-    GltfBuilder b;
+    GltfBuilder b = characterBuilder();
     const int position_accessor =
         b.addAccessor(b.addBufferView(positions, kArrayBuffer), 0, kFloat, vertices, "VEC3", false,
                       {bounds.min.x, bounds.min.y, bounds.min.z}, {bounds.max.x, bounds.max.y, bounds.max.z});
@@ -116,7 +116,7 @@ std::string makeBigCharacter(int vertices, int joints, std::uint32_t seed) {
     const int weight_accessor = b.addAccessor(b.addBufferView(weights, kArrayBuffer), 0, kFloat, vertices, "VEC4");
     const int index_accessor = b.addAccessor(b.addBufferView(indices, kElementArrayBuffer), 0, kUnsignedInt,
                                              static_cast<int>(index_count), "SCALAR");
-    std::vector<std::uint8_t> ibm_bytes;
+    std::string ibm_bytes;
     for (const Mat4& m : world) {
         Mat4 inverse;
         if (!invertAffine(m, inverse)) throw std::runtime_error("singular joint matrix");
@@ -131,11 +131,11 @@ std::string makeBigCharacter(int vertices, int joints, std::uint32_t seed) {
     for (int j = 0; j < joints; ++j) {
         Json node = nodeJson(specs[static_cast<std::size_t>(j)]);
         if (!children[static_cast<std::size_t>(j)].empty()) node["children"] = children[static_cast<std::size_t>(j)];
-        b.nodes.push_back(node);
+        b.doc["nodes"].push_back(node);
     }
-    b.nodes.push_back(Json{{"name", "big_mesh"}, {"mesh", 0}, {"skin", 0}});
-    b.scene_nodes = Json::array({0, joints});
-    b.meshes.push_back(Json{
+    b.doc["nodes"].push_back(Json{{"name", "big_mesh"}, {"mesh", 0}, {"skin", 0}});
+    b.doc["scenes"][0]["nodes"] = Json::array({0, joints});
+    b.doc["meshes"].push_back(Json{
         {"name", "big_body"},
         {"primitives",
          Json::array(
@@ -145,9 +145,9 @@ std::string makeBigCharacter(int vertices, int joints, std::uint32_t seed) {
     Json skin_joints = Json::array();
     for (int j = 0; j < joints; ++j)
         skin_joints.push_back(j);
-    b.skins.push_back(
+    b.doc["skins"].push_back(
         Json{{"name", "big_skin"}, {"inverseBindMatrices", ibm}, {"skeleton", 0}, {"joints", skin_joints}});
-    return b.toGlb();
+    return b.glb();
 }
 
 }  // namespace proxycook::gen

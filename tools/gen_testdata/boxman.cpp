@@ -122,9 +122,9 @@ GltfBuilder buildBoxman(Vec3 offset) {
     appendPart(mesh, world[kHead], kHead, stackedPrismCorners(), stackedPrismTriangles());
     appendPart(mesh, world[kFingerR], kFingerR, kFingerTriangle, {{0, 1, 2}});
 
-    GltfBuilder b;
+    GltfBuilder b = characterBuilder();
     const int count = static_cast<int>(mesh.positions.size());
-    std::vector<std::uint8_t> positions, joints, weights, indices;
+    std::string positions, joints, weights, indices;
     for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
         for (int axis = 0; axis < 3; ++axis)
             appendValue(positions, exactFloat(mesh.positions[v][axis], "position"));
@@ -147,7 +147,7 @@ GltfBuilder buildBoxman(Vec3 offset) {
                                              static_cast<int>(mesh.indices.size()), "SCALAR");
 
     // The sword: a plain mesh in the sword node's own frame.
-    std::vector<std::uint8_t> sword_positions, sword_indices;
+    std::string sword_positions, sword_indices;
     const std::vector<Vec3> sword_corners = boxCorners(kSwordMin, kSwordMax);
     for (const Vec3& p : sword_corners) {
         for (int axis = 0; axis < 3; ++axis)
@@ -180,29 +180,29 @@ GltfBuilder buildBoxman(Vec3 offset) {
         }
         if (j == kForeArmR) children.push_back(kSwordNode);
         if (!children.empty()) node["children"] = children;
-        b.nodes.push_back(node);
+        b.doc["nodes"].push_back(node);
     }
     Json sword = nodeJson(swordSpec());
     sword["mesh"] = 1;
-    b.nodes.push_back(sword);
-    b.nodes.push_back(Json{{"name", "boxman_mesh"}, {"mesh", 0}, {"skin", 0}});
-    b.scene_nodes = Json::array({kHips, kMeshNode});
+    b.doc["nodes"].push_back(sword);
+    b.doc["nodes"].push_back(Json{{"name", "boxman_mesh"}, {"mesh", 0}, {"skin", 0}});
+    b.doc["scenes"][0]["nodes"] = Json::array({kHips, kMeshNode});
 
     Json attributes;
     attributes["POSITION"] = position_accessor;
     attributes["JOINTS_0"] = joints_accessor;
     attributes["WEIGHTS_0"] = weights_accessor;
-    b.meshes.push_back(
+    b.doc["meshes"].push_back(
         Json{{"name", "boxman_body"},
              {"primitives", Json::array({Json{{"attributes", attributes}, {"indices", index_accessor}}})}});
-    b.meshes.push_back(
+    b.doc["meshes"].push_back(
         Json{{"name", "sword"},
              {"primitives", Json::array({Json{{"attributes", Json{{"POSITION", sword_position_accessor}}},
                                               {"indices", sword_index_accessor}}})}});
     Json skin_joints = Json::array();
     for (int j = 0; j < kJointCount; ++j)
         skin_joints.push_back(j);
-    b.skins.push_back(Json{
+    b.doc["skins"].push_back(Json{
         {"name", "boxman_skin"}, {"inverseBindMatrices", ibm_accessor}, {"skeleton", kHips}, {"joints", skin_joints}});
     return b;
 }
@@ -281,12 +281,11 @@ std::string expectedText(const std::string& file, const std::vector<std::string>
 std::vector<OutputFile> makeBoxman() {
     const GltfBuilder boxman = buildBoxman({});
     const GltfBuilder offset = buildBoxman({10000, 0, -5000});
-    const std::vector<std::uint8_t>& bin = boxman.buffer();
     return {
-        {"boxman.gltf", boxman.toGltfText("boxman.bin")},
-        {"boxman.bin", std::string(bin.begin(), bin.end())},
-        {"boxman.glb", boxman.toGlb()},
-        {"boxman_offset.glb", offset.toGlb()},
+        {"boxman.gltf", boxman.gltfText("boxman.bin", true)},
+        {"boxman.bin", boxman.bin},
+        {"boxman.glb", boxman.glb()},
+        {"boxman_offset.glb", offset.glb()},
         {"expected/boxman.json", expectedText("boxman.gltf", {"boxman.glb"})},
         {"expected/boxman_offset.json", expectedText("boxman_offset.glb", {"boxman.gltf", "boxman.glb"})},
     };

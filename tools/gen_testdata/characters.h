@@ -6,10 +6,22 @@
 #include <vector>
 
 #include "common/geometry.h"
-#include "gltf_builder.h"
+#include "gltf_builder/gltf_builder.h"
 #include "solids.h"
 
 namespace proxycook::gen {
+
+using gltf_builder::appendValue;
+using gltf_builder::dataUri;
+using gltf_builder::GltfBuilder;
+using gltf_builder::Json;
+using gltf_builder::kArrayBuffer;
+using gltf_builder::kElementArrayBuffer;
+using gltf_builder::kFloat;
+using gltf_builder::kModeTriangleStrip;
+using gltf_builder::kUnsignedByte;
+using gltf_builder::kUnsignedInt;
+using gltf_builder::kUnsignedShort;
 
 // One file to write: path relative to the output directory, and its bytes.
 struct OutputFile {
@@ -25,6 +37,10 @@ std::vector<OutputFile> makeLayouts();
 std::string makeBigCharacter(int vertices, int joints, std::uint32_t seed);
 
 // ---- shared helpers (characters_common.cpp) ----
+
+// A builder whose document starts asset (generator proxycook_gen_testdata), scene 0, scenes [{nodes: []}], nodes,
+// meshes, skins: the characters fill those in, and this fixes the members' order in the files.
+GltfBuilder characterBuilder();
 
 // A joint (or plain node) of a generated skeleton: glTF TRS without scale.
 struct NodeSpec {
@@ -49,7 +65,7 @@ float exactFloat(double value, const char* what);
 Json nodeJson(const NodeSpec& spec);
 
 // Column-major float bytes of matrices, each entry converted with exactFloat.
-std::vector<std::uint8_t> matrixBytes(const std::vector<Mat4>& matrices);
+std::string matrixBytes(const std::vector<Mat4>& matrices);
 
 // Component-wise min and max of points (for POSITION accessors).
 void pointBounds(const std::vector<Vec3>& points, std::vector<double>& min, std::vector<double>& max);

@@ -5,6 +5,17 @@
 
 namespace proxycook::gen {
 
+GltfBuilder characterBuilder() {
+    GltfBuilder b;
+    b.doc["asset"]["generator"] = "proxycook_gen_testdata";
+    b.doc["scene"] = 0;
+    b.doc["scenes"] = Json::array({Json{{"nodes", Json::array()}}});
+    b.doc["nodes"] = Json::array();
+    b.doc["meshes"] = Json::array();
+    b.doc["skins"] = Json::array();
+    return b;
+}
+
 Mat4 exactLocalMatrix(const NodeSpec& spec) {
     Mat4 m = composeTrs(spec.translation, spec.rotation, {1, 1, 1});
     for (int row = 0; row < 3; ++row) {
@@ -43,8 +54,8 @@ Json nodeJson(const NodeSpec& spec) {
     return node;
 }
 
-std::vector<std::uint8_t> matrixBytes(const std::vector<Mat4>& matrices) {
-    std::vector<std::uint8_t> bytes;
+std::string matrixBytes(const std::vector<Mat4>& matrices) {
+    std::string bytes;
     for (const Mat4& m : matrices) {
         for (double v : m.m)
             appendValue(bytes, exactFloat(v, "matrix"));

@@ -51,12 +51,12 @@ constexpr Influence kMidInfluence = {{kMid, 0, 0, 0}, {153, 0, 0, 0}, {kBase, kT
 std::vector<OutputFile> makeLayouts() {
     const std::vector<NodeSpec> specs = jointSpecs();
     const std::vector<Mat4> world = worldMatrices(specs);
-    GltfBuilder b;
+    GltfBuilder b = characterBuilder();
 
     // ---- primitive 0: base + mid boxes, interleaved POSITION | JOINTS_0 | WEIGHTS_0 | JOINTS_1 | WEIGHTS_1.
     constexpr int kStride = 12 + 4 + 4 + 4 + 4;
     std::vector<Vec3> true_positions, stored_positions;
-    std::vector<std::uint8_t> interleaved;
+    std::string interleaved;
     for (int bone : {kBase, kMid}) {
         const Influence& influence = bone == kBase ? kBaseInfluence : kMidInfluence;
         for (const Vec3& local : boxCorners(kBoxes[bone].min, kBoxes[bone].max)) {
@@ -90,7 +90,7 @@ std::vector<OutputFile> makeLayouts() {
     const int joints1 = b.addAccessor(interleaved_view, 20, kUnsignedByte, count0, "VEC4");
     const int weights1 = b.addAccessor(interleaved_view, 24, kUnsignedByte, count0, "VEC4", true);
 
-    std::vector<std::uint8_t> sparse_indices(std::begin(kSparseIndices), std::end(kSparseIndices)), sparse_values;
+    std::string sparse_indices(std::begin(kSparseIndices), std::end(kSparseIndices)), sparse_values;
     for (std::uint8_t i : kSparseIndices) {
         for (int axis = 0; axis < 3; ++axis)
             appendValue(sparse_values, exactFloat(true_positions[i][axis], "position"));
@@ -103,7 +103,7 @@ std::vector<OutputFile> makeLayouts() {
         {"values", {{"bufferView", sparse_value_view}}}};
 
     // Indices: unsigned short, preceded in their view by two 0xFFFF words the accessor skips with byteOffset 4.
-    std::vector<std::uint8_t> index_bytes;
+    std::string index_bytes;
     appendValue<std::uint16_t>(index_bytes, 0xFFFF);
     appendValue<std::uint16_t>(index_bytes, 0xFFFF);
     int index_count0 = 0;
@@ -119,7 +119,7 @@ std::vector<OutputFile> makeLayouts() {
 
     // ---- primitive 1: tip box as a TRIANGLE_STRIP; float positions, unsigned-short joints, float weights.
     std::vector<Vec3> tip_positions;
-    std::vector<std::uint8_t> position_bytes, joint_bytes, weight_bytes;
+    std::string position_bytes, joint_bytes, weight_bytes;
     for (const Vec3& local : boxCorners(kBoxes[kTip].min, kBoxes[kTip].max)) {
         const Vec3 p = transformPoint(world[kTip], local);
         tip_positions.push_back(p);
@@ -136,7 +136,7 @@ std::vector<OutputFile> makeLayouts() {
         b.addAccessor(b.addBufferView(position_bytes, kArrayBuffer), 0, kFloat, 8, "VEC3", false, min, max);
     const int joints1b = b.addAccessor(b.addBufferView(joint_bytes, kArrayBuffer), 0, kUnsignedShort, 8, "VEC4");
     const int weights1b = b.addAccessor(b.addBufferView(weight_bytes, kArrayBuffer), 0, kFloat, 8, "VEC4");
-    std::vector<std::uint8_t> strip(std::begin(kBoxStrip), std::end(kBoxStrip));
+    std::string strip(std::begin(kBoxStrip), std::end(kBoxStrip));
     const int indices1 = b.addAccessor(b.addBufferView(strip, kElementArrayBuffer), 0, kUnsignedByte,
                                        static_cast<int>(strip.size()), "SCALAR");
 
@@ -151,10 +151,10 @@ std::vector<OutputFile> makeLayouts() {
     for (int j = 0; j < kJointCount; ++j) {
         Json node = nodeJson(specs[static_cast<std::size_t>(j)]);
         if (j + 1 < kJointCount) node["children"] = Json::array({j + 1});
-        b.nodes.push_back(node);
+        b.doc["nodes"].push_back(node);
     }
-    b.nodes.push_back(Json{{"name", "layouts_mesh"}, {"mesh", 0}, {"skin", 0}});
-    b.scene_nodes = Json::array({kBase, kMeshNode});
+    b.doc["nodes"].push_back(Json{{"name", "layouts_mesh"}, {"mesh", 0}, {"skin", 0}});
+    b.doc["scenes"][0]["nodes"] = Json::array({kBase, kMeshNode});
     Json p0, p1;
     p0["attributes"] = {{"POSITION", position0},
                         {"JOINTS_0", joints0},
@@ -165,8 +165,9 @@ std::vector<OutputFile> makeLayouts() {
     p1["attributes"] = {{"POSITION", position1}, {"JOINTS_0", joints1b}, {"WEIGHTS_0", weights1b}};
     p1["indices"] = indices1;
     p1["mode"] = kModeTriangleStrip;
-    b.meshes.push_back(Json{{"name", "layouts_body"}, {"primitives", Json::array({p0, p1})}});
-    b.skins.push_back(Json{{"name", "layouts_skin"}, {"inverseBindMatrices", ibm}, {"joints", Json::array({0, 1, 2})}});
+    b.doc["meshes"].push_back(Json{{"name", "layouts_body"}, {"primitives", Json::array({p0, p1})}});
+    b.doc["skins"].push_back(
+        Json{{"name", "layouts_skin"}, {"inverseBindMatrices", ibm}, {"joints", Json::array({0, 1, 2})}});
 
     // ---- expectation: one box per joint, no merges (8 points each >= --min-points 8).
     Json doc;
@@ -195,7 +196,7 @@ std::vector<OutputFile> makeLayouts() {
         "+ 51/255 tip; tip vertices 0.75 tip + 0.25 mid. --assign threshold with --weight-threshold 0.5 gives the "
         "same bodies. mid's top corners come from the sparse substitution (ignoring it makes mid 1.375 m tall).";
     return {
-        {"layouts.gltf", b.toEmbeddedGltfText()},
+        {"layouts.gltf", b.gltfText(dataUri(b.bin), true)},
         {"expected/layouts.json", doc.dump(1) + "\n"},
     };
 }

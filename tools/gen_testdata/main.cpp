@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,12 +33,7 @@ int usage(const std::string& why) {
 }
 
 bool writeBytes(const fs::path& path, const std::string& bytes) {
-    std::error_code ec;
-    if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
+    if (!proxycook::gltf_builder::writeFileBytes(path, bytes)) {
         std::fprintf(stderr, "proxycook_gen_testdata: error: %s: cannot write\n", path.string().c_str());
         return false;
     }
