@@ -1,14 +1,8 @@
 #include "draco_glb.h"
 
+#include "io/gltf_container.h"
+
 namespace proxycook::fuzz {
-namespace {
-
-void appendU32(std::string& out, uint32_t v) {
-    for (int i = 0; i < 4; ++i)
-        out.push_back(char((v >> (8 * i)) & 0xFF));
-}
-
-}  // namespace
 
 std::string makeDracoGlb(uint8_t variant, std::string_view payload) {
     static const char* const kIndexTypes[] = {"5121", "5123", "5125"};
@@ -38,22 +32,7 @@ std::string makeDracoGlb(uint8_t variant, std::string_view payload) {
         json += R"(,{"componentType":)" + std::string(kIndexTypes[index_choice]) + R"(,"count":3,"type":"SCALAR"})";
     json +=
         R"(],"bufferViews":[{"buffer":0,"byteLength":)" + length + R"(}],"buffers":[{"byteLength":)" + length + "}]}";
-    while (json.size() % 4 != 0)
-        json.push_back(' ');
-    std::string bin(payload);
-    while (bin.size() % 4 != 0)
-        bin.push_back('\0');
-
-    std::string out = "glTF";
-    appendU32(out, 2);
-    appendU32(out, uint32_t(12 + 8 + json.size() + 8 + bin.size()));
-    appendU32(out, uint32_t(json.size()));
-    appendU32(out, 0x4E4F534Au);
-    out += json;
-    appendU32(out, uint32_t(bin.size()));
-    appendU32(out, 0x004E4942u);
-    out += bin;
-    return out;
+    return gltf_container::joinGlb(json, std::string(payload));
 }
 
 }  // namespace proxycook::fuzz

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <random>
 #include <string>
 #include <string_view>
@@ -19,6 +20,7 @@
 
 #include "fuzz_support.h"
 #include "hull/hull.h"
+#include "io/gltf_container.h"
 #include "io/scene.h"
 #include "scene_checks.h"
 #include "skin/bones.h"
@@ -36,53 +38,28 @@ uint32_t readU32(const uint8_t* p) {
     return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
 }
 
-void appendU32(std::string& out, uint32_t v) {
-    for (int i = 0; i < 4; ++i)
-        out.push_back(char((v >> (8 * i)) & 0xFF));
-}
-
 // A GLB split into its two chunks; `ok` false when the bytes are not a well-formed two-chunk (or JSON-only) GLB.
+// Laxer than io's splitGlb on purpose: a BIN chunk longer than the file is cut to what is there, so that mutants
+// with broken lengths still split and are mended by the join.
 struct GlbParts {
     bool ok = false;
     std::string json;
-    bool has_bin = false;
-    std::string bin;
+    std::optional<std::string> bin;
 };
 
 GlbParts splitGlbParts(const uint8_t* data, size_t size) {
     GlbParts parts;
-    if (size < 20 || std::memcmp(data, "glTF", 4) != 0) return parts;
+    if (size < 20 || readU32(data) != proxycook::gltf_container::kGlbMagic) return parts;
     const uint64_t json_length = readU32(data + 12);
-    if (readU32(data + 16) != 0x4E4F534Au || 20 + json_length > size) return parts;
+    if (readU32(data + 16) != proxycook::gltf_container::kChunkJson || 20 + json_length > size) return parts;
     parts.json.assign(reinterpret_cast<const char*>(data + 20), size_t(json_length));
     const size_t bin_header = size_t(20 + json_length);
     if (bin_header + 8 <= size) {
         const uint64_t bin_length = std::min<uint64_t>(readU32(data + bin_header), size - bin_header - 8);
-        parts.has_bin = true;
-        parts.bin.assign(reinterpret_cast<const char*>(data + bin_header + 8), size_t(bin_length));
+        parts.bin.emplace(reinterpret_cast<const char*>(data + bin_header + 8), size_t(bin_length));
     }
     parts.ok = true;
     return parts;
-}
-
-// GLB with correct lengths; chunks padded to 4 bytes (JSON with spaces, BIN with zeros) as the spec requires.
-std::string joinGlbParts(std::string json, bool has_bin, std::string bin) {
-    while (json.size() % 4 != 0)
-        json.push_back(' ');
-    while (bin.size() % 4 != 0)
-        bin.push_back('\0');
-    std::string out = "glTF";
-    appendU32(out, 2);
-    appendU32(out, uint32_t(12 + 8 + json.size() + (has_bin ? 8 + bin.size() : 0)));
-    appendU32(out, uint32_t(json.size()));
-    appendU32(out, 0x4E4F534Au);
-    out += json;
-    if (has_bin) {
-        appendU32(out, uint32_t(bin.size()));
-        appendU32(out, 0x004E4942u);
-        out += bin;
-    }
-    return out;
 }
 
 // Mutates one chunk in place with libFuzzer's own mutator, allowing it to grow by up to `room` bytes.
@@ -140,13 +117,14 @@ extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max
     std::minstd_rand rng(seed);
     GlbParts parts = splitGlbParts(data, size);
     if (!parts.ok || rng() % 8 == 0) return LLVMFuzzerMutate(data, size, max_size);
-    const size_t overhead = 20 + (parts.has_bin ? 8 : 0) + 6;  // header, chunk headers, padding
-    if (max_size <= overhead + parts.json.size() + parts.bin.size()) return LLVMFuzzerMutate(data, size, max_size);
-    const size_t room = max_size - overhead - parts.json.size() - parts.bin.size();
+    const size_t bin_size = parts.bin ? parts.bin->size() : 0;
+    const size_t overhead = 20 + (parts.bin ? 8 : 0) + 6;  // header, chunk headers, padding
+    if (max_size <= overhead + parts.json.size() + bin_size) return LLVMFuzzerMutate(data, size, max_size);
+    const size_t room = max_size - overhead - parts.json.size() - bin_size;
     switch (rng() % 4) {
         case 0:  // BIN only (accessor data, Draco streams)
-            if (parts.has_bin) {
-                mutateChunk(parts.bin, room);
+            if (parts.bin) {
+                mutateChunk(*parts.bin, room);
                 break;
             }
             [[fallthrough]];
@@ -156,10 +134,11 @@ extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max
             break;
         default:  // both
             mutateChunk(parts.json, room / 2);
-            if (parts.has_bin) mutateChunk(parts.bin, room - room / 2);
+            if (parts.bin) mutateChunk(*parts.bin, room - room / 2);
             break;
     }
-    const std::string out = joinGlbParts(std::move(parts.json), parts.has_bin, std::move(parts.bin));
+    // The lengths rewritten, chunks padded to 4 bytes (JSON with spaces, BIN with zeros) as the spec requires.
+    const std::string out = proxycook::gltf_container::joinGlb(parts.json, parts.bin);
     if (out.size() > max_size) return LLVMFuzzerMutate(data, size, max_size);
     std::memcpy(data, out.data(), out.size());
     return out.size();

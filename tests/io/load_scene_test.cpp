@@ -12,6 +12,7 @@
 #include <draco/mesh/triangle_soup_mesh_builder.h>
 
 #include "gltf_builder/gltf_builder.h"
+#include "io/gltf_container.h"
 #include "io/scene.h"
 #include "io/sha256.h"
 #include "support/test_env.h"
@@ -967,15 +968,15 @@ TEST(LoadSceneErrors, BufferDataShorterThanByteLengthOrMissing) {
         const fs::path path = b.write(dir, stem, format);
         std::string bytes = test::readFile(path);
         if (format == GltfFormat::Glb) {
-            // The JSON chunk is padded with spaces: rewrite it in place with the same length.
-            uint32_t json_length = 0;
-            std::memcpy(&json_length, bytes.data() + 12, 4);
-            json doc = json::parse(bytes.substr(20, json_length));
+            // The JSON chunk replaced, the BIN chunk kept.
+            auto container = gltf_container::splitGltfContainer(bytes, path.string());
+            if (!container.ok()) {
+                ADD_FAILURE() << container.error().message();
+                return path.string();
+            }
+            json doc = json::parse(container->json);
             mutate(doc);
-            std::string text = doc.dump();
-            EXPECT_LE(text.size(), json_length);
-            text.resize(json_length, ' ');
-            bytes.replace(20, json_length, text);
+            bytes = gltf_container::joinGlb(doc.dump(), container->bin);
         } else {
             json doc = json::parse(bytes);
             mutate(doc);
