@@ -1,10 +1,10 @@
-// The one glTF builder of the tests, the test-data generators (tools/gen_testdata, tools/gen_bad) and the fuzz
-// seeds: a JSON document plus one binary buffer, written as .gltf with the buffer as a base64 data: URI, .gltf with
-// an external .bin, or .glb (framed by io's joinGlb, the framing proxycook itself writes).
+// The one glTF builder of the tests and the test-data generators (tools/gen_testdata, tools/gen_bad): a JSON
+// document plus one binary buffer, written as .gltf with the buffer as a base64 data: URI, .gltf with an external
+// .bin, or .glb (framed by io's joinGlb, the framing proxycook itself writes).
 //
 // Deterministic: JSON members are written in the order they were first set (nlohmann::ordered_json), the buffer is
 // built byte by byte in call order, and values are packed in host byte order, which must be little-endian (the
-// generators check it). No test framework: tests, the generators and the fuzz targets all link it.
+// generators check it). No test framework in it, so the generators (and fuzz targets) can link it as the tests do.
 #pragma once
 
 #include <cstdint>
