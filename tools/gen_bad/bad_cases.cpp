@@ -404,7 +404,7 @@ void addFileCases(CaseList& list) {
     }
     list.external("uri_base64_too_short.gltf", 3, {"buffer 0", "byteLength"},
                   "the data: URI decodes to 783 of the 784 declared bytes", nullptr,
-                  "data:application/octet-stream;base64," + encodeBase64(base.bin.substr(0, 783)));
+                  gltf_builder::dataUri(base.bin.substr(0, 783)));
     list.external("uri_missing_file.gltf", 3, {"buffer 0", "uri_missing_file.bin"},
                   "buffer 0's external file does not exist", nullptr, "uri_missing_file.bin");
     // In escape/, "../control_external.bin" is a valid buffer one folder up: it would cook if it were read.
