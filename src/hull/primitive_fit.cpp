@@ -5,7 +5,6 @@
 // (the exact full hull's vertices, or all points when the set is flat or collinear); the final shape is then grown
 // to contain ALL points, which is what makes every fit conservative whatever the searches found.
 #include <CGAL/Min_sphere_of_spheres_d.h>
-#include <CGAL/Min_sphere_of_spheres_d_traits_2.h>
 #include <CGAL/Min_sphere_of_spheres_d_traits_3.h>
 #include <CGAL/Simple_cartesian.h>
 
@@ -27,8 +26,6 @@ namespace {
 using K = CGAL::Simple_cartesian<double>;
 using Traits3 = CGAL::Min_sphere_of_spheres_d_traits_3<K, double>;
 using MinBall3 = CGAL::Min_sphere_of_spheres_d<Traits3>;
-using Traits2 = CGAL::Min_sphere_of_spheres_d_traits_2<K, double>;
-using MinBall2 = CGAL::Min_sphere_of_spheres_d<Traits2>;
 
 constexpr double kPi = std::numbers::pi;
 // The local searches: a move counts only when it gains this much volume (relative), so rounding noise cannot keep
@@ -233,16 +230,100 @@ struct Circle {
     double x = 0, y = 0, r = 0;
 };
 
+// The minimal enclosing circle of 2-D points in double (the iterative form of Welzl's algorithm, de Berg et al.'s
+// MiniDisc: correct for any order, expected linear for a random one), not CGAL's Min_sphere_of_spheres_d: for the
+// 8-400 points of an axis evaluation CGAL's general (ball) algorithm cost 20-25% of a capsule fit. The axis search
+// evaluates hundreds of nearby axes whose circles have nearly the same support, so the points of the previous
+// call's support are visited first (`warm`, reset by every fit so a fit never depends on another): the first
+// circle then holds nearly every point and the loops rarely restart. A point counts as inside within 1e-12 of r^2
+// (rounding; the radius is measured over every point at the end anyway), and the centre is recomputed from the
+// support sorted by index, so it is a function of the support set, not of the visiting order. Nearly collinear
+// triples (only reached through rounding) take the widest pair's circle. Failure cases: none (an empty set gives
+// the circle 0 at the origin).
+struct CircleWarmStart {
+    std::array<int, 3> support{};
+    int count = 0;
+};
+thread_local CircleWarmStart t_circle_warm;
+
+void resetCircleWarmStart() { t_circle_warm = {}; }
+
+struct Disk {
+    double x = 0, y = 0, r2 = 0;
+};
+
+Disk diskOf(const std::array<double, 2>& a, const std::array<double, 2>& b) {
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    return {a[0] + 0.5 * dx, a[1] + 0.5 * dy, 0.25 * (dx * dx + dy * dy)};
+}
+
+Disk diskOf(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c) {
+    const double bx = b[0] - a[0], by = b[1] - a[1], cx = c[0] - a[0], cy = c[1] - a[1];
+    const double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
+    const double d = 2 * (bx * cy - by * cx);
+    const double bc2 = (cx - bx) * (cx - bx) + (cy - by) * (cy - by);
+    if (!(std::fabs(d) > 1e-12 * std::sqrt(std::max({b2, c2, bc2})) * std::sqrt(std::min({b2, c2, bc2})))) {
+        // Collinear to rounding: the circle on the widest pair (the others lie between, to rounding).
+        if (b2 >= c2 && b2 >= bc2) return diskOf(a, b);
+        if (c2 >= bc2) return diskOf(a, c);
+        return diskOf(b, c);
+    }
+    const double ux = (cy * b2 - by * c2) / d, uy = (bx * c2 - cx * b2) / d;
+    return {a[0] + ux, a[1] + uy, ux * ux + uy * uy};
+}
+
 Circle minCircle(const std::vector<std::array<double, 2>>& pts) {
-    thread_local std::vector<Traits2::Sphere> spheres;  // scratch, reused: the axis search calls this ~500 times
-    spheres.clear();
-    for (const auto& p : pts)
-        spheres.emplace_back(K::Point_2(p[0], p[1]), 0.0);
-    MinBall2 ball(spheres.begin(), spheres.end());
+    const int n = static_cast<int>(pts.size());
+    if (n == 0) return {};
+    thread_local std::vector<int> order;
+    order.clear();
+    CircleWarmStart& warm = t_circle_warm;
+    thread_local std::vector<char> first;
+    first.assign(pts.size(), 0);
+    for (int k = 0; k < warm.count; ++k)
+        if (const int s = warm.support[static_cast<size_t>(k)]; s < n && !first[static_cast<size_t>(s)])
+            first[static_cast<size_t>(s)] = 1, order.push_back(s);
+    for (int i = 0; i < n; ++i)
+        if (!first[static_cast<size_t>(i)]) order.push_back(i);
+    auto outside = [&](const Disk& d, int i) {
+        const double dx = pts[static_cast<size_t>(i)][0] - d.x, dy = pts[static_cast<size_t>(i)][1] - d.y;
+        return dx * dx + dy * dy > d.r2 * (1 + 1e-12);
+    };
+    auto at = [&](int i) -> const std::array<double, 2>& { return pts[static_cast<size_t>(i)]; };
+    std::array<int, 3> support{order[0], 0, 0};
+    int count = 1;
+    Disk disk{at(order[0])[0], at(order[0])[1], 0};
+    for (int i = 1; i < n; ++i) {
+        const int pi = order[static_cast<size_t>(i)];
+        if (!outside(disk, pi)) continue;
+        disk = {at(pi)[0], at(pi)[1], 0};
+        support = {pi, 0, 0};
+        count = 1;
+        for (int j = 0; j < i; ++j) {
+            const int pj = order[static_cast<size_t>(j)];
+            if (!outside(disk, pj)) continue;
+            disk = diskOf(at(pi), at(pj));
+            support = {pi, pj, 0};
+            count = 2;
+            for (int k = 0; k < j; ++k) {
+                const int pk = order[static_cast<size_t>(k)];
+                if (!outside(disk, pk)) continue;
+                disk = diskOf(at(pi), at(pj), at(pk));
+                support = {pi, pj, pk};
+                count = 3;
+            }
+        }
+    }
+    for (int a = 1; a < count; ++a)  // sort the (at most 3) support indices
+        for (int b = a; b > 0 && support[static_cast<size_t>(b)] < support[static_cast<size_t>(b - 1)]; --b)
+            std::swap(support[static_cast<size_t>(b)], support[static_cast<size_t>(b - 1)]);
+    if (count == 2) disk = diskOf(at(support[0]), at(support[1]));
+    if (count == 3) disk = diskOf(at(support[0]), at(support[1]), at(support[2]));
+    warm.support = support;
+    warm.count = count;
     Circle c;
-    auto it = ball.center_cartesian_begin();
-    c.x = *it++;
-    c.y = *it;
+    c.x = disk.x;
+    c.y = disk.y;
     double r2 = 0;  // squared distances, one square root (hypot per point cost 10% of a capsule fit)
     for (const auto& p : pts) {
         const double dx = p[0] - c.x, dy = p[1] - c.y;
@@ -392,10 +473,21 @@ AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_
     const double r_max = std::hypot(r0, 0.5 * (tmax - tmin));
     double best_r = r0, lo = 0, hi = 0;
     double best_v = eval(r0, lo, hi);
+    // A lower bound of eval(r): each end ball reaches at most r beyond its point, so the segment is at least
+    // (tmax - tmin) - 2r long, and g(r) = pi r^2 max(T - 2r, 0) + 4/3 pi r^3 <= eval(r). g increases with r (its
+    // derivative 2 pi r (T - r) > 0 below T/2, and the cube above), so once g(r) passes the best volume (by more
+    // than rounding: 1e-9 relative) no larger radius can win and the samples stop: the same result as evaluating
+    // them. It fires when the extreme points lie near the axis (the caps already touch them).
+    const double span_t = tmax - tmin;
+    auto beaten = [&](double r) {
+        const double g = kPi * r * r * std::max(span_t - 2 * r, 0.0) + 4.0 / 3.0 * kPi * r * r * r;
+        return g > best_v * (1 + 1e-9);
+    };
     constexpr int kSamples = 8;
     int best_k = 0;
     for (int k = 1; k <= kSamples; ++k) {
         const double r = r0 + (r_max - r0) * k / kSamples;
+        if (beaten(r)) break;
         double l2 = 0, h2 = 0;
         const double v = eval(r, l2, h2);
         if (v < best_v) best_v = v, best_r = r, best_k = k;
@@ -406,7 +498,7 @@ AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_
     bool refine = r_max > r0;
     if (refine && best_k == 0) {
         double l2 = 0, h2 = 0;
-        refine = eval(r0 + d / 64, l2, h2) < best_v;
+        refine = !beaten(r0 + d / 64) && eval(r0 + d / 64, l2, h2) < best_v;
     }
     if (refine) {
         goldenSection(
@@ -1103,6 +1195,7 @@ AxisFit fitRound(const Prepared& p, const PrimitiveFitOptions& options, FitAxis 
 Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
     Result<Prepared> prep = prepare(points, options);
     if (!prep) return prep.error();
+    resetCircleWarmStart();
     const Prepared& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
     // The search stopped at kEarlyStop: its `early` result (the tapered fit runs the same search further).
@@ -1123,6 +1216,7 @@ Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFit
 Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
     Result<Prepared> prep = prepare(points, options);
     if (!prep) return prep.error();
+    resetCircleWarmStart();
     const Prepared& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
     // The axis search starts from the capsule's best axis as well as the usual starts. The capsule search runs to
