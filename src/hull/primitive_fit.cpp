@@ -5,6 +5,7 @@
 // (the exact full hull's vertices, or all points when the set is flat or collinear); the final shape is then grown
 // to contain ALL points, which is what makes every fit conservative whatever the searches found.
 #include <CGAL/Min_sphere_of_spheres_d.h>
+#include <CGAL/Min_sphere_of_spheres_d_traits_2.h>
 #include <CGAL/Min_sphere_of_spheres_d_traits_3.h>
 #include <CGAL/Simple_cartesian.h>
 
@@ -26,6 +27,8 @@ namespace {
 using K = CGAL::Simple_cartesian<double>;
 using Traits3 = CGAL::Min_sphere_of_spheres_d_traits_3<K, double>;
 using MinBall3 = CGAL::Min_sphere_of_spheres_d<Traits3>;
+using Traits2 = CGAL::Min_sphere_of_spheres_d_traits_2<K, double>;
+using MinBall2 = CGAL::Min_sphere_of_spheres_d<Traits2>;
 
 constexpr double kPi = std::numbers::pi;
 // The local searches: a move counts only when it gains this much volume (relative), so rounding noise cannot keep
@@ -272,7 +275,42 @@ Disk diskOf(const std::array<double, 2>& a, const std::array<double, 2>& b, cons
     return {a[0] + ux, a[1] + uy, ux * ux + uy * uy};
 }
 
+// The tapered fit's circle: CGAL's Min_sphere_of_spheres_d, as before this double Welzl existed. The tapered
+// capsule's axis search is chaotic (a rounding-level change of one evaluation moved a corpus body's result 4%,
+// both ways), so it keeps CGAL's exact bits and with them every tapered volume it found before; the capsule fit
+// uses minCircle below (its volumes moved by at most 1e-12 relative, some 5e-7 tighter). Set for the duration of
+// one tapered fit (CircleMode).
+thread_local bool t_cgal_circle = false;
+
+struct CircleMode {
+    bool saved;
+    explicit CircleMode(bool cgal) : saved(t_cgal_circle) { t_cgal_circle = cgal; }
+    ~CircleMode() { t_cgal_circle = saved; }
+    CircleMode(const CircleMode&) = delete;
+    CircleMode& operator=(const CircleMode&) = delete;
+};
+
+Circle minCircleCgal(const std::vector<std::array<double, 2>>& pts) {
+    thread_local std::vector<Traits2::Sphere> spheres;  // scratch, reused: the axis search calls this ~500 times
+    spheres.clear();
+    for (const auto& p : pts)
+        spheres.emplace_back(K::Point_2(p[0], p[1]), 0.0);
+    MinBall2 ball(spheres.begin(), spheres.end());
+    Circle c;
+    auto it = ball.center_cartesian_begin();
+    c.x = *it++;
+    c.y = *it;
+    double r2 = 0;  // squared distances, one square root (hypot per point cost 10% of a capsule fit)
+    for (const auto& p : pts) {
+        const double dx = p[0] - c.x, dy = p[1] - c.y;
+        r2 = std::max(r2, dx * dx + dy * dy);
+    }
+    c.r = std::sqrt(r2);
+    return c;
+}
+
 Circle minCircle(const std::vector<std::array<double, 2>>& pts) {
+    if (t_cgal_circle) return minCircleCgal(pts);
     const int n = static_cast<int>(pts.size());
     if (n == 0) return {};
     thread_local std::vector<int> order;
@@ -1192,11 +1230,11 @@ AxisFit fitRound(const Prepared& p, const PrimitiveFitOptions& options, FitAxis 
 
 }  // namespace
 
-Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
-    Result<Prepared> prep = prepare(points, options);
-    if (!prep) return prep.error();
+namespace {
+
+// fitCapsule on prepared points (its circle: minCircle's double Welzl).
+CapsuleShape capsuleFor(const Prepared& p, const PrimitiveFitOptions& options) {
     resetCircleWarmStart();
-    const Prepared& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
     // The search stopped at kEarlyStop: its `early` result (the tapered fit runs the same search further).
     const std::vector<Vec3> starts = axisStarts(p, options);
@@ -1213,14 +1251,26 @@ Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFit
     return c;
 }
 
+}  // namespace
+
+Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
+    Result<Prepared> prep = prepare(points, options);
+    if (!prep) return prep.error();
+    return capsuleFor(*prep, options);
+}
+
 Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
     Result<Prepared> prep = prepare(points, options);
     if (!prep) return prep.error();
-    resetCircleWarmStart();
     const Prepared& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
+    // fitCapsule's capsule: the result is never larger (checked at the end).
+    const CapsuleShape capsule = capsuleFor(p, options);
+    // Everything below runs on CGAL's circle, which makes every evaluation, and so every tapered volume, the same
+    // bits as before the capsule fit got its own circle (see t_cgal_circle).
+    const CircleMode cgal_circle(true);
     // The axis search starts from the capsule's best axis as well as the usual starts. The capsule search runs to
-    // full precision; its early result is fitCapsule's capsule, kept when it is the smallest of all.
+    // full precision; its early result is the capsule this fit kept before (kept when it is the smallest of all).
     AxisFit early;
     AxisFit cap = fitRound(
         p, options, [&](Vec3 u) { return capsuleForAxis(pts, u, nullptr, false); }, &early);
@@ -1234,7 +1284,7 @@ Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, cons
     AxisFit f = searchAxis(starts, [&](Vec3 u) { return taperedForAxis(pts, u, false); });
     if (AxisFit g = taperedForAxis(pts, f.axis); g.volume <= f.volume) f = g;
     if (!(f.volume <= cap.volume)) f = cap;      // never worse than the capsule
-    if (!(f.volume <= early.volume)) f = early;  // nor than fitCapsule's
+    if (!(f.volume <= early.volume)) f = early;  // nor than that search's earlier state
     TaperedCapsuleShape c;
     c.rotation = frameQuat(f);
     c.center = lineCentre(f, 0.5 * (f.lo + f.hi));
@@ -1245,6 +1295,9 @@ Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, cons
     c.radius_bottom += grow;
     c.radius_top += grow;
     c.center = c.center + p.origin;
+    if (primitiveVolume(Primitive{capsule}) < primitiveVolume(Primitive{c}))  // no taper beats fitCapsule's
+        return TaperedCapsuleShape{capsule.center, capsule.rotation, capsule.half_height, capsule.radius,
+                                   capsule.radius};
     return c;
 }
 
