@@ -4,7 +4,7 @@
 // Each model is cooked in-process (cookScene, --hull full, keeping each body's points in its joint frame). For every
 // body: the full hull (buildFullHull of the body's points) and each primitive fit as cook calls it (fitPrimitive with
 // the body's points, its full hull handed in and the bone direction, towards its first child body's bind origin, as
-// the preferred axis). Times are CPU-independent wall clock, the MINIMUM over repeated runs (robust on a shared
+// the preferred axis). Times are the thread's CPU time, the MINIMUM over repeated runs (robust on a shared
 // machine: noise only adds); each run repeats a call until 5 ms have passed. Per model and shape it prints the
 // total over the bodies of the per-body fit time and of the full-hull time (ms), their ratio, and the mean and
 // worst (largest) primitive volume over the full hull's volume. Every fit's containment of every point is checked
@@ -20,8 +20,9 @@
 //                   tolerance, and count the tighter ones; exit status 1 when any is looser
 //   --tolerance X   the relative volume change --compare counts as looser or tighter (default 1e-12)
 // Other arguments are ignored (tools/bench passes its own). Exit 0 when the corpus folder is absent (it says so).
+#include <time.h>
+
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -51,8 +52,12 @@ namespace {
 namespace fs = std::filesystem;
 using namespace proxycook;
 
+// The calling thread's CPU time (CLOCK_THREAD_CPUTIME_ID), not wall clock: on a shared machine the time the
+// thread waits for a core does not count (the wall clock of a fit doubled under a load of 4 on 2 cores).
 double nowMs() {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
 // The least over `runs` runs of the mean time of one call, each run repeating the call for at least 5 ms.

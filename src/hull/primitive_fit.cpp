@@ -295,7 +295,8 @@ Circle minCircleCgal(const std::vector<std::array<double, 2>>& pts) {
     spheres.clear();
     for (const auto& p : pts)
         spheres.emplace_back(K::Point_2(p[0], p[1]), 0.0);
-    MinBall2 ball(spheres.begin(), spheres.end());
+    thread_local MinBall2 ball;  // reused (set = clear + insert: the state of a new one), not reallocated per call
+    ball.set(spheres.begin(), spheres.end());
     Circle c;
     auto it = ball.center_cartesian_begin();
     c.x = *it++;
