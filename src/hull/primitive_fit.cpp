@@ -229,8 +229,8 @@ Vec3 toLocal(Vec3 center, Quat rotation, Vec3 p) {
 
 // ---- 2-D minimal enclosing circle ---------------------------------------------------------------------------
 
-struct Circle {
-    double x = 0, y = 0, r = 0;
+struct Circle {  // the centre; meridian measures the radius over every point
+    double x = 0, y = 0;
 };
 
 // The minimal enclosing circle of 2-D points in double (the iterative form of Welzl's algorithm, de Berg et al.'s
@@ -239,7 +239,7 @@ struct Circle {
 // evaluates hundreds of nearby axes whose circles have nearly the same support, so the points of the previous
 // call's support are visited first (`warm`, reset by every fit so a fit never depends on another): the first
 // circle then holds nearly every point and the loops rarely restart. A point counts as inside within 1e-12 of r^2
-// (rounding; the radius is measured over every point at the end anyway), and the centre is recomputed from the
+// (rounding; meridian measures the radius over every point), and the centre is recomputed from the
 // support sorted by index, so it is a function of the support set, not of the visiting order. Nearly collinear
 // triples (only reached through rounding) take the widest pair's circle. Failure cases: none (an empty set gives
 // the circle 0 at the origin).
@@ -301,12 +301,6 @@ Circle minCircleCgal(const std::vector<std::array<double, 2>>& pts) {
     auto it = ball.center_cartesian_begin();
     c.x = *it++;
     c.y = *it;
-    double r2 = 0;  // squared distances, one square root (hypot per point cost 10% of a capsule fit)
-    for (const auto& p : pts) {
-        const double dx = p[0] - c.x, dy = p[1] - c.y;
-        r2 = std::max(r2, dx * dx + dy * dy);
-    }
-    c.r = std::sqrt(r2);
     return c;
 }
 
@@ -317,13 +311,14 @@ Circle minCircle(const std::vector<std::array<double, 2>>& pts) {
     thread_local std::vector<int> order;
     order.clear();
     CircleWarmStart& warm = t_circle_warm;
-    thread_local std::vector<char> first;
-    first.assign(pts.size(), 0);
+    // The warm support (distinct indices below n), then every other index in order.
+    int lead = 0;
+    std::array<int, 3> warm_ids{-1, -1, -1};
     for (int k = 0; k < warm.count; ++k)
-        if (const int s = warm.support[static_cast<size_t>(k)]; s < n && !first[static_cast<size_t>(s)])
-            first[static_cast<size_t>(s)] = 1, order.push_back(s);
+        if (const int s = warm.support[static_cast<size_t>(k)]; s < n) warm_ids[static_cast<size_t>(lead++)] = s;
+    order.insert(order.end(), warm_ids.begin(), warm_ids.begin() + lead);
     for (int i = 0; i < n; ++i)
-        if (!first[static_cast<size_t>(i)]) order.push_back(i);
+        if (i != warm_ids[0] && i != warm_ids[1] && i != warm_ids[2]) order.push_back(i);
     auto outside = [&](const Disk& d, int i) {
         const double dx = pts[static_cast<size_t>(i)][0] - d.x, dy = pts[static_cast<size_t>(i)][1] - d.y;
         return dx * dx + dy * dy > d.r2 * (1 + 1e-12);
@@ -363,12 +358,6 @@ Circle minCircle(const std::vector<std::array<double, 2>>& pts) {
     Circle c;
     c.x = disk.x;
     c.y = disk.y;
-    double r2 = 0;  // squared distances, one square root (hypot per point cost 10% of a capsule fit)
-    for (const auto& p : pts) {
-        const double dx = p[0] - c.x, dy = p[1] - c.y;
-        r2 = std::max(r2, dx * dx + dy * dy);
-    }
-    c.r = std::sqrt(r2);
     return c;
 }
 // ---- capsule for a fixed axis -------------------------------------------------------------------------------
@@ -419,9 +408,13 @@ void meridian(std::span<const Vec3> pts, AxisFit& f, Meridian& out) {
     const Circle c = minCircle(proj);
     f.cx = c.x;
     f.cy = c.y;
+    // The radius is the largest distance from the centre (sqrt is monotone and correctly rounded, so this is the
+    // square root of the largest squared distance, bit for bit).
+    double r0 = 0;
     for (size_t i = 0; i < pts.size(); ++i) {
         const double dx = proj[i][0] - c.x, dy = proj[i][1] - c.y;
         rho[i] = std::sqrt(dx * dx + dy * dy);
+        r0 = std::max(r0, rho[i]);
     }
     // Only the upper convex hull of the (t, rho) points matters: the shape's meridian section is convex and
     // symmetric about the axis, so containing those vertices contains every (t, +-rho). Monotone chain over t.
@@ -456,7 +449,7 @@ void meridian(std::span<const Vec3> pts, AxisFit& f, Meridian& out) {
         }
         chain.push_back(i);
     }
-    out.r0 = c.r;
+    out.r0 = r0;
     out.t.clear();
     out.rho.clear();
     for (int i : chain) {
@@ -493,12 +486,11 @@ void goldenSection(double a, double b, double tol, F f, double& best_x, double& 
 }
 
 // `fine`: the 1-D searches down to 1e-12 relative (the final evaluation) instead of 1e-6 (inside the axis search).
-AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_out = nullptr, bool fine = true) {
-    AxisFit f;
-    f.axis = normalized(axis);
-    thread_local Meridian scratch;
-    Meridian& m = meridian_out ? *meridian_out : scratch;
-    meridian(pts, f, m);
+// The capsule on the line of `f` (its frame set by meridian, whose result is `m`): fills its volume, segment and
+// radius. `beat` (the tapered fit's taper on the same line): when lower bounds prove the capsule larger than it,
+// the search stops and returns true (f is then not filled): the caller keeps the taper, as it would have after the
+// full search. Otherwise false, with the same evaluations and bits as without `beat`.
+bool capsuleRadius(const Meridian& m, bool fine, AxisFit& f, double beat = -HUGE_VAL) {
     double tmin = HUGE_VAL, tmax = -HUGE_VAL;
     for (double t : m.t)
         tmin = std::min(tmin, t), tmax = std::max(tmax, t);
@@ -510,18 +502,27 @@ AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_
     // middle ball alone covers everything, so the search interval holds every useful radius.
     const double r0 = m.r0;
     const double r_max = std::hypot(r0, 0.5 * (tmax - tmin));
+    // Lower bounds of eval(r). Each end ball reaches at most r beyond its point, so the segment is at least
+    // T - 2r long (T = tmax - tmin) and g(r) = pi r^2 max(T - 2r, 0) + 4/3 pi r^3 <= eval(r); g increases with r
+    // (its derivative 2 pi r (T - r) > 0 below T/2, and the cube above). Sharper on a bracket [a, b]: the lowest
+    // end ball reaches at most h_0(r) = sqrt(r^2 - rho_0^2) beyond the lowest chain point, likewise at the top,
+    // and h grows with r, so eval(r) >= pi a^2 max(T - h_0(b) - h_n(b), 0) + 4/3 pi a^3 there.
+    const double span_t = tmax - tmin;
+    auto g = [&](double r) { return kPi * r * r * std::max(span_t - 2 * r, 0.0) + 4.0 / 3.0 * kPi * r * r * r; };
+    auto bracket_bound = [&](double a, double b) {
+        auto h = [&](size_t i) { return std::sqrt(std::max(b * b - m.rho[i] * m.rho[i], 0.0)); };
+        const double len = std::max(span_t - h(0) - h(m.t.size() - 1), 0.0);
+        return std::max(g(a), kPi * a * a * len + 4.0 / 3.0 * kPi * a * a * a);
+    };
+    const bool has_beat = beat > -HUGE_VAL;
+    auto above_beat = [&](double bound) { return has_beat && bound * (1 - 1e-9) > beat; };  // 1e-9: rounding
+    if (above_beat(g(r0))) return true;
     double best_r = r0, lo = 0, hi = 0;
     double best_v = eval(r0, lo, hi);
-    // A lower bound of eval(r): each end ball reaches at most r beyond its point, so the segment is at least
-    // (tmax - tmin) - 2r long, and g(r) = pi r^2 max(T - 2r, 0) + 4/3 pi r^3 <= eval(r). g increases with r (its
-    // derivative 2 pi r (T - r) > 0 below T/2, and the cube above), so once g(r) passes the best volume (by more
-    // than rounding: 1e-9 relative) no larger radius can win and the samples stop: the same result as evaluating
-    // them. It fires when the extreme points lie near the axis (the caps already touch them).
-    const double span_t = tmax - tmin;
-    auto beaten = [&](double r) {
-        const double g = kPi * r * r * std::max(span_t - 2 * r, 0.0) + 4.0 / 3.0 * kPi * r * r * r;
-        return g > best_v * (1 + 1e-9);
-    };
+    // Once g(r) passes the best volume (by more than rounding: 1e-9 relative) no larger radius can win and the
+    // samples stop: the same result as evaluating them. It fires when the extreme points lie near the axis (the
+    // caps already touch them).
+    auto beaten = [&](double r) { return g(r) > best_v * (1 + 1e-9); };
     constexpr int kSamples = 8;
     int best_k = 0;
     for (int k = 1; k <= kSamples; ++k) {
@@ -540,19 +541,36 @@ AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_
         refine = !beaten(r0 + d / 64) && eval(r0 + d / 64, l2, h2) < best_v;
     }
     if (refine) {
-        goldenSection(
-            r0 + d * std::max(best_k - 1, 0), r0 + d * std::min(best_k + 1, kSamples), (fine ? 1e-12 : 1e-6) * r_max,
-            [&](double r) {
-                double l2 = 0, h2 = 0;
-                return eval(r, l2, h2);
-            },
-            best_r, best_v);
+        auto volume_at = [&](double r) {
+            double l2 = 0, h2 = 0;
+            return eval(r, l2, h2);
+        };
+        // goldenSection's steps, checking before each whether every value so far and the bound on the rest of the
+        // bracket already exceed `beat`.
+        detail::GoldenBracket s(r0 + d * std::max(best_k - 1, 0), r0 + d * std::min(best_k + 1, kSamples), volume_at);
+        const double tol = (fine ? 1e-12 : 1e-6) * r_max;
+        for (int it = 0; it < 80 && s.b - s.a > tol; ++it) {
+            if (has_beat && best_v > beat && s.v1 > beat && s.v2 > beat && above_beat(bracket_bound(s.a, s.b)))
+                return true;
+            s.step(volume_at);
+        }
+        if (s.v1 < best_v) best_v = s.v1, best_r = s.x1;
+        if (s.v2 < best_v) best_v = s.v2, best_r = s.x2;
     }
     eval(best_r, lo, hi);
     f.volume = best_v;
     f.lo = lo;
     f.hi = hi;
     f.r_lo = f.r_hi = best_r;
+    return false;
+}
+
+AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
+    AxisFit f;
+    f.axis = normalized(axis);
+    thread_local Meridian m;
+    meridian(pts, f, m);
+    capsuleRadius(m, fine, f);
     return f;
 }
 
@@ -568,9 +586,10 @@ AxisFit capsuleForAxis(std::span<const Vec3> pts, Vec3 axis, Meridian* meridian_
 // is smaller.
 AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
     thread_local Meridian m;
-    const AxisFit cap = capsuleForAxis(pts, axis, &m, fine);
+    AxisFit frame;
+    frame.axis = normalized(axis);
+    meridian(pts, frame, m);
     const size_t n = m.t.size();
-    AxisFit f = cap;
     // The side line's offset alpha = max(rho_i - beta t_i) over the chain. Its edge slopes decrease strictly along
     // it (an upper hull without collinear vertices), so the maximum is at the vertex where they pass beta: found
     // by bisection (log n instead of n per slope; the slope scan below tries every edge slope). The same alphas
@@ -664,10 +683,14 @@ AxisFit taperedForAxis(std::span<const Vec3> pts, Vec3 axis, bool fine = true) {
     const double tol = fine ? 1e-12 : 1e-6;
     goldenSection(a0, b0, tol, volume_at, best_beta, best_v);
     goldenSection(b0, b1, tol, volume_at, best_beta, best_v);
-    AxisFit t = cap;
+    AxisFit t = frame;
     eval(best_beta, &t);
-    if (t.volume < cap.volume) f = t;
-    return f;
+    // The capsule on the same line (a radius above the least may beat every side line that supports the points),
+    // its radius search stopped once bounds show it cannot beat the taper (the result is then the taper, as after
+    // the whole search: every result bit for bit).
+    AxisFit cap = frame;
+    if (capsuleRadius(m, fine, cap, t.volume)) return t;
+    return t.volume < cap.volume ? t : cap;
 }
 
 // Axis search: every start, then a compass search on the sphere of directions around the best two: 8 directions
@@ -1240,7 +1263,7 @@ CapsuleShape capsuleFor(const Prepared& p, const PrimitiveFitOptions& options) {
     // The search stopped at kEarlyStop: its `early` result (the tapered fit runs the same search further).
     const std::vector<Vec3> starts = axisStarts(p, options);
     AxisFit f = searchAxis(
-        starts, [&](Vec3 u) { return capsuleForAxis(pts, u, nullptr, false); }, nullptr, kEarlyStop);
+        starts, [&](Vec3 u) { return capsuleForAxis(pts, u, false); }, nullptr, kEarlyStop);
     if (AxisFit g = capsuleForAxis(pts, f.axis); g.volume <= f.volume) f = g;  // the final, fine evaluation
     CapsuleShape c;
     c.rotation = frameQuat(f);
@@ -1274,7 +1297,7 @@ Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, cons
     // full precision; its early result is the capsule this fit kept before (kept when it is the smallest of all).
     AxisFit early;
     AxisFit cap = fitRound(
-        p, options, [&](Vec3 u) { return capsuleForAxis(pts, u, nullptr, false); }, &early);
+        p, options, [&](Vec3 u) { return capsuleForAxis(pts, u, false); }, &early);
     if (AxisFit g = capsuleForAxis(pts, cap.axis); g.volume <= cap.volume) cap = g;
     if (AxisFit g = capsuleForAxis(pts, early.axis); g.volume <= early.volume) early = g;
     // Each tapered evaluation costs a capsule evaluation and more, so the search starts from the capsule's best axis
