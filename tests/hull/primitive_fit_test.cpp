@@ -469,6 +469,24 @@ TEST(PrimitiveFit, Deterministic) {
     EXPECT_TRUE(sameBytes(*t1, *t2));
 }
 
+// The capsule's circle starts from the support of the previous axis evaluation (state kept per thread): a fit must
+// not depend on the fits run before it on the same thread (cook fits bodies in any order over any thread count).
+TEST(PrimitiveFit, IndependentOfEarlierFitsOnTheThread) {
+    // `a`: rings of 24 points on exact circles about the y axis, so supports tie to rounding and the one found
+    // depends on where the circle search starts; `b`: the same points in reverse order, so the supports an earlier
+    // fit of `b` leaves behind name other points of `a`. (Seen failing when a fit did not reset that state.)
+    const std::vector<Vec3> a = sampleTapered(10, 4, 4);
+    const std::vector<Vec3> b(a.rbegin(), a.rend());
+    auto c1 = fitCapsule(a);
+    auto t1 = fitTaperedCapsule(a);
+    ASSERT_TRUE(fitCapsule(b).ok() && fitTaperedCapsule(b).ok());
+    auto c2 = fitCapsule(a);
+    auto t2 = fitTaperedCapsule(a);
+    ASSERT_TRUE(c1.ok() && c2.ok() && t1.ok() && t2.ok());
+    EXPECT_TRUE(sameBytes(*c1, *c2));
+    EXPECT_TRUE(sameBytes(*t1, *t2));
+}
+
 // ---- degenerate inputs ----------------------------------------------------------------------------------------
 
 TEST(PrimitiveFit, ErrorsForEmptyAndNonFinite) {
