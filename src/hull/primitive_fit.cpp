@@ -276,10 +276,11 @@ Disk diskOf(const std::array<double, 2>& a, const std::array<double, 2>& b, cons
 }
 
 // The tapered fit's circle: CGAL's Min_sphere_of_spheres_d, as before this double Welzl existed. The tapered
-// capsule's axis search is chaotic (a rounding-level change of one evaluation moved a corpus body's result 4%,
-// both ways), so it keeps CGAL's exact bits and with them every tapered volume it found before; the capsule fit
-// uses minCircle below (its volumes moved by at most 1e-12 relative, some 5e-7 tighter). Set for the duration of
-// one tapered fit (CircleMode).
+// capsule's axis search is chaotic: with the double Welzl (the same circles to rounding) one corpus body's tapered
+// capsule came out 4.3% larger, another 0.03%, 12 up to 2.3e-5 larger and 15 at most 8e-7 smaller. So it keeps
+// CGAL's exact bits and with them every tapered volume it found before. The capsule fit uses minCircle below (on
+// the corpus its volumes moved by rounding: at most 1.3e-15 relative larger, 5e-9 smaller). Set for the duration
+// of one tapered fit (CircleMode).
 thread_local bool t_cgal_circle = false;
 
 struct CircleMode {
@@ -1260,7 +1261,7 @@ namespace {
 CapsuleShape capsuleFor(const Prepared& p, const PrimitiveFitOptions& options) {
     resetCircleWarmStart();
     const std::span<const Vec3> pts = p.candidates;
-    // The search stopped at kEarlyStop: its `early` result (the tapered fit runs the same search further).
+    // The search stopped at kEarlyStop (the tapered fit runs the same search further, on CGAL's circle).
     const std::vector<Vec3> starts = axisStarts(p, options);
     AxisFit f = searchAxis(
         starts, [&](Vec3 u) { return capsuleForAxis(pts, u, false); }, nullptr, kEarlyStop);
