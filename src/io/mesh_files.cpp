@@ -1122,9 +1122,10 @@ Result<PlainMesh> loadPlainMesh(const std::string& path, const LoadOptions& opti
         return makeError(ErrorKind::Unsupported, path, "",
                          "unknown mesh format '" + ext + "' (expected .gltf, .glb, .obj, .ply, .off or .stl)");
     }
-    auto bytes = readInputFile(path, {}, path);
+    // Mapped when large: a big STL or PLY is parsed straight from the page cache, neither copied nor zero-filled.
+    auto bytes = mapInputFile(path, {}, path);
     if (!bytes) return bytes.error();
-    return parsePlainMesh(*bytes, *format, path);
+    return parsePlainMesh(bytes->view(), *format, path);
 }
 
 }  // namespace proxycook
