@@ -20,6 +20,10 @@
 #include <string>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace proxycook {
 namespace {
 
@@ -42,26 +46,106 @@ private:
     double compensation_ = 0;
 };
 
-struct MomentSums {
-    CompensatedSum volume;                 // Σ det / 6
-    std::array<CompensatedSum, 3> first;   // Σ det / 24 (u + v + w)
-    std::array<CompensatedSum, 6> second;  // xx yy zz xy xz yz of ∫ x xᵀ dV
-};
-
-void addTetrahedron(MomentSums& sums, Vec3 u, Vec3 v, Vec3 w) {
-    const double det = dot(u, cross(v, w));
-    sums.volume.add(det / 6.0);
-    const Vec3 s = u + v + w;
-    for (int i = 0; i < 3; ++i)
-        sums.first[static_cast<size_t>(i)].add(det * s[i] / 24.0);
-    // (uuᵀ + vvᵀ + wwᵀ)/60 + (uvᵀ + vuᵀ + vwᵀ + wvᵀ + wuᵀ + uwᵀ)/120 is (ssᵀ + uuᵀ + vvᵀ + wwᵀ)/120 with s = u+v+w,
-    // which costs fewer products; the identity is exact algebra (ssᵀ = Σ xxᵀ + Σ cross terms).
-    constexpr std::array<std::array<int, 2>, 6> kPairs{{{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}}};
-    for (size_t k = 0; k < kPairs.size(); ++k) {
-        const int i = kPairs[k][0], j = kPairs[k][1];
-        const double term = s[i] * s[j] + u[i] * u[j] + v[i] * v[j] + w[i] * w[j];
-        sums.second[k].add(det * term / 120.0);
+// The ten sums of one mesh: volume Σ det/6, first moment Σ det s/24, second moment Σ det term/120 (xx yy zz xy xz
+// yz), s = u + v + w and term = s_i s_j + u_i u_j + v_i v_j + w_i w_j ((ssᵀ + uuᵀ + vvᵀ + wwᵀ)/120 is the closed
+// form (uuᵀ+vvᵀ+wwᵀ)/60 + (uvᵀ+vwᵀ+wuᵀ+vuᵀ+wvᵀ+uwᵀ)/120, since ssᵀ = Σ xxᵀ + Σ cross terms: exact algebra, fewer
+// products). Each sum is a CompensatedSum; with SSE2 two sums run in the two lanes of one register, each lane doing
+// exactly the scalar operations (Neumaier's branch becomes a select), so the results are bit for bit those of the
+// scalar loop below it (mass_test.cpp checks it against a scalar definition). No FMA: the project builds with
+// -ffp-contract=off, and the intrinsics are separate multiplies and adds.
+#if defined(__SSE2__)
+class MomentSums {
+public:
+    void add(Vec3 u, Vec3 v, Vec3 w) {
+        const double det = dot(u, cross(v, w));
+        const Vec3 s = u + v + w;
+        const __m128d d = _mm_set1_pd(det);
+        // Lanes: (volume, first x), (first y, first z), (xx, yy), (zz, xy), (xz, yz).
+        addLanes(0, _mm_div_pd(_mm_set_pd(det * s.x, det), _mm_set_pd(24.0, 6.0)));
+        addLanes(1, _mm_div_pd(_mm_mul_pd(d, _mm_set_pd(s.z, s.y)), _mm_set1_pd(24.0)));
+        const __m128d c120 = _mm_set1_pd(120.0);
+        addLanes(2, _mm_div_pd(_mm_mul_pd(d, term(u, v, w, s, 0, 0, 1, 1)), c120));
+        addLanes(3, _mm_div_pd(_mm_mul_pd(d, term(u, v, w, s, 2, 2, 0, 1)), c120));
+        addLanes(4, _mm_div_pd(_mm_mul_pd(d, term(u, v, w, s, 0, 2, 1, 2)), c120));
     }
+    double volume() const { return lane(0, 0); }
+    double first(int i) const { return i == 0 ? lane(0, 1) : lane(1, i - 1); }
+    double second(int k) const { return lane(2 + k / 2, k % 2); }
+
+private:
+    // (s_i s_j + u_i u_j + v_i v_j + w_i w_j) for the pairs (i0, j0) and (i1, j1), left to right as the scalar sum.
+    static __m128d term(Vec3 u, Vec3 v, Vec3 w, Vec3 s, int i0, int j0, int i1, int j1) {
+        auto product = [&](Vec3 a) { return _mm_mul_pd(_mm_set_pd(a[i1], a[i0]), _mm_set_pd(a[j1], a[j0])); };
+        return _mm_add_pd(_mm_add_pd(_mm_add_pd(product(s), product(u)), product(v)), product(w));
+    }
+    void addLanes(int k, __m128d x) {
+        const __m128d sum = sum_[k];
+        const __m128d t = _mm_add_pd(sum, x);
+        const __m128d sign = _mm_set1_pd(-0.0);
+        const __m128d big = _mm_cmpge_pd(_mm_andnot_pd(sign, sum), _mm_andnot_pd(sign, x));  // |sum| >= |x|
+        const __m128d when_big = _mm_add_pd(_mm_sub_pd(sum, t), x);
+        const __m128d when_small = _mm_add_pd(_mm_sub_pd(x, t), sum);
+        compensation_[k] =
+            _mm_add_pd(compensation_[k], _mm_or_pd(_mm_and_pd(big, when_big), _mm_andnot_pd(big, when_small)));
+        sum_[k] = t;
+    }
+    double lane(int k, int which) const {
+        alignas(16) double sum[2], compensation[2];
+        _mm_store_pd(sum, sum_[k]);
+        _mm_store_pd(compensation, compensation_[k]);
+        return sum[which] + compensation[which];
+    }
+
+    __m128d sum_[5] = {_mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd()};
+    __m128d compensation_[5] = {_mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd(),
+                                _mm_setzero_pd()};
+};
+#else
+class MomentSums {
+public:
+    void add(Vec3 u, Vec3 v, Vec3 w) {
+        const double det = dot(u, cross(v, w));
+        volume_.add(det / 6.0);
+        const Vec3 s = u + v + w;
+        for (int i = 0; i < 3; ++i)
+            first_[static_cast<size_t>(i)].add(det * s[i] / 24.0);
+        constexpr std::array<std::array<int, 2>, 6> kPairs{{{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}}};
+        for (size_t k = 0; k < kPairs.size(); ++k) {
+            const int i = kPairs[k][0], j = kPairs[k][1];
+            const double term = s[i] * s[j] + u[i] * u[j] + v[i] * v[j] + w[i] * w[j];
+            second_[k].add(det * term / 120.0);
+        }
+    }
+    double volume() const { return volume_.value(); }
+    double first(int i) const { return first_[static_cast<size_t>(i)].value(); }
+    double second(int k) const { return second_[static_cast<size_t>(k)].value(); }
+
+private:
+    CompensatedSum volume_;
+    std::array<CompensatedSum, 3> first_;
+    std::array<CompensatedSum, 6> second_;
+};
+#endif
+
+// The bounding box of `vertices` (all finite), exactly as Aabb::add gives it. Plain comparisons instead of
+// std::fmin/fmax (a libm call each): they pick the same values, but may differ from fmin/fmax on the sign of a zero,
+// so a box with a zero bound is recomputed with Aabb::add.
+Aabb boundsOf(std::span<const Vec3> vertices) {
+    Aabb box;
+    for (const Vec3& p : vertices) {
+        box.min = {p.x < box.min.x ? p.x : box.min.x, p.y < box.min.y ? p.y : box.min.y,
+                   p.z < box.min.z ? p.z : box.min.z};
+        box.max = {p.x > box.max.x ? p.x : box.max.x, p.y > box.max.y ? p.y : box.max.y,
+                   p.z > box.max.z ? p.z : box.max.z};
+    }
+    const bool zero_bound =
+        box.min.x == 0 || box.min.y == 0 || box.min.z == 0 || box.max.x == 0 || box.max.y == 0 || box.max.z == 0;
+    if (zero_bound) {
+        box = Aabb{};
+        for (const Vec3& p : vertices)
+            box.add(p);
+    }
+    return box;
 }
 
 Error degenerateMass(const std::string& what) {
@@ -133,17 +217,22 @@ Result<MassProperties> computeMeshMass(std::span<const Vec3> vertices, std::span
                          "triangle index count " + std::to_string(triangles.size()) + " is not a multiple of 3",
                          "bad-index");
     }
-    Aabb box;
     for (const Vec3& p : vertices) {
         if (!isFinite(p)) return degenerateMass("a vertex coordinate is not finite");
-        box.add(p);
     }
-    for (uint32_t index : triangles) {
-        if (index >= vertices.size()) {
-            return makeError(ErrorKind::InvalidInput, {}, {},
-                             "triangle index " + std::to_string(index) + " is out of range for " +
-                                 std::to_string(vertices.size()) + " vertices",
-                             "bad-index");
+    const Aabb box = boundsOf(vertices);
+    // The largest index first (a loop without an exit, which vectorizes); the first bad one only when there is one.
+    uint32_t largest = 0;
+    for (uint32_t index : triangles)
+        largest = std::max(largest, index);
+    if (!triangles.empty() && largest >= vertices.size()) {
+        for (uint32_t index : triangles) {
+            if (index >= vertices.size()) {
+                return makeError(ErrorKind::InvalidInput, {}, {},
+                                 "triangle index " + std::to_string(index) + " is out of range for " +
+                                     std::to_string(vertices.size()) + " vertices",
+                                 "bad-index");
+            }
         }
     }
     if (triangles.empty()) return degenerateMass("the surface has no triangles");
@@ -151,23 +240,22 @@ Result<MassProperties> computeMeshMass(std::span<const Vec3> vertices, std::span
 
     MomentSums sums;
     for (size_t t = 0; t < triangles.size(); t += 3) {
-        addTetrahedron(sums, vertices[triangles[t]] - r, vertices[triangles[t + 1]] - r,
-                       vertices[triangles[t + 2]] - r);
+        sums.add(vertices[triangles[t]] - r, vertices[triangles[t + 1]] - r, vertices[triangles[t + 2]] - r);
     }
-    const double volume = sums.volume.value();
+    const double volume = sums.volume();
     if (!std::isfinite(volume) || !(volume > 0)) {
         return degenerateMass("volume " + std::to_string(volume) +
                               " is not positive (open, flat or inward-facing surface)");
     }
 
-    const Vec3 d{sums.first[0].value() / volume, sums.first[1].value() / volume, sums.first[2].value() / volume};
+    const Vec3 d{sums.first(0) / volume, sums.first(1) / volume, sums.first(2) / volume};
     // Parallel-axis shift of the second moment from r to the centre: C' = C − V d dᵀ.
-    const double cxx = sums.second[0].value() - volume * d.x * d.x;
-    const double cyy = sums.second[1].value() - volume * d.y * d.y;
-    const double czz = sums.second[2].value() - volume * d.z * d.z;
-    const double cxy = sums.second[3].value() - volume * d.x * d.y;
-    const double cxz = sums.second[4].value() - volume * d.x * d.z;
-    const double cyz = sums.second[5].value() - volume * d.y * d.z;
+    const double cxx = sums.second(0) - volume * d.x * d.x;
+    const double cyy = sums.second(1) - volume * d.y * d.y;
+    const double czz = sums.second(2) - volume * d.z * d.z;
+    const double cxy = sums.second(3) - volume * d.x * d.y;
+    const double cxz = sums.second(4) - volume * d.x * d.z;
+    const double cyz = sums.second(5) - volume * d.y * d.z;
 
     MassProperties mass;
     mass.volume = volume;
