@@ -14,41 +14,33 @@ namespace proxycook {
 
 namespace {
 
-// The bits of v with -0 made +0 (they compare equal, so they must hash equal).
-uint64_t bitsOf(double v) {
-    v += 0.0;
-    uint64_t bits;
-    std::memcpy(&bits, &v, sizeof bits);
-    return bits;
-}
-
 size_t capacityFor(size_t count) { return std::bit_ceil(std::max<size_t>(16, 2 * count)); }
 
 constexpr size_t kHugePage = size_t(2) << 20;
 
-__extension__ typedef unsigned __int128 Uint128;  // GCC and clang; __extension__ keeps -Wpedantic quiet
-
 }  // namespace
+
+void adviseHugePages(const void* data, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    // Only the 2 MiB-aligned part of the block can be backed by huge pages.
+    const auto begin = reinterpret_cast<uintptr_t>(data);
+    const uintptr_t aligned = (begin + kHugePage - 1) & ~uintptr_t(kHugePage - 1);
+    if (bytes >= 2 * kHugePage && aligned + kHugePage <= begin + bytes)
+        ::madvise(reinterpret_cast<void*>(aligned), (begin + bytes - aligned) & ~uintptr_t(kHugePage - 1),
+                  MADV_HUGEPAGE);
+#else
+    (void)data;
+    (void)bytes;
+#endif
+}
 
 void PositionWelder::FreeSlots::operator()(Slot* slots) const { std::free(slots); }
 
 PositionWelder::PositionWelder(size_t expected_distinct) {
     positions_.reserve(expected_distinct);
+    adviseHugePages(positions_.data(), positions_.capacity() * sizeof(Vec3));
     rehash(capacityFor(expected_distinct));
 }
-
-// The high and low halves of a 128-bit product, folded (as in wyhash): two multiplications, and every input bit
-// reaches every output bit (doubles converted from float32 have 29 zero low bits, which a plain multiply keeps).
-uint64_t PositionWelder::hashOf(const Vec3& p) {
-    auto fold = [](uint64_t a, uint64_t b) {
-        const Uint128 product = static_cast<Uint128>(a) * b;
-        return static_cast<uint64_t>(product) ^ static_cast<uint64_t>(product >> 64);
-    };
-    const uint64_t h = fold(bitsOf(p.x) ^ 0x9e3779b97f4a7c15ull, bitsOf(p.y) ^ 0xc2b2ae3d27d4eb4full);
-    return fold(h ^ bitsOf(p.z), 0x165667b19e3779f9ull);
-}
-
-void PositionWelder::prefetch(uint64_t hash) const { __builtin_prefetch(slots_.get() + (hash >> shift_)); }
 
 uint32_t PositionWelder::add(const Vec3& p, uint64_t hash) {
     const auto tag = static_cast<uint32_t>(hash);
@@ -69,15 +61,7 @@ void PositionWelder::rehash(size_t capacity) {
     // calloc: a large block comes fresh from the kernel already zeroed (an empty table) and is not written here.
     void* memory = std::calloc(capacity, sizeof(Slot));
     if (memory == nullptr) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    // A hint for the 2 MiB-aligned part of the block, given before any page of it is touched.
-    const size_t bytes = capacity * sizeof(Slot);
-    const auto begin = reinterpret_cast<uintptr_t>(memory);
-    const uintptr_t aligned = (begin + kHugePage - 1) & ~uintptr_t(kHugePage - 1);
-    if (bytes >= 2 * kHugePage && aligned + kHugePage <= begin + bytes)
-        ::madvise(reinterpret_cast<void*>(aligned), (begin + bytes - aligned) & ~uintptr_t(kHugePage - 1),
-                  MADV_HUGEPAGE);
-#endif
+    adviseHugePages(memory, capacity * sizeof(Slot));
     slots_.reset(static_cast<Slot*>(memory));
     capacity_ = capacity;
     mask_ = capacity - 1;

@@ -7,12 +7,19 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <vector>
 
 #include "common/geometry.h"
 
 namespace proxycook {
+
+// A hint that the block [data, data + bytes) be backed by 2 MiB pages (Linux transparent huge pages, its aligned part
+// only; no effect elsewhere or on small blocks). Call it before the block's pages are first touched (a fresh large
+// allocation, such as a vector's reserve): a big array filled or probed at random then takes 1/512 of the page faults
+// and TLB misses. Never changes a result.
+void adviseHugePages(const void* data, size_t bytes);
 
 class PositionWelder {
 public:
@@ -25,9 +32,15 @@ public:
     // The same with `hash` = hashOf(p), for callers that computed it ahead (to prefetch).
     uint32_t add(const Vec3& p, uint64_t hash);
 
-    static uint64_t hashOf(const Vec3& p);
+    // The high and low halves of a 128-bit product, folded (as in wyhash): two multiplications, and every input bit
+    // reaches every output bit (doubles converted from float32 have 29 zero low bits, which a plain multiply keeps).
+    // Inline: the STL reader hashes every corner it does not find in its memo.
+    static uint64_t hashOf(const Vec3& p) {
+        const uint64_t h = fold(bitsOf(p.x) ^ 0x9e3779b97f4a7c15ull, bitsOf(p.y) ^ 0xc2b2ae3d27d4eb4full);
+        return fold(h ^ bitsOf(p.z), 0x165667b19e3779f9ull);
+    }
     // A hint that a position with this hash will be added soon: loads its table slot. No effect on results.
-    void prefetch(uint64_t hash) const;
+    void prefetch(uint64_t hash) const { __builtin_prefetch(slots_.get() + (hash >> shift_)); }
 
     size_t size() const { return positions_.size(); }
     const std::vector<Vec3>& positions() const { return positions_; }
@@ -35,6 +48,19 @@ public:
     std::vector<Vec3> takePositions();
 
 private:
+    __extension__ typedef unsigned __int128 Uint128;  // GCC and clang; __extension__ keeps -Wpedantic quiet
+    static uint64_t fold(uint64_t a, uint64_t b) {
+        const Uint128 product = static_cast<Uint128>(a) * b;
+        return static_cast<uint64_t>(product) ^ static_cast<uint64_t>(product >> 64);
+    }
+    // The bits of v with -0 made +0 (they compare equal, so they must hash equal).
+    static uint64_t bitsOf(double v) {
+        v += 0.0;
+        uint64_t bits;
+        std::memcpy(&bits, &v, sizeof bits);
+        return bits;
+    }
+
     struct Slot {
         uint32_t index_plus_one;  // into positions_, + 1; 0 = empty (so a zeroed block is an empty table)
         uint32_t tag;             // low bits of the hash, so most mismatches need no position load

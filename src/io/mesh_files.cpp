@@ -930,40 +930,95 @@ Result<PlainMesh> parseBinaryOff(std::string_view data, int extra, const std::st
 // ---------------------------------------------------------------------------------------------------------------
 // STL
 
+// A small direct-mapped memo of recent corners in front of the welder, keyed by the corner's raw float32 bits: an
+// STL stores each vertex once per triangle using it, and a file written in mesh order repeats a corner within a few
+// thousand triangles, so most corners are found here (in cache) without the welder's random table access. Equal
+// bits are equal values, so a hit gives exactly the number the welder gave those bits; values that are equal with
+// different bits (-0 and +0) miss here and are welded by the welder as before. Only finite corners are stored, so a
+// hit needs no finiteness check. Results do not depend on it: the memo only skips lookups whose answer it knows.
+class RecentCorners {
+public:
+    struct Bits {
+        uint32_t x, y, z;
+    };
+    RecentCorners() : slots_(kSize) {}
+
+    static Bits bitsAt(const unsigned char* p) {
+        return {loadBinary<uint32_t>(p, false), loadBinary<uint32_t>(p + 4, false), loadBinary<uint32_t>(p + 8, false)};
+    }
+    // The welded number of `bits`, or -1 when they are not in the memo.
+    int64_t find(const Bits& bits) const {
+        const Slot& slot = slots_[slotOf(bits)];
+        if (slot.index_plus_one != 0 && slot.bits.x == bits.x && slot.bits.y == bits.y && slot.bits.z == bits.z)
+            return int64_t(slot.index_plus_one) - 1;
+        return -1;
+    }
+    void remember(const Bits& bits, uint32_t index) { slots_[slotOf(bits)] = {bits, index + 1}; }
+
+private:
+    static constexpr int kBits = 14;  // 16384 slots of 16 bytes: 256 KiB, about the size of a core's L2 cache
+    static constexpr size_t kSize = size_t(1) << kBits;
+    struct Slot {
+        Bits bits;
+        uint32_t index_plus_one;  // 0: empty
+    };
+    static size_t slotOf(const Bits& bits) {
+        const uint64_t h = (uint64_t(bits.x) * 0x9e3779b97f4a7c15ull) ^ (uint64_t(bits.y) * 0xc2b2ae3d27d4eb4full) ^
+                           (uint64_t(bits.z) * 0x165667b19e3779f9ull);
+        return static_cast<size_t>(h >> (64 - kBits));
+    }
+    std::vector<Slot> slots_;
+};
+
 Result<PlainMesh> parseBinaryStl(std::string_view bytes, uint64_t count, const std::string& file) {
     PlainMesh mesh;
     mesh.file = file;
     const auto* base = reinterpret_cast<const unsigned char*>(bytes.data()) + 84;
+    auto cornerAt = [&](uint64_t t, int k) { return base + 50 * t + 12 + 12 * k; };
     auto corner = [&](uint64_t t, int k) {
-        const unsigned char* p = base + 50 * t + 12 + 12 * k;
+        const unsigned char* p = cornerAt(t, k);
         return Vec3{loadBinary<float>(p, false), loadBinary<float>(p + 4, false), loadBinary<float>(p + 8, false)};
     };
     // A closed surface has about half as many vertices as triangles.
     PositionWelder welder(static_cast<size_t>(count / 2 + 4));
-    mesh.triangles.reserve(static_cast<size_t>(3 * count));
-    // Hashes are computed kAhead triangles early, so their table slots are fetched while earlier ones are added.
+    RecentCorners recent;
+    mesh.triangles.reserve(static_cast<size_t>(3 * count));  // appended, not zero-filled first
+    adviseHugePages(mesh.triangles.data(), mesh.triangles.capacity() * sizeof(uint32_t));
+    // The welder's table slots of corners the memo does not hold are fetched kAhead triangles early, while earlier
+    // corners are added; their hashes are kept for the add (0 = not computed: the memo held the corner then, but it
+    // may have changed since, as a prefetch is only a hint).
     constexpr uint64_t kAhead = 8;
     uint64_t hashes[kAhead][3];
-    for (uint64_t u = 0; u < std::min(kAhead, count); ++u)
-        for (int k = 0; k < 3; ++k) {
-            hashes[u][k] = PositionWelder::hashOf(corner(u, k));
-            welder.prefetch(hashes[u][k]);
-        }
-    for (uint64_t t = 0; t < count; ++t) {
+    auto prefetchAhead = [&](uint64_t t) {
         uint64_t* hash = hashes[t % kAhead];
         for (int k = 0; k < 3; ++k) {
+            hash[k] = 0;
+            if (recent.find(RecentCorners::bitsAt(cornerAt(t, k))) >= 0) continue;
+            hash[k] = PositionWelder::hashOf(corner(t, k));
+            welder.prefetch(hash[k]);
+        }
+    };
+    for (uint64_t u = 0; u < std::min(kAhead, count); ++u)
+        prefetchAhead(u);
+    for (uint64_t t = 0; t < count; ++t) {
+        const uint64_t* hash = hashes[t % kAhead];
+        for (int k = 0; k < 3; ++k) {
+            const RecentCorners::Bits bits = RecentCorners::bitsAt(cornerAt(t, k));
+            const int64_t known = recent.find(bits);
+            if (known >= 0) {
+                mesh.triangles.push_back(static_cast<uint32_t>(known));
+                continue;
+            }
             const Vec3 p = corner(t, k);
             if (!isFinite(p))
                 return invalid(file, "triangle " + std::to_string(t),
                                "corner " + std::to_string(k) + " has a coordinate that is NaN or infinite",
                                "non-finite");
-            mesh.triangles.push_back(welder.add(p, hash[k]));
+            const uint32_t index = welder.add(p, hash[k] != 0 ? hash[k] : PositionWelder::hashOf(p));
+            recent.remember(bits, index);
+            mesh.triangles.push_back(index);
         }
-        if (t + kAhead < count)
-            for (int k = 0; k < 3; ++k) {
-                hash[k] = PositionWelder::hashOf(corner(t + kAhead, k));
-                welder.prefetch(hash[k]);
-            }
+        if (t + kAhead < count) prefetchAhead(t + kAhead);
     }
     mesh.vertices = welder.takePositions();
     mesh.vertices_distinct = true;

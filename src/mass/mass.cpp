@@ -239,7 +239,15 @@ Result<MassProperties> computeMeshMass(std::span<const Vec3> vertices, std::span
     const Vec3 r = box.center();
 
     MomentSums sums;
+    // The corners of the triangle kAhead ahead are fetched early: a mesh whose triangles do not follow its vertex
+    // order (a shuffled STL) would otherwise wait on memory for nearly every corner. Only a hint.
+    constexpr size_t kAhead = 3 * 16;
     for (size_t t = 0; t < triangles.size(); t += 3) {
+        if (t + kAhead + 2 < triangles.size()) {
+            __builtin_prefetch(&vertices[triangles[t + kAhead]]);
+            __builtin_prefetch(&vertices[triangles[t + kAhead + 1]]);
+            __builtin_prefetch(&vertices[triangles[t + kAhead + 2]]);
+        }
         sums.add(vertices[triangles[t]] - r, vertices[triangles[t + 1]] - r, vertices[triangles[t + 2]] - r);
     }
     const double volume = sums.volume();

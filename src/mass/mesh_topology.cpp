@@ -36,7 +36,10 @@ void classifyEdges(const std::vector<uint32_t>& tris, size_t vertex_count, MeshT
         offset[v] += offset[v - 1];
     offset[vertex_count] = static_cast<Word>(tris.size());
     // offset[v] is now the end of v's bucket; filling downwards leaves it at the bucket's start.
-    std::vector<Word> uses(tris.size());
+    std::vector<Word> uses;
+    uses.reserve(tris.size());
+    adviseHugePages(uses.data(), uses.capacity() * sizeof(Word));
+    uses.resize(tris.size());
     auto put = [&](uint32_t from, uint32_t to) {
         const uint32_t low = std::min(from, to), high = std::max(from, to);
         uses[--offset[low]] = static_cast<Word>((Word(high) << 1) | (from < to ? 1u : 0u));
