@@ -85,5 +85,55 @@ TEST(InputFile, SymlinkRefusedOnlyOnRequest) {
     fs::remove_all(dir);
 }
 
+TEST(InputFile, MapInputFileGivesReadInputFilesBytesMappingOnlyLargeFiles) {
+    const fs::path dir = freshDir("map");
+    std::string small(1000, 's');
+    small[10] = '\0';
+    writeText(dir / "small.bin", small);
+    std::string large(static_cast<size_t>(kMapInputFileBytes) + 12345, 'L');
+    for (size_t i = 0; i < large.size(); i += 4093)
+        large[i] = static_cast<char>(i * 7);  // not one repeated byte: a wrong offset would show
+    writeText(dir / "large.bin", large);
+    writeText(dir / "empty.bin", "");
+
+    Result<InputFileBytes> got_small = mapInputFile((dir / "small.bin").string());
+    ASSERT_TRUE(got_small.ok()) << got_small.error().message();
+    EXPECT_FALSE(got_small->mapped());
+    EXPECT_EQ(got_small->view(), small);
+    Result<InputFileBytes> got_empty = mapInputFile((dir / "empty.bin").string());
+    ASSERT_TRUE(got_empty.ok());
+    EXPECT_TRUE(got_empty->view().empty());
+    Result<InputFileBytes> got_large = mapInputFile((dir / "large.bin").string());
+    ASSERT_TRUE(got_large.ok()) << got_large.error().message();
+    EXPECT_TRUE(got_large->mapped());
+    EXPECT_TRUE(got_large->view() == large);
+    // Moving keeps the bytes valid (the mapping moves, it is not unmapped twice).
+    InputFileBytes moved = std::move(*got_large);
+    EXPECT_TRUE(moved.mapped());
+    EXPECT_TRUE(moved.view() == large);
+
+    // The same checks and errors as readInputFile: the cap (before mapping), FIFOs, directories, devices, symlinks.
+    Result<InputFileBytes> capped =
+        mapInputFile((dir / "large.bin").string(), {.max_bytes = large.size() - 1}, "shown.bin");
+    ASSERT_FALSE(capped.ok());
+    EXPECT_EQ(capped.error().code, "file-too-large");
+    EXPECT_EQ(capped.error().file, "shown.bin");
+    ASSERT_EQ(::mkfifo((dir / "pipe").c_str(), 0600), 0);
+    Result<InputFileBytes> fifo = mapInputFile((dir / "pipe").string());
+    ASSERT_FALSE(fifo.ok());
+    EXPECT_EQ(fifo.error().code, "not-regular-file");
+    Result<InputFileBytes> zero = mapInputFile("/dev/zero");
+    ASSERT_FALSE(zero.ok());
+    EXPECT_EQ(zero.error().code, "not-regular-file");
+    Result<InputFileBytes> folder = mapInputFile(dir.string());
+    ASSERT_FALSE(folder.ok());
+    EXPECT_EQ(folder.error().kind, ErrorKind::Io);
+    fs::create_symlink(dir / "large.bin", dir / "link.bin");
+    Result<InputFileBytes> link = mapInputFile((dir / "link.bin").string(), {.refuse_symlink = true});
+    ASSERT_FALSE(link.ok());
+    EXPECT_EQ(link.error().code, "symlink");
+    fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace proxycook

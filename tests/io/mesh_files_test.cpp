@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -154,6 +157,68 @@ TEST(PlainMeshFiles, BinaryStlWeldsExactlyInOrderOfFirstAppearance) {
     std::memcpy(&huge[80], &count, 4);
     expectRefused(huge, PlainMeshFormat::Stl, ErrorKind::InvalidInput, "header", "declares 4000000000 triangles",
                   "count");
+}
+
+// The binary STL reader's weld (a memo of recent corners in front of the hash welder) against a plain reference:
+// distinct values numbered in order of first appearance, -0 equal to +0. A grid surface large enough for the memo to
+// evict and collide, in file order, shuffled, and with some zeros written as -0.
+TEST(PlainMeshFiles, BinaryStlWeldEqualsAReferenceWeldInAnyTriangleOrder) {
+    const int nu = 150, nv = 90;  // 27,000 triangles, 13,500 grid corners: more than the memo's 16,384 slots hold
+    auto grid = [&](int i, int j) {
+        // Some coordinates are exactly zero (i or j == 0), so -0 and +0 both occur below.
+        return std::array<float, 3>{static_cast<float>(i % nu) * 0.37f, static_cast<float>(j % nv) * 0.11f,
+                                    static_cast<float>((i * 7 + j * 3) % 5) * 0.5f};
+    };
+    std::vector<std::array<std::array<float, 3>, 3>> tris;
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            tris.push_back({grid(i, j), grid(i + 1, j), grid(i + 1, j + 1)});
+            tris.push_back({grid(i, j), grid(i + 1, j + 1), grid(i, j + 1)});
+        }
+    std::mt19937 random(12345);
+    for (int variant = 0; variant < 3; ++variant) {
+        std::vector<std::array<std::array<float, 3>, 3>> order = tris;
+        if (variant >= 1) std::shuffle(order.begin(), order.end(), random);
+        if (variant == 2) {
+            // Every third zero coordinate written as -0: it welds with +0, keeping the first one's sign.
+            int k = 0;
+            for (auto& tri : order)
+                for (auto& corner : tri)
+                    for (float& c : corner)
+                        if (c == 0 && ++k % 3 == 0) c = -0.0f;
+        }
+        std::string stl(80, ' ');
+        put(stl, static_cast<uint32_t>(order.size()));
+        for (const auto& tri : order) {
+            for (int k = 0; k < 3; ++k)
+                put(stl, 0.0f);
+            for (const auto& corner : tri)
+                for (float c : corner)
+                    put(stl, c);
+            put(stl, uint16_t(0));
+        }
+        // Reference: a std::map from the (zero-normalised) values to the first number given.
+        std::map<std::array<double, 3>, uint32_t> numbers;
+        std::vector<Vec3> want_vertices;
+        std::vector<uint32_t> want_triangles;
+        for (const auto& tri : order)
+            for (const auto& corner : tri) {
+                const std::array<double, 3> key{corner[0] + 0.0, corner[1] + 0.0, corner[2] + 0.0};
+                auto [it, added] = numbers.emplace(key, static_cast<uint32_t>(want_vertices.size()));
+                if (added) want_vertices.push_back({corner[0], corner[1], corner[2]});
+                want_triangles.push_back(it->second);
+            }
+        auto mesh = parse(stl, PlainMeshFormat::Stl);
+        ASSERT_TRUE(mesh) << mesh.error().message();
+        EXPECT_EQ(mesh->triangles, want_triangles) << "variant " << variant;
+        ASSERT_EQ(mesh->vertices.size(), want_vertices.size()) << "variant " << variant;
+        for (size_t v = 0; v < want_vertices.size(); ++v) {
+            // Bit for bit, so the sign of a zero (the first appearance's) is checked too.
+            for (int a = 0; a < 3; ++a)
+                ASSERT_EQ(std::bit_cast<uint64_t>(mesh->vertices[v][a]), std::bit_cast<uint64_t>(want_vertices[v][a]))
+                    << "variant " << variant << " vertex " << v;
+        }
+    }
 }
 
 TEST(PlainMeshFiles, ObjSyntaxTheReaderAccepts) {

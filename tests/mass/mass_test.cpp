@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -351,6 +353,97 @@ TEST(MassTest, FinelyTessellatedBoxSumsAccurately) {
     expectVecNear(mass->center_of_mass, origin + Vec3{a / 2, b / 2, c / 2}, 1e-10);
     expectMatNear(mass->inertia, diag({m / 12 * (b * b + c * c), m / 12 * (a * a + c * c), m / 12 * (a * a + b * b)}),
                   1e-13);
+}
+
+// computeMeshMass runs its sums two to a SIMD register and its bounding box without fmin/fmax; the results must be
+// bit for bit those of the scalar definition in mass.h: the box by Aabb::add, r its centre, and per triangle ten
+// Neumaier sums in triangle order. Written out here term by term, on bumpy spheres (one far from the origin, one
+// with coordinates and a box bound exactly zero, where the box takes its careful path).
+TEST(MassTest, SumsAreBitForBitTheScalarDefinition) {
+    struct Neumaier {
+        double sum = 0, compensation = 0;
+        void add(double x) {
+            const double t = sum + x;
+            compensation += std::fabs(sum) >= std::fabs(x) ? (sum - t) + x : (x - t) + sum;
+            sum = t;
+        }
+        double value() const { return sum + compensation; }
+    };
+    auto bits = [](double v) { return std::bit_cast<uint64_t>(v); };
+    std::mt19937_64 random(99);
+    std::uniform_real_distribution<double> bump(0.8, 1.2);
+    const Vec3 centres[] = {{1234.5, -987.25, 55.125}, {0, 0, 0}};
+    for (const Vec3& centre : centres) {
+        const int nu = 40, nv = 23;
+        std::vector<Vec3> vertices;
+        std::vector<uint32_t> triangles;
+        vertices.push_back(centre + Vec3{0, 0, 1});  // poles
+        vertices.push_back(centre + Vec3{0, 0, -1});
+        for (int j = 1; j < nv; ++j)
+            for (int i = 0; i < nu; ++i) {
+                const double theta = std::numbers::pi * j / nv, phi = 2 * std::numbers::pi * i / nu;
+                const double radius = centre == Vec3{} && i % 10 == 0 ? 1.0 : bump(random);
+                Vec3 p{radius * std::sin(theta) * std::cos(phi), radius * std::sin(theta) * std::sin(phi),
+                       radius * std::cos(theta)};
+                if (centre == Vec3{} && i % 10 == 0) p.y = 0;  // exact zeros, and the box's y bounds stay ±1-ish
+                vertices.push_back(centre + p);
+            }
+        auto ring = [&](int j, int i) { return static_cast<uint32_t>(2 + (j - 1) * nu + (i % nu)); };
+        for (int i = 0; i < nu; ++i) {
+            triangles.insert(triangles.end(), {0, ring(1, i), ring(1, i + 1)});
+            triangles.insert(triangles.end(), {1, ring(nv - 1, i + 1), ring(nv - 1, i)});
+            for (int j = 1; j + 1 < nv; ++j)
+                triangles.insert(triangles.end(), {ring(j, i), ring(j + 1, i), ring(j + 1, i + 1), ring(j, i),
+                                                   ring(j + 1, i + 1), ring(j, i + 1)});
+        }
+        if (centre == Vec3{}) {
+            vertices.push_back({0, 0, 0});  // unused, inside: the box's bounds include it
+            // Shift x so the smallest is exactly 0: a zero bound, where the box is computed the careful way.
+            double low = vertices[0].x;
+            for (const Vec3& p : vertices)
+                low = std::min(low, p.x);
+            for (Vec3& p : vertices)
+                p.x -= low;
+        }
+        const double density = 7.5;
+        auto mass = computeMeshMass(vertices, triangles, density);
+        ASSERT_TRUE(mass.ok()) << mass.error().message();
+
+        Aabb box;
+        for (const Vec3& p : vertices)
+            box.add(p);
+        const Vec3 r = box.center();
+        Neumaier volume, first[3], second[6];
+        const int pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+        for (size_t t = 0; t < triangles.size(); t += 3) {
+            const Vec3 u = vertices[triangles[t]] - r, v = vertices[triangles[t + 1]] - r,
+                       w = vertices[triangles[t + 2]] - r;
+            const double d = dot(u, cross(v, w));
+            volume.add(d / 6.0);
+            const Vec3 sum = u + v + w;
+            for (int i = 0; i < 3; ++i)
+                first[i].add(d * sum[i] / 24.0);
+            for (int k = 0; k < 6; ++k) {
+                const int i = pairs[k][0], j = pairs[k][1];
+                second[k].add(d * (sum[i] * sum[j] + u[i] * u[j] + v[i] * v[j] + w[i] * w[j]) / 120.0);
+            }
+        }
+        const double vol = volume.value();
+        const Vec3 d{first[0].value() / vol, first[1].value() / vol, first[2].value() / vol};
+        const double cxx = second[0].value() - vol * d.x * d.x, cyy = second[1].value() - vol * d.y * d.y,
+                     czz = second[2].value() - vol * d.z * d.z, cxy = second[3].value() - vol * d.x * d.y,
+                     cxz = second[4].value() - vol * d.x * d.z, cyz = second[5].value() - vol * d.y * d.z;
+        const double want[3][3] = {{density * (cyy + czz), -density * cxy, -density * cxz},
+                                   {-density * cxy, density * (cxx + czz), -density * cyz},
+                                   {-density * cxz, -density * cyz, density * (cxx + cyy)}};
+        EXPECT_EQ(bits(mass->volume), bits(vol));
+        for (int a = 0; a < 3; ++a)
+            EXPECT_EQ(bits(mass->center_of_mass[a]), bits((r + d)[a])) << "axis " << a;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                EXPECT_EQ(bits(mass->inertia.rows[i][j]), bits(want[i][j])) << "entry " << i << "," << j;
+        EXPECT_GT(vol, 3.0);  // a bumpy unit sphere (4.19 smooth): the comparison is on a real body
+    }
 }
 
 TEST(MassTest, InvertedWindingIsAnError) {
