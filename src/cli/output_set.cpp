@@ -353,9 +353,13 @@ std::vector<std::string> gltfSideFiles(const std::string& output) {
 
 std::vector<std::string> staleSideFiles(const std::string& main, const std::vector<OutputFile>& new_files) {
     std::vector<std::string> stale;
+    // Only a .gltf output has side files: for any other the old output is not read (parsing all of an old JSON
+    // proxy for its buffer list cost a tenth of a small cook).
+    const std::vector<std::string> sides = gltfSideFiles(main);
+    if (sides.empty()) return stale;
     const ExistingOutput old = existingOutput(main, true);
     if (!old.ours) return stale;
-    for (const std::string& side : gltfSideFiles(main)) {
+    for (const std::string& side : sides) {
         const std::string uri = gltf_container::pathToUri(fs::path(side).filename());
         const bool referenced = std::find(old.buffer_uris.begin(), old.buffer_uris.end(), uri) != old.buffer_uris.end();
         const bool rewritten = std::any_of(new_files.begin(), new_files.end(),
