@@ -984,29 +984,39 @@ Result<PlainMesh> parseBinaryStl(std::string_view bytes, uint64_t count, const s
     RecentCorners recent;
     mesh.triangles.reserve(static_cast<size_t>(3 * count));  // appended, not zero-filled first
     adviseHugePages(mesh.triangles.data(), mesh.triangles.capacity() * sizeof(uint32_t));
-    // The welder's table slots of corners the memo does not hold are fetched kAhead triangles early, while earlier
-    // corners are added; their hashes are kept for the add (0 = not computed: the memo held the corner then, but it
-    // may have changed since, as a prefetch is only a hint).
+    // Each corner is looked up in the memo kAhead triangles early. A hit is final (welded numbers never change, so
+    // what the memo said then is still true when the corner is reached); for a miss the welder's table slot is
+    // fetched then, and its hash kept for the add. At the corner itself a miss is looked up again (the corner may
+    // have first appeared in between), then added to the welder.
     constexpr uint64_t kAhead = 8;
-    uint64_t hashes[kAhead][3];
-    auto prefetchAhead = [&](uint64_t t) {
-        uint64_t* hash = hashes[t % kAhead];
+    struct Ahead {
+        int64_t known[3];  // the welded number, or -1
+        uint64_t hash[3];  // hashOf the corner when known is -1
+    };
+    Ahead ahead[kAhead];
+    auto lookAhead = [&](uint64_t t) {
+        Ahead& slot = ahead[t % kAhead];
         for (int k = 0; k < 3; ++k) {
-            hash[k] = 0;
-            if (recent.find(RecentCorners::bitsAt(cornerAt(t, k))) >= 0) continue;
-            hash[k] = PositionWelder::hashOf(corner(t, k));
-            welder.prefetch(hash[k]);
+            slot.known[k] = recent.find(RecentCorners::bitsAt(cornerAt(t, k)));
+            if (slot.known[k] >= 0) continue;
+            slot.hash[k] = PositionWelder::hashOf(corner(t, k));
+            welder.prefetch(slot.hash[k]);
         }
     };
     for (uint64_t u = 0; u < std::min(kAhead, count); ++u)
-        prefetchAhead(u);
+        lookAhead(u);
     for (uint64_t t = 0; t < count; ++t) {
-        const uint64_t* hash = hashes[t % kAhead];
+        const Ahead& slot = ahead[t % kAhead];
+        uint32_t numbers[3];
         for (int k = 0; k < 3; ++k) {
+            if (slot.known[k] >= 0) {
+                numbers[k] = static_cast<uint32_t>(slot.known[k]);
+                continue;
+            }
             const RecentCorners::Bits bits = RecentCorners::bitsAt(cornerAt(t, k));
             const int64_t known = recent.find(bits);
             if (known >= 0) {
-                mesh.triangles.push_back(static_cast<uint32_t>(known));
+                numbers[k] = static_cast<uint32_t>(known);
                 continue;
             }
             const Vec3 p = corner(t, k);
@@ -1014,11 +1024,11 @@ Result<PlainMesh> parseBinaryStl(std::string_view bytes, uint64_t count, const s
                 return invalid(file, "triangle " + std::to_string(t),
                                "corner " + std::to_string(k) + " has a coordinate that is NaN or infinite",
                                "non-finite");
-            const uint32_t index = welder.add(p, hash[k] != 0 ? hash[k] : PositionWelder::hashOf(p));
-            recent.remember(bits, index);
-            mesh.triangles.push_back(index);
+            numbers[k] = welder.add(p, slot.hash[k]);
+            recent.remember(bits, numbers[k]);
         }
-        if (t + kAhead < count) prefetchAhead(t + kAhead);
+        mesh.triangles.insert(mesh.triangles.end(), numbers, numbers + 3);
+        if (t + kAhead < count) lookAhead(t + kAhead);
     }
     mesh.vertices = welder.takePositions();
     mesh.vertices_distinct = true;
