@@ -5,8 +5,10 @@
 // Coordinates are kept as the file stores them: decimal text is parsed to the nearest double, binary float32 and
 // float64 values are taken exactly. Polygons are fanned from their first vertex into a raw soup (no half-edge
 // structure is built, so a non-manifold or inconsistently wound file arrives as it is, for the mass stage to
-// diagnose). The file is read once with readInputFile (regular files only, under its size cap), and every count the
-// file declares is checked against what its remaining bytes can hold before anything is allocated for it.
+// diagnose). The file is read once with mapInputFile (regular files only, under its size cap; one of 16 MiB or more is
+// mapped rather than copied, see common/input_file.h for what that means if another process truncates it meanwhile),
+// and every count the file declares is checked against what its remaining bytes can hold before anything is
+// allocated for it.
 // glTF/GLB go through loadScene: every mesh instance, placed by its node's world transform (a skinned mesh's
 // positions are taken as stored, as glTF's skinning rules say).
 //
@@ -57,7 +59,7 @@ enum class PlainMeshFormat { Obj, Off, Ply, Stl };
 // Faces with fewer than 3 vertices are skipped with a "faces-skipped" warning naming the first one.
 Result<PlainMesh> parsePlainMesh(std::string_view bytes, PlainMeshFormat format, const std::string& file);
 
-// By extension (case-insensitive): .obj .off .ply .stl (.stla .stlb), .gltf .glb. Errors: readInputFile's (Io exit 2
+// By extension (case-insensitive): .obj .off .ply .stl (.stla .stlb), .gltf .glb. Errors: mapInputFile's (Io exit 2
 // for a missing file, a directory, a FIFO or device; InvalidInput "file-too-large"), parsePlainMesh's, loadScene's
 // for glTF, Processing "no-mesh" for a glTF placing no triangle mesh, Unsupported for another extension.
 Result<PlainMesh> loadPlainMesh(const std::string& path, const LoadOptions& options = {});
