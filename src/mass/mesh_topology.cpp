@@ -1,6 +1,7 @@
 #include "mass/mesh_topology.h"
 
 #include <algorithm>
+#include <memory>
 
 #include "common/position_weld.h"
 
@@ -36,10 +37,9 @@ void classifyEdges(const std::vector<uint32_t>& tris, size_t vertex_count, MeshT
         offset[v] += offset[v - 1];
     offset[vertex_count] = static_cast<Word>(tris.size());
     // offset[v] is now the end of v's bucket; filling downwards leaves it at the bucket's start.
-    std::vector<Word> uses;
-    uses.reserve(tris.size());
-    adviseHugePages(uses.data(), uses.capacity() * sizeof(Word));
-    uses.resize(tris.size());
+    // Not zero-filled: every slot is written exactly once below (the buckets' sizes are the counts just taken).
+    const std::unique_ptr<Word[]> uses(new Word[tris.size()]);
+    adviseHugePages(uses.get(), tris.size() * sizeof(Word));
     auto put = [&](uint32_t from, uint32_t to) {
         const uint32_t low = std::min(from, to), high = std::max(from, to);
         uses[--offset[low]] = static_cast<Word>((Word(high) << 1) | (from < to ? 1u : 0u));
@@ -50,8 +50,8 @@ void classifyEdges(const std::vector<uint32_t>& tris, size_t vertex_count, MeshT
         put(tris[t + 2], tris[t]);
     }
     for (size_t v = 0; v < vertex_count; ++v) {
-        Word* first = uses.data() + offset[v];
-        Word* last = uses.data() + offset[v + 1];
+        Word* first = uses.get() + offset[v];
+        Word* last = uses.get() + offset[v + 1];
         if (last - first > 32) {
             std::sort(first, last);
         } else {
