@@ -157,17 +157,11 @@ Result<GltfContainer> splitGltfContainer(std::string_view bytes, const std::stri
     return out;
 }
 
-std::string joinGlb(std::string_view json, const std::optional<std::string>& bin) {
+std::string joinGlbChunks(std::string_view json, std::string_view chunks) {
     std::string json_chunk(json);
     while (json_chunk.size() % 4 != 0)
         json_chunk.push_back(' ');
-    std::string bin_chunk;
-    if (bin) {
-        bin_chunk = *bin;
-        while (bin_chunk.size() % 4 != 0)
-            bin_chunk.push_back('\0');
-    }
-    const size_t total = 12 + 8 + json_chunk.size() + (bin ? 8 + bin_chunk.size() : 0);
+    const size_t total = 12 + 8 + json_chunk.size() + chunks.size();
     std::string out;
     out.reserve(total);
     appendU32(out, kGlbMagic);
@@ -176,12 +170,20 @@ std::string joinGlb(std::string_view json, const std::optional<std::string>& bin
     appendU32(out, static_cast<uint32_t>(json_chunk.size()));
     appendU32(out, kChunkJson);
     out += json_chunk;
-    if (bin) {
-        appendU32(out, static_cast<uint32_t>(bin_chunk.size()));
-        appendU32(out, kChunkBin);
-        out += bin_chunk;
-    }
+    out += chunks;
     return out;
+}
+
+std::string joinGlb(std::string_view json, const std::optional<std::string>& bin) {
+    if (!bin) return joinGlbChunks(json, {});
+    std::string bin_chunk;
+    bin_chunk.reserve(8 + bin->size() + 3);
+    const size_t padded = (bin->size() + 3) / 4 * 4;
+    appendU32(bin_chunk, static_cast<uint32_t>(padded));
+    appendU32(bin_chunk, kChunkBin);
+    bin_chunk += *bin;
+    bin_chunk.resize(8 + padded, '\0');
+    return joinGlbChunks(json, bin_chunk);
 }
 
 bool base64DecodedSize(std::string_view text, uint64_t& size, size_t* bad_at) {

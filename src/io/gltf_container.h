@@ -63,6 +63,9 @@ Result<GltfContainer> splitGltfContainer(std::string_view bytes, const std::stri
 // A GLB 2.0 file: the JSON chunk padded with spaces to 4 bytes, then the BIN chunk (when `bin` is given) padded
 // with zeros to 4 bytes.
 std::string joinGlb(std::string_view json, const std::optional<std::string>& bin);
+// A GLB 2.0 file: the JSON chunk padded with spaces to 4 bytes, then `chunks` as they are (whole chunks with their
+// headers, e.g. GlbParts::rest of a file being rewritten).
+std::string joinGlbChunks(std::string_view json, std::string_view chunks);
 
 // RFC 4648 base64 (also the URL-safe '-' '_'), no whitespace, stopping at the first '='. False at the first byte
 // outside the alphabet (its position in *bad_at when given).

@@ -508,16 +508,7 @@ bool patchJsonForTinygltf(json& root) {
 std::string rebuildInput(const GlbView& glb, const json& root) {
     std::string text = root.dump();
     if (!glb.glb) return text;
-    while (text.size() % 4 != 0)
-        text += ' ';  // GLB chunks are 4-byte aligned, JSON padded with spaces
-    auto u32 = [](uint32_t v) {
-        std::string s(4, '\0');
-        std::memcpy(s.data(), &v, 4);
-        return s;
-    };
-    const uint64_t total = 20 + text.size() + glb.rest.size();
-    return "glTF" + u32(2) + u32(uint32_t(total)) + u32(uint32_t(text.size())) + u32(0x4E4F534Au) + text +
-           std::string(glb.rest);
+    return gltf_container::joinGlbChunks(text, glb.rest);
 }
 
 Result<nlohmann::json> parseGltfJson(const std::string& file, std::string_view text) {

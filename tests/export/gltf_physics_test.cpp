@@ -15,10 +15,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "export/gltf_container.h"
 #include "export/gltf_physics.h"
 #include "export/gltf_physics_read.h"
 #include "gltf_builder/gltf_builder.h"
+#include "io/gltf_container.h"
 #include "mass/mass.h"
 #include "support/test_env.h"
 
@@ -131,7 +131,7 @@ ProxyDocument makeDocument(bool with_arm = false) {
 }
 
 json parseGltfJson(const std::string& bytes) {
-    auto container = gltf_detail::splitGltfContainer(bytes, "output");
+    auto container = gltf_container::splitGltfContainer(bytes, "output");
     EXPECT_TRUE(container.ok());
     return json::parse(container->json);
 }
@@ -322,8 +322,8 @@ TEST(GltfPhysics, GlbToGlbKeepsInputAndValidates) {
               (std::set<std::string>{"EXT_proxycook_test_unknown", "KHR_physics_rigid_bodies", "KHR_node_visibility"}));
     expectReadBack(out_path, doc);
     // The original BIN bytes are the start of the new BIN chunk.
-    auto in_c = gltf_detail::splitGltfContainer(f.glb_bytes, "in");
-    auto out_c = gltf_detail::splitGltfContainer(out->files[0].bytes, "out");
+    auto in_c = gltf_container::splitGltfContainer(f.glb_bytes, "in");
+    auto out_c = gltf_container::splitGltfContainer(out->files[0].bytes, "out");
     ASSERT_TRUE(in_c->bin && out_c->bin);
     EXPECT_EQ(out_c->bin->substr(0, in_c->bin->size()), *in_c->bin);
 }
@@ -887,7 +887,7 @@ TEST(GltfPhysicsRecook, AnythingElseIsKept) {
     auto once = writeGltfPhysics(doc, f.in_glb, f.glb_bytes, f.dir / "first.glb", settings);
     ASSERT_TRUE(once.ok());
     const json cooked = parseGltfJson(once->files[0].bytes);
-    auto container = gltf_detail::splitGltfContainer(once->files[0].bytes, "first");
+    auto container = gltf_container::splitGltfContainer(once->files[0].bytes, "first");
     ASSERT_TRUE(container.ok());
     struct Edit {
         const char* reason;
@@ -908,7 +908,7 @@ TEST(GltfPhysicsRecook, AnythingElseIsKept) {
         json edited = cooked;
         edit.apply(edited);
         edited["asset"]["generator"] = edit.generator;
-        const std::string bytes = gltf_detail::joinGlb(edited.dump(), container->bin);
+        const std::string bytes = gltf_container::joinGlb(edited.dump(), container->bin);
         auto again = writeGltfPhysics(doc, f.dir / "edited.glb", bytes, f.dir / "second.glb", settings);
         ASSERT_TRUE(again.ok()) << edit.reason << ": " << again.error().message();
         EXPECT_EQ(again->summary.previous_bodies_removed, 0) << edit.reason;
@@ -922,7 +922,7 @@ TEST(GltfPhysicsRecook, AnythingElseIsKept) {
 }
 
 TEST(GltfContainer, UriRebasing) {
-    using gltf_detail::rebaseUri;
+    using gltf_container::rebaseUri;
     EXPECT_EQ(rebaseUri("a b.bin", "/x/in", "/x/in"), "a b.bin");  // same folder: untouched
     EXPECT_EQ(rebaseUri("a%20b.bin", "/x/in", "/x/out"), "../in/a%20b.bin");
     EXPECT_EQ(rebaseUri("tex/skin.png", "/x", "/x/out"), "../tex/skin.png");
@@ -930,7 +930,7 @@ TEST(GltfContainer, UriRebasing) {
               "data:application/octet-stream;base64,AAAA");
     EXPECT_EQ(rebaseUri("https://example.com/a.bin", "/x", "/y"), "https://example.com/a.bin");
     std::string bytes;
-    EXPECT_TRUE(gltf_detail::decodeDataUri("data:application/octet-stream;base64,AAECAw==", bytes));
+    EXPECT_TRUE(gltf_container::decodeDataUri("data:application/octet-stream;base64,AAECAw==", bytes));
     EXPECT_EQ(bytes, std::string("\x00\x01\x02\x03", 4));
 }
 
