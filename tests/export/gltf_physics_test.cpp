@@ -529,9 +529,12 @@ TEST(GltfPhysics, PerAxisAndConeJointLimitsWriteAndReadBack) {
     EXPECT_EQ(a.twist_min, -0.25);
     EXPECT_TRUE(c.has_twist && c.has_swing && !c.has_swing1 && !c.has_swing2);
     EXPECT_EQ(c.swing, 1.25);
-    if (!test::nodeModulesDir().empty()) {
-        json report = runTool("validate-physics.mjs", out_path);
-        EXPECT_EQ(report.value("numErrors", -1), 0) << report.dump(1);
+    if (test::nodeModulesDir().empty()) return;
+    // The specs folder the rest of the suite uses (skipped with a note when absent), not the script's own default.
+    if (const std::optional<test::ProcessResult> r = test::runPhysicsSchemaCheck(out_path)) {
+        EXPECT_EQ(r->exit_code, 0) << r->out << r->err;
+        const json report = json::parse(r->out, nullptr, false);
+        EXPECT_EQ(report.value("numErrors", -1), 0) << r->out << r->err;
     }
 }
 
