@@ -151,7 +151,14 @@ if(PROXYCOOK_TESTS)
   foreach(stage common io skin hull mass export cook cli bad)
     file(GLOB test_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tests/${stage}/*.cpp")
     add_executable(test_${stage} ${test_sources})
-    target_compile_options(test_${stage} PRIVATE ${PROXYCOOK_WARNINGS} ${PROXYCOOK_TEST_CODE_OPTIONS})
+    # The hull tests compare against brute-force references computed in the test code itself (every point against
+    # every plane, dense sampling): at -O0 they ran 2-5x longer than they save in compile time, so they keep the
+    # build type's flags.
+    if(stage STREQUAL "hull")
+      target_compile_options(test_${stage} PRIVATE ${PROXYCOOK_WARNINGS})
+    else()
+      target_compile_options(test_${stage} PRIVATE ${PROXYCOOK_WARNINGS} ${PROXYCOOK_TEST_CODE_OPTIONS})
+    endif()
     target_link_libraries(test_${stage} PRIVATE proxycook_test_support GTest::gtest_main
                           nlohmann_json::nlohmann_json)
     if(NOT stage STREQUAL "cli" AND NOT stage STREQUAL "bad")
