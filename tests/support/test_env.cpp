@@ -131,13 +131,27 @@ bool isInside(const fs::path& path, const fs::path& folder) {
 
 // The cache key of a judge run, or "" when it must not be cached (an argument naming a folder or a missing path).
 std::string judgeKey(const std::vector<std::string>& argv, const std::string& stdin_text) {
+    // The judges themselves: every tools/*.mjs (the scripts and what they import) and package-lock.json. They do not
+    // change during a run, so they are hashed once per process, not once per judge call.
+    static const std::string judges = [] {
+        Sha256 scripts;
+        std::error_code ec;
+        std::map<std::string, fs::path> files;
+        for (const auto& entry : fs::directory_iterator(sourceDir() / "tools", ec))
+            if (entry.path().extension() == ".mjs") files.emplace(entry.path().filename().string(), entry.path());
+        for (const auto& [name, path] : files) {
+            scripts.addField(name);
+            scripts.addField(readFile(path));
+        }
+        const fs::path lock = sourceDir() / "package-lock.json";
+        scripts.addField(fs::is_regular_file(lock, ec) ? readFile(lock) : "");
+        return scripts.hex();
+    }();
     Sha256 hash;
     hash.addField("proxycook judge cache v1");
+    hash.addField(judges);
     uint64_t budget = kJudgeCacheMaxBytes;
-    if (!addFolder(hash, sourceDir() / "tools", budget)) return "";  // the scripts and what they import
     std::error_code ec;
-    hash.addField(
-        fs::is_regular_file(sourceDir() / "package-lock.json", ec) ? readFile(sourceDir() / "package-lock.json") : "");
     hash.addField(fs::path(argv[1]).filename().string());  // which judge
     hash.addField(stdin_text);
     for (size_t i = 2; i < argv.size(); ++i) {
