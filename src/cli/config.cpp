@@ -19,7 +19,7 @@ namespace {
 
 // A sorted map (ordered_json inserts in O(n), so 200,000 globs took minutes); the file order of the joint globs,
 // which decides how overrides apply, is recorded while parsing (applyConfigFile).
-using Json = nlohmann::json;
+using SortedJson = nlohmann::json;
 
 struct ConfigError {
     std::string pointer;
@@ -31,12 +31,12 @@ struct ConfigError {
 // "/" + the key as one RFC 6901 reference token.
 std::string token(const std::string& key) { return "/" + escapePointerToken(key); }
 
-std::string getString(const Json& v, const std::string& p) {
+std::string getString(const SortedJson& v, const std::string& p) {
     if (!v.is_string()) fail(p, "expected a string");
     return v.get<std::string>();
 }
 
-double getNumber(const Json& v, const std::string& p, double min, double max, bool exclusive_min = false) {
+double getNumber(const SortedJson& v, const std::string& p, double min, double max, bool exclusive_min = false) {
     if (!v.is_number()) fail(p, "expected a number");
     const double d = v.get<double>();
     if (!std::isfinite(d) || d < min || d > max || (exclusive_min && d == min)) {
@@ -46,7 +46,7 @@ double getNumber(const Json& v, const std::string& p, double min, double max, bo
     return d;
 }
 
-int getInt(const Json& v, const std::string& p, int64_t min, int64_t max) {
+int getInt(const SortedJson& v, const std::string& p, int64_t min, int64_t max) {
     if (!v.is_number_integer()) fail(p, "expected an integer");
     const int64_t i = v.get<int64_t>();
     if (i < min || i > max) fail(p, "out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
@@ -54,20 +54,20 @@ int getInt(const Json& v, const std::string& p, int64_t min, int64_t max) {
 }
 
 // A regex setting, checked here so that a bad one names the config file and its JSON pointer (exit 3).
-std::string getRegex(const Json& v, const std::string& p) {
+std::string getRegex(const SortedJson& v, const std::string& p) {
     std::string s = getString(v, p);
     if (!s.empty())
         if (auto re = NameRegex::compile(s, p); !re) fail(p, re.error().what);
     return s;
 }
 
-bool getBool(const Json& v, const std::string& p) {
+bool getBool(const SortedJson& v, const std::string& p) {
     if (!v.is_boolean()) fail(p, "expected true or false");
     return v.get<bool>();
 }
 
 // Reads and checks one value of `row`'s kind at JSON pointer `p`, with the table's range and enum names.
-OptionValue readValue(const CookOption& row, const Json& v, const std::string& p) {
+OptionValue readValue(const CookOption& row, const SortedJson& v, const std::string& p) {
     OptionValue out;
     switch (row.kind) {
         case OptionKind::Int:
@@ -112,7 +112,7 @@ std::string knownKeys(bool per_joint) {
     return list;
 }
 
-JointOverride readOverride(const std::string& pattern, const Json& v, const std::string& p,
+JointOverride readOverride(const std::string& pattern, const SortedJson& v, const std::string& p,
                            const std::function<bool(const char*)>& given_on_command_line) {
     if (!v.is_object()) fail(p, "expected an object of per-joint settings");
     if (std::string why; !checkGlob(pattern, why)) fail(p, "the joint-name glob '" + pattern + "' " + why);
@@ -137,7 +137,7 @@ JointOverride readOverride(const std::string& pattern, const Json& v, const std:
 }
 
 // Records the keys at depth 1 and those of the depth-1 object "joints", in order; builds no values.
-struct KeyOrder : nlohmann::json_sax<Json> {
+struct KeyOrder : nlohmann::json_sax<SortedJson> {
     std::vector<std::string> top, joints;
     int depth = 0;
     std::string current_top;
@@ -190,17 +190,17 @@ Status applyConfigFile(const std::string& path, CookSettings& settings,
     // The keys of the root object and of "joints" in file order (a duplicate key keeps its first place), from a
     // SAX pass that builds nothing (nlohmann's parser callbacks cost O(n) per nested object: quadratic here).
     KeyOrder order;
-    Json::sax_parse(*text, &order);
+    SortedJson::sax_parse(*text, &order);
     const std::vector<std::string>& top_order = order.top;
     const std::vector<std::string>& joint_order = order.joints;
-    const Json root = Json::parse(*text, nullptr, false);
+    const SortedJson root = SortedJson::parse(*text, nullptr, false);
     if (root.is_discarded()) return makeError(ErrorKind::InvalidInput, path, "", "the config file is not valid JSON");
     try {
         if (!root.is_object()) fail("", "expected a JSON object");
         std::set<std::string> seen;
         for (const std::string& key : top_order) {
             if (key == "$schema" || key == "joints" || !seen.insert(key).second) continue;
-            const Json& value = root.at(key);
+            const SortedJson& value = root.at(key);
             const CookOption* known = optionByKey(key);
             if (!known) {
                 fail(token(key),

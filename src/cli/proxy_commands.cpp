@@ -15,7 +15,7 @@ namespace proxycook::cli {
 
 namespace {
 
-using Json = nlohmann::json;
+using SortedJson = nlohmann::json;
 
 // Exit code of `diff` when the files differ (beyond CONTRACTS.md's 0-5).
 constexpr int kExitDiffer = 6;
@@ -55,7 +55,7 @@ private:
     Reporter reporter_;
 };
 
-std::string show(const Json* value) { return value ? value->dump() : std::string("(missing)"); }
+std::string show(const SortedJson* value) { return value ? value->dump() : std::string("(missing)"); }
 
 class DiffCommand final : public Command {
 public:
@@ -81,14 +81,14 @@ public:
     bool chosen() const override { return sub_->parsed(); }
 
     int run() override {
-        Json a, b;
+        SortedJson a, b;
         if (int code = load(a_, a)) return code;
         if (int code = load(b_, b)) return code;
         size_t differences = 0;
         // Explicit stack: the walk is as deep as the files, and a file may be hostile.
         struct Item {
-            const Json* a;
-            const Json* b;
+            const SortedJson* a;
+            const SortedJson* b;
             std::string pointer;
         };
         std::vector<Item> stack{{&a, &b, ""}};
@@ -96,8 +96,8 @@ public:
             Item item = std::move(stack.back());
             stack.pop_back();
             if (ignored(item.pointer)) continue;
-            const Json* x = item.a;
-            const Json* y = item.b;
+            const SortedJson* x = item.a;
+            const SortedJson* y = item.b;
             if (x && y && x->is_object() && y->is_object()) {
                 std::vector<std::string> keys;
                 for (const auto& [key, value] : x->items())
@@ -139,12 +139,12 @@ public:
     }
 
 private:
-    int load(const std::string& path, Json& out) {
+    int load(const std::string& path, SortedJson& out) {
         auto bytes = readText(path);
         if (!bytes) return reporter_.fail(bytes.error());
         auto document = parseProxyJson(*bytes, path);
         if (!document) return reporter_.fail(document.error());
-        out = Json::parse(*bytes);
+        out = SortedJson::parse(*bytes);
         return 0;
     }
 

@@ -22,7 +22,7 @@ double hullDiagonal(const ConvexHull& hull) {
 
 bool close(double a, double b, double tolerance) { return std::fabs(a - b) <= tolerance; }
 
-std::string num(double v) {
+std::string exactText(double v) {
     char buffer[64];
     std::snprintf(buffer, sizeof buffer, "%.17g", v);
     return buffer;
@@ -78,7 +78,7 @@ void checkMetricFrame(const MetricFrame& metric, const std::string& where,
     }
     if (!close(metric.metres_per_unit, std::cbrt(det), 1e-12 * std::cbrt(det))) {
         report(where + "/metresPerUnit",
-               "stored " + num(metric.metres_per_unit) + ", metricStretch gives " + num(std::cbrt(det)));
+               "stored " + exactText(metric.metres_per_unit) + ", metricStretch gives " + exactText(std::cbrt(det)));
     }
 }
 
@@ -89,7 +89,7 @@ bool checkPrimitive(const Primitive& shape, const std::string& where,
     bool ok = true;
     auto positive = [&](double v, const char* name) {
         if (!(v > 0 && std::isfinite(v))) {
-            report(where + "/" + name, "must be positive and finite (is " + num(v) + ")");
+            report(where + "/" + name, "must be positive and finite (is " + exactText(v) + ")");
             ok = false;
         }
         size = std::max(size, v);
@@ -123,8 +123,6 @@ bool checkPrimitive(const Primitive& shape, const std::string& where,
         shape);
     return ok;
 }
-
-bool finite3(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 bool unitQuat(const Quat& q) {
     const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
@@ -186,12 +184,12 @@ void validateRagdoll(const ProxyDocument& document, const std::function<void(std
                 report(where + "/parent", "body " + std::to_string(joint.child) + "'s parent is " +
                                               std::to_string(child.parent) + ", not " + std::to_string(joint.parent));
             if (joint.name != child.name) report(where + "/name", "is not the child body's name '" + child.name + "'");
-            if (!finite3(joint.pivot_in_child) || !finite3(joint.pivot_in_parent))
+            if (!isFinite(joint.pivot_in_child) || !isFinite(joint.pivot_in_parent))
                 report(where + "/pivot", "not finite");
             if (!unitQuat(joint.frame_in_child)) report(where + "/frame/child", "not a unit quaternion");
             if (!unitQuat(joint.frame_in_parent)) report(where + "/frame/parent", "not a unit quaternion");
             if (!(joint.swing > 0 && joint.swing <= kPi))
-                report(where + "/limits/swing", "must lie in (0, pi] (is " + num(joint.swing) + ")");
+                report(where + "/limits/swing", "must lie in (0, pi] (is " + exactText(joint.swing) + ")");
             if (!(joint.twist_min >= -kPi && joint.twist_min < joint.twist_max && joint.twist_max <= kPi))
                 report(where + "/limits/twist", "must be [min, max] with -pi <= min < max <= pi");
             if (!(joint.observed_swing >= 0 && joint.observed_swing <= kPi) ||
@@ -213,21 +211,22 @@ void validateRagdoll(const ProxyDocument& document, const std::function<void(std
                     if (!close(joint.swing, std::min(kPi, joint.observed_swing + m), kAngle) ||
                         !close(joint.twist_min, std::max(-kPi, joint.observed_twist_min - m), kAngle) ||
                         !close(joint.twist_max, std::min(kPi, joint.observed_twist_max + m), kAngle))
-                        report(where + "/limits", "are not the observed range plus limitMargin " + num(*margin) + "°");
+                        report(where + "/limits",
+                               "are not the observed range plus limitMargin " + exactText(*margin) + "°");
                     if (joint.swing_axes &&
                         (!close(joint.swing1_min, std::max(-kPi, joint.observed_swing1_min - m), kAngle) ||
                          !close(joint.swing1_max, std::min(kPi, joint.observed_swing1_max + m), kAngle) ||
                          !close(joint.swing2_min, std::max(-kPi, joint.observed_swing2_min - m), kAngle) ||
                          !close(joint.swing2_max, std::min(kPi, joint.observed_swing2_max + m), kAngle)))
-                        report(where + "/limits",
-                               "swing1/swing2 are not the observed ranges plus limitMargin " + num(*margin) + "°");
+                        report(where + "/limits", "swing1/swing2 are not the observed ranges plus limitMargin " +
+                                                      exactText(*margin) + "°");
                 }
             } else if (joint.source == "default") {
                 const std::optional<double> swing = numericSetting(document, "swing");
                 const std::optional<double> lo = numericSetting(document, "twistMin");
                 const std::optional<double> hi = numericSetting(document, "twistMax");
                 if (swing && !close(joint.swing, *swing * kRadiansPerDegree, kAngle))
-                    report(where + "/limits/swing", "is not settings.swing " + num(*swing) + "°");
+                    report(where + "/limits/swing", "is not settings.swing " + exactText(*swing) + "°");
                 if (lo && hi &&
                     (!close(joint.twist_min, *lo * kRadiansPerDegree, kAngle) ||
                      !close(joint.twist_max, *hi * kRadiansPerDegree, kAngle)))
@@ -280,7 +279,7 @@ void validateRagdoll(const ProxyDocument& document, const std::function<void(std
             // 1e-9: the rule's weights are products of clamped ratios, scaled; only rounding separates the
             // ratio from the bound.
             if (!(ratio >= 0.8 * (1 - 1e-9) && ratio <= 1.2 * (1 + 1e-9)))
-                report(where + "/mass", "child/parent mass ratio " + num(ratio) + " is outside [0.8, 1.2]");
+                report(where + "/mass", "child/parent mass ratio " + exactText(ratio) + " is outside [0.8, 1.2]");
         }
         double scale = 0;
         for (const auto& row : s.inertia.rows)
@@ -324,15 +323,16 @@ void validateRagdoll(const ProxyDocument& document, const std::function<void(std
             }
             const double bound = std::min(2 * scaled_max[b], sum);
             if (d.x < bound * (1 - 1e-9))
-                report(where + "/inertiaDiagonal", "smallest moment " + num(d.x) + " is below min(2 x own largest, " +
-                                                       "descendants' largest sum) = " + num(bound));
+                report(where + "/inertiaDiagonal", "smallest moment " + exactText(d.x) +
+                                                       " is below min(2 x own largest, " +
+                                                       "descendants' largest sum) = " + exactText(bound));
         }
     }
     for (size_t b = 0; b < body_count; ++b)
         if (root[b] == b && !close(stable_total[b], exact_total[b], 1e-9 * exact_total[b]))
             report("/bodies/" + std::to_string(b) + "/stabilizedMass/mass",
-                   "the chain from this root weighs " + num(stable_total[b]) + " kg stabilised, " +
-                       num(exact_total[b]) + " kg exact");
+                   "the chain from this root weighs " + exactText(stable_total[b]) + " kg stabilised, " +
+                       exactText(exact_total[b]) + " kg exact");
 }
 
 }  // namespace
@@ -360,7 +360,7 @@ std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& docume
     } else if (!numericSetting(document, "density")) {
         report("/settings", "records neither density nor totalMass, so the masses cannot be checked");
     } else if (!(density >= kMinDensity && density <= kMaxDensity)) {
-        report("/settings/density", "density " + num(density) + " kg/m³ is outside [1e-06, 1e+06]");
+        report("/settings/density", "density " + exactText(density) + " kg/m³ is outside [1e-06, 1e+06]");
         density = 0;
     }
     for (int i = 0; i < body_count; ++i) {
@@ -390,13 +390,13 @@ std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& docume
         // light against its parent that a solver's mass ratio breaks (1e-6).
         if (!body.primitive && hullIsFlat(hull)) {
             report(where + "/shapes/0", "the hull is flat: thinner than 2^-20 of its size (relative thickness " +
-                                            num(hullRelativeThickness(hull)) + ")");
+                                            exactText(hullRelativeThickness(hull)) + ")");
         }
         if (body.parent >= 0 && body.parent < body_count) {
             const double parent_mass = document.bodies[static_cast<size_t>(body.parent)].mass.mass;
             if (body.mass.mass < 1e-6 * parent_mass) {
-                report(where + "/mass/mass", "lighter than 1e-6 of its parent's mass (" + num(body.mass.mass) +
-                                                 " against " + num(parent_mass) + ")");
+                report(where + "/mass/mass", "lighter than 1e-6 of its parent's mass (" + exactText(body.mass.mass) +
+                                                 " against " + exactText(parent_mass) + ")");
             }
         }
         if (!body.primitive && (body.quality.hull_vertices != static_cast<int64_t>(hull.vertices.size()) ||
@@ -410,8 +410,8 @@ std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& docume
             continue;
         }
         if (density > 0 && !close(stored.mass, density * stored.volume_m3, 1e-9 * stored.mass)) {
-            report(where + "/mass/mass", "stored " + num(stored.mass) + " kg, density " + num(density) +
-                                             " kg/m³ × volumeM3 gives " + num(density * stored.volume_m3));
+            report(where + "/mass/mass", "stored " + exactText(stored.mass) + " kg, density " + exactText(density) +
+                                             " kg/m³ × volumeM3 gives " + exactText(density * stored.volume_m3));
         }
         // Without a recorded density (already reported) the shape is still checked at the body's own density.
         const double body_density = density > 0 ? density : stored.mass / stored.volume_m3;
@@ -424,21 +424,21 @@ std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& docume
         const double kRel = 1e-9;
         if (!close(recomputed->volume, stored.volume, kRel * stored.volume)) {
             report(where + "/mass/volumeUnits3",
-                   "stored " + num(stored.volume) + ", the shape gives " + num(recomputed->volume));
+                   "stored " + exactText(stored.volume) + ", the shape gives " + exactText(recomputed->volume));
         }
         if (!close(recomputed->volume_m3, stored.volume_m3, kRel * stored.volume_m3)) {
-            report(where + "/mass/volumeM3", "stored " + num(stored.volume_m3) +
+            report(where + "/mass/volumeM3", "stored " + exactText(stored.volume_m3) +
                                                  ", the shape mapped by metricStretch gives " +
-                                                 num(recomputed->volume_m3));
+                                                 exactText(recomputed->volume_m3));
         }
         if (!close(body.quality.hull_volume, stored.volume, kRel * stored.volume)) {
             report(where + "/quality/hullVolume", "differs from mass.volumeUnits3");
         }
         for (int k = 0; k < 3; ++k) {
             if (!close(recomputed->center_of_mass[k], stored.center_of_mass[k], kRel * size)) {
-                report(where + "/mass/centerOfMass/" + std::to_string(k), "stored " + num(stored.center_of_mass[k]) +
-                                                                              ", the shape gives " +
-                                                                              num(recomputed->center_of_mass[k]));
+                report(where + "/mass/centerOfMass/" + std::to_string(k),
+                       "stored " + exactText(stored.center_of_mass[k]) + ", the shape gives " +
+                           exactText(recomputed->center_of_mass[k]));
             }
         }
         double scale = 0;
@@ -450,8 +450,8 @@ std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& docume
             for (size_t c = 0; c < 3; ++c) {
                 if (!close(recomputed->inertia.rows[r][c], stored.inertia.rows[r][c], 1e-8 * scale)) {
                     report(where + "/mass/inertia/" + std::to_string(r) + "/" + std::to_string(c),
-                           "stored " + num(stored.inertia.rows[r][c]) + ", the shape gives " +
-                               num(recomputed->inertia.rows[r][c]));
+                           "stored " + exactText(stored.inertia.rows[r][c]) + ", the shape gives " +
+                               exactText(recomputed->inertia.rows[r][c]));
                 }
                 if (stored.inertia.rows[r][c] != stored.inertia.rows[c][r]) {
                     report(where + "/mass/inertia", "not symmetric");
@@ -466,7 +466,7 @@ std::vector<ValidationProblem> validateProxyDocument(const ProxyDocument& docume
         const Quat& q = stored.principal_orientation;
         const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
         if (!close(norm, 1, 1e-12)) {
-            report(where + "/mass/inertiaOrientation", "not a unit quaternion (norm " + num(norm) + ")");
+            report(where + "/mass/inertiaOrientation", "not a unit quaternion (norm " + exactText(norm) + ")");
         } else {
             const Mat3 rebuilt = inertiaFromPrincipal(q, d);
             for (size_t r = 0; r < 3; ++r) {

@@ -35,12 +35,6 @@ constexpr int kNone = -1;
 constexpr double kMaxHullCoordinate = 1e150;
 constexpr double kMinHullExtent = 1e-150;
 
-bool lessXyz(Vec3 a, Vec3 b) {
-    if (a.x != b.x) return a.x < b.x;
-    if (a.y != b.y) return a.y < b.y;
-    return a.z < b.z;
-}
-
 // A point in a conflict list, with its coordinates copied so redistribution streams through memory instead of
 // gathering from the (large, spatially unordered) input array.
 struct Conflict {

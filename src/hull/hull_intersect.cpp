@@ -13,7 +13,7 @@ namespace {
 
 // A hull prepared for the test: vertices relative to the shared local origin, one outward unit normal and a point
 // per face, and each edge with its endpoints and the normals of its two faces.
-struct Prepared {
+struct PreparedHull {
     std::vector<Vec3> vertices;
     std::vector<Vec3> face_normals;
     std::vector<Vec3> face_points;  // a vertex of each face
@@ -44,8 +44,8 @@ bool validFace(const ConvexHull& hull, const std::vector<int>& face) {
     return true;
 }
 
-Prepared prepare(const ConvexHull& hull, Vec3 origin) {
-    Prepared p;
+PreparedHull prepare(const ConvexHull& hull, Vec3 origin) {
+    PreparedHull p;
     p.vertices.reserve(hull.vertices.size());
     for (const Vec3& v : hull.vertices) {
         p.vertices.push_back(v - origin);
@@ -75,7 +75,7 @@ Prepared prepare(const ConvexHull& hull, Vec3 origin) {
             if (inserted) {
                 p.edges.push_back({key.first, key.second, face_id, -1});
             } else {
-                Prepared::Edge& edge = p.edges[it->second];
+                PreparedHull::Edge& edge = p.edges[it->second];
                 if (edge.face_right == -1 && edge.face_left != face_id)
                     edge.face_right = face_id;
                 else
@@ -83,13 +83,13 @@ Prepared prepare(const ConvexHull& hull, Vec3 origin) {
             }
         }
     }
-    for (Prepared::Edge& edge : p.edges)
+    for (PreparedHull::Edge& edge : p.edges)
         if (edge.face_right == -1) edge.face_left = -1;  // an open edge: no Gauss-map arc
     return p;
 }
 
 // Largest over a's faces of the signed distance from the face plane to b's deepest vertex.
-double faceQuery(const Prepared& a, const Prepared& b) {
+double faceQuery(const PreparedHull& a, const PreparedHull& b) {
     double best = -HUGE_VAL;
     for (size_t f = 0; f < a.face_normals.size(); ++f) {
         const Vec3& n = a.face_normals[f];
@@ -110,10 +110,10 @@ struct GaussArc {
     bool valid = false;  // false on open or non-manifold edges
 };
 
-std::vector<GaussArc> gaussArcs(const Prepared& p, bool negate) {
+std::vector<GaussArc> gaussArcs(const PreparedHull& p, bool negate) {
     std::vector<GaussArc> arcs(p.edges.size());
     for (size_t e = 0; e < p.edges.size(); ++e) {
-        const Prepared::Edge& edge = p.edges[e];
+        const PreparedHull::Edge& edge = p.edges[e];
         if (edge.face_left < 0) continue;
         Vec3 a = p.face_normals[static_cast<size_t>(edge.face_left)];
         Vec3 b = p.face_normals[static_cast<size_t>(edge.face_right)];
@@ -125,12 +125,12 @@ std::vector<GaussArc> gaussArcs(const Prepared& p, bool negate) {
 
 // Largest gap over the edge pairs of a and b that are Minkowski faces (all pairs at an edge without a Gauss arc).
 // Stops early once the gap exceeds `stop`.
-double edgeQuery(const Prepared& a, const Prepared& b, double stop) {
+double edgeQuery(const PreparedHull& a, const PreparedHull& b, double stop) {
     const std::vector<GaussArc> arcs_a = gaussArcs(a, false);
     const std::vector<GaussArc> arcs_b = gaussArcs(b, true);
     double best = -HUGE_VAL;
     for (size_t i = 0; i < a.edges.size(); ++i) {
-        const Prepared::Edge& ea = a.edges[i];
+        const PreparedHull::Edge& ea = a.edges[i];
         const GaussArc& arc_a = arcs_a[i];
         const Vec3 pa = a.vertices[static_cast<size_t>(ea.from)];
         const Vec3 da = a.vertices[static_cast<size_t>(ea.to)] - pa;
@@ -145,7 +145,7 @@ double edgeQuery(const Prepared& a, const Prepared& b, double stop) {
                 const double bdc = dot(arc_a.b, arc_b.b_x_a);
                 if (!(cba * dba < 0 && adc * bdc < 0 && cba * bdc > 0)) continue;
             }
-            const Prepared::Edge& eb = b.edges[j];
+            const PreparedHull::Edge& eb = b.edges[j];
             const Vec3 pb = b.vertices[static_cast<size_t>(eb.from)];
             const Vec3 db = b.vertices[static_cast<size_t>(eb.to)] - pb;
             Vec3 axis = cross(da, db);
@@ -177,8 +177,8 @@ double separationOf(const ConvexHull& a, const ConvexHull& b, const Aabb& box_a,
     both.add(box_b.min);
     both.add(box_b.max);
     const Vec3 origin = both.center();
-    const Prepared pa = prepare(a, origin);
-    const Prepared pb = prepare(b, origin);
+    const PreparedHull pa = prepare(a, origin);
+    const PreparedHull pb = prepare(b, origin);
     double best = faceQuery(pa, pb);
     if (best > stop) return best;
     best = std::max(best, faceQuery(pb, pa));

@@ -84,12 +84,6 @@ Result<ConvexHull> buildPlaneHull(std::span<const Vec3> points, int max_planes, 
 
 namespace {
 
-bool lessXyz(Vec3 a, Vec3 b) {
-    if (a.x != b.x) return a.x < b.x;
-    if (a.y != b.y) return a.y < b.y;
-    return a.z < b.z;
-}
-
 // The intersection of the half-spaces n_i·(x - origin) <= h_i (h_i > 0, normals unit), as a checked hull. The dual
 // polytope (the convex hull of the dual points n_i / h_i) comes from buildFullHull, so its polygons are planar by
 // construction and its near-concurrent planes (dual faces coplanar within rounding) already share one vertex;

@@ -135,7 +135,7 @@ Mat3 rotateLocal(const Mat3& r, int k, double c, double s) {
 
 // ---- the prepared point set ---------------------------------------------------------------------------------
 
-struct Prepared {
+struct PreparedCloud {
     Vec3 origin;                   // bounding-box centre of the input
     std::vector<Vec3> local;       // every input point minus origin
     std::vector<Vec3> candidates;  // hull vertices (local), or all local points when the hull is degenerate
@@ -147,7 +147,7 @@ struct Prepared {
     double margin = 0;                            // rounding margin the final growth adds
 };
 
-Result<Prepared> prepare(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
+Result<PreparedCloud> prepare(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
     if (points.empty())
         return makeError(ErrorKind::Processing, "", "", "no points to fit a primitive to", "too-few-points");
     Aabb box;
@@ -156,7 +156,7 @@ Result<Prepared> prepare(std::span<const Vec3> points, const PrimitiveFitOptions
             return makeError(ErrorKind::Processing, "", "", "a point coordinate is not finite", "non-finite");
         box.add(p);
     }
-    Prepared out;
+    PreparedCloud out;
     out.origin = box.center();
     out.size = box.diagonal();
     out.local.reserve(points.size());
@@ -792,7 +792,7 @@ AxisFit searchAxis(const std::vector<Vec3>& starts, FitAxis fit, AxisFit* early 
     return best;
 }
 
-std::vector<Vec3> axisStarts(const Prepared& p, const PrimitiveFitOptions& options) {
+std::vector<Vec3> axisStarts(const PreparedCloud& p, const PrimitiveFitOptions& options) {
     std::vector<Vec3> starts;
     if (options.preferred_axis && isFinite(*options.preferred_axis) && length(*options.preferred_axis) > 0)
         starts.push_back(normalized(*options.preferred_axis));
@@ -911,7 +911,7 @@ struct HullEdges {
     std::vector<std::array<int, 2>> faces, vertices;
 };
 
-HullEdges hullEdges(const Prepared& p) {
+HullEdges hullEdges(const PreparedCloud& p) {
     std::vector<std::array<int, 3>> half;  // (low vertex, high vertex, face)
     for (size_t f = 0; f < p.face_vertices.size(); ++f) {
         const auto& fv = p.face_vertices[f];
@@ -936,7 +936,7 @@ HullEdges hullEdges(const Prepared& p) {
 // lose an outline vertex). The faces facing n cover the projection, so the boundary of their union projects onto
 // the projection's boundary: these vertices have the same 2-D hull as all of them, found from O(edges) work
 // instead of sorting every vertex. `mark` is scratch (one flag per candidate).
-void outlineVertices(const Prepared& p, const HullEdges& edges, Vec3 n, std::vector<char>& front,
+void outlineVertices(const PreparedCloud& p, const HullEdges& edges, Vec3 n, std::vector<char>& front,
                      std::vector<char>& mark, std::vector<Vec3>& out) {
     const size_t nf = p.faces.size();
     front.resize(nf);
@@ -1073,9 +1073,9 @@ PrimitiveContainment measurePrimitiveContainment(const Primitive& shape, std::sp
 }
 
 Result<SphereShape> fitSphere(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
-    Result<Prepared> prep = prepare(points, options);
+    Result<PreparedCloud> prep = prepare(points, options);
     if (!prep) return prep.error();
-    const Prepared& p = *prep;
+    const PreparedCloud& p = *prep;
     std::vector<Traits3::Sphere> spheres;
     // All points, not only the hull's vertices: the ball is cheap (expected linear time) and then stays the
     // minimal one even when the hull of a nearly flat set is a sliver missing extreme points (buildFullHull did
@@ -1098,9 +1098,9 @@ Result<SphereShape> fitSphere(std::span<const Vec3> points, const PrimitiveFitOp
 
 Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
     (void)options;
-    Result<Prepared> prep = prepare(points, options);
+    Result<PreparedCloud> prep = prepare(points, options);
     if (!prep) return prep.error();
-    const Prepared& p = *prep;
+    const PreparedCloud& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
     const double eps = 1e-9 * p.size;
     std::vector<Mat3> frames{Mat3::identity(), principalAxes(covariance(pts))};
@@ -1249,7 +1249,7 @@ Result<BoxShape> fitBox(std::span<const Vec3> points, const PrimitiveFitOptions&
 namespace {
 
 template <typename FitAxis>
-AxisFit fitRound(const Prepared& p, const PrimitiveFitOptions& options, FitAxis fit, AxisFit* early = nullptr) {
+AxisFit fitRound(const PreparedCloud& p, const PrimitiveFitOptions& options, FitAxis fit, AxisFit* early = nullptr) {
     return searchAxis(axisStarts(p, options), fit, early);
 }
 
@@ -1258,7 +1258,7 @@ AxisFit fitRound(const Prepared& p, const PrimitiveFitOptions& options, FitAxis 
 namespace {
 
 // fitCapsule on prepared points (its circle: minCircle's double Welzl).
-CapsuleShape capsuleFor(const Prepared& p, const PrimitiveFitOptions& options) {
+CapsuleShape capsuleFor(const PreparedCloud& p, const PrimitiveFitOptions& options) {
     resetCircleWarmStart();
     const std::span<const Vec3> pts = p.candidates;
     // The search stopped at kEarlyStop (the tapered fit runs the same search further, on CGAL's circle).
@@ -1279,15 +1279,15 @@ CapsuleShape capsuleFor(const Prepared& p, const PrimitiveFitOptions& options) {
 }  // namespace
 
 Result<CapsuleShape> fitCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
-    Result<Prepared> prep = prepare(points, options);
+    Result<PreparedCloud> prep = prepare(points, options);
     if (!prep) return prep.error();
     return capsuleFor(*prep, options);
 }
 
 Result<TaperedCapsuleShape> fitTaperedCapsule(std::span<const Vec3> points, const PrimitiveFitOptions& options) {
-    Result<Prepared> prep = prepare(points, options);
+    Result<PreparedCloud> prep = prepare(points, options);
     if (!prep) return prep.error();
-    const Prepared& p = *prep;
+    const PreparedCloud& p = *prep;
     const std::span<const Vec3> pts = p.candidates;
     // fitCapsule's capsule: the result is never larger (checked at the end).
     const CapsuleShape capsule = capsuleFor(p, options);

@@ -97,12 +97,6 @@ std::vector<int> exclusive(std::span<const int> own, std::span<const int> other1
 
 Vec3 lerp(Vec3 a, Vec3 b, double t) { return a * (1 - t) + b * t; }
 
-bool lessXyz(const Vec3& a, const Vec3& b) {
-    if (a.x != b.x) return a.x < b.x;
-    if (a.y != b.y) return a.y < b.y;
-    return a.z < b.z;
-}
-
 // Cuts closer than this (as a fraction of the edge) to an endpoint are moved onto it, so they weld with the
 // vertex instead of making a near-coincident pair (which the hull stage mishandles, and which adds nothing).
 constexpr double kEndpointSnap = 1e-6;

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli/cli_test_helpers.h"
 #include "support/test_env.h"
 
 namespace proxycook::test {
@@ -12,10 +13,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
-
-bool contains(const std::string& haystack, const std::string& needle) {
-    return haystack.find(needle) != std::string::npos;
-}
 
 // Runs ajv (tools/validate-json.mjs) on a proxy file. Returns "" when valid, the validator's output otherwise,
 // or "skip" when node tools are missing.

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "cli/cli_test_helpers.h"
 #include "support/test_env.h"
 
 namespace proxycook::test {
@@ -15,13 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
-
-int validatorErrors(const fs::path& file) {
-    ProcessResult r = runProcess({"node", (sourceDir() / "tools/validate-gltf.mjs").string(), file.string()});
-    const Json report = Json::parse(r.out, nullptr, false);
-    if (report.is_discarded() || !report.contains("numErrors")) return -1;
-    return report["numErrors"].get<int>();
-}
 
 void cookAndCheck(const fs::path& input, const fs::path& dir, const std::vector<std::string>& extra) {
     const fs::path proxy = dir / "proxy.json";
@@ -91,8 +85,10 @@ class GltfOutputCorpus : public ::testing::TestWithParam<int> {};
 TEST_P(GltfOutputCorpus, EverySkinnedModelCooksToValidGltf) {
     PROXYCOOK_REQUIRE_CORPUS();
     if (nodeModulesDir().empty()) GTEST_SKIP() << "node_modules missing (run tools/setup)";
-    const std::vector<fs::path> models = skinnedCorpusModels();
-    EXPECT_GE(models.size(), 15u);
+    const std::vector<fs::path> all = skinnedCorpusModels();
+    EXPECT_GE(all.size(), 15u);
+    // Every model in the Release tree; every third one in the sanitizer tree (support/test_env.h).
+    const std::vector<fs::path> models = thinnedInSanitizerBuild(all, 3);
     for (size_t i = static_cast<size_t>(GetParam()); i < models.size(); i += 2)
         cookAndCheck(models[i], makeTempDir("gltf-corpus"), {});
 }
@@ -137,7 +133,7 @@ TEST(GltfOutput, RecookingCorpusModelsReplacesTheirBodies) {
     PROXYCOOK_REQUIRE_CORPUS();
     const std::vector<fs::path> models = skinnedCorpusModels();
     EXPECT_GE(models.size(), 15u);
-    for (const fs::path& input : models)
+    for (const fs::path& input : thinnedInSanitizerBuild(models, 3))
         expectRecookIdentical(input, {});
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_test_helpers.h"
 #include "support/test_env.h"
 
 namespace proxycook::test {
@@ -19,11 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 using OrderedJson = nlohmann::ordered_json;
-
-bool haveJolt() {
-    return !nodeModulesDir().empty() && fs::exists(nodeModulesDir() / "jolt-physics" / "package.json") &&
-           runProcess({"node", "--version"}).exit_code == 0;
-}
 
 #define REQUIRE_JOLT()                                                                                  \
     do {                                                                                                \

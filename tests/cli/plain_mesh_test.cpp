@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "cli/cli_test_helpers.h"
 #include "support/test_env.h"
 
 namespace proxycook::test {
@@ -27,10 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
-
-bool contains(const std::string& haystack, const std::string& needle) {
-    return haystack.find(needle) != std::string::npos;
-}
 
 // A run of proxycook with a deadline and the child's peak resident set (wait4), output through files so a child
 // that blocks cannot block the test.

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_test_helpers.h"
 #include "common/geometry.h"
 #include "support/test_env.h"
 
@@ -20,10 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-bool haveNodeTools() { return !nodeModulesDir().empty() && runProcess({"node", "--version"}).exit_code == 0; }
-bool haveJolt() { return haveNodeTools() && fs::exists(nodeModulesDir() / "jolt-physics" / "package.json"); }
-
-std::vector<fs::path> corpusCharacters() {
+std::vector<fs::path> ragdollCharacters() {
     std::vector<fs::path> inputs;
     if (corpusDir().empty()) return inputs;
     for (const char* f : {"CesiumMan/glTF-Binary/CesiumMan.glb", "RiggedFigure/glTF-Binary/RiggedFigure.glb",
@@ -33,7 +31,7 @@ std::vector<fs::path> corpusCharacters() {
 }
 
 TEST(Ragdoll, ProxyJointsOnePerParentChildPairWithinSchemaAndLimits) {
-    const std::vector<fs::path> inputs = corpusCharacters();
+    const std::vector<fs::path> inputs = ragdollCharacters();
     if (inputs.empty()) GTEST_SKIP() << "no corpus";
     const fs::path dir = makeTempDir("ragdoll-json");
     for (const fs::path& input : inputs) {
@@ -97,7 +95,7 @@ TEST(Ragdoll, ProxyJointsOnePerParentChildPairWithinSchemaAndLimits) {
 }
 
 TEST(Ragdoll, DefaultsAndConfigOverridesAndNoStabilize) {
-    const std::vector<fs::path> inputs = corpusCharacters();
+    const std::vector<fs::path> inputs = ragdollCharacters();
     if (inputs.empty()) GTEST_SKIP() << "no corpus";
     const fs::path dir = makeTempDir("ragdoll-config");
     const fs::path config = dir / "config.json";
@@ -183,7 +181,7 @@ TEST(Ragdoll, DefaultsAndConfigOverridesAndNoStabilize) {
 
 // cook(cook(x)) == cook(x) byte for byte: the second cook replaces the joints the first one added.
 TEST(Ragdoll, RecookingACookedRagdollGivesTheSameBytes) {
-    const std::vector<fs::path> inputs = corpusCharacters();
+    const std::vector<fs::path> inputs = ragdollCharacters();
     if (inputs.empty()) GTEST_SKIP() << "no corpus";
     const fs::path dir = makeTempDir("ragdoll-recook");
     for (const fs::path& input : inputs) {
@@ -264,7 +262,7 @@ TEST(Ragdoll, JointFramesCoincideUnderConvexAndPrimitiveColliders) {
 TEST(Ragdoll, ValidateChecksJointsAndStabilizedMasses) {
     const fs::path dir = makeTempDir("ragdoll-validate");
     std::vector<fs::path> inputs = {testdataDir() / "boxman.glb"};
-    for (const fs::path& c : corpusCharacters())
+    for (const fs::path& c : ragdollCharacters())
         if (c.stem() == "CesiumMan") inputs.push_back(c);
     for (const fs::path& input : inputs) {
         const fs::path out = dir / (input.stem().string() + ".json"), bad = dir / "bad.json";
@@ -446,7 +444,7 @@ TEST_P(JoltDrop, HoldsTogether) {
     if (!haveJolt()) GTEST_SKIP() << "node or node_modules/jolt-physics missing (run tools/setup)";
     const JoltExpectation* expect = &GetParam();
     std::vector<fs::path> inputs;
-    for (const fs::path& input : corpusCharacters())
+    for (const fs::path& input : ragdollCharacters())
         if (input.stem() == expect->stem) inputs.push_back(input);
     if (inputs.empty()) GTEST_SKIP() << "no corpus (or no " << expect->stem << " in it)";
     const fs::path dir = makeTempDir("ragdoll-jolt");

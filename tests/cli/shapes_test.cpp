@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_test_helpers.h"
 #include "support/test_env.h"
 
 namespace proxycook::test {
@@ -21,27 +22,15 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-bool haveNodeTools() {
-    return !nodeModulesDir().empty() && fs::exists(nodeModulesDir() / "jolt-physics" / "package.json") &&
-           runProcess({"node", "--version"}).exit_code == 0;
-}
-
 const std::vector<std::string> kShapes{"sphere", "box", "capsule", "tapered-capsule", "auto"};
 
-std::vector<fs::path> corpusCharacters() {
+std::vector<fs::path> shapeCharacters() {
     std::vector<fs::path> out;
     if (corpusDir().empty()) return out;
     for (const char* f : {"CesiumMan/glTF-Binary/CesiumMan.glb", "RiggedFigure/glTF-Binary/RiggedFigure.glb",
                           "RiggedSimple/glTF-Binary/RiggedSimple.glb", "Fox/glTF-Binary/Fox.glb", "Xbot/Xbot.glb"})
         out.push_back(corpusDir() / f);
     return out;
-}
-
-int validatorErrors(const fs::path& file) {
-    ProcessResult r = runProcess({"node", (sourceDir() / "tools/validate-gltf.mjs").string(), file.string()});
-    const Json report = Json::parse(r.out, nullptr, false);
-    if (report.is_discarded() || !report.contains("numErrors")) return -1;
-    return report["numErrors"].get<int>();
 }
 
 // The proxy file's own checks, per body: the shape type asked for, or convex with a fallback warning naming it.
@@ -92,9 +81,9 @@ class ShapesOnCorpus : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShapesOnCorpus, EveryCharacter) {
     PROXYCOOK_REQUIRE_CORPUS();
-    const bool node_tools = haveNodeTools();
+    const bool node_tools = haveJolt();
     const fs::path dir = makeTempDir("shapes-corpus");
-    for (const fs::path& input : thinnedInSanitizerBuild(corpusCharacters(), 3)) {
+    for (const fs::path& input : thinnedInSanitizerBuild(shapeCharacters(), 3)) {
         const int input_errors = node_tools ? validatorErrors(input) : 0;
         for (const std::string& shape : {GetParam()}) {
             const std::string stem = input.stem().string() + "-" + shape;

@@ -106,7 +106,7 @@ GltfBuilder makeSkinnedModel() {
 
 // Bodies: hip cube [-0.5,0.5]^3, spine cube in its own frame (model y 0.5..1.5: touches hip), and optionally a
 // third body ("arm") on the hip joint overlapping the hip cube but far from the spine.
-ProxyDocument makeDocument(bool with_arm = false) {
+ProxyDocument makeCubesDocument(bool with_arm = false) {
     ProxyDocument doc;
     doc.generator = "proxycook test";
     auto add = [&](const char* name, int node, int parent, Mat4 bind, ConvexHull hull) {
@@ -281,7 +281,7 @@ TEST(GltfPhysics, InputIsValidToBeginWith) {
 TEST(GltfPhysics, GlbToGlbKeepsInputAndValidates) {
     REQUIRE_NODE_TOOLS();
     Fixture f = makeFixture("gltf-glb-glb");
-    ProxyDocument doc = makeDocument();
+    ProxyDocument doc = makeCubesDocument();
     const fs::path out_path = f.dir / "out" / "hero.glb";
     auto out = writeGltfPhysics(doc, f.in_glb, f.glb_bytes, out_path, {});
     ASSERT_TRUE(out.ok()) << out.error().message();
@@ -331,7 +331,7 @@ TEST(GltfPhysics, GlbToGlbKeepsInputAndValidates) {
 TEST(GltfPhysics, GltfToGltfRewritesUrisAndWritesPhysicsBin) {
     REQUIRE_NODE_TOOLS();
     Fixture f = makeFixture("gltf-gltf-gltf");
-    ProxyDocument doc = makeDocument();
+    ProxyDocument doc = makeCubesDocument();
     const fs::path out_path = f.dir / "out" / "deep" / "hero.gltf";
     auto out = writeGltfPhysics(doc, f.in_gltf, f.gltf_bytes, out_path, {});
     ASSERT_TRUE(out.ok()) << out.error().message();
@@ -351,7 +351,7 @@ TEST(GltfPhysics, GltfToGltfRewritesUrisAndWritesPhysicsBin) {
 TEST(GltfPhysics, GltfToGlbEmbedsBufferZero) {
     REQUIRE_NODE_TOOLS();
     Fixture f = makeFixture("gltf-gltf-glb");
-    ProxyDocument doc = makeDocument();
+    ProxyDocument doc = makeCubesDocument();
     const fs::path out_path = f.dir / "hero.glb";
     auto out = writeGltfPhysics(doc, f.in_gltf, f.gltf_bytes, out_path, {});
     ASSERT_TRUE(out.ok()) << out.error().message();
@@ -366,7 +366,7 @@ TEST(GltfPhysics, GltfToGlbEmbedsBufferZero) {
 TEST(GltfPhysics, GlbToGltfWritesBinChunkBeside) {
     REQUIRE_NODE_TOOLS();
     Fixture f = makeFixture("gltf-glb-gltf");
-    ProxyDocument doc = makeDocument();
+    ProxyDocument doc = makeCubesDocument();
     const fs::path out_path = f.dir / "hero.gltf";
     auto out = writeGltfPhysics(doc, f.in_glb, f.glb_bytes, out_path, {});
     ASSERT_TRUE(out.ok()) << out.error().message();
@@ -380,7 +380,7 @@ TEST(GltfPhysics, GlbToGltfWritesBinChunkBeside) {
 TEST(GltfPhysics, NodeReferenceOmiBothAndDynamic) {
     REQUIRE_NODE_TOOLS();
     Fixture f = makeFixture("gltf-node-omi");
-    ProxyDocument doc = makeDocument(true);
+    ProxyDocument doc = makeCubesDocument(true);
     GltfPhysicsSettings settings;
     settings.collider_ref = ColliderRef::Node;
     settings.flavor = PhysicsFlavor::Both;
@@ -415,7 +415,7 @@ TEST(GltfPhysics, NodeReferenceOmiBothAndDynamic) {
 TEST(GltfPhysics, OmiOnlyReadsBack) {
     REQUIRE_NODE_TOOLS();
     Fixture f = makeFixture("gltf-omi");
-    ProxyDocument doc = makeDocument();
+    ProxyDocument doc = makeCubesDocument();
     GltfPhysicsSettings settings;
     settings.flavor = PhysicsFlavor::Omi;
     const fs::path out_path = f.dir / "hero.gltf";
@@ -438,7 +438,7 @@ TEST(GltfPhysics, OmiOnlyReadsBack) {
 TEST(GltfPhysics, NoMeshOnColliderNodeAndNoPairs) {
     REQUIRE_NODE_TOOLS();
     Fixture f = makeFixture("gltf-nomesh");
-    ProxyDocument doc = makeDocument();
+    ProxyDocument doc = makeCubesDocument();
     doc.disabled_collisions.clear();
     GltfPhysicsSettings settings;
     settings.mesh_on_collider_node = false;
@@ -463,7 +463,7 @@ TEST(GltfPhysics, NoMeshOnColliderNodeAndNoPairs) {
 // An unnamed joint's collider and hull are named from its joint index, never just "_collider" / "_hull".
 TEST(GltfPhysics, UnnamedJointsAreNamedFromTheirIndex) {
     Fixture f = makeFixture("gltf-unnamed");
-    ProxyDocument doc = makeDocument();
+    ProxyDocument doc = makeCubesDocument();
     doc.bodies[1].name.clear();
     GltfPhysicsSettings settings;
     settings.collider_ref = ColliderRef::Node;
@@ -484,7 +484,7 @@ TEST(GltfPhysics, UnnamedJointsAreNamedFromTheirIndex) {
 // [1, 2]; both read back (readGltfPhysics) with the values written, and the file passes the physics validator.
 TEST(GltfPhysics, PerAxisAndConeJointLimitsWriteAndReadBack) {
     Fixture f = makeFixture("gltf-joint-axes");
-    ProxyDocument doc = makeDocument(true);
+    ProxyDocument doc = makeCubesDocument(true);
     for (int child : {1, 2}) {
         ProxyJoint joint;
         joint.name = doc.bodies[size_t(child)].name;
@@ -544,7 +544,7 @@ TEST(GltfPhysics, PerAxisAndConeJointLimitsWriteAndReadBack) {
 TEST(GltfPhysics, DracoPlumbing) {
     REQUIRE_NODE_TOOLS();
     Fixture f = makeFixture("gltf-draco");
-    ProxyDocument doc = makeDocument();
+    ProxyDocument doc = makeCubesDocument();
     GltfPhysicsSettings settings;
     settings.draco_encoder = [](std::span<const float> positions,
                                 std::span<const uint32_t> indices) -> Result<DracoEncodedMesh> {
@@ -617,7 +617,7 @@ TEST(GltfPhysics, PhysicsValidatorRejectsBadObjects) {
 
 TEST(GltfPhysics, Errors) {
     Fixture f = makeFixture("gltf-errors");
-    ProxyDocument doc = makeDocument();
+    ProxyDocument doc = makeCubesDocument();
     auto bad_ext = writeGltfPhysics(doc, f.in_glb, f.glb_bytes, f.dir / "x.json", {});
     ASSERT_FALSE(bad_ext.ok());
     EXPECT_EQ(bad_ext.error().kind, ErrorKind::Usage);
@@ -659,7 +659,7 @@ TEST(GltfPhysics, Errors) {
 // JSON pointer, for .gltf and .glb output and every physics flavour, and nothing throws.
 TEST(GltfPhysics, MalformedInputMembersAreErrorsNamingTheMember) {
     Fixture f = makeFixture("gltf-bad-members");
-    const ProxyDocument doc = makeDocument();
+    const ProxyDocument doc = makeCubesDocument();
     struct Case {
         const char* pointer;
         std::function<void(json&)> breakIt;
@@ -752,7 +752,7 @@ TEST(GltfPhysics, NoBodiesOnAnInputWithoutBuffersAddsNoBuffer) {
 
 TEST(GltfPhysics, CollisionSystemNamesStayDistinct) {
     Fixture f = makeFixture("gltf-names");
-    ProxyDocument doc = makeDocument(true);
+    ProxyDocument doc = makeCubesDocument(true);
     doc.bodies[0].name = "a";
     doc.bodies[1].name = "a";
     doc.bodies[2].name = "";
@@ -772,7 +772,7 @@ TEST(GltfPhysics, CollisionSystemNamesStayDistinct) {
 
 TEST(GltfPhysics, DeterministicBytes) {
     Fixture f = makeFixture("gltf-determinism");
-    ProxyDocument doc = makeDocument(true);
+    ProxyDocument doc = makeCubesDocument(true);
     auto a = writeGltfPhysics(doc, f.in_glb, f.glb_bytes, f.dir / "a.glb", {});
     auto b = writeGltfPhysics(doc, f.in_glb, f.glb_bytes, f.dir / "a.glb", {});
     ASSERT_TRUE(a.ok() && b.ok());
@@ -820,7 +820,7 @@ void expectSameFiles(const GltfPhysicsOutput& a, const GltfPhysicsOutput& b, con
 // pair of settings (first cook with one, re-cook with another) and for .glb -> .glb, .gltf -> .glb, .gltf -> .gltf.
 TEST(GltfPhysicsRecook, SameBytesAsCookingTheOriginal) {
     Fixture f = makeFixture("gltf-recook");
-    const ProxyDocument doc = makeDocument(true);
+    const ProxyDocument doc = makeCubesDocument(true);
     const std::vector<RecookVariant> variants = recookVariants();
     struct Route {
         const char* name;
@@ -857,7 +857,7 @@ TEST(GltfPhysicsRecook, SameBytesAsCookingTheOriginal) {
 // A hand-made body stays (and is named in a warning) while the earlier cook's bodies are replaced.
 TEST(GltfPhysicsRecook, HandMadeBodyIsKept) {
     Fixture f = makeFixture("gltf-recook-hand");
-    const ProxyDocument doc = makeDocument();
+    const ProxyDocument doc = makeCubesDocument();
     json hand = f.in_json;
     hand["nodes"][0]["extensions"]["KHR_physics_rigid_bodies"] = {
         {"collider", {{"geometry", {{"mesh", 0}, {"convexHull", true}}}}}};
@@ -885,7 +885,7 @@ TEST(GltfPhysicsRecook, HandMadeBodyIsKept) {
 // What the writer cannot prove is only its own earlier output stays in place, and the new bodies are added.
 TEST(GltfPhysicsRecook, AnythingElseIsKept) {
     Fixture f = makeFixture("gltf-recook-kept");
-    const ProxyDocument doc = makeDocument();
+    const ProxyDocument doc = makeCubesDocument();
     GltfPhysicsSettings settings = recookVariants()[0].settings;
     auto once = writeGltfPhysics(doc, f.in_glb, f.glb_bytes, f.dir / "first.glb", settings);
     ASSERT_TRUE(once.ok());

@@ -82,7 +82,7 @@ std::vector<Vec3> ellipsoidCloud(std::mt19937& rng, size_t n, Vec3 radii, Vec3 c
     return points;
 }
 
-struct Fixture {
+struct ReportFixture {
     ProxyDocument document;
     std::vector<std::vector<Vec3>> points;
 };
@@ -92,9 +92,9 @@ constexpr const char* kEvilName = "hips <b>&amp;\"x\"</b> 'q'";
 // Three bodies: a box with points on and inside it (full hull), an ellipsoid of 5000 points (full hull; more than
 // the per-view limit, so it is subsampled), and an ellipsoid of 600 points under an 8-vertex simplified hull
 // (points stick out).
-Fixture makeFixture() {
+ReportFixture makeFixture() {
     std::mt19937 rng(0x1ee7c0de);
-    Fixture f;
+    ReportFixture f;
     ProxyDocument& doc = f.document;
     doc.generator = "proxycook 0.1.0";
     doc.source_file = "hero <1>.glb";
@@ -150,7 +150,7 @@ TEST(HtmlReport, EscapesTextAndAttributes) {
 }
 
 TEST(HtmlReport, EveryStringIsEscaped) {
-    const Fixture f = makeFixture();
+    const ReportFixture f = makeFixture();
     auto html = renderHtmlReport(f.document, f.points);
     ASSERT_TRUE(html.ok()) << html.error().message();
     EXPECT_EQ(countOf(*html, kEvilName), 0u);
@@ -165,7 +165,7 @@ TEST(HtmlReport, EveryStringIsEscaped) {
 }
 
 TEST(HtmlReport, SelfContained) {
-    const Fixture f = makeFixture();
+    const ReportFixture f = makeFixture();
     auto html = renderHtmlReport(f.document, f.points);
     ASSERT_TRUE(html.ok());
     // The only URL is the SVG namespace; no external resources of any kind.
@@ -177,7 +177,7 @@ TEST(HtmlReport, SelfContained) {
 }
 
 TEST(HtmlReport, OneRowAndThreeViewsPerBody) {
-    const Fixture f = makeFixture();
+    const ReportFixture f = makeFixture();
     auto html = renderHtmlReport(f.document, f.points);
     ASSERT_TRUE(html.ok());
     EXPECT_EQ(countOf(*html, "<table"), 1u);
@@ -210,7 +210,7 @@ TEST(HtmlReport, OneRowAndThreeViewsPerBody) {
 }
 
 TEST(HtmlReport, WarningsGoToTheBodiesTheyName) {
-    const Fixture f = makeFixture();
+    const ReportFixture f = makeFixture();
     auto html = renderHtmlReport(f.document, f.points);
     ASSERT_TRUE(html.ok());
     const std::string row0 = between(*html, "<tr id=\"row-0\"", "</tr>");
@@ -237,7 +237,7 @@ ViewCounts countDots(const std::string& svg) {
 }
 
 TEST(HtmlReport, SubsamplesPointsAndMarksThoseOutside) {
-    const Fixture f = makeFixture();
+    const ReportFixture f = makeFixture();
     auto html = renderHtmlReport(f.document, f.points);
     ASSERT_TRUE(html.ok());
     for (size_t i = 0; i < f.document.bodies.size(); ++i) {
@@ -275,7 +275,7 @@ std::vector<std::array<double, 2>> parsePolygon(const std::string& element) {
 }
 
 TEST(HtmlReport, BoxSilhouetteIsItsRectangleAtOneSharedScale) {
-    const Fixture f = makeFixture();
+    const ReportFixture f = makeFixture();
     auto html = renderHtmlReport(f.document, f.points);
     ASSERT_TRUE(html.ok());
     const std::string section = between(*html, "id=\"body-0\"", "</section>");
@@ -336,7 +336,7 @@ ProxyJoint upperArmJoint(double swing_deg) {
 }
 
 TEST(HtmlReport, JointsDrawTheirSwingConeAndTwistArcInTheChildsViews) {
-    Fixture f = makeFixture();
+    ReportFixture f = makeFixture();
     ProxyJoint joint = upperArmJoint(30);
     joint.animations = 1;
     joint.samples = 12;
@@ -391,7 +391,7 @@ TEST(HtmlReport, JointsDrawTheirSwingConeAndTwistArcInTheChildsViews) {
 // rectangle of the two ranges. Seen in XY (down the z axis) a direction's angle from +x is a2 exactly, so the four
 // corner generators sit at swing2's min and max and the whole boundary between them: one-sided, not mirrored.
 TEST(HtmlReport, PerAxisSwingLimitsDrawTheSwingRegion) {
-    Fixture f = makeFixture();
+    ReportFixture f = makeFixture();
     ProxyJoint joint = upperArmJoint(65);
     joint.swing_axes = true;
     joint.swing1_min = -10 * kDeg, joint.swing1_max = 20 * kDeg;
@@ -425,9 +425,9 @@ TEST(HtmlReport, PerAxisSwingLimitsDrawTheSwingRegion) {
 }
 
 TEST(HtmlReport, DeterministicBytes) {
-    const Fixture f = makeFixture();
+    const ReportFixture f = makeFixture();
     auto first = renderHtmlReport(f.document, f.points);
-    const Fixture g = makeFixture();  // rebuilt from scratch: same seed, same hulls
+    const ReportFixture g = makeFixture();  // rebuilt from scratch: same seed, same hulls
     auto second = renderHtmlReport(g.document, g.points);
     ASSERT_TRUE(first.ok() && second.ok());
     EXPECT_EQ(*first, *second);
@@ -436,7 +436,7 @@ TEST(HtmlReport, DeterministicBytes) {
 }
 
 TEST(HtmlReport, FailureCases) {
-    Fixture f = makeFixture();
+    ReportFixture f = makeFixture();
     std::vector<std::vector<Vec3>> too_few(f.points.begin(), f.points.begin() + 2);
     auto mismatch = renderHtmlReport(f.document, too_few);
     ASSERT_FALSE(mismatch.ok());
@@ -450,7 +450,7 @@ TEST(HtmlReport, FailureCases) {
     EXPECT_NE(nan.error().where.find("body 1 'upperarm_l'"), std::string::npos) << nan.error().where;
 
     // No points at all still draws the hull.
-    Fixture g = makeFixture();
+    ReportFixture g = makeFixture();
     for (auto& p : g.points)
         p.clear();
     auto hull_only = renderHtmlReport(g.document, g.points);
@@ -498,7 +498,7 @@ TEST(HtmlReport, RendersInHeadlessChromium) {
     const fs::path chromium = findExecutable("chromium");
     if (chromium.empty())
         GTEST_SKIP() << "chromium not found on PATH (Debian package 'chromium'); skipping the rendering test";
-    const Fixture f = makeFixture();
+    const ReportFixture f = makeFixture();
     auto html = renderHtmlReport(f.document, f.points);
     ASSERT_TRUE(html.ok());
     const fs::path dir = test::makeTempDir("html-report");

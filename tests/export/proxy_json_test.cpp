@@ -44,7 +44,7 @@ ConvexHull makeTetrahedron() {
 // closed forms: cube I = m/6; tetrahedron about its centre (1/4,1/4,1/4): Ixx = rho/80, Ixy = +rho/480, principal
 // moments rho/80 - rho/480 (twice) and rho/80 + 2 rho/480 about (1,1,1). inertiaOrientation is just some unit
 // quaternion with awkward digits: the writer copies it, it does not check it.
-ProxyDocument makeDocument() {
+ProxyDocument makeProxyDocument() {
     ProxyDocument doc;
     doc.generator = "proxycook 0.1.0";
     doc.source_file = "two-bodies.glb";
@@ -377,17 +377,17 @@ void expectRoundTrip(const ProxyDocument& doc, const std::string& text) {
 }
 
 TEST(ProxyJson, MatchesGoldenTextByteForByte) {
-    const std::string text = renderOrFail(makeDocument());
+    const std::string text = renderOrFail(makeProxyDocument());
     EXPECT_EQ(text, kGolden) << "rendered:\n" << text;
 }
 
 TEST(ProxyJson, IsDeterministic) {
-    const ProxyDocument doc = makeDocument();
+    const ProxyDocument doc = makeProxyDocument();
     EXPECT_EQ(renderOrFail(doc), renderOrFail(doc));
 }
 
 TEST(ProxyJson, RoundTripsEveryValueExactly) {
-    const ProxyDocument doc = makeDocument();
+    const ProxyDocument doc = makeProxyDocument();
     expectRoundTrip(doc, renderOrFail(doc));
 }
 
@@ -415,7 +415,7 @@ TEST(ProxyJson, ABinaryGltfIsNamedAsSuch) {
 // The stage's own reader (parseProxyJson) gets back a document that renders to the same values. (Compared as
 // values, not bytes: parseProxyJson currently reads "settings" into a sorted map, so their order is not kept.)
 TEST(ProxyJson, ReaderAndWriterAgree) {
-    const std::string text = renderOrFail(makeDocument());
+    const std::string text = renderOrFail(makeProxyDocument());
     Result<ProxyDocument> parsed = parseProxyJson(text, "two-bodies.json");
     ASSERT_TRUE(parsed.ok()) << parsed.error().message();
     EXPECT_EQ(json::parse(renderOrFail(*parsed)), json::parse(text));
@@ -424,7 +424,7 @@ TEST(ProxyJson, ReaderAndWriterAgree) {
 // --bodies ragdoll: "joints" and "stabilizedMass" come back exactly (the same values render again), and a joint
 // naming a body that does not exist is refused with the pointer to it.
 TEST(ProxyJson, ReaderReadsRagdollJointsAndStabilizedMasses) {
-    ProxyDocument doc = makeDocument();
+    ProxyDocument doc = makeProxyDocument();
     ProxyJoint joint;
     joint.name = doc.bodies[1].name;
     joint.child = 1;
@@ -522,7 +522,7 @@ TEST(ProxyJson, ReaderReadsRagdollJointsAndStabilizedMasses) {
 // A version 1 file (masses in joint-local units) is refused with its own code and a message saying to cook again,
 // not read as if its numbers were kilograms; the metric frame of a scaled body survives a round trip.
 TEST(ProxyJson, VersionOneIsRefusedAndMetricFrameRoundTrips) {
-    json old = json::parse(renderOrFail(makeDocument()));
+    json old = json::parse(renderOrFail(makeProxyDocument()));
     old["version"] = 1;
     Result<ProxyDocument> refused = parseProxyJson(old.dump(), "old.json");
     ASSERT_FALSE(refused.ok());
@@ -530,7 +530,7 @@ TEST(ProxyJson, VersionOneIsRefusedAndMetricFrameRoundTrips) {
     EXPECT_EQ(refused.error().where, "/version");
     EXPECT_NE(refused.error().what.find("cook the source again"), std::string::npos) << refused.error().what;
 
-    ProxyDocument doc = makeDocument();
+    ProxyDocument doc = makeProxyDocument();
     doc.bodies[1].metric.metres_per_unit = 0.01;
     doc.bodies[1].metric.stretch = Mat3{{{{0.01, 0, 0}, {0, 0.01, 0}, {0, 0, 0.01}}}};
     Result<ProxyDocument> parsed = parseProxyJson(renderOrFail(doc), "scaled.json");
@@ -542,7 +542,7 @@ TEST(ProxyJson, VersionOneIsRefusedAndMetricFrameRoundTrips) {
 }
 
 TEST(ProxyJson, KeysAppearInContractOrder) {
-    const std::string text = renderOrFail(makeDocument());
+    const std::string text = renderOrFail(makeProxyDocument());
     nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
     auto keys = [](const nlohmann::ordered_json& object) {
         std::vector<std::string> out;
@@ -567,7 +567,7 @@ TEST(ProxyJson, KeysAppearInContractOrder) {
 }
 
 TEST(ProxyJson, NegativeZeroIsWrittenAsPositiveZero) {
-    ProxyDocument doc = makeDocument();
+    ProxyDocument doc = makeProxyDocument();
     doc.bodies[0].shapes[0].planes[1].normal.y = -0.0;
     doc.bodies[0].mass.center_of_mass = {-0.0, -0.0, -0.0};
     doc.bodies[1].mass.inertia.rows[0][1] = -0.0;
@@ -579,7 +579,7 @@ TEST(ProxyJson, NegativeZeroIsWrittenAsPositiveZero) {
     EXPECT_NE(text.find("\"centerOfMass\": [0.0, 0.0, 0.0]"), std::string::npos);
     EXPECT_NE(text.find("\"offset\": 0.0\n"), std::string::npos);
     // Same bytes as the document with +0.0 there: the sign of a zero never changes the output.
-    ProxyDocument plus = makeDocument();
+    ProxyDocument plus = makeProxyDocument();
     plus.bodies[1].mass.inertia.rows[0][1] = 0.0;
     plus.settings.push_back({"offset", 0.0});
     EXPECT_EQ(text, renderOrFail(plus));
@@ -665,7 +665,7 @@ TEST(ProxyJson, RandomDoublesRoundTripBitExactInShortestForm) {
 }
 
 TEST(ProxyJson, NonFiniteNumberFailsNamingBodyAndField) {
-    ProxyDocument doc = makeDocument();
+    ProxyDocument doc = makeProxyDocument();
     doc.bodies[1].name = "spine";
     doc.bodies[1].mass.inertia.rows[2][1] = std::numeric_limits<double>::quiet_NaN();
     Result<std::string> text = renderProxyJson(doc);
@@ -675,7 +675,7 @@ TEST(ProxyJson, NonFiniteNumberFailsNamingBodyAndField) {
     EXPECT_EQ(text.error().where, "body 1 'spine' mass.inertia");
     EXPECT_NE(text.error().what.find("NaN"), std::string::npos) << text.error().what;
 
-    ProxyDocument vertex = makeDocument();
+    ProxyDocument vertex = makeProxyDocument();
     vertex.bodies[0].shapes[0].vertices[5].z = -std::numeric_limits<double>::infinity();
     vertex.bodies[1].mass.volume = std::numeric_limits<double>::infinity();  // later in the document
     text = renderProxyJson(vertex);
@@ -683,13 +683,13 @@ TEST(ProxyJson, NonFiniteNumberFailsNamingBodyAndField) {
     EXPECT_EQ(text.error().where, "body 0 'root' shapes[0].vertices[5]");
     EXPECT_NE(text.error().what.find("-Inf"), std::string::npos) << text.error().what;
 
-    ProxyDocument quality = makeDocument();
+    ProxyDocument quality = makeProxyDocument();
     quality.bodies[1].quality.max_outside_distance = std::numeric_limits<double>::quiet_NaN();
     text = renderProxyJson(quality);
     ASSERT_FALSE(text.ok());
     EXPECT_EQ(text.error().where, "body 1 'child' quality.maxOutsideDistance");
 
-    ProxyDocument setting = makeDocument();
+    ProxyDocument setting = makeProxyDocument();
     setting.settings.push_back({"totalMass", std::numeric_limits<double>::infinity()});
     text = renderProxyJson(setting);
     ASSERT_FALSE(text.ok());
@@ -698,7 +698,7 @@ TEST(ProxyJson, NonFiniteNumberFailsNamingBodyAndField) {
 }
 
 TEST(ProxyJson, BadReferencesFail) {
-    ProxyDocument doc = makeDocument();
+    ProxyDocument doc = makeProxyDocument();
     doc.bodies[1].parent = 2;
     Result<std::string> text = renderProxyJson(doc);
     ASSERT_FALSE(text.ok());
@@ -706,7 +706,7 @@ TEST(ProxyJson, BadReferencesFail) {
     EXPECT_EQ(text.error().where, "body 1 'child'");
 
     for (auto pair : {std::pair{1, 0}, std::pair{0, 2}, std::pair{-1, 1}, std::pair{1, 1}}) {
-        ProxyDocument d = makeDocument();
+        ProxyDocument d = makeProxyDocument();
         d.disabled_collisions = {pair};
         text = renderProxyJson(d);
         ASSERT_FALSE(text.ok()) << pair.first << "," << pair.second;
@@ -714,7 +714,7 @@ TEST(ProxyJson, BadReferencesFail) {
         EXPECT_EQ(text.error().where, "disabledCollisions[0]");
     }
 
-    ProxyDocument duplicate = makeDocument();
+    ProxyDocument duplicate = makeProxyDocument();
     duplicate.settings.push_back({"hull", std::string("planes")});
     text = renderProxyJson(duplicate);
     ASSERT_FALSE(text.ok());
@@ -722,7 +722,7 @@ TEST(ProxyJson, BadReferencesFail) {
 }
 
 TEST(ProxyJson, StringsAreEscapedAndInvalidUtf8IsReplaced) {
-    ProxyDocument doc = makeDocument();
+    ProxyDocument doc = makeProxyDocument();
     doc.bodies[0].name =
         "h\xC3\xBC"
         "fte \"L\"\t\x01";                               // UTF-8 ü, quotes, tab, a control character
@@ -763,7 +763,7 @@ TEST(ProxyJson, EmptyDocumentIsCompact) {
 
 bool haveNode() { return test::runProcess({"node", "--version"}).exit_code == 0; }
 
-#define REQUIRE_NODE_TOOLS()                                                                           \
+#define REQUIRE_NODE_JUDGES()                                                                          \
     do {                                                                                               \
         if (test::nodeModulesDir().empty() || !haveNode())                                             \
             GTEST_SKIP() << "node or node_modules missing (run tools/setup); skipping validator test"; \
@@ -778,14 +778,14 @@ test::ProcessResult validateJson(const std::string& text, const std::string& lab
 }
 
 TEST(ProxySchema, AcceptsRenderedDocument) {
-    REQUIRE_NODE_TOOLS();
-    auto result = validateJson(renderOrFail(makeDocument()), "schema-valid");
+    REQUIRE_NODE_JUDGES();
+    auto result = validateJson(renderOrFail(makeProxyDocument()), "schema-valid");
     EXPECT_EQ(result.exit_code, 0) << result.out << result.err;
 }
 
 TEST(ProxySchema, RejectsBrokenDocuments) {
-    REQUIRE_NODE_TOOLS();
-    const json good = json::parse(renderOrFail(makeDocument()));
+    REQUIRE_NODE_JUDGES();
+    const json good = json::parse(renderOrFail(makeProxyDocument()));
     struct Case {
         const char* label;
         std::function<void(json&)> breakIt;
@@ -856,7 +856,7 @@ TEST(ProxySchema, RejectsBrokenDocuments) {
 }
 
 TEST(ProxySchema, ValidatorReportsUsageAndIoErrorsAsExitTwo) {
-    REQUIRE_NODE_TOOLS();
+    REQUIRE_NODE_JUDGES();
     const std::string script = (test::sourceDir() / "tools" / "validate-json.mjs").string();
     EXPECT_EQ(test::runProcess({"node", script}).exit_code, 2);
     const auto dir = test::makeTempDir("schema-io");
@@ -868,7 +868,7 @@ TEST(ProxySchema, ValidatorReportsUsageAndIoErrorsAsExitTwo) {
 
 TEST(GltfValidator, CorpusBoxHasNoErrors) {
     PROXYCOOK_REQUIRE_CORPUS();
-    REQUIRE_NODE_TOOLS();
+    REQUIRE_NODE_JUDGES();
     const auto box = test::corpusDir() / "Box" / "glTF" / "Box.gltf";
     if (!std::filesystem::exists(box)) GTEST_SKIP() << box << " not in the corpus";
     auto result =
@@ -880,7 +880,7 @@ TEST(GltfValidator, CorpusBoxHasNoErrors) {
 }
 
 TEST(GltfValidator, BrokenFileReportsErrors) {
-    REQUIRE_NODE_TOOLS();
+    REQUIRE_NODE_JUDGES();
     // An accessor that points past its buffer view and a buffer whose file does not exist: errors, exit 1.
     const auto dir = test::makeTempDir("gltf-broken");
     test::writeFile(dir / "broken.gltf", R"({

@@ -16,28 +16,10 @@ namespace proxycook {
 namespace {
 
 using Cloud = std::vector<Vec3>;
+using test::checkTolerance;
+using test::volumeOf;
 
-// The standard clouds (hull/named_clouds.h); this file's near-coplanar cloud is a slab 1e-3 thick.
-std::vector<test::NamedCloud> makeClouds(int n) { return test::makeNamedClouds(n, 1e-3); }
-
-double checkTolerance(const Cloud& points) {
-    Aabb box;
-    double m = 0;
-    for (const Vec3& p : points) {
-        box.add(p);
-        m = std::max({m, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
-    }
-    return 1e-9 * box.diagonal() + 1e-14 * m;
-}
-
-double volumeOf(const ConvexHull& hull) {
-    const Vec3 o = hull.vertices[0];
-    double v = 0;
-    for (const auto& f : hull.faces)
-        for (size_t k = 1; k + 1 < f.size(); ++k)
-            v += dot(hull.vertices[f[0]] - o, cross(hull.vertices[f[k]] - o, hull.vertices[f[k + 1]] - o)) / 6;
-    return v;
-}
+// The standard clouds are hull/named_clouds.h's; this file's near-coplanar cloud is a slab 1e-3 thick.
 
 int triangleCount(const ConvexHull& hull) {
     int t = 0;
@@ -47,7 +29,7 @@ int triangleCount(const ConvexHull& hull) {
 }
 
 TEST(QuantizePlanes, StillContainsEveryPoint) {
-    for (const auto& [name, points] : makeClouds(2000)) {
+    for (const auto& [name, points] : test::makeNamedClouds(2000, 1e-3)) {
         SCOPED_TRACE(name);
         const Result<ConvexHull> full = buildFullHull(points);
         ASSERT_TRUE(full.ok());
@@ -74,7 +56,7 @@ TEST(QuantizePlanes, StillContainsEveryPoint) {
 }
 
 TEST(QuantizePlanes, CoarseGridMergesVerticesAndKeepsNormalsIntegral) {
-    const Cloud sphere = test::cloudNamed(makeClouds(3000), "sphere");
+    const Cloud sphere = test::cloudNamed(test::makeNamedClouds(3000, 1e-3), "sphere");
     const Result<ConvexHull> full = buildFullHull(sphere);
     ASSERT_TRUE(full.ok());
     const Result<ConvexHull> q = quantizePlanes(*full, 3, sphere);
@@ -112,7 +94,7 @@ TEST(QuantizePlanes, AxisAlignedBoxIsExact) {
 }
 
 TEST(QuantizePlanes, BadK) {
-    const Cloud cube = test::cloudNamed(makeClouds(100), "cube");
+    const Cloud cube = test::cloudNamed(test::makeNamedClouds(100, 1e-3), "cube");
     const Result<ConvexHull> full = buildFullHull(cube);
     ASSERT_TRUE(full.ok());
     EXPECT_EQ(quantizePlanes(*full, 0, cube).error().kind, ErrorKind::Usage);
@@ -130,7 +112,7 @@ TEST(EngineLimits, KnownValues) {
 }
 
 TEST(BuildHull, EngineLimitForcesCoarserHullWithWarning) {
-    const Cloud sphere = test::cloudNamed(makeClouds(3000), "sphere");
+    const Cloud sphere = test::cloudNamed(test::makeNamedClouds(3000, 1e-3), "sphere");
     struct Case {
         Engine engine;
         HullMode mode;
@@ -170,7 +152,7 @@ TEST(BuildHull, EngineLimitForcesCoarserHullWithWarning) {
 }
 
 TEST(BuildHull, NoWarningWhenWithinLimits) {
-    const Cloud cube = test::cloudNamed(makeClouds(2000), "cube");
+    const Cloud cube = test::cloudNamed(test::makeNamedClouds(2000, 1e-3), "cube");
     HullSettings settings;
     settings.mode = HullMode::Simplified;
     settings.max_vertices = 32;
@@ -186,7 +168,7 @@ TEST(BuildHull, NoWarningWhenWithinLimits) {
 }
 
 TEST(BuildHull, ModesAndQuantizeAgree) {
-    for (const auto& [name, points] : makeClouds(1500)) {
+    for (const auto& [name, points] : test::makeNamedClouds(1500, 1e-3)) {
         SCOPED_TRACE(name);
         for (HullMode mode : {HullMode::Full, HullMode::Simplified, HullMode::Planes}) {
             HullSettings settings;
@@ -210,7 +192,7 @@ TEST(BuildHull, ModesAndQuantizeAgree) {
 }
 
 TEST(BuildHull, BadSettingsAreUsageErrors) {
-    const Cloud cube = test::cloudNamed(makeClouds(100), "cube");
+    const Cloud cube = test::cloudNamed(test::makeNamedClouds(100, 1e-3), "cube");
     std::vector<Warning> warnings;
     HullSettings s;
     s.mode = HullMode::Simplified;

@@ -17,18 +17,14 @@
 
 #include "hull/budget_hulls.h"
 #include "hull/hull.h"
+#include "hull/named_clouds.h"
 #include "hull/predicates.h"
 
 namespace proxycook {
 namespace {
 
 using Cloud = std::vector<Vec3>;
-
-bool lessXyz(Vec3 a, Vec3 b) {
-    if (a.x != b.x) return a.x < b.x;
-    if (a.y != b.y) return a.y < b.y;
-    return a.z < b.z;
-}
+using test::sizeOf;
 
 // ---------------------------------------------------------------------------------------------------------------
 // Clouds (seeded)
@@ -102,13 +98,6 @@ Cloud cubeCorners(double s = 1) {
 
 // ---------------------------------------------------------------------------------------------------------------
 // Checks
-
-double sizeOf(const Cloud& points) {
-    Aabb box;
-    for (const Vec3& p : points)
-        box.add(p);
-    return box.diagonal();
-}
 
 int cgalVertexCount(const Cloud& points) {
     using K = CGAL::Exact_predicates_inexact_constructions_kernel;

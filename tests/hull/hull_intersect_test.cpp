@@ -21,7 +21,7 @@ Mat4 rotation(Vec3 axis, double angle, Vec3 t = {}) {
     return composeTrs(t, Quat{axis.x * s, axis.y * s, axis.z * s, std::cos(angle / 2)}, {1, 1, 1});
 }
 
-Mat4 translation(Vec3 t) { return composeTrs(t, Quat{}, {1, 1, 1}); }
+Mat4 translate(Vec3 t) { return composeTrs(t, Quat{}, {1, 1, 1}); }
 
 // Largest gap between the projections of the two vertex sets on `axis` (negative: the intervals overlap).
 double gapOn(Vec3 axis, const ConvexHull& a, const ConvexHull& b) {
@@ -73,7 +73,7 @@ BruteForce bruteForceGap(const ConvexHull& a, const ConvexHull& b) {
 
 TEST(HullIntersect, CubesOverlappingSeparatedTouching) {
     const ConvexHull a = boxHull({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5});
-    auto moved = [&](Vec3 t) { return transformHull(a, translation(t)); };
+    auto moved = [&](Vec3 t) { return transformHull(a, translate(t)); };
     EXPECT_TRUE(hullsOverlap(a, moved({0.5, 0, 0})));
     EXPECT_TRUE(hullsOverlap(a, a));
     EXPECT_FALSE(hullsOverlap(a, moved({1.5, 0, 0})));
@@ -95,9 +95,9 @@ TEST(HullIntersect, FarFromOriginSameAnswers) {
     const ConvexHull a = boxHull({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5});
     const Vec3 far{1e7, -3e7, 2e7};
     for (double dx : {0.5, 1.0, 1.0 + 1e-6, 1.5}) {
-        const ConvexHull b = transformHull(a, translation({dx, 0, 0}));
-        const ConvexHull fa = transformHull(a, translation(far));
-        const ConvexHull fb = transformHull(a, translation(far + Vec3{dx, 0, 0}));
+        const ConvexHull b = transformHull(a, translate({dx, 0, 0}));
+        const ConvexHull fa = transformHull(a, translate(far));
+        const ConvexHull fb = transformHull(a, translate(far + Vec3{dx, 0, 0}));
         EXPECT_EQ(hullsOverlap(a, b), hullsOverlap(fa, fb)) << dx;
     }
 }
@@ -191,8 +191,8 @@ TEST(HullIntersect, TransformHullMirrorsKeepOutwardFaces) {
             EXPECT_NEAR(m.planes[f].distance(m.vertices[static_cast<size_t>(v)]), 0, 1e-15);
     }
     EXPECT_EQ(m.vertices[7], (Vec3{-2, 7, 3}));
-    EXPECT_TRUE(hullsOverlap(m, transformHull(m, translation({-1.9, 0, 0}))));
-    EXPECT_FALSE(hullsOverlap(m, transformHull(m, translation({-2.1, 0, 0}))));
+    EXPECT_TRUE(hullsOverlap(m, transformHull(m, translate({-1.9, 0, 0}))));
+    EXPECT_FALSE(hullsOverlap(m, transformHull(m, translate({-2.1, 0, 0}))));
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 // Callers pick a cloud by name (cloudNamed), never by position.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -16,6 +18,7 @@
 #include <vector>
 
 #include "common/geometry.h"
+#include "hull/hull.h"
 
 namespace proxycook::test {
 
@@ -57,6 +60,34 @@ inline const std::vector<Vec3>& cloudNamed(const std::vector<NamedCloud>& clouds
     for (const NamedCloud& cloud : clouds)
         if (cloud.name == name) return cloud.points;
     throw std::out_of_range("no cloud named " + std::string(name));
+}
+
+// Measures the hull tests share.
+// The diagonal of the points' bounding box: the size that tolerances scale with.
+inline double sizeOf(const std::vector<Vec3>& points) {
+    Aabb box;
+    for (const Vec3& p : points)
+        box.add(p);
+    return box.diagonal();
+}
+
+// The tolerance a hull of `points` is checked to: 1e-9 of their size plus 1e-14 of the largest coordinate (the
+// rounding of coordinates far from the origin).
+inline double checkTolerance(const std::vector<Vec3>& points) {
+    double m = 0;
+    for (const Vec3& p : points)
+        m = std::max({m, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+    return 1e-9 * sizeOf(points) + 1e-14 * m;
+}
+
+// The hull's volume by fans of tetrahedra from its first vertex.
+inline double volumeOf(const ConvexHull& hull) {
+    const Vec3 o = hull.vertices[0];
+    double v = 0;
+    for (const auto& f : hull.faces)
+        for (size_t k = 1; k + 1 < f.size(); ++k)
+            v += dot(hull.vertices[f[0]] - o, cross(hull.vertices[f[k]] - o, hull.vertices[f[k + 1]] - o)) / 6;
+    return v;
 }
 
 }  // namespace proxycook::test

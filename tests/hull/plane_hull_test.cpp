@@ -14,35 +14,14 @@ namespace proxycook {
 namespace {
 
 using Cloud = std::vector<Vec3>;
+using test::checkTolerance;
+using test::sizeOf;
+using test::volumeOf;
 
-// The standard clouds (hull/named_clouds.h); this file's near-coplanar cloud is a thin slab 1e-4 thick.
-std::vector<test::NamedCloud> makeClouds(int n) { return test::makeNamedClouds(n, 1e-4); }
-
-double sizeOf(const Cloud& points) {
-    Aabb box;
-    for (const Vec3& p : points)
-        box.add(p);
-    return box.diagonal();
-}
-
-double checkTolerance(const Cloud& points) {
-    double m = 0;
-    for (const Vec3& p : points)
-        m = std::max({m, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
-    return 1e-9 * sizeOf(points) + 1e-14 * m;
-}
-
-double volumeOf(const ConvexHull& hull) {
-    const Vec3 o = hull.vertices[0];
-    double v = 0;
-    for (const auto& f : hull.faces)
-        for (size_t k = 1; k + 1 < f.size(); ++k)
-            v += dot(hull.vertices[f[0]] - o, cross(hull.vertices[f[k]] - o, hull.vertices[f[k + 1]] - o)) / 6;
-    return v;
-}
+// The standard clouds are hull/named_clouds.h's; this file's near-coplanar cloud is a thin slab 1e-4 thick.
 
 TEST(PlaneHull, ContainsEveryPointWithinBudget) {
-    for (const auto& [name, points] : makeClouds(3000)) {
+    for (const auto& [name, points] : test::makeNamedClouds(3000, 1e-4)) {
         SCOPED_TRACE(name);
         const Result<ConvexHull> full = buildFullHull(points);
         ASSERT_TRUE(full.ok());
@@ -75,7 +54,7 @@ TEST(PlaneHull, ContainsEveryPointWithinBudget) {
 }
 
 TEST(PlaneHull, FullPlaneBudgetGivesTheFullHull) {
-    const auto clouds = makeClouds(500);
+    const auto clouds = test::makeNamedClouds(500, 1e-4);
     const Result<ConvexHull> full = buildFullHull(test::cloudNamed(clouds, "cube"));
     ASSERT_TRUE(full.ok());
     const Result<ConvexHull> hull =
@@ -132,7 +111,7 @@ TEST(PlaneHull, OctahedronFromCubePlanes) {
 }
 
 TEST(PlaneHull, Deterministic) {
-    for (const auto& [name, points] : makeClouds(3000)) {
+    for (const auto& [name, points] : test::makeNamedClouds(3000, 1e-4)) {
         const Result<ConvexHull> a = buildPlaneHull(points, 14, 0);
         const Result<ConvexHull> b = buildPlaneHull(points, 14, 0);
         ASSERT_TRUE(a.ok() && b.ok());
@@ -143,7 +122,7 @@ TEST(PlaneHull, Deterministic) {
 }
 
 TEST(PlaneHull, ToleranceUsesFewerPlanes) {
-    const auto clouds = makeClouds(3000);
+    const auto clouds = test::makeNamedClouds(3000, 1e-4);
     const Cloud& sphere = test::cloudNamed(clouds, "sphere");
     const Result<ConvexHull> tight = buildPlaneHull(sphere, 200, 0);
     const Result<ConvexHull> loose = buildPlaneHull(sphere, 200, 0.05);
@@ -173,7 +152,7 @@ TEST(PlaneHull, SliverThinnerThanTheRangeIsRefused) {
 }
 
 TEST(PlaneHull, BadBudget) {
-    const auto clouds = makeClouds(100);
+    const auto clouds = test::makeNamedClouds(100, 1e-4);
     const Result<ConvexHull> r = buildPlaneHull(test::cloudNamed(clouds, "cube"), 3, 0);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().kind, ErrorKind::Usage);

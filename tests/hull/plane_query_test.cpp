@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <numeric>
 #include <random>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "hull/hull.h"
 #include "hull/plane_query.h"
 #include "point_set_generator.h"
+#include "support/test_env.h"
 
 namespace proxycook {
 namespace {
@@ -153,7 +155,10 @@ TEST(PlaneQuery, MatchesBruteForceOnDegenerateAndNonFiniteSets) {
 // planes, at tolerances 0, the usual one, negative and NaN.
 TEST(PlaneQuery, MeasureContainmentMatchesBruteForce) {
     int hulls = 0;
-    for (uint64_t seed = 0; seed < 120; ++seed) {
+    std::vector<uint64_t> seeds(120);
+    std::iota(seeds.begin(), seeds.end(), uint64_t(0));
+    seeds = test::thinnedInSanitizerBuild(seeds, 3);  // all 120 in the Release tree
+    for (const uint64_t seed : seeds) {
         const testgen::PointSet set = testgen::generatePointSet(seed, 3000);
         SCOPED_TRACE(set.name + " seed " + std::to_string(seed));
         std::mt19937_64 rng(seed + 1000);
@@ -177,7 +182,7 @@ TEST(PlaneQuery, MeasureContainmentMatchesBruteForce) {
             }
         }
     }
-    EXPECT_GT(hulls, 60);  // most generated sets have a full hull
+    EXPECT_GT(2 * hulls, static_cast<int>(seeds.size()));  // most generated sets have a full hull
 }
 
 // checkHull passes real hulls; with stray vertices (referenced by no face, so no check before convexity looks at

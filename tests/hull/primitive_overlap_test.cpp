@@ -22,7 +22,7 @@ Mat4 similarity(double scale, Vec3 offset, double angle) {  // scale x rotation 
     return m;
 }
 
-Quat axisAngle(Vec3 axis, double angle) {
+Quat rotationAboutAxis(Vec3 axis, double angle) {
     const Vec3 u = axis / length(axis);
     const double s = std::sin(angle / 2);
     Quat q{u.x * s, u.y * s, u.z * s, std::cos(angle / 2)};
@@ -57,7 +57,7 @@ TEST(PrimitiveOverlap, CapsulesByClosedForm) {
     EXPECT_FALSE(collidersOverlap(*ca, *far, 0.19));
     EXPECT_TRUE(collidersOverlap(*ca, *far, 0.21));
     // A capsule across the first one's top end cap: segments 1.3 apart along y (tip at 1.5), radii 0.5 + 0.25.
-    const CapsuleShape across{{0, 2.3, 0}, axisAngle({0, 0, 1}, M_PI / 2), 2.0, 0.25};
+    const CapsuleShape across{{0, 2.3, 0}, rotationAboutAxis({0, 0, 1}, M_PI / 2), 2.0, 0.25};
     auto cx = primitiveCollider(across, Mat4{});
     EXPECT_NEAR(colliderDistance(*ca, *cx), 1.3 - 0.75, 1e-12);
     // The same pair under a similarity (scale 2, rotated, moved far away): the distance scales by 2.
@@ -75,12 +75,12 @@ TEST(PrimitiveOverlap, TaperedDistanceMatchesDenseSampling) {
     std::uniform_real_distribution<double> u(-1, 1), r(0.05, 0.6);
     for (int trial = 0; trial < 40; ++trial) {
         const TaperedCapsuleShape a{{u(rng), u(rng), u(rng)},
-                                    axisAngle({u(rng), u(rng), u(rng) + 2}, 3 * u(rng)),
+                                    rotationAboutAxis({u(rng), u(rng), u(rng) + 2}, 3 * u(rng)),
                                     0.2 + 0.5 * (u(rng) + 1),
                                     r(rng),
                                     r(rng)};
         const TaperedCapsuleShape b{{u(rng) + 1.5, u(rng), u(rng)},
-                                    axisAngle({u(rng) + 2, u(rng), u(rng)}, 3 * u(rng)),
+                                    rotationAboutAxis({u(rng) + 2, u(rng), u(rng)}, 3 * u(rng)),
                                     0.2 + 0.5 * (u(rng) + 1),
                                     r(rng),
                                     r(rng)};
@@ -104,7 +104,7 @@ TEST(PrimitiveOverlap, RoundAgainstHullMatchesDenseSampling) {
     auto hull = buildFullHull(cube);
     ASSERT_TRUE(hull.ok());
     // A tapered capsule tilted beside the cube's +x face and +x+y edge.
-    const TaperedCapsuleShape t{{2.2, 1.4, 0.3}, axisAngle({1, 0, 1}, 0.6), 0.8, 0.3, 0.15};
+    const TaperedCapsuleShape t{{2.2, 1.4, 0.3}, rotationAboutAxis({1, 0, 1}, 0.6), 0.8, 0.3, 0.15};
     auto c = primitiveCollider(t, Mat4{});
     ASSERT_TRUE(c.ok());
     const double d = colliderHullDistance(*c, *hull);
@@ -126,7 +126,7 @@ TEST(PrimitiveOverlap, RoundAgainstHullMatchesDenseSampling) {
 }
 
 TEST(PrimitiveOverlap, BoundingPolytopeContainsTheShapeTightly) {
-    const TaperedCapsuleShape t{{0.3, -0.2, 5}, axisAngle({1, 2, 3}, 0.9), 0.7, 0.4, 0.25};
+    const TaperedCapsuleShape t{{0.3, -0.2, 5}, rotationAboutAxis({1, 2, 3}, 0.9), 0.7, 0.4, 0.25};
     auto poly = primitiveBoundingPolytope(t);
     ASSERT_TRUE(poly.ok());
     // Dense surface points of the shape (its support points) lie inside, and the polytope is at most 1.2% of a radius

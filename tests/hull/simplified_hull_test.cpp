@@ -17,30 +17,11 @@ namespace proxycook {
 namespace {
 
 using Cloud = std::vector<Vec3>;
+using test::checkTolerance;
+using test::volumeOf;
 
-// The random clouds every budget test runs on; all seeded.
-// The standard clouds (hull/named_clouds.h); this file's near-coplanar cloud is a slab 1e-5 thick (1e-7 is flat).
-std::vector<test::NamedCloud> makeClouds(int n) { return test::makeNamedClouds(n, 1e-5); }
-
-double checkTolerance(const Cloud& points) {
-    Aabb box;
-    double m = 0;
-    for (const Vec3& p : points) {
-        box.add(p);
-        m = std::max({m, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
-    }
-    return 1e-9 * box.diagonal() + 1e-14 * m;
-}
-
-// Signed-tetrahedron volume about the first vertex.
-double volumeOf(const ConvexHull& hull) {
-    const Vec3 o = hull.vertices[0];
-    double v = 0;
-    for (const auto& f : hull.faces)
-        for (size_t k = 1; k + 1 < f.size(); ++k)
-            v += dot(hull.vertices[f[0]] - o, cross(hull.vertices[f[k]] - o, hull.vertices[f[k + 1]] - o)) / 6;
-    return v;
-}
+// The standard clouds are hull/named_clouds.h's; this file's near-coplanar cloud is a slab 1e-5 thick (1e-7 is
+// flat).
 
 // Exactly on or below every face of the full hull (three corners of each polygon span its plane).
 bool insideExactly(const ConvexHull& full, Vec3 p) {
@@ -50,7 +31,7 @@ bool insideExactly(const ConvexHull& full, Vec3 p) {
 }
 
 TEST(SimplifiedHull, BudgetKeptAndInsideFullHullOnRandomClouds) {
-    for (const auto& [name, points] : makeClouds(3000)) {
+    for (const auto& [name, points] : test::makeNamedClouds(3000, 1e-5)) {
         SCOPED_TRACE(name);
         const Result<ConvexHull> full = buildFullHull(points);
         ASSERT_TRUE(full.ok()) << full.error().message();
@@ -82,7 +63,7 @@ TEST(SimplifiedHull, BudgetKeptAndInsideFullHullOnRandomClouds) {
 
 TEST(SimplifiedHull, ExactBudgetOnSphere) {
     // Every sphere point is a full-hull vertex, so the budget is met exactly.
-    const auto clouds = makeClouds(2000);
+    const auto clouds = test::makeNamedClouds(2000, 1e-5);
     const Cloud& sphere = test::cloudNamed(clouds, "sphere");
     for (int n : {4, 7, 16, 64, 255}) {
         const Result<ConvexHull> hull = buildSimplifiedHull(sphere, n, 0);
@@ -94,7 +75,7 @@ TEST(SimplifiedHull, ExactBudgetOnSphere) {
 }
 
 TEST(SimplifiedHull, FullBudgetGivesTheFullHull) {
-    for (const auto& [name, points] : makeClouds(2000)) {
+    for (const auto& [name, points] : test::makeNamedClouds(2000, 1e-5)) {
         SCOPED_TRACE(name);
         const Result<ConvexHull> full = buildFullHull(points);
         const Result<ConvexHull> hull = buildSimplifiedHull(points, 1 << 30, 0);
@@ -148,7 +129,7 @@ TEST(SimplifiedHull, ToleranceStopsOnPerturbedCube) {
 }
 
 TEST(SimplifiedHull, Deterministic) {
-    for (const auto& [name, points] : makeClouds(5000)) {
+    for (const auto& [name, points] : test::makeNamedClouds(5000, 1e-5)) {
         const Result<ConvexHull> a = buildSimplifiedHull(points, 24, 0);
         const Result<ConvexHull> b = buildSimplifiedHull(points, 24, 0);
         ASSERT_TRUE(a.ok() && b.ok());
@@ -159,7 +140,7 @@ TEST(SimplifiedHull, Deterministic) {
 }
 
 TEST(SimplifiedHull, PointsOutsideAreReportedAndBounded) {
-    const auto clouds = makeClouds(4000);
+    const auto clouds = test::makeNamedClouds(4000, 1e-5);
     const Cloud& sphere = test::cloudNamed(clouds, "sphere");
     const Result<ConvexHull> hull = buildSimplifiedHull(sphere, 16, 0);
     ASSERT_TRUE(hull.ok());
@@ -191,15 +172,15 @@ TEST(SimplifiedHull, ErrorLadder) {
     r = buildSimplifiedHull(plane, 8, 0);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().code, "coplanar");
-    Cloud nan = test::cloudNamed(makeClouds(40), "cube");
+    Cloud nan = test::cloudNamed(test::makeNamedClouds(40, 1e-5), "cube");
     nan[7].y = std::nan("");
     r = buildSimplifiedHull(nan, 8, 0);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().code, "non-finite");
-    r = buildSimplifiedHull(test::cloudNamed(makeClouds(40), "cube"), 3, 0);
+    r = buildSimplifiedHull(test::cloudNamed(test::makeNamedClouds(40, 1e-5), "cube"), 3, 0);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().kind, ErrorKind::Usage);
-    r = buildSimplifiedHull(test::cloudNamed(makeClouds(40), "cube"), 8, -1);
+    r = buildSimplifiedHull(test::cloudNamed(test::makeNamedClouds(40, 1e-5), "cube"), 8, -1);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().kind, ErrorKind::Usage);
 }

@@ -18,7 +18,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 Vec3 col(const Mat3& r, int c) { return {r.rows[0][c], r.rows[1][c], r.rows[2][c]}; }
-Vec3 apply(const Mat3& r, Vec3 v) { return col(r, 0) * v.x + col(r, 1) * v.y + col(r, 2) * v.z; }
+Vec3 applyRotation(const Mat3& r, Vec3 v) { return col(r, 0) * v.x + col(r, 1) * v.y + col(r, 2) * v.z; }
 Quat axisAngle(Vec3 axis, double angle) {
     const Vec3 a = axis / length(axis) * std::sin(angle / 2);
     return {a.x, a.y, a.z, std::cos(angle / 2)};
@@ -44,23 +44,23 @@ const Quat kRot = axisAngle({0.4, 0.7, -0.6}, 1.1);
 // A closed mesh of a solid of revolution about local Y: the profile (y, rho) runs from the bottom pole to the top
 // pole; `segments` vertices per ring. Placed at (center, rotation). Oriented outward (checked by the sign of the
 // volume it encloses).
-struct Mesh {
+struct SampledMesh {
     std::vector<Vec3> vertices;
     std::vector<uint32_t> triangles;
 };
 
-Mesh revolve(const std::vector<std::array<double, 2>>& profile, int segments, Vec3 center, Quat rotation) {
+SampledMesh revolve(const std::vector<std::array<double, 2>>& profile, int segments, Vec3 center, Quat rotation) {
     const Mat3 r = quatToMatrix(rotation);
-    Mesh m;
+    SampledMesh m;
     const int rings = static_cast<int>(profile.size()) - 2;
-    m.vertices.push_back(center + apply(r, {0, profile.front()[0], 0}));
+    m.vertices.push_back(center + applyRotation(r, {0, profile.front()[0], 0}));
     for (int k = 1; k <= rings; ++k)
         for (int j = 0; j < segments; ++j) {
             const double a = 2 * kPi * j / segments;
-            m.vertices.push_back(center +
-                                 apply(r, {profile[k][1] * std::cos(a), profile[k][0], profile[k][1] * std::sin(a)}));
+            m.vertices.push_back(
+                center + applyRotation(r, {profile[k][1] * std::cos(a), profile[k][0], profile[k][1] * std::sin(a)}));
         }
-    m.vertices.push_back(center + apply(r, {0, profile.back()[0], 0}));
+    m.vertices.push_back(center + applyRotation(r, {0, profile.back()[0], 0}));
     const uint32_t top = static_cast<uint32_t>(m.vertices.size() - 1);
     auto ring = [&](int k, int j) { return static_cast<uint32_t>(1 + (k - 1) * segments + (j % segments)); };
     for (int j = 0; j < segments; ++j) {
@@ -123,7 +123,8 @@ TEST(ShapeMass, BoxMatchesHullSummation) {
     const Mat3 r = quatToMatrix(kRot);
     std::vector<Vec3> corners;
     for (int i = 0; i < 8; ++i)
-        corners.push_back(kFar + apply(r, {(i & 1 ? 1 : -1) * 1.5, (i & 2 ? 1 : -1) * 0.75, (i & 4 ? 1 : -1) * 3.0}));
+        corners.push_back(kFar +
+                          applyRotation(r, {(i & 1 ? 1 : -1) * 1.5, (i & 2 ? 1 : -1) * 0.75, (i & 4 ? 1 : -1) * 3.0}));
     Result<ConvexHull> hull = buildFullHull(corners);
     ASSERT_TRUE(hull.ok());
     Result<MassProperties> ref = computeHullMass(*hull, 2);
@@ -169,7 +170,7 @@ void expectTessellationConverges(const Primitive& shape, double h, double r1, do
     const Vec3 center = std::visit([](const auto& s) { return s.center; }, shape);
     double previous = HUGE_VAL;
     for (int n : {16, 64, 256}) {
-        const Mesh mesh = revolve(taperedProfile(h, r1, r2, n / 2), n, center, kRot);
+        const SampledMesh mesh = revolve(taperedProfile(h, r1, r2, n / 2), n, center, kRot);
         Result<MassProperties> ref = computeMeshMass(mesh.vertices, mesh.triangles, 1.5);
         ASSERT_TRUE(ref.ok()) << ref.error().message();
         const double ev = std::fabs(ref->volume - exact.volume) / exact.volume;

@@ -219,7 +219,7 @@ struct Rig {
     Partition partition;
 };
 
-Rig makeRig(std::mt19937_64* rng = nullptr) {
+Rig makeLimitRig(std::mt19937_64* rng = nullptr) {
     Rig rig;
     const std::vector<int> parents{-1, 0, 1, 2, 3, 1};
     const std::vector<Vec3> offsets{{0, 1, 0}, {0, 0.5, 0}, {0.1, 0.2, 0}, {0, 0.3, 0.05}, {0, 0.3, 0}, {0.2, 0.1, 0}};
@@ -258,7 +258,7 @@ Vec3 column(const Quat& q, int i) {
 
 TEST(JointFrame, RightHandedTwistTowardsChildrenAndLeafFallback) {
     std::mt19937_64 rng(5);
-    const Rig rig = makeRig(&rng);
+    const Rig rig = makeLimitRig(&rng);
     std::vector<Mat4> world(rig.scene.nodes.size());
     for (size_t i = 0; i < world.size(); ++i)
         world[i] = rig.scene.nodes[i].parent < 0
@@ -403,7 +403,7 @@ TEST(JointLimits, EverySampledPoseLiesWithinItsLimits) {
     for (uint64_t seed = 10; seed < 50; ++seed) {
         SCOPED_TRACE(seed);
         std::mt19937_64 rng(seed);
-        const Rig rig = makeRig(&rng);
+        const Rig rig = makeLimitRig(&rng);
         const std::vector<Animation> anims = randomAnimations(rng, 3);
         JointLimitSettings settings;
         settings.margin_deg = seed % 2 ? 10 : 0;  // also with no margin: the extremes sit on the limits
@@ -464,7 +464,7 @@ TEST(JointLimits, EverySampledPoseLiesWithinItsLimits) {
 }
 
 TEST(JointLimits, ObservedRangePlusMarginAndDefaults) {
-    Rig rig = makeRig();
+    Rig rig = makeLimitRig();
     // One animation twisting node 4 (body 3's node) about body 3's twist axis from -20 to +40 degrees, and nothing
     // else: body 3 gets exactly that twist range plus the margin; the others get the defaults.
     const JointFrame f3 = computeJointFrame(rig.partition, 3, {0, 1, 0});
@@ -514,7 +514,7 @@ TEST(JointLimits, RestPoseOffTheBindPoseIsMeasuredFromTheBindPose) {
     // animation holds node 4 still while only rotating an unrelated node (5, another chain). Body 3's chain is not
     // animated, so it gets the defaults; once node 4 itself is animated to hold the new rest rotation, the observed
     // twist is exactly that offset from the bind pose (and the bind pose, r = identity, is inside too).
-    Rig rig = makeRig();
+    Rig rig = makeLimitRig();
     const JointFrame f3 = computeJointFrame(rig.partition, 3, {0, 1, 0});
     const Vec3 axis = column(f3.orientation_in_child, 0);
     const Quat held = quatMultiply(f3.bind_relative, quatFromAxisAngle(axis, -30 * kPi / 180));
@@ -634,7 +634,7 @@ TEST(JointLimits, MarginClampsToTheMetricRange) {
 
 TEST(JointLimits, DeterministicAndSettingsChecked) {
     std::mt19937_64 rng(40);
-    const Rig rig = makeRig(&rng);
+    const Rig rig = makeLimitRig(&rng);
     const std::vector<Animation> anims = randomAnimations(rng, 2);
     const std::vector<Vec3> fallback(rig.partition.bodies.size(), Vec3{1, 0, 0});
     auto a = computeJointLimits(rig.scene, anims, rig.partition, fallback, {});
