@@ -6,64 +6,101 @@
 // errors: [{ code, message, pointer }], warnings: [...] }.
 // Exit: 0 when numErrors == 0; 1 when the validator found errors; 2 usage or I/O error (or the validator refused
 // the input outright, e.g. an unrecognisable format).
+// Also a module: judge(args) returns { status, out, err }, what the command prints and its exit code, for
+// tools/judge-server.mjs. Relative paths resolve against process.cwd().
 import { readFile } from 'node:fs/promises';
+import { realpathSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { basename, dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
+// A usage or I/O error: judge() turns it into exit 2 with the message on stderr.
+class Fail extends Error {}
 function fail(message) {
-  process.stderr.write(`validate-gltf: ${message}\n`);
-  process.exit(2);
+  throw new Fail(message);
 }
-
-const args = process.argv.slice(2);
-if (args.length !== 1 || args[0].startsWith('-')) fail('usage: node tools/validate-gltf.mjs FILE.gltf|FILE.glb');
-const file = resolve(args[0]);
-const folder = dirname(file);
 
 const require = createRequire(join(dirname(fileURLToPath(import.meta.url)), '..', 'node_modules', 'placeholder.js'));
-let validator;
-try {
-  validator = require('gltf-validator');
-} catch (e) {
-  fail(`cannot load gltf-validator from node_modules (run tools/setup): ${e.message}`);
+let validator;  // the gltf-validator module once loaded (it keeps no state between validateBytes calls)
+
+async function run(args, write) {
+  if (args.length !== 1 || args[0].startsWith('-')) fail('usage: node tools/validate-gltf.mjs FILE.gltf|FILE.glb');
+  const file = resolve(args[0]);
+  const folder = dirname(file);
+
+  if (!validator) {
+    try {
+      validator = require('gltf-validator');
+    } catch (e) {
+      fail(`cannot load gltf-validator from node_modules (run tools/setup): ${e.message}`);
+    }
+  }
+
+  let bytes;
+  try {
+    bytes = new Uint8Array(await readFile(file));
+  } catch (e) {
+    fail(`cannot read ${args[0]}: ${e.message}`);
+  }
+
+  const lower = file.toLowerCase();
+  const options = {
+    uri: basename(file),
+    maxIssues: 0,  // 0: no limit
+    externalResourceFunction: async (uri) => new Uint8Array(await readFile(resolve(folder, decodeURIComponent(uri)))),
+  };
+  if (lower.endsWith('.glb')) options.format = 'glb';
+  else if (lower.endsWith('.gltf')) options.format = 'gltf';
+
+  let report;
+  try {
+    report = await validator.validateBytes(bytes, options);
+  } catch (e) {
+    fail(`${args[0]}: validator refused the input: ${e}`);
+  }
+
+  const issues = report.issues;
+  const pick = (severity) =>
+    issues.messages.filter((m) => m.severity === severity).map((m) => ({ code: m.code, message: m.message, pointer: m.pointer ?? null }));
+  const summary = {
+    file: args[0],
+    numErrors: issues.numErrors,
+    numWarnings: issues.numWarnings,
+    numInfos: issues.numInfos,
+    numHints: issues.numHints,
+    truncated: issues.truncated,
+    errors: pick(0),
+    warnings: pick(1),
+  };
+  write(`${JSON.stringify(summary, null, 2)}\n`);
+  return issues.numErrors === 0 ? 0 : 1;
 }
 
-let bytes;
-try {
-  bytes = new Uint8Array(await readFile(file));
-} catch (e) {
-  fail(`cannot read ${args[0]}: ${e.message}`);
+// args: the command's arguments (process.argv.slice(2)). Returns { status, out, err }. Exceptions other than
+// usage / I/O errors (a bug) propagate.
+export async function judge(args, stdinText = '') {
+  void stdinText;  // this judge reads no stdin
+  const out = [];
+  try {
+    const status = await run(args, (text) => out.push(text));
+    return { status, out: out.join(''), err: '' };
+  } catch (e) {
+    if (!(e instanceof Fail)) throw e;
+    return { status: 2, out: out.join(''), err: `validate-gltf: ${e.message}\n` };
+  }
 }
 
-const lower = file.toLowerCase();
-const options = {
-  uri: basename(file),
-  maxIssues: 0,  // 0: no limit
-  externalResourceFunction: async (uri) => new Uint8Array(await readFile(resolve(folder, decodeURIComponent(uri)))),
-};
-if (lower.endsWith('.glb')) options.format = 'glb';
-else if (lower.endsWith('.gltf')) options.format = 'gltf';
-
-let report;
-try {
-  report = await validator.validateBytes(bytes, options);
-} catch (e) {
-  fail(`${args[0]}: validator refused the input: ${e}`);
+function isMain() {
+  try {
+    return realpathSync(process.argv[1]) === realpathSync(fileURLToPath(import.meta.url));
+  } catch {
+    return false;
+  }
 }
-
-const issues = report.issues;
-const pick = (severity) =>
-  issues.messages.filter((m) => m.severity === severity).map((m) => ({ code: m.code, message: m.message, pointer: m.pointer ?? null }));
-const summary = {
-  file: args[0],
-  numErrors: issues.numErrors,
-  numWarnings: issues.numWarnings,
-  numInfos: issues.numInfos,
-  numHints: issues.numHints,
-  truncated: issues.truncated,
-  errors: pick(0),
-  warnings: pick(1),
-};
-process.stdout.write(`${JSON.stringify(summary, null, 2)}\n`);
-process.exit(issues.numErrors === 0 ? 0 : 1);
+if (isMain()) {
+  const { status, out, err } = await judge(process.argv.slice(2));
+  // exitCode, not process.exit(): exiting at once could cut a long report written to a pipe.
+  process.stdout.write(out);
+  process.stderr.write(err);
+  process.exitCode = status;
+}

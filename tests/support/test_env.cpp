@@ -3,6 +3,8 @@
 #include <fcntl.h>
 #include <openssl/evp.h>
 #include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,10 +13,13 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
+
+#include <nlohmann/json.hpp>
 
 namespace proxycook::test {
 
@@ -196,15 +201,105 @@ std::string replaceAll(std::string text, const std::string& from, const std::str
     return text;
 }
 
+// ---- The judge server ----------------------------------------------------------------------------------------------
+// Starting node, loading gltf-validator / ajv and compiling the schemas cost 0.5-1 s of CPU per judge call, the
+// judging itself tens of milliseconds. With PROXYCOOK_JUDGE_SERVER=SOCKET (tools/test starts tools/judge-server.mjs
+// on build/judge-server.sock) the validators it serves run in that one long-lived node process instead, which
+// returns exactly what the command prints and its exit code. Anything else (another judge, no server, a refused or
+// malformed answer, a judge that crashed) runs the command as before.
+
+bool isServedJudge(const std::vector<std::string>& argv) {
+    if (!isJudge(argv)) return false;
+    const std::string name = fs::path(argv[1]).filename().string();
+    return name == "validate-gltf.mjs" || name == "validate-json.mjs" || name == "validate-physics.mjs";
+}
+
+// Writes all of `bytes`; false on any error (MSG_NOSIGNAL: a server gone away is an error, not SIGPIPE).
+bool sendAll(int fd, const std::string& bytes) {
+    size_t sent = 0;
+    while (sent < bytes.size()) {
+        const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return false;
+        sent += static_cast<size_t>(n);
+    }
+    return true;
+}
+
 ProcessResult runProcessUncached(const std::vector<std::string>& argv, const std::string& stdin_text);
+
+// The judge server when PROXYCOOK_JUDGE_SERVER is set and answers, else a spawned process.
+ProcessResult runServedOrSpawned(const std::vector<std::string>& argv, const std::string& stdin_text) {
+    const char* server = std::getenv("PROXYCOOK_JUDGE_SERVER");
+    if (server && *server)
+        if (auto served = askJudgeServer(server, argv, stdin_text)) return *std::move(served);
+    return runProcessUncached(argv, stdin_text);
+}
 
 }  // namespace
 
+std::optional<ProcessResult> askJudgeServer(const fs::path& socket_path, const std::vector<std::string>& argv,
+                                            const std::string& stdin_text) {
+    if (!isServedJudge(argv)) return std::nullopt;
+    std::string request;
+    try {
+        nlohmann::json args = nlohmann::json::array();
+        for (size_t i = 2; i < argv.size(); ++i)
+            args.push_back(argv[i]);
+        const nlohmann::json body = {{"script", fs::path(argv[1]).filename().string()},
+                                     {"args", args},
+                                     {"stdin", stdin_text},
+                                     {"cwd", fs::current_path().string()},
+                                     {"dir", fs::path(argv[1]).parent_path().string()}};
+        request = body.dump() + "\n";
+    } catch (const std::exception&) {
+        return std::nullopt;  // bytes that are not UTF-8 (JSON cannot carry them), or no current directory
+    }
+    sockaddr_un address{};
+    address.sun_family = AF_UNIX;
+    const std::string path = socket_path.string();
+    if (path.size() >= sizeof address.sun_path) return std::nullopt;
+    std::memcpy(address.sun_path, path.c_str(), path.size() + 1);
+    const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (fd < 0) return std::nullopt;
+    struct Closer {
+        int fd;
+        ~Closer() { ::close(fd); }
+    } closer{fd};
+    if (::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) return std::nullopt;
+    if (!sendAll(fd, request)) return std::nullopt;
+    // The answer is one JSON line, then the server closes: read to EOF (a validator's full report can be MBs).
+    std::string answer;
+    char buffer[65536];
+    for (;;) {
+        const ssize_t n = ::read(fd, buffer, sizeof buffer);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) return std::nullopt;
+        if (n == 0) break;
+        answer.append(buffer, static_cast<size_t>(n));
+    }
+    const nlohmann::json reply = nlohmann::json::parse(answer, nullptr, /*allow_exceptions=*/false);
+    if (!reply.is_object() || !reply.contains("status") || !reply["status"].is_number_integer() ||
+        !reply.contains("out") || !reply["out"].is_string() || !reply.contains("err") || !reply["err"].is_string())
+        return std::nullopt;
+    // status < 0: not served; "crashed": the judge threw, and only the command itself shows what it then does.
+    if (reply["status"].get<int>() < 0 || (reply.contains("crashed") && reply["crashed"] != false)) return std::nullopt;
+    ProcessResult result;
+    result.exit_code = reply["status"].get<int>();
+    result.out = reply["out"].get<std::string>();
+    result.err = reply["err"].get<std::string>();
+    return result;
+}
+
+ProcessResult spawnProcess(const std::vector<std::string>& argv, const std::string& stdin_text) {
+    return runProcessUncached(argv, stdin_text);
+}
+
 ProcessResult runProcess(const std::vector<std::string>& argv, const std::string& stdin_text) {
     const char* cache_env = std::getenv("PROXYCOOK_JUDGE_CACHE");
-    if (!cache_env || !*cache_env || !isJudge(argv)) return runProcessUncached(argv, stdin_text);
+    if (!cache_env || !*cache_env || !isJudge(argv)) return runServedOrSpawned(argv, stdin_text);
     const std::string key = judgeKey(argv, stdin_text);
-    if (key.empty()) return runProcessUncached(argv, stdin_text);
+    if (key.empty()) return runServedOrSpawned(argv, stdin_text);
     const fs::path entry = fs::path(cache_env) / key;
     const auto paths = judgePaths(argv);
     std::error_code ec;
@@ -220,7 +315,7 @@ ProcessResult runProcess(const std::vector<std::string>& argv, const std::string
         }
         return hit;
     }
-    ProcessResult result = runProcessUncached(argv, stdin_text);
+    ProcessResult result = runServedOrSpawned(argv, stdin_text);
     if (result.exit_code != 0 && result.exit_code != 1) return result;
     std::string out = result.out, err = result.err;
     for (const auto& [path, placeholder] : paths) {

@@ -31,8 +31,18 @@ struct ProcessResult {
     std::string err;     // stderr
 };
 
-// Runs argv[0] with the arguments (no shell), optional stdin text, and collects both streams.
+// Runs argv[0] with the arguments (no shell), optional stdin text, and collects both streams. The outside judges
+// (node <sourceDir>/tools/*.mjs) go through the judge cache when PROXYCOOK_JUDGE_CACHE names a folder, and the
+// validators tools/judge-server.mjs serves go to it when PROXYCOOK_JUDGE_SERVER names its socket (test_env.cpp).
 ProcessResult runProcess(const std::vector<std::string>& argv, const std::string& stdin_text = {});
+// Always spawns argv[0]: neither the judge cache nor the judge server.
+ProcessResult spawnProcess(const std::vector<std::string>& argv, const std::string& stdin_text = {});
+// Asks the judge server listening on `socket` (tools/judge-server.mjs) to run argv, a served validator
+// (node <sourceDir>/tools/validate-{gltf,json,physics}.mjs ARGS...), in the current directory. Nothing when argv is
+// not one, the socket cannot be reached, the answer is malformed or refused ("not served"), the judge crashed, or
+// argv / the current directory are not UTF-8: the caller then runs the command itself.
+std::optional<ProcessResult> askJudgeServer(const std::filesystem::path& socket, const std::vector<std::string>& argv,
+                                            const std::string& stdin_text = {});
 // Runs the proxycook binary with these arguments.
 ProcessResult runProxycook(const std::vector<std::string>& args);
 // Runs tools/validate-physics.mjs (the KHR physics and implicit-shape schemas, by ajv) on a .gltf/.glb. Returns
