@@ -165,9 +165,10 @@ TEST_F(JudgeServer, JsonValidatorAnswersAsTheCommand) {
 
     // --ref: a schema referring to another by $id, with and without it.
     writeFile(dir / "main.schema.json", R"({"$schema": "https://json-schema.org/draft/2020-12/schema",
-        "$id": "https://example.com/main.schema.json", "$ref": "other.schema.json"})");
+        "$id": "https://example.com/main.schema.json", "$ref": "https://example.com/other.schema.json"})");
     writeFile(dir / "other.schema.json", R"({"$schema": "https://json-schema.org/draft/2020-12/schema",
-        "$id": "https://example.com/other.schema.json", "type": "object", "required": ["a"]})");
+        "$id": "https://example.com/other.schema.json", "type": "object",
+        "properties": {"a": {"type": "integer"}}, "required": ["a"]})");
     const std::string main_schema = (dir / "main.schema.json").string(), other = (dir / "other.schema.json").string();
     expectSame({"node", script, main_schema, (dir / "doc.json").string(), "--ref", other}, 0, "with --ref");
     expectSame({"node", script, main_schema, (dir / "empty.json").string(), "--ref", other}, 1, "with --ref, invalid");
