@@ -62,10 +62,6 @@ endif()
 # tools/test's sanitizer tree sets -O0: its test code mostly starts processes and compares results, and at -O0 it
 # compiles ~2.5x faster under ASan while the library code it calls stays at -O1.
 set(PROXYCOOK_TEST_CODE_OPTIONS "" CACHE STRING "Extra compile options for tests/, tools/ and fuzz/ code")
-# Extra compile options for the stages that format rather than compute, cli/ (options, scheduling, messages) and
-# export/ (writing and reading the output formats): tools/test's sanitizer tree sets -O0 for them, which compiles
-# them 2.4x faster, while the stages the corpus cooks spend their time in (io, skin, hull, mass, cook) stay at -O1.
-set(PROXYCOOK_FORMAT_STAGE_OPTIONS "" CACHE STRING "Extra compile options for src/cli and src/export")
 # tools/test builds its sanitizer tree as a unity build (CMAKE_UNITY_BUILD=ON): translation units of up to 8 files
 # of one target, which parse the shared headers (CGAL, nlohmann, gtest) once. At -O0 the test code's compile is mostly
 # parsing and it took a third of the time. File-scope names therefore stay unique within a target, including
@@ -102,7 +98,6 @@ proxycook_stage(proxycook_hull hull proxycook_common PRIVATE CGAL::CGAL)
 proxycook_stage(proxycook_mass mass proxycook_common proxycook_hull PRIVATE Eigen3::Eigen)
 proxycook_stage(proxycook_export export proxycook_common proxycook_hull proxycook_mass proxycook_io
                 PRIVATE nlohmann_json::nlohmann_json OpenMeshCore)
-target_compile_options(proxycook_export PRIVATE ${PROXYCOOK_FORMAT_STAGE_OPTIONS})
 proxycook_stage(proxycook_cook cook proxycook_io proxycook_skin proxycook_hull proxycook_mass proxycook_export
                 Threads::Threads)
 # Only version.cpp sees the version, so that a version bump recompiles one file.
@@ -111,7 +106,7 @@ set_source_files_properties(src/common/version.cpp PROPERTIES COMPILE_DEFINITION
 
 file(GLOB cli_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/cli/*.cpp")
 add_executable(proxycook ${cli_sources})
-target_compile_options(proxycook PRIVATE ${PROXYCOOK_WARNINGS} ${PROXYCOOK_FORMAT_STAGE_OPTIONS})
+target_compile_options(proxycook PRIVATE ${PROXYCOOK_WARNINGS})
 target_link_libraries(proxycook PRIVATE proxycook_cook CLI11::CLI11 nlohmann_json::nlohmann_json)
 set(proxycook_binary "$<TARGET_FILE:proxycook>")
 
