@@ -8,15 +8,14 @@
 // file, malformed JSON, a schema ajv rejects, missing node_modules).
 // Also a module: judge(args) returns { status, out, err }, what the command prints and its exit code, for
 // tools/judge-server.mjs. Relative paths resolve against process.cwd().
-import { readFileSync, realpathSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { Fail, makeJudge, runAsCommand } from './judge-command.mjs';
 
 const usage = 'usage: node tools/validate-json.mjs SCHEMA.json FILE.json [FILE.json ...] [--ref OTHER.schema.json ...]';
 
-// A usage or I/O error: judge() turns it into exit 2 with the message on stderr.
-class Fail extends Error {}
 function fail(message) {
   throw new Fail(message);
 }
@@ -129,31 +128,7 @@ function run(args, write) {
   return invalid ? 1 : 0;
 }
 
-// args: the command's arguments (process.argv.slice(2)). Returns { status, out, err }. Exceptions other than
-// usage / I/O errors (a bug) propagate.
-export async function judge(args, stdinText = '') {
-  void stdinText;  // this judge reads no stdin
-  const out = [];
-  try {
-    const status = run(args, (text) => out.push(text));
-    return { status, out: out.join(''), err: '' };
-  } catch (e) {
-    if (!(e instanceof Fail)) throw e;
-    return { status: 2, out: out.join(''), err: `validate-json: ${e.message}\n` };
-  }
-}
+// judge(args, stdinText) -> { status, out, err }: what the command prints and its exit code (tools/judge-command.mjs).
+export const judge = makeJudge('validate-json', run);
 
-function isMain() {
-  try {
-    return realpathSync(process.argv[1]) === realpathSync(fileURLToPath(import.meta.url));
-  } catch {
-    return false;
-  }
-}
-if (isMain()) {
-  const { status, out, err } = await judge(process.argv.slice(2));
-  // exitCode, not process.exit(): exiting at once could cut a long report written to a pipe.
-  process.stdout.write(out);
-  process.stderr.write(err);
-  process.exitCode = status;
-}
+await runAsCommand(import.meta.url, judge);

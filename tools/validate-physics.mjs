@@ -17,14 +17,13 @@
 // Exit: 0 no errors; 1 errors; 2 usage or I/O error.
 // Also a module: judge(args) returns { status, out, err }, what the command prints and its exit code, for
 // tools/judge-server.mjs. Relative paths (the file, --specs) resolve against process.cwd().
-import { readFileSync, readdirSync, realpathSync } from 'node:fs';
+import { readFileSync, readdirSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { Fail, makeJudge, runAsCommand } from './judge-command.mjs';
 
 const here = dirname(fileURLToPath(import.meta.url));
-// A usage or I/O error: judge() turns it into exit 2 with the message on stderr.
-class Fail extends Error {}
 function fail(message) {
   throw new Fail(message);
 }
@@ -241,31 +240,7 @@ function run(args, write) {
   return errors.length ? 1 : 0;
 }
 
-// args: the command's arguments (process.argv.slice(2)). Returns { status, out, err }. Exceptions other than
-// usage / I/O errors (a bug, e.g. a document whose nodes are not an array) propagate.
-export async function judge(args, stdinText = '') {
-  void stdinText;  // this judge reads no stdin
-  const out = [];
-  try {
-    const status = run(args, (text) => out.push(text));
-    return { status, out: out.join(''), err: '' };
-  } catch (e) {
-    if (!(e instanceof Fail)) throw e;
-    return { status: 2, out: out.join(''), err: `validate-physics: ${e.message}\n` };
-  }
-}
+// judge(args, stdinText) -> { status, out, err }: what the command prints and its exit code (tools/judge-command.mjs).
+export const judge = makeJudge('validate-physics', run);
 
-function isMain() {
-  try {
-    return realpathSync(process.argv[1]) === realpathSync(fileURLToPath(import.meta.url));
-  } catch {
-    return false;
-  }
-}
-if (isMain()) {
-  const { status, out, err } = await judge(process.argv.slice(2));
-  // exitCode, not process.exit(): exiting at once would cut a long report written to a pipe at 64 KiB.
-  process.stdout.write(out);
-  process.stderr.write(err);
-  process.exitCode = status;
-}
+await runAsCommand(import.meta.url, judge);
