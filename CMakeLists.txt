@@ -64,8 +64,8 @@ endif()
 set(PROXYCOOK_TEST_CODE_OPTIONS "" CACHE STRING "Extra compile options for tests/, tools/ and fuzz/ code")
 # tools/test builds its sanitizer tree as a unity build (CMAKE_UNITY_BUILD=ON): translation units of up to 8 files
 # of one target, which parse the shared headers (CGAL, nlohmann, gtest) once. At -O0 the test code's compile is mostly
-# parsing and it took a third of the time. File-scope names therefore stay unique within a target, including
-# those of anonymous namespaces (a target that cannot opt out with UNITY_BUILD OFF).
+# parsing and it took a third of the time. File-scope names therefore stay unique within a target, those of
+# anonymous namespaces included, unless the target opts out with UNITY_BUILD OFF.
 
 # proxycook_stage(NAME DIR [DEPS...]): a static library of every .cpp in src/DIR.
 function(proxycook_stage name dir)

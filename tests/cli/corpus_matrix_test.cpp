@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_test_helpers.h"
 #include "support/test_env.h"
 
 namespace proxycook::test {
@@ -17,19 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
-
-// Every .gltf/.glb under the corpus whose JSON names a skin, in path order (a byte search: the JSON chunk of a .glb
-// and a .gltf both hold the key; a false positive would only add a model, which must then cook too).
-std::vector<fs::path> skinnedModels() {
-    std::vector<fs::path> models;
-    for (const auto& entry : fs::recursive_directory_iterator(corpusDir())) {
-        const fs::path p = entry.path();
-        if (p.extension() != ".gltf" && p.extension() != ".glb") continue;
-        if (readFile(p).find("\"skins\"") != std::string::npos) models.push_back(p);
-    }
-    std::sort(models.begin(), models.end());
-    return models;
-}
 
 struct MatrixMode {
     std::string name;
@@ -53,7 +41,7 @@ std::vector<MatrixMode> matrixModes() {
 
 TEST(CorpusMatrix, EverySkinnedModelCooksInEveryModeAndValidates) {
     PROXYCOOK_REQUIRE_CORPUS();
-    const std::vector<fs::path> models = thinnedInSanitizerBuild(skinnedModels(), 3);
+    const std::vector<fs::path> models = thinnedInSanitizerBuild(skinnedCorpusModels(), 3);
     ASSERT_GE(models.size(), 10u) << "the corpus should hold the skinned Khronos samples";
     for (const MatrixMode& mode : matrixModes()) {
         SCOPED_TRACE(mode.name);

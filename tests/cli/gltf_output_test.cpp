@@ -4,8 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdint>
-#include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -58,35 +56,6 @@ void cookAndCheck(const fs::path& input, const fs::path& dir, const std::vector<
 
 // The generated characters of testdata/ the glTF tests cook.
 const char* const kGeneratedCharacters[] = {"boxman.glb", "boxman.gltf", "layouts.gltf", "boxman_offset.glb"};
-
-// Whether a .gltf/.glb declares a skin: a non-empty "skins" array in its JSON (a .glb's first chunk). Read here
-// rather than by `proxycook inspect`, which cost a sanitized process per corpus file in each of the three tests that
-// list the models (about 13 s each); Cli.EveryCorpusSkinnedModelCooksAndValidates inspects every corpus file.
-bool declaresSkin(const fs::path& file) {
-    std::string text = readFile(file);
-    if (file.extension() == ".glb") {
-        EXPECT_GE(text.size(), 20u) << file;
-        if (text.size() < 20) return false;
-        uint32_t length = 0;
-        std::memcpy(&length, text.data() + 12, 4);  // the JSON chunk's length (little-endian, as x86 is)
-        text = text.substr(20, length);
-    }
-    const Json doc = Json::parse(text, nullptr, false);
-    EXPECT_FALSE(doc.is_discarded()) << file;
-    return !doc.is_discarded() && doc.contains("skins") && !doc["skins"].empty();
-}
-
-// Every .gltf/.glb of the corpus with a skin, in path order.
-std::vector<fs::path> skinnedCorpusModels() {
-    std::vector<fs::path> models;
-    for (const auto& entry : fs::recursive_directory_iterator(corpusDir())) {
-        const fs::path input = entry.path();
-        if (input.extension() != ".gltf" && input.extension() != ".glb") continue;
-        if (declaresSkin(input)) models.push_back(input);
-    }
-    std::sort(models.begin(), models.end());
-    return models;
-}
 
 TEST(GltfOutput, GeneratedCharactersCookToValidGltf) {
     if (nodeModulesDir().empty()) GTEST_SKIP() << "node_modules missing (run tools/setup)";

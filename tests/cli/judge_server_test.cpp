@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "cli/cli_test_helpers.h"
 #include "support/test_env.h"
 
 namespace proxycook::test {
@@ -22,8 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string tool(const std::string& name) { return (sourceDir() / "tools" / name).string(); }
-
-bool haveNode() { return spawnProcess({"node", "--version"}).exit_code == 0; }
 
 // The current directory for one scope (relative-path cases), restored on exit.
 struct InDirectory {
@@ -40,7 +39,7 @@ protected:
     static inline fs::path socket_;
 
     static void SetUpTestSuite() {
-        if (nodeModulesDir().empty() || !haveNode()) return;
+        if (!haveNodeTools()) return;
         // A short path: sun_path holds 108 bytes and the build tree may be deep.
         socket_ = fs::temp_directory_path() / ("proxycook-judge-test-" + std::to_string(::getpid()) + ".sock");
         const std::string script = tool("judge-server.mjs"), socket = socket_.string();
@@ -70,7 +69,7 @@ protected:
     }
 
     void SetUp() override {
-        if (nodeModulesDir().empty() || !haveNode())
+        if (!haveNodeTools())
             GTEST_SKIP() << "node or node_modules missing (run tools/setup); skipping judge server test";
         ASSERT_GT(pid_, 0);
     }

@@ -19,7 +19,8 @@ using Cloud = std::vector<Vec3>;
 using test::checkTolerance;
 using test::volumeOf;
 
-// The standard clouds are hull/named_clouds.h's; this file's near-coplanar cloud is a slab 1e-3 thick.
+// The standard clouds are hull/named_clouds.h's; this file's near-coplanar one is a slab of this half-thickness.
+constexpr double kSlabHalfThickness = 1e-3;
 
 int triangleCount(const ConvexHull& hull) {
     int t = 0;
@@ -29,7 +30,7 @@ int triangleCount(const ConvexHull& hull) {
 }
 
 TEST(QuantizePlanes, StillContainsEveryPoint) {
-    for (const auto& [name, points] : test::makeNamedClouds(2000, 1e-3)) {
+    for (const auto& [name, points] : test::makeNamedClouds(2000, kSlabHalfThickness)) {
         SCOPED_TRACE(name);
         const Result<ConvexHull> full = buildFullHull(points);
         ASSERT_TRUE(full.ok());
@@ -56,7 +57,7 @@ TEST(QuantizePlanes, StillContainsEveryPoint) {
 }
 
 TEST(QuantizePlanes, CoarseGridMergesVerticesAndKeepsNormalsIntegral) {
-    const Cloud sphere = test::cloudNamed(test::makeNamedClouds(3000, 1e-3), "sphere");
+    const Cloud sphere = test::cloudNamed(test::makeNamedClouds(3000, kSlabHalfThickness), "sphere");
     const Result<ConvexHull> full = buildFullHull(sphere);
     ASSERT_TRUE(full.ok());
     const Result<ConvexHull> q = quantizePlanes(*full, 3, sphere);
@@ -94,7 +95,7 @@ TEST(QuantizePlanes, AxisAlignedBoxIsExact) {
 }
 
 TEST(QuantizePlanes, BadK) {
-    const Cloud cube = test::cloudNamed(test::makeNamedClouds(100, 1e-3), "cube");
+    const Cloud cube = test::cloudNamed(test::makeNamedClouds(100, kSlabHalfThickness), "cube");
     const Result<ConvexHull> full = buildFullHull(cube);
     ASSERT_TRUE(full.ok());
     EXPECT_EQ(quantizePlanes(*full, 0, cube).error().kind, ErrorKind::Usage);
@@ -112,7 +113,7 @@ TEST(EngineLimits, KnownValues) {
 }
 
 TEST(BuildHull, EngineLimitForcesCoarserHullWithWarning) {
-    const Cloud sphere = test::cloudNamed(test::makeNamedClouds(3000, 1e-3), "sphere");
+    const Cloud sphere = test::cloudNamed(test::makeNamedClouds(3000, kSlabHalfThickness), "sphere");
     struct Case {
         Engine engine;
         HullMode mode;
@@ -152,7 +153,7 @@ TEST(BuildHull, EngineLimitForcesCoarserHullWithWarning) {
 }
 
 TEST(BuildHull, NoWarningWhenWithinLimits) {
-    const Cloud cube = test::cloudNamed(test::makeNamedClouds(2000, 1e-3), "cube");
+    const Cloud cube = test::cloudNamed(test::makeNamedClouds(2000, kSlabHalfThickness), "cube");
     HullSettings settings;
     settings.mode = HullMode::Simplified;
     settings.max_vertices = 32;
@@ -168,7 +169,7 @@ TEST(BuildHull, NoWarningWhenWithinLimits) {
 }
 
 TEST(BuildHull, ModesAndQuantizeAgree) {
-    for (const auto& [name, points] : test::makeNamedClouds(1500, 1e-3)) {
+    for (const auto& [name, points] : test::makeNamedClouds(1500, kSlabHalfThickness)) {
         SCOPED_TRACE(name);
         for (HullMode mode : {HullMode::Full, HullMode::Simplified, HullMode::Planes}) {
             HullSettings settings;
@@ -192,7 +193,7 @@ TEST(BuildHull, ModesAndQuantizeAgree) {
 }
 
 TEST(BuildHull, BadSettingsAreUsageErrors) {
-    const Cloud cube = test::cloudNamed(test::makeNamedClouds(100, 1e-3), "cube");
+    const Cloud cube = test::cloudNamed(test::makeNamedClouds(100, kSlabHalfThickness), "cube");
     std::vector<Warning> warnings;
     HullSettings s;
     s.mode = HullMode::Simplified;

@@ -20,8 +20,9 @@ using Cloud = std::vector<Vec3>;
 using test::checkTolerance;
 using test::volumeOf;
 
-// The standard clouds are hull/named_clouds.h's; this file's near-coplanar cloud is a slab 1e-5 thick (1e-7 is
-// flat).
+// The standard clouds are hull/named_clouds.h's; this file's near-coplanar one is a slab of this half-thickness (1e-7
+// is flat).
+constexpr double kSlabHalfThickness = 1e-5;
 
 // Exactly on or below every face of the full hull (three corners of each polygon span its plane).
 bool insideExactly(const ConvexHull& full, Vec3 p) {
@@ -31,7 +32,7 @@ bool insideExactly(const ConvexHull& full, Vec3 p) {
 }
 
 TEST(SimplifiedHull, BudgetKeptAndInsideFullHullOnRandomClouds) {
-    for (const auto& [name, points] : test::makeNamedClouds(3000, 1e-5)) {
+    for (const auto& [name, points] : test::makeNamedClouds(3000, kSlabHalfThickness)) {
         SCOPED_TRACE(name);
         const Result<ConvexHull> full = buildFullHull(points);
         ASSERT_TRUE(full.ok()) << full.error().message();
@@ -63,7 +64,7 @@ TEST(SimplifiedHull, BudgetKeptAndInsideFullHullOnRandomClouds) {
 
 TEST(SimplifiedHull, ExactBudgetOnSphere) {
     // Every sphere point is a full-hull vertex, so the budget is met exactly.
-    const auto clouds = test::makeNamedClouds(2000, 1e-5);
+    const auto clouds = test::makeNamedClouds(2000, kSlabHalfThickness);
     const Cloud& sphere = test::cloudNamed(clouds, "sphere");
     for (int n : {4, 7, 16, 64, 255}) {
         const Result<ConvexHull> hull = buildSimplifiedHull(sphere, n, 0);
@@ -75,7 +76,7 @@ TEST(SimplifiedHull, ExactBudgetOnSphere) {
 }
 
 TEST(SimplifiedHull, FullBudgetGivesTheFullHull) {
-    for (const auto& [name, points] : test::makeNamedClouds(2000, 1e-5)) {
+    for (const auto& [name, points] : test::makeNamedClouds(2000, kSlabHalfThickness)) {
         SCOPED_TRACE(name);
         const Result<ConvexHull> full = buildFullHull(points);
         const Result<ConvexHull> hull = buildSimplifiedHull(points, 1 << 30, 0);
@@ -129,7 +130,7 @@ TEST(SimplifiedHull, ToleranceStopsOnPerturbedCube) {
 }
 
 TEST(SimplifiedHull, Deterministic) {
-    for (const auto& [name, points] : test::makeNamedClouds(5000, 1e-5)) {
+    for (const auto& [name, points] : test::makeNamedClouds(5000, kSlabHalfThickness)) {
         const Result<ConvexHull> a = buildSimplifiedHull(points, 24, 0);
         const Result<ConvexHull> b = buildSimplifiedHull(points, 24, 0);
         ASSERT_TRUE(a.ok() && b.ok());
@@ -140,7 +141,7 @@ TEST(SimplifiedHull, Deterministic) {
 }
 
 TEST(SimplifiedHull, PointsOutsideAreReportedAndBounded) {
-    const auto clouds = test::makeNamedClouds(4000, 1e-5);
+    const auto clouds = test::makeNamedClouds(4000, kSlabHalfThickness);
     const Cloud& sphere = test::cloudNamed(clouds, "sphere");
     const Result<ConvexHull> hull = buildSimplifiedHull(sphere, 16, 0);
     ASSERT_TRUE(hull.ok());
@@ -172,15 +173,15 @@ TEST(SimplifiedHull, ErrorLadder) {
     r = buildSimplifiedHull(plane, 8, 0);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().code, "coplanar");
-    Cloud nan = test::cloudNamed(test::makeNamedClouds(40, 1e-5), "cube");
+    Cloud nan = test::cloudNamed(test::makeNamedClouds(40, kSlabHalfThickness), "cube");
     nan[7].y = std::nan("");
     r = buildSimplifiedHull(nan, 8, 0);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().code, "non-finite");
-    r = buildSimplifiedHull(test::cloudNamed(test::makeNamedClouds(40, 1e-5), "cube"), 3, 0);
+    r = buildSimplifiedHull(test::cloudNamed(test::makeNamedClouds(40, kSlabHalfThickness), "cube"), 3, 0);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().kind, ErrorKind::Usage);
-    r = buildSimplifiedHull(test::cloudNamed(test::makeNamedClouds(40, 1e-5), "cube"), 8, -1);
+    r = buildSimplifiedHull(test::cloudNamed(test::makeNamedClouds(40, kSlabHalfThickness), "cube"), 8, -1);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().kind, ErrorKind::Usage);
 }
