@@ -20,7 +20,7 @@ using test::checkTolerance;
 using test::volumeOf;
 
 // The standard clouds are hull/named_clouds.h's; this file's near-coplanar one is a slab of this half-thickness.
-constexpr double kSlabHalfThickness = 1e-3;
+constexpr double kBuildHullSlab = 1e-3;
 
 int triangleCount(const ConvexHull& hull) {
     int t = 0;
@@ -30,7 +30,7 @@ int triangleCount(const ConvexHull& hull) {
 }
 
 TEST(QuantizePlanes, StillContainsEveryPoint) {
-    for (const auto& [name, points] : test::makeNamedClouds(2000, kSlabHalfThickness)) {
+    for (const auto& [name, points] : test::makeNamedClouds(2000, kBuildHullSlab)) {
         SCOPED_TRACE(name);
         const Result<ConvexHull> full = buildFullHull(points);
         ASSERT_TRUE(full.ok());
@@ -57,7 +57,7 @@ TEST(QuantizePlanes, StillContainsEveryPoint) {
 }
 
 TEST(QuantizePlanes, CoarseGridMergesVerticesAndKeepsNormalsIntegral) {
-    const Cloud sphere = test::cloudNamed(test::makeNamedClouds(3000, kSlabHalfThickness), "sphere");
+    const Cloud sphere = test::cloudNamed(test::makeNamedClouds(3000, kBuildHullSlab), "sphere");
     const Result<ConvexHull> full = buildFullHull(sphere);
     ASSERT_TRUE(full.ok());
     const Result<ConvexHull> q = quantizePlanes(*full, 3, sphere);
@@ -95,7 +95,7 @@ TEST(QuantizePlanes, AxisAlignedBoxIsExact) {
 }
 
 TEST(QuantizePlanes, BadK) {
-    const Cloud cube = test::cloudNamed(test::makeNamedClouds(100, kSlabHalfThickness), "cube");
+    const Cloud cube = test::cloudNamed(test::makeNamedClouds(100, kBuildHullSlab), "cube");
     const Result<ConvexHull> full = buildFullHull(cube);
     ASSERT_TRUE(full.ok());
     EXPECT_EQ(quantizePlanes(*full, 0, cube).error().kind, ErrorKind::Usage);
@@ -113,7 +113,7 @@ TEST(EngineLimits, KnownValues) {
 }
 
 TEST(BuildHull, EngineLimitForcesCoarserHullWithWarning) {
-    const Cloud sphere = test::cloudNamed(test::makeNamedClouds(3000, kSlabHalfThickness), "sphere");
+    const Cloud sphere = test::cloudNamed(test::makeNamedClouds(3000, kBuildHullSlab), "sphere");
     struct Case {
         Engine engine;
         HullMode mode;
@@ -153,7 +153,7 @@ TEST(BuildHull, EngineLimitForcesCoarserHullWithWarning) {
 }
 
 TEST(BuildHull, NoWarningWhenWithinLimits) {
-    const Cloud cube = test::cloudNamed(test::makeNamedClouds(2000, kSlabHalfThickness), "cube");
+    const Cloud cube = test::cloudNamed(test::makeNamedClouds(2000, kBuildHullSlab), "cube");
     HullSettings settings;
     settings.mode = HullMode::Simplified;
     settings.max_vertices = 32;
@@ -169,7 +169,7 @@ TEST(BuildHull, NoWarningWhenWithinLimits) {
 }
 
 TEST(BuildHull, ModesAndQuantizeAgree) {
-    for (const auto& [name, points] : test::makeNamedClouds(1500, kSlabHalfThickness)) {
+    for (const auto& [name, points] : test::makeNamedClouds(1500, kBuildHullSlab)) {
         SCOPED_TRACE(name);
         for (HullMode mode : {HullMode::Full, HullMode::Simplified, HullMode::Planes}) {
             HullSettings settings;
@@ -193,7 +193,7 @@ TEST(BuildHull, ModesAndQuantizeAgree) {
 }
 
 TEST(BuildHull, BadSettingsAreUsageErrors) {
-    const Cloud cube = test::cloudNamed(test::makeNamedClouds(100, kSlabHalfThickness), "cube");
+    const Cloud cube = test::cloudNamed(test::makeNamedClouds(100, kBuildHullSlab), "cube");
     std::vector<Warning> warnings;
     HullSettings s;
     s.mode = HullMode::Simplified;

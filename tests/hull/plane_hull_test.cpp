@@ -19,10 +19,10 @@ using test::sizeOf;
 using test::volumeOf;
 
 // The standard clouds are hull/named_clouds.h's; this file's near-coplanar one is a slab of this half-thickness.
-constexpr double kSlabHalfThickness = 1e-4;
+constexpr double kPlaneHullSlab = 1e-4;
 
 TEST(PlaneHull, ContainsEveryPointWithinBudget) {
-    for (const auto& [name, points] : test::makeNamedClouds(3000, kSlabHalfThickness)) {
+    for (const auto& [name, points] : test::makeNamedClouds(3000, kPlaneHullSlab)) {
         SCOPED_TRACE(name);
         const Result<ConvexHull> full = buildFullHull(points);
         ASSERT_TRUE(full.ok());
@@ -55,7 +55,7 @@ TEST(PlaneHull, ContainsEveryPointWithinBudget) {
 }
 
 TEST(PlaneHull, FullPlaneBudgetGivesTheFullHull) {
-    const auto clouds = test::makeNamedClouds(500, kSlabHalfThickness);
+    const auto clouds = test::makeNamedClouds(500, kPlaneHullSlab);
     const Result<ConvexHull> full = buildFullHull(test::cloudNamed(clouds, "cube"));
     ASSERT_TRUE(full.ok());
     const Result<ConvexHull> hull =
@@ -112,7 +112,7 @@ TEST(PlaneHull, OctahedronFromCubePlanes) {
 }
 
 TEST(PlaneHull, Deterministic) {
-    for (const auto& [name, points] : test::makeNamedClouds(3000, kSlabHalfThickness)) {
+    for (const auto& [name, points] : test::makeNamedClouds(3000, kPlaneHullSlab)) {
         const Result<ConvexHull> a = buildPlaneHull(points, 14, 0);
         const Result<ConvexHull> b = buildPlaneHull(points, 14, 0);
         ASSERT_TRUE(a.ok() && b.ok());
@@ -123,7 +123,7 @@ TEST(PlaneHull, Deterministic) {
 }
 
 TEST(PlaneHull, ToleranceUsesFewerPlanes) {
-    const auto clouds = test::makeNamedClouds(3000, kSlabHalfThickness);
+    const auto clouds = test::makeNamedClouds(3000, kPlaneHullSlab);
     const Cloud& sphere = test::cloudNamed(clouds, "sphere");
     const Result<ConvexHull> tight = buildPlaneHull(sphere, 200, 0);
     const Result<ConvexHull> loose = buildPlaneHull(sphere, 200, 0.05);
@@ -153,7 +153,7 @@ TEST(PlaneHull, SliverThinnerThanTheRangeIsRefused) {
 }
 
 TEST(PlaneHull, BadBudget) {
-    const auto clouds = test::makeNamedClouds(100, kSlabHalfThickness);
+    const auto clouds = test::makeNamedClouds(100, kPlaneHullSlab);
     const Result<ConvexHull> r = buildPlaneHull(test::cloudNamed(clouds, "cube"), 3, 0);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().kind, ErrorKind::Usage);

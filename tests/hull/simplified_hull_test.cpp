@@ -22,7 +22,7 @@ using test::volumeOf;
 
 // The standard clouds are hull/named_clouds.h's; this file's near-coplanar one is a slab of this half-thickness (1e-7
 // is flat).
-constexpr double kSlabHalfThickness = 1e-5;
+constexpr double kSimplifiedHullSlab = 1e-5;
 
 // Exactly on or below every face of the full hull (three corners of each polygon span its plane).
 bool insideExactly(const ConvexHull& full, Vec3 p) {
@@ -32,7 +32,7 @@ bool insideExactly(const ConvexHull& full, Vec3 p) {
 }
 
 TEST(SimplifiedHull, BudgetKeptAndInsideFullHullOnRandomClouds) {
-    for (const auto& [name, points] : test::makeNamedClouds(3000, kSlabHalfThickness)) {
+    for (const auto& [name, points] : test::makeNamedClouds(3000, kSimplifiedHullSlab)) {
         SCOPED_TRACE(name);
         const Result<ConvexHull> full = buildFullHull(points);
         ASSERT_TRUE(full.ok()) << full.error().message();
@@ -64,7 +64,7 @@ TEST(SimplifiedHull, BudgetKeptAndInsideFullHullOnRandomClouds) {
 
 TEST(SimplifiedHull, ExactBudgetOnSphere) {
     // Every sphere point is a full-hull vertex, so the budget is met exactly.
-    const auto clouds = test::makeNamedClouds(2000, kSlabHalfThickness);
+    const auto clouds = test::makeNamedClouds(2000, kSimplifiedHullSlab);
     const Cloud& sphere = test::cloudNamed(clouds, "sphere");
     for (int n : {4, 7, 16, 64, 255}) {
         const Result<ConvexHull> hull = buildSimplifiedHull(sphere, n, 0);
@@ -76,7 +76,7 @@ TEST(SimplifiedHull, ExactBudgetOnSphere) {
 }
 
 TEST(SimplifiedHull, FullBudgetGivesTheFullHull) {
-    for (const auto& [name, points] : test::makeNamedClouds(2000, kSlabHalfThickness)) {
+    for (const auto& [name, points] : test::makeNamedClouds(2000, kSimplifiedHullSlab)) {
         SCOPED_TRACE(name);
         const Result<ConvexHull> full = buildFullHull(points);
         const Result<ConvexHull> hull = buildSimplifiedHull(points, 1 << 30, 0);
@@ -130,7 +130,7 @@ TEST(SimplifiedHull, ToleranceStopsOnPerturbedCube) {
 }
 
 TEST(SimplifiedHull, Deterministic) {
-    for (const auto& [name, points] : test::makeNamedClouds(5000, kSlabHalfThickness)) {
+    for (const auto& [name, points] : test::makeNamedClouds(5000, kSimplifiedHullSlab)) {
         const Result<ConvexHull> a = buildSimplifiedHull(points, 24, 0);
         const Result<ConvexHull> b = buildSimplifiedHull(points, 24, 0);
         ASSERT_TRUE(a.ok() && b.ok());
@@ -141,7 +141,7 @@ TEST(SimplifiedHull, Deterministic) {
 }
 
 TEST(SimplifiedHull, PointsOutsideAreReportedAndBounded) {
-    const auto clouds = test::makeNamedClouds(4000, kSlabHalfThickness);
+    const auto clouds = test::makeNamedClouds(4000, kSimplifiedHullSlab);
     const Cloud& sphere = test::cloudNamed(clouds, "sphere");
     const Result<ConvexHull> hull = buildSimplifiedHull(sphere, 16, 0);
     ASSERT_TRUE(hull.ok());
@@ -173,15 +173,15 @@ TEST(SimplifiedHull, ErrorLadder) {
     r = buildSimplifiedHull(plane, 8, 0);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().code, "coplanar");
-    Cloud nan = test::cloudNamed(test::makeNamedClouds(40, kSlabHalfThickness), "cube");
+    Cloud nan = test::cloudNamed(test::makeNamedClouds(40, kSimplifiedHullSlab), "cube");
     nan[7].y = std::nan("");
     r = buildSimplifiedHull(nan, 8, 0);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().code, "non-finite");
-    r = buildSimplifiedHull(test::cloudNamed(test::makeNamedClouds(40, kSlabHalfThickness), "cube"), 3, 0);
+    r = buildSimplifiedHull(test::cloudNamed(test::makeNamedClouds(40, kSimplifiedHullSlab), "cube"), 3, 0);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().kind, ErrorKind::Usage);
-    r = buildSimplifiedHull(test::cloudNamed(test::makeNamedClouds(40, kSlabHalfThickness), "cube"), 8, -1);
+    r = buildSimplifiedHull(test::cloudNamed(test::makeNamedClouds(40, kSimplifiedHullSlab), "cube"), 8, -1);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().kind, ErrorKind::Usage);
 }
